@@ -1,0 +1,129 @@
+"""E-sail thrust law and control set.
+
+The propulsive acceleration of an E-sail falls off with the Sun distance as
+a(r) = a0 (1 AU / r)^kappa, with kappa = 7/6 (Mengali, Quarta & Janhunen 2008, Eqs. (4) and (9)).
+The thrust direction lies in a cone of half-angle alpha_max about the Sun-spacecraft line and
+the thrust can be switched off (coasting), paper Eqs. (16)-(17).
+
+The control is the throttled unit vector u = tau (cos alpha, sin alpha) in the local
+(radial, circumferential) frame. The admissible set
+
+    |u| <= 1,    |u_theta| <= u_r tan(alpha_max)
+
+is convex and smooth almost everywhere, which is what an interior-point solver wants; alpha and
+tau are recovered afterwards and alpha is simply undefined when tau = 0 (DESIGN.md, point 1).
+
+Functions here accept floats, numpy arrays and CasADi symbols alike, so the direct solver, the
+indirect solver and re-simulation all use this single definition.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _validate
+from .constants import canonical_to_mm_s2, mm_s2_to_canonical
+
+#: Default thrust-law exponent, Mengali et al. 2008, Eq. (4).
+KAPPA_DEFAULT: float = 7.0 / 6.0
+
+
+def power_law_acceleration(r, a0, kappa=KAPPA_DEFAULT):
+    """Propulsive acceleration magnitude at full throttle.
+
+    Mengali et al. 2008, Eq. (9): a = a0 (r_earth / r)^kappa with r_earth = 1 AU.
+
+    Parameters
+    ----------
+    r : float, ndarray or CasADi expression
+        Sun distance in AU (canonical length).
+    a0 : float or CasADi expression
+        Characteristic acceleration at 1 AU, canonical units (GM_sun / AU^2).
+    kappa : float
+        Exponent of the law (7/6 for the E-sail, 1 in Mengali, Quarta & Aliasi 2012).
+
+    Returns
+    -------
+    Same type as ``r``: the acceleration in canonical units.
+    """
+    return a0 * r ** (-kappa)
+
+
+def control_from_angles(alpha, throttle):
+    """Return (u_r, u_theta) = throttle * (cos alpha, sin alpha); alpha in radians."""
+    return throttle * np.cos(alpha), throttle * np.sin(alpha)
+
+
+def angles_from_control(u_r, u_theta):
+    """Return (alpha [rad], throttle) from the throttled unit vector components.
+
+    alpha is returned for every sample; callers that care mask it where the throttle is ~0,
+    where it has no meaning.
+    """
+    u_r = np.asarray(u_r, dtype=float)
+    u_theta = np.asarray(u_theta, dtype=float)
+    return np.arctan2(u_theta, u_r), np.hypot(u_r, u_theta)
+
+
+def control_set_constraints(u_r, u_theta, tan_alpha_max):
+    """Inequality constraints g(u) <= 0 describing the admissible control set.
+
+    Returns the list [u_r^2 + u_theta^2 - 1, u_theta - u_r tan(alpha_max),
+    -u_theta - u_r tan(alpha_max)]. Together they say |u| <= 1 and |alpha| <= alpha_max with
+    u_r >= 0 (for alpha_max < 90 deg).
+    """
+    return [
+        u_r**2 + u_theta**2 - 1.0,
+        u_theta - u_r * tan_alpha_max,
+        -u_theta - u_r * tan_alpha_max,
+    ]
+
+
+@dataclass(frozen=True)
+class Sail:
+    """An E-sail described by its thrust law.
+
+    Parameters
+    ----------
+    a0_mm_s2 : float
+        Characteristic acceleration at 1 AU in mm/s^2 (the paper's a_earth), finite and > 0.
+    alpha_max_deg : float
+        Half-angle of the thrust cone about the Sun-spacecraft line, in [0, 90) degrees.
+        The paper estimates 20-35 deg as realistic.
+    kappa : float
+        Exponent of the thrust law a0 (1 AU / r)^kappa, finite and > 0; 7/6 by default.
+
+    Examples
+    --------
+    >>> sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
+    >>> round(sail.a0, 5)
+    0.08432
+    """
+
+    a0_mm_s2: float
+    alpha_max_deg: float
+    kappa: float = KAPPA_DEFAULT
+    # canonical values, derived once
+    a0: float = field(init=False, repr=False)
+    alpha_max: float = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        a0_mm_s2 = _validate.positive("a0_mm_s2", self.a0_mm_s2)
+        alpha_max_deg = _validate.in_range("alpha_max_deg", self.alpha_max_deg, 0.0, 90.0, high_open=True)
+        kappa = _validate.positive("kappa", self.kappa)
+        object.__setattr__(self, "a0_mm_s2", a0_mm_s2)
+        object.__setattr__(self, "alpha_max_deg", alpha_max_deg)
+        object.__setattr__(self, "kappa", kappa)
+        object.__setattr__(self, "a0", mm_s2_to_canonical(a0_mm_s2))
+        object.__setattr__(self, "alpha_max", math.radians(alpha_max_deg))
+
+    def acceleration(self, r):
+        """Full-throttle acceleration magnitude (canonical) at Sun distance ``r`` (AU)."""
+        return power_law_acceleration(r, self.a0, self.kappa)
+
+    def acceleration_mm_s2(self, r_au):
+        """Full-throttle acceleration magnitude in mm/s^2 at ``r_au``."""
+        return canonical_to_mm_s2(self.acceleration(np.asarray(r_au, dtype=float)))
