@@ -1,0 +1,31 @@
+"""esail_ocp: electric solar-wind sail mission design by optimal control.
+
+The public API:
+
+>>> from esail_ocp import Sail, Rendezvous, solve
+>>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+>>> sol.status, round(sol.tf_days)  # doctest: +SKIP
+('optimal', 587)
+"""
+
+from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
+from .direct import DEFAULT_NODES, solve
+from .missions import TARGETS_AU, Guess, Rendezvous
+from .solution import Solution
+from .thrust import KAPPA_DEFAULT, Sail
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "AU_M",
+    "GM_SUN_M3_S2",
+    "TU_DAYS",
+    "DEFAULT_NODES",
+    "KAPPA_DEFAULT",
+    "TARGETS_AU",
+    "Guess",
+    "Rendezvous",
+    "Sail",
+    "Solution",
+    "solve",
+]

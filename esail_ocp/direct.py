@@ -1,0 +1,232 @@
+"""Direct minimum-time solver: transcription on CasADi's Opti stack, solved by IPOPT."""
+
+from __future__ import annotations
+
+import time
+from typing import Mapping
+
+import casadi as ca
+import numpy as np
+
+from . import _validate
+from .constants import TU_DAYS
+from .dynamics import polar_dynamics
+from .missions import Guess, Rendezvous
+from .solution import Solution, find_coast_arcs
+from .thrust import Sail, control_set_constraints
+from .transcriptions import get_transcription
+
+#: Fewest mesh points chosen automatically (intervals + 1); Earth-Mars and Earth-Venus use it.
+DEFAULT_NODES = 101
+#: Fewest mesh points accepted.
+MIN_NODES = 11
+#: Mesh intervals per revolution about the Sun chosen automatically for many-revolution spirals.
+AUTO_INTERVALS_PER_REV = 40
+#: Below this many intervals per revolution a converged NLP is not trusted (reported as failed).
+MIN_INTERVALS_PER_REV = 20
+#: Largest mesh chosen automatically; longer spirals need an explicit ``nodes``.
+MAX_AUTO_NODES = 2001
+#: IPOPT settings used unless overridden. acceptable_iter = 0 switches off IPOPT's "acceptable"
+#: exit, so a solve is either converged to ``tol`` or reported as failed.
+IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 3000, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
+
+
+def _dynamics_function(sail: Sail) -> ca.Function:
+    """CasADi Function (x, u) -> x' for one sample, from the package's single dynamics."""
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u", 2)
+    return ca.Function("f", [x, u], [polar_dynamics(x, u, sail.acceleration)], ["x", "u"], ["xdot"])
+
+
+def _revolutions(theta) -> float:
+    return float(abs(theta[-1] - theta[0]) / (2.0 * np.pi))
+
+
+def _nodes_for(revolutions: float) -> int:
+    return max(DEFAULT_NODES, int(np.ceil(AUTO_INTERVALS_PER_REV * revolutions)) + 1)
+
+
+def solve(
+    mission: Rendezvous,
+    sail: Sail,
+    *,
+    nodes: int | None = None,
+    method: str = "hermite-simpson",
+    guess: Guess | Solution | None = None,
+    ipopt_options: Mapping | None = None,
+    verbose: bool = False,
+) -> Solution:
+    """Solve the minimum-time problem of ``mission`` for ``sail`` by direct collocation.
+
+    Parameters
+    ----------
+    mission : Rendezvous
+        Boundary conditions and terminal constraints.
+    sail : Sail
+        Thrust law and thrust-cone half-angle.
+    nodes : int, optional
+        Mesh points (>= 11); the mesh has ``nodes - 1`` uniform intervals. By default
+        ``DEFAULT_NODES``, or 40 intervals per revolution about the Sun for long spirals (the
+        guess's revolutions, then the solution's); beyond ``MAX_AUTO_NODES`` the solve is not
+        attempted and the returned failure says which nodes to pass.
+    method : str
+        Transcription, a key of :data:`esail_ocp.transcriptions.TRANSCRIPTIONS`.
+    guess : Guess or Solution, optional
+        Initial guess; by default the mission's own (:meth:`Rendezvous.initial_guess`). A solved
+        neighbour makes a good guess (continuation).
+    ipopt_options : mapping, optional
+        IPOPT options overriding :data:`IPOPT_DEFAULTS`, e.g. ``{"max_iter": 50}``.
+    verbose : bool
+        Print IPOPT's iteration log.
+
+    Returns
+    -------
+    Solution
+        ``status == "optimal"`` with ``tf_days`` set when IPOPT converged; otherwise
+        ``status == "failed"``, ``message`` holding IPOPT's return status, ``tf_days = None``.
+        A converged solution on a mesh with fewer than ``MIN_INTERVALS_PER_REV`` intervals per
+        revolution is also reported as failed (message ``Mesh_Too_Coarse``).
+    """
+    if nodes is not None:
+        nodes = _validate.integer_at_least("nodes", nodes, MIN_NODES)
+    get_transcription(method)
+    if guess is None:
+        guess = mission.initial_guess(sail)
+    elif isinstance(guess, Solution):
+        guess = guess.as_guess()
+    if nodes is not None:
+        return _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose)
+
+    # Automatic mesh: enough intervals for the revolutions the guess predicts ...
+    auto = _nodes_for(_revolutions(guess.x[1]))
+    if auto > MAX_AUTO_NODES:
+        return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
+    solution = _solve_once(mission, sail, auto, method, guess, ipopt_options, verbose)
+    # ... and once more if the optimum turned out to wind more than predicted.
+    if solution.message == "Mesh_Too_Coarse":
+        auto = _nodes_for(_revolutions(solution.x[1]))
+        if auto > MAX_AUTO_NODES:
+            return _not_attempted(mission, sail, method, auto, _revolutions(solution.x[1]))
+        solution = _solve_once(mission, sail, auto, method, solution.as_guess(), ipopt_options, verbose)
+    return solution
+
+
+def _not_attempted(mission, sail, method, needed_nodes: int, revolutions: float) -> Solution:
+    """A failed Solution for a spiral too long for the automatic mesh."""
+    empty = np.zeros((0,))
+    return Solution(
+        status="failed",
+        message="Not_Attempted",
+        hint=(
+            f"the transfer spirals about {revolutions:.0f} times around the Sun and needs about "
+            f"{needed_nodes} nodes, more than the automatic limit of {MAX_AUTO_NODES}; pass "
+            f"nodes={needed_nodes} explicitly (slow), or raise a0_mm_s2 or alpha_max_deg"
+        ),
+        mission=mission,
+        sail=sail,
+        method=method,
+        nodes=needed_nodes,
+        tf_days=None,
+        iterations=0,
+        build_time_s=0.0,
+        solve_time_s=0.0,
+        t=empty,
+        x=np.zeros((4, 0)),
+        u=np.zeros((2, 0)),
+        is_node=np.zeros((0,), dtype=bool),
+        defect_multipliers=np.zeros((4, 0)),
+    )
+
+
+def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> Solution:
+    """One Opti build and IPOPT solve on a mesh of ``nodes`` points."""
+    transcription_cls = get_transcription(method)
+    options = dict(IPOPT_DEFAULTS)
+    if verbose:
+        options["print_level"] = 5
+    options.update(ipopt_options or {})
+
+    t_start = time.perf_counter()
+    # Canonical scaling: the flight time is tf = t_scale * tf_ratio with tf_ratio ~ 1.
+    t_scale = float(guess.tf)
+
+    opti = ca.Opti()
+    tf_ratio = opti.variable()
+    opti.set_initial(tf_ratio, 1.0)
+    tf = t_scale * tf_ratio
+
+    transcription = transcription_cls(nodes - 1)
+    transcription.build(
+        opti,
+        _dynamics_function(sail),
+        tf,
+        x_guess=lambda s: guess.at(s)[0],
+        u_guess=lambda s: guess.at(s)[1],
+    )
+    x = transcription.x_nodes
+    u = transcription.u_all
+
+    opti.subject_to(x[:, 0] == mission.initial_state())
+    opti.subject_to(ca.vertcat(*mission.terminal_constraints(x[:, -1])) == 0)
+    for g in control_set_constraints(u[0, :], u[1, :], np.tan(sail.alpha_max)):
+        opti.subject_to(g <= 0)
+    # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
+    opti.subject_to(x[0, :] >= 0.1 * min(mission.r0_au, mission.rf_au))
+    opti.subject_to(tf_ratio >= 1e-3)
+    opti.minimize(tf_ratio)
+
+    ipopt = {f"ipopt.{k}": v for k, v in options.items()}
+    opti.solver("ipopt", {"expand": True, "print_time": False, **ipopt})
+    build_time = time.perf_counter() - t_start
+
+    t_solve = time.perf_counter()
+    try:
+        sol = opti.solve()
+        value = sol.value
+    except RuntimeError:
+        value = opti.debug.value
+    solve_time = time.perf_counter() - t_solve
+
+    stats = opti.stats()
+    message = str(stats.get("return_status", "unknown"))
+    converged = bool(stats.get("success", False)) and message == "Solve_Succeeded"
+    samples = transcription.samples(value)
+    tf_value = float(value(tf))
+    t = samples.s * tf_value
+    throttle = np.hypot(samples.u[0], samples.u[1])
+    hint = ""
+    intervals_per_rev = (nodes - 1) / max(_revolutions(samples.x[1]), 1e-12)
+    if converged and intervals_per_rev < MIN_INTERVALS_PER_REV:
+        converged = False
+        message = "Mesh_Too_Coarse"
+        hint = (
+            f"IPOPT converged, but the trajectory winds {_revolutions(samples.x[1]):.1f} times "
+            f"around the Sun on {nodes - 1} intervals ({intervals_per_rev:.1f} per revolution, "
+            f"fewer than {MIN_INTERVALS_PER_REV}); pass nodes >= "
+            f"{_nodes_for(_revolutions(samples.x[1]))}"
+        )
+    elif not converged:
+        hint = (
+            f"IPOPT stopped with {message} after {int(stats.get('iter_count', 0))} iterations; "
+            f"try more nodes (nodes={nodes} now), a larger ipopt max_iter, or a guess from a solved "
+            "neighbouring problem (guess=solution)"
+        )
+    return Solution(
+        status="optimal" if converged else "failed",
+        message=message,
+        hint=hint,
+        mission=mission,
+        sail=sail,
+        method=transcription.name,
+        nodes=nodes,
+        tf_days=tf_value * TU_DAYS if converged else None,
+        iterations=int(stats.get("iter_count", 0)),
+        build_time_s=build_time,
+        solve_time_s=solve_time,
+        t=t,
+        x=samples.x,
+        u=samples.u,
+        is_node=samples.is_node,
+        defect_multipliers=transcription.defect_multipliers(value),
+        coast_arcs_days=find_coast_arcs(t * TU_DAYS, throttle) if converged else (),
+    )

@@ -1,0 +1,212 @@
+"""The result of a solve: a frozen dataclass with figures of merit and time histories."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from .constants import TU_DAYS, canonical_to_km_s, canonical_to_mm_s2, rate_canonical_to_deg_day
+from .missions import Guess, Rendezvous
+from .thrust import Sail, angles_from_control
+
+#: Throttle below which a sample counts as coasting when coast arcs are located.
+COAST_THRESHOLD = 0.5
+#: Throttle below which the thrust angle has no meaning and is reported as NaN.
+ALPHA_UNDEFINED_BELOW = 1e-2
+
+#: Columns of :meth:`Solution.to_dataframe`, in order.
+DATAFRAME_COLUMNS = (
+    "t_days",
+    "r_au",
+    "theta_deg",
+    "vr_km_s",
+    "vtheta_km_s",
+    "alpha_deg",
+    "throttle",
+    "accel_r_mm_s2",
+    "accel_theta_mm_s2",
+    "sail_rate_deg_day",
+    "is_node",
+)
+
+
+def find_coast_arcs(t: np.ndarray, throttle: np.ndarray, threshold: float = COAST_THRESHOLD):
+    """Intervals where ``throttle`` < ``threshold``, ends located by linear interpolation.
+
+    Returns a tuple of (start, end) pairs in the units of ``t``.
+    """
+    coasting = throttle < threshold
+    arcs = []
+    start = t[0] if coasting[0] else None
+    for k in range(1, len(t)):
+        if coasting[k] == coasting[k - 1]:
+            continue
+        # crossing between samples k-1 and k
+        w = (threshold - throttle[k - 1]) / (throttle[k] - throttle[k - 1])
+        tc = t[k - 1] + w * (t[k] - t[k - 1])
+        if coasting[k]:
+            start = tc
+        else:
+            arcs.append((float(start), float(tc)))
+            start = None
+    if start is not None:
+        arcs.append((float(start), float(t[-1])))
+    return tuple(arcs)
+
+
+def sail_inertial_rate(t: np.ndarray, theta: np.ndarray, alpha: np.ndarray) -> np.ndarray:
+    """Angular rate of the thrust direction in the inertial frame, d(theta + alpha)/dt.
+
+    Mengali et al. 2008, Fig. 11. Differentiated (second order, ``np.gradient``) on each run of
+    samples where ``alpha`` is defined; NaN elsewhere.
+    """
+    rate = np.full_like(t, np.nan)
+    defined = np.isfinite(alpha)
+    k = 0
+    while k < len(t):
+        if not defined[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < len(t) and defined[j + 1]:
+            j += 1
+        if j > k:
+            rate[k : j + 1] = np.gradient(theta[k : j + 1] + alpha[k : j + 1], t[k : j + 1])
+        k = j + 1
+    return rate
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Outcome of one optimal-control solve.
+
+    Attributes
+    ----------
+    status : str
+        ``"optimal"`` when IPOPT converged (``Solve_Succeeded``), ``"failed"`` otherwise.
+    message : str
+        IPOPT's own return status, e.g. ``"Maximum_Iterations_Exceeded"``.
+    hint : str
+        For a failure, what to change; empty on success.
+    mission, sail : the problem that was solved.
+    method : str
+        Transcription name.
+    nodes : int
+        Mesh points (the mesh has ``nodes - 1`` intervals).
+    tf_days : float or None
+        Minimum flight time in days; ``None`` unless ``status == "optimal"``.
+    iterations : int
+        IPOPT iterations.
+    build_time_s, solve_time_s : float
+        Wall time to build the Opti problem, and to run ``opti.solve()`` (which includes
+        CasADi's construction of the NLP solver).
+    t : ndarray (m,)
+        Canonical times of every collocation point (the last iterate when the solve failed).
+    x : ndarray (4, m)
+        States (r, theta, v_r, v_theta), canonical.
+    u : ndarray (2, m)
+        Controls (u_r, u_theta).
+    is_node : ndarray (m,) of bool
+        Mesh nodes versus interior collocation points.
+    defect_multipliers : ndarray (4, nodes - 1)
+        Multipliers of the collocation defects (costate estimates, CasADi's sign convention).
+    coast_arcs_days : tuple of (start, end)
+        Coast arcs (throttle < 0.5), in days from departure.
+    """
+
+    status: str
+    message: str
+    mission: Rendezvous
+    sail: Sail
+    method: str
+    nodes: int
+    tf_days: float | None
+    iterations: int
+    build_time_s: float
+    solve_time_s: float
+    t: np.ndarray = field(repr=False)
+    x: np.ndarray = field(repr=False)
+    u: np.ndarray = field(repr=False)
+    is_node: np.ndarray = field(repr=False)
+    defect_multipliers: np.ndarray = field(repr=False)
+    coast_arcs_days: tuple = ()
+    hint: str = ""
+
+    @property
+    def success(self) -> bool:
+        """True when IPOPT converged to an optimal point."""
+        return self.status == "optimal"
+
+    @property
+    def t_days(self) -> np.ndarray:
+        return self.t * TU_DAYS
+
+    @property
+    def alpha(self) -> np.ndarray:
+        """Thrust angle [rad] at every sample; NaN where the throttle is ~0 (coasting)."""
+        alpha, throttle = angles_from_control(self.u[0], self.u[1])
+        return np.where(throttle < ALPHA_UNDEFINED_BELOW, np.nan, alpha)
+
+    @property
+    def throttle(self) -> np.ndarray:
+        return np.hypot(self.u[0], self.u[1])
+
+    def as_guess(self) -> Guess:
+        """This trajectory as an initial guess for a neighbouring problem (continuation)."""
+        tf = self.t[-1]
+        return Guess(tf=float(tf), s=self.t / tf, x=self.x.copy(), u=self.u.copy())
+
+    def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
+        """Time histories in mission units, one row per collocation point.
+
+        Columns are :data:`DATAFRAME_COLUMNS`; ``alpha_deg`` and ``sail_rate_deg_day`` are NaN on
+        coast arcs, where the thrust direction is undefined. A failed solve raises
+        ``RuntimeError`` unless ``allow_failed`` (the last iterate is then returned).
+        """
+        if not self.success and not allow_failed:
+            raise RuntimeError(
+                f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate"
+            )
+        r, theta, v_r, v_theta = self.x
+        accel = self.sail.acceleration(r)
+        alpha = self.alpha
+        data = {
+            "t_days": self.t_days,
+            "r_au": r,
+            "theta_deg": np.degrees(theta),
+            "vr_km_s": canonical_to_km_s(v_r),
+            "vtheta_km_s": canonical_to_km_s(v_theta),
+            "alpha_deg": np.degrees(alpha),
+            "throttle": self.throttle,
+            "accel_r_mm_s2": canonical_to_mm_s2(accel * self.u[0]),
+            "accel_theta_mm_s2": canonical_to_mm_s2(accel * self.u[1]),
+            "sail_rate_deg_day": rate_canonical_to_deg_day(sail_inertial_rate(self.t, theta, alpha)),
+            "is_node": self.is_node,
+        }
+        return pd.DataFrame(data, columns=list(DATAFRAME_COLUMNS))
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary (no time histories)."""
+        return {
+            "status": self.status,
+            "message": self.message,
+            "hint": self.hint,
+            "tf_days": self.tf_days,
+            "iterations": self.iterations,
+            "coast_arcs_days": [list(arc) for arc in self.coast_arcs_days],
+            "build_time_s": self.build_time_s,
+            "solve_time_s": self.solve_time_s,
+            "method": self.method,
+            "nodes": self.nodes,
+            **self.mission.to_dict(),
+            "a0_mm_s2": self.sail.a0_mm_s2,
+            "alpha_max_deg": self.sail.alpha_max_deg,
+            "kappa": self.sail.kappa,
+        }
+
+    def __post_init__(self) -> None:
+        if self.tf_days is not None and not math.isfinite(self.tf_days):
+            raise ValueError(f"tf_days = {self.tf_days!r} must be finite or None")
