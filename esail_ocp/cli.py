@@ -1,0 +1,135 @@
+"""Command line: ``esail-ocp rendezvous ...`` and ``esail-ocp demo``.
+
+Exit status: 0 on success, 1 when the solve fails, 2 on invalid input (one line on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .constants import R_MARS_AU, R_VENUS_AU
+from .direct import solve
+from .io import write_csv
+from .missions import TARGETS_AU, Rendezvous
+from .thrust import KAPPA_DEFAULT, Sail
+
+EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line on stderr and exit status 2."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="esail-ocp", description="E-sail mission design by optimal control.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    ren = sub.add_parser("rendezvous", help="minimum-time circle-to-circle rendezvous")
+    target = ren.add_mutually_exclusive_group(required=True)
+    target.add_argument("--target", choices=sorted(TARGETS_AU), help="the paper's Mars or Venus orbit")
+    target.add_argument("--rf-au", type=_finite_float, help="target orbit radius [AU]")
+    ren.add_argument("--r0-au", type=_finite_float, default=1.0, help="departure orbit radius [AU] (1)")
+    ren.add_argument("--a0-mm-s2", type=_finite_float, default=0.5, help="acceleration at 1 AU [mm/s^2] (0.5)")
+    ren.add_argument("--alpha-max-deg", type=_finite_float, default=20.0, help="thrust-cone half-angle [deg] (20)")
+    ren.add_argument("--kappa", type=_finite_float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6)")
+    ren.add_argument("--nodes", type=int, default=None, help="mesh points (default: automatic, >= 101)")
+    ren.add_argument("--max-iter", type=_positive_int, default=None, help="IPOPT iteration limit")
+    ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    ren.add_argument("--csv", type=Path, help="write the time histories to this CSV file")
+    ren.add_argument("--plot", type=Path, help="write a figure of trajectory and controls (png, pdf, svg)")
+
+    demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
+    demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
+    return parser
+
+
+def _rendezvous(args) -> int:
+    mission = Rendezvous.to_target(args.target, args.r0_au) if args.target else Rendezvous(args.rf_au, args.r0_au)
+    sail = Sail(args.a0_mm_s2, args.alpha_max_deg, args.kappa)
+    for option, path in (("--csv", args.csv), ("--plot", args.plot)):
+        if path is not None and not path.parent.is_dir():
+            raise ValueError(f"{option} = {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    options = {"max_iter": args.max_iter} if args.max_iter else None
+    solution = solve(mission, sail, nodes=args.nodes, ipopt_options=options)
+    if solution.success:
+        if args.csv:
+            write_csv(solution.to_dataframe(), args.csv)
+        if args.plot:
+            from .plotting import plot_rendezvous, save_figure
+
+            save_figure(plot_rendezvous(solution), args.plot)
+    if args.json:
+        print(json.dumps(solution.to_dict()))
+    elif solution.success:
+        arcs = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in solution.coast_arcs_days) or "none"
+        print(f"{mission.name}: tf = {solution.tf_days:.2f} days ({solution.iterations} IPOPT iterations), "
+              f"coast arcs [days]: {arcs}")
+    if not solution.success:
+        print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    return EXIT_OK
+
+
+def _demo(args) -> int:
+    """The main job: the paper's two cases at a0 = 0.5 mm/s^2, alpha_max = 20 deg."""
+    from .plotting import plot_rendezvous, save_figure
+
+    if not args.out.is_dir():
+        raise ValueError(f"--out = {str(args.out)!r} is not an existing folder")
+    sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
+    status = EXIT_OK
+    print("Minimum-time rendezvous, a0 = 0.5 mm/s^2, alpha_max = 20 deg, kappa = 7/6")
+    print("(Mengali, Quarta & Janhunen 2008 report 587 days to Mars and 327 days to Venus)")
+    for target, radius in (("mars", R_MARS_AU), ("venus", R_VENUS_AU)):
+        solution = solve(Rendezvous(rf_au=radius), sail)
+        if not solution.success:
+            print(f"  Earth-{target.title()}: FAILED ({solution.message}): {solution.hint}")
+            status = EXIT_SOLVE_FAILED
+            continue
+        arcs = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in solution.coast_arcs_days) or "none"
+        print(f"  Earth-{target.title():5s}: tf = {solution.tf_days:7.2f} days; coast arcs [days]: {arcs}; "
+              f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s")
+        if target == "mars":
+            figure = args.out / "earth_mars_rendezvous.png"
+            save_figure(plot_rendezvous(solution), figure)
+            write_csv(solution.to_dataframe(), args.out / "earth_mars_rendezvous.csv")
+            print(f"  figure: {figure}")
+    return status
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``esail-ocp`` command."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "rendezvous":
+            return _rendezvous(args)
+        return _demo(args)
+    except ValueError as exc:
+        print(f"esail-ocp: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())
