@@ -1,0 +1,106 @@
+"""The ``esail-ocp`` command line: JSON output, files, exit statuses."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from esail_ocp.cli import main
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    """Run the installed console script (next to this interpreter) as a user would."""
+    exe = Path(sys.executable).parent / "esail-ocp"
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "esail_ocp"]
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, timeout=300)
+
+
+def exit_status(argv: list[str]) -> int:
+    """main()'s return value, or the status of the SystemExit argparse raises on a usage error."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
+
+
+def test_console_script_json_mars():
+    proc = run_cli("rendezvous", "--target", "mars", "--json")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert len(lines) == 1  # one JSON object on stdout
+    out = json.loads(lines[0])
+    assert out["status"] == "optimal"
+    # Mengali et al. 2008, "Numerical Simulations": 587 days (whole days; tolerance 1 day)
+    assert out["tf_days"] == pytest.approx(587.0, abs=1.0)
+    assert out["iterations"] > 0
+    (start, end), = out["coast_arcs_days"]
+    assert end - start == pytest.approx(85.0, abs=5.0)  # Fig. 9, "about 85 days"
+
+
+def test_rf_au_csv_and_plot(tmp_path, capsys):
+    csv, png = tmp_path / "venus.csv", tmp_path / "venus.png"
+    code = main(["rendezvous", "--rf-au", "0.723332", "--json", "--csv", str(csv), "--plot", str(png)])
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["tf_days"] == pytest.approx(327.0, abs=1.0)  # paper: 327 days
+    df = pd.read_csv(csv)
+    assert {"t_days", "r_au", "alpha_deg", "throttle", "sail_rate_deg_day"} <= set(df.columns)
+    assert df["t_days"].iloc[-1] == pytest.approx(out["tf_days"], rel=1e-9)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["venus.csv", "venus.png"]  # no temp files left
+
+
+def test_human_readable_output(capsys):
+    assert main(["rendezvous", "--target", "venus", "--alpha-max-deg", "30", "--a0-mm-s2", "1", "--kappa", "1"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("rendezvous 1 AU -> 0.723332 AU: tf = ")
+
+
+def test_solver_failure_exits_1(capsys):
+    code = main(["rendezvous", "--target", "mars", "--max-iter", "3", "--json"])
+    assert code == 1
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["status"] == "failed" and out["tf_days"] is None
+    assert out["message"] == "Maximum_Iterations_Exceeded"
+    assert "Maximum_Iterations_Exceeded" in captured.err
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--target", "mars", "--a0-mm-s2", "0"], "a0_mm_s2"),
+        (["--target", "mars", "--a0-mm-s2", "-1"], "a0_mm_s2"),
+        (["--target", "mars", "--a0-mm-s2", "nan"], "--a0-mm-s2"),
+        (["--target", "mars", "--alpha-max-deg", "90"], "alpha_max_deg"),
+        (["--target", "mars", "--alpha-max-deg", "-5"], "alpha_max_deg"),
+        (["--rf-au", "1.0"], "rf_au"),
+        (["--rf-au", "-2"], "rf_au"),
+        (["--target", "mars", "--kappa", "0"], "kappa"),
+        (["--target", "mars", "--nodes", "5"], "nodes"),
+        (["--target", "jupiter"], "--target"),
+        (["--target", "mars", "--rf-au", "2"], "not allowed with"),
+        ([], "required"),
+        (["--target", "mars", "--csv", "/no/such/folder/x.csv"], "--csv"),
+    ],
+)
+def test_bad_input_one_line_exit_2(args, needle, capsys):
+    assert exit_status(["rendezvous", *args]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    err = captured.err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0], captured.err
+
+
+def test_bad_input_exit_status_from_shell():
+    proc = run_cli("rendezvous", "--target", "mars", "--alpha-max-deg", "95")
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "alpha_max_deg = 95.0" in proc.stderr and "[0, 90)" in proc.stderr
+    proc = run_cli("rendezvous", "--rf-au", "abc")
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+

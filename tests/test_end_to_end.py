@@ -1,0 +1,73 @@
+"""End-to-end: every problems/ script, every notebook, the README's code and the benchmark."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PROBLEMS = sorted((ROOT / "problems").glob("*.py"))
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+# Published flight times the scripts must reproduce, Mengali et al. 2008, "Numerical Simulations"
+# (whole days; tolerance 1 day).
+PAPER_TF_DAYS = {"rendezvous_earth_mars": 587.0, "rendezvous_earth_venus": 327.0}
+
+
+def _load(path: Path):
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_there_is_something_to_run():
+    assert PROBLEMS and NOTEBOOKS
+
+
+@pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
+def test_problem_script(path, tmp_path):
+    module = _load(path)
+    assert callable(module.setup) and callable(module.main)
+    figure = tmp_path / f"{path.stem}.png"
+    solution = module.main(str(figure))
+    assert solution.success
+    assert solution.tf_days == pytest.approx(PAPER_TF_DAYS[path.stem], abs=1.0)
+    assert figure.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_executes(path):
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    nb = nbformat.read(path, as_version=4)
+    assert all(not c.get("outputs") for c in nb.cells if c.cell_type == "code"), "commit notebooks without outputs"
+    nbclient.NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(ROOT)}}).execute()
+
+
+def test_readme_python_examples(tmp_path, monkeypatch):
+    """Every ```python block of the README runs as written."""
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
+    assert blocks
+    monkeypatch.chdir(tmp_path)
+    for code in blocks:
+        exec(compile(code, "README.md", "exec"), {"__name__": "__readme__"})
+
+
+def test_benchmark_quick():
+    """Small, always-run version of benchmarks/bench_rendezvous.py (one cold run, no rockit)."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "bench_rendezvous.py"), "--quick", "--no-rockit"],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert result["esail_ocp_s"] > 0
+    assert result["esail_ocp_tf_days"] == pytest.approx(587.0, abs=1.0)  # paper value, as above
+    assert result["speedup_vs_rockit"] is None
