@@ -1,0 +1,139 @@
+"""Benchmark: cold build + solve of the Earth-Mars rendezvous, esail_ocp against rockit.
+
+Times the paper's case (a0 = 0.5 mm/s^2, alpha_max = 20 deg) at esail_ocp's default mesh and,
+in the same run, the same problem posed in rockit (rockit-meco) with DirectCollocation and
+MultipleShooting at the same number of intervals, the same dynamics function, IPOPT with the same
+tolerance and the same initial guess. Each figure is the median of ``--repeats`` cold runs (a
+fresh problem built and solved each time). The last line is one JSON object.
+
+Targets (issue 2): >= 10x faster than rockit at equal accuracy in tf, and <= 0.3 s per cold
+solve on the project's 2-core machine.
+
+    python benchmarks/bench_rendezvous.py              # full run (needs the bench extra)
+    python benchmarks/bench_rendezvous.py --quick      # one repeat each, for the test suite
+    python benchmarks/bench_rendezvous.py --no-rockit  # esail_ocp only
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+import casadi as ca
+import numpy as np
+
+from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, solve
+from esail_ocp.constants import TU_DAYS
+from esail_ocp.direct import IPOPT_DEFAULTS
+from esail_ocp.dynamics import polar_dynamics
+from esail_ocp.thrust import control_set_constraints
+
+TARGET_SPEEDUP = 10.0
+TARGET_SOLVE_S = 0.3
+
+
+def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float]:
+    """One cold build + solve; returns (seconds, tf_days)."""
+    t0 = time.perf_counter()
+    solution = solve(mission, sail, nodes=DEFAULT_NODES)
+    elapsed = time.perf_counter() - t0
+    if not solution.success:
+        raise RuntimeError(f"esail_ocp failed: {solution.message}")
+    return elapsed, solution.tf_days
+
+
+def rockit_run(mission: Rendezvous, sail: Sail, method: str, intervals: int) -> tuple[float, float]:
+    """The same problem in rockit; returns (seconds, tf_days)."""
+    import rockit
+
+    t0 = time.perf_counter()
+    guess = mission.initial_guess(sail, n=intervals + 1)
+    ocp = rockit.Ocp(T=rockit.FreeTime(guess.tf))
+    x = ca.vertcat(*[ocp.state() for _ in range(4)])
+    u = ca.vertcat(*[ocp.control() for _ in range(2)])
+    ocp.set_der(x, polar_dynamics(x, u, sail.acceleration))
+    ocp.subject_to(ocp.at_t0(x) == mission.initial_state())
+    ocp.subject_to(ca.vertcat(*mission.terminal_constraints(ocp.at_tf(x))) == 0)
+    for g in control_set_constraints(u[0], u[1], np.tan(sail.alpha_max)):
+        ocp.subject_to(g <= 0)
+    ocp.add_objective(ocp.T)
+    # The guess as a function of time (rockit 0.6.7's DirectCollocation fails on array guesses).
+    t_grid = (guess.s * guess.tf).tolist()
+    for k in range(4):
+        ocp.set_initial(x[k], ca.interpolant(f"gx{k}", "linear", [t_grid], guess.x[k])(ocp.t))
+    for k in range(2):
+        ocp.set_initial(u[k], ca.interpolant(f"gu{k}", "linear", [t_grid], guess.u[k])(ocp.t))
+    ipopt = {f"ipopt.{k}": v for k, v in IPOPT_DEFAULTS.items()}
+    ocp.solver("ipopt", {"expand": True, "print_time": False, **ipopt})
+    if method == "dc":
+        ocp.method(rockit.DirectCollocation(N=intervals))
+    else:
+        ocp.method(rockit.MultipleShooting(N=intervals))
+    sol = ocp.solve()
+    elapsed = time.perf_counter() - t0
+    _, tf = sol.sample(ocp.T, grid="control")
+    return elapsed, float(np.atleast_1d(tf)[-1]) * TU_DAYS
+
+
+def median_run(run, repeats: int) -> tuple[float, float]:
+    results = [run() for _ in range(repeats)]
+    return statistics.median(r[0] for r in results), results[-1][1]
+
+
+def main() -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--quick", action="store_true", help="one repeat, for the test suite")
+    parser.add_argument("--no-rockit", action="store_true", help="skip the rockit peer")
+    args = parser.parse_args()
+    repeats = 1 if args.quick else args.repeats
+
+    mission, sail = Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
+    intervals = DEFAULT_NODES - 1
+    print(f"Earth-Mars, a0 = 0.5 mm/s^2, alpha_max = 20 deg, {intervals} intervals, median of {repeats} cold runs")
+    esail_run = lambda: esail_ocp_run(mission, sail)  # noqa: E731
+    esail_run()  # load CasADi's IPOPT plugin once, as any session does before its first solve
+    esail_s, esail_tf = median_run(esail_run, repeats)
+    print(f"  esail_ocp Hermite-Simpson : {esail_s:7.3f} s   tf = {esail_tf:.4f} days")
+    result = {
+        "esail_ocp_s": esail_s,
+        "esail_ocp_tf_days": esail_tf,
+        "intervals": intervals,
+        "repeats": repeats,
+        "target_solve_s": TARGET_SOLVE_S,
+        "meets_solve_time_target": esail_s <= TARGET_SOLVE_S,
+    }
+    rockit_available = not args.no_rockit
+    if rockit_available:
+        try:
+            import rockit  # noqa: F401
+        except ImportError:
+            print("  rockit not installed (pip install '.[bench]'); peer comparison skipped")
+            rockit_available = False
+    if rockit_available:
+        dc_s, dc_tf = median_run(lambda: rockit_run(mission, sail, "dc", intervals), repeats)
+        print(f"  rockit DirectCollocation  : {dc_s:7.3f} s   tf = {dc_tf:.4f} days")
+        ms_s, ms_tf = median_run(lambda: rockit_run(mission, sail, "ms", intervals), repeats)
+        print(f"  rockit MultipleShooting   : {ms_s:7.3f} s   tf = {ms_tf:.4f} days")
+        speedup = min(dc_s, ms_s) / esail_s
+        print(f"  speed-up vs the faster rockit method: {speedup:.1f}x (target >= {TARGET_SPEEDUP:g}x)")
+        print(f"  tf relative differences: DC {abs(dc_tf - esail_tf) / esail_tf:.1e}, MS {abs(ms_tf - esail_tf) / esail_tf:.1e}")
+        result.update(
+            rockit_dc_s=dc_s,
+            rockit_ms_s=ms_s,
+            rockit_dc_tf_days=dc_tf,
+            rockit_ms_tf_days=ms_tf,
+            speedup_vs_rockit=speedup,
+            meets_speedup_target=speedup >= TARGET_SPEEDUP,
+        )
+    else:
+        result.update(rockit_dc_s=None, rockit_ms_s=None, speedup_vs_rockit=None)
+    print(f"  esail_ocp cold build + solve {esail_s:.3f} s (target <= {TARGET_SOLVE_S} s)")
+    print(json.dumps(result))
+    return result
+
+
+if __name__ == "__main__":
+    main()
