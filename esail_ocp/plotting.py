@@ -20,20 +20,21 @@ def plot_rendezvous(solution: Solution):
     """Trajectory in the ecliptic plane and control history (Mengali et al. 2008, Figs. 9-11).
 
     Returns the matplotlib Figure: left, the transfer with the departure and target orbits,
-    thrust arcs solid and coast arcs dashed, thrust direction arrows; right, thrust angle and
-    throttle against time, and the sail's inertial angular rate.
+    thrust arcs solid and coast arcs dashed, thrust direction arrows; right, thrust angle,
+    throttle and the sail's inertial angular rate against time, coast arcs shaded.
     """
     df = solution.to_dataframe()
     m = solution.mission
-    fig = plt.figure(figsize=(12, 5.5), layout="constrained")
-    grid = fig.add_gridspec(2, 2, width_ratios=[1.1, 1.0])
+    fig = plt.figure(figsize=(12, 6), layout="constrained")
+    grid = fig.add_gridspec(3, 2, width_ratios=[1.1, 1.0])
     ax_traj = fig.add_subplot(grid[:, 0])
-    ax_ctrl = fig.add_subplot(grid[0, 1])
-    ax_rate = fig.add_subplot(grid[1, 1], sharex=ax_ctrl)
+    ax_alpha = fig.add_subplot(grid[0, 1])
+    ax_thr = fig.add_subplot(grid[1, 1], sharex=ax_alpha)
+    ax_rate = fig.add_subplot(grid[2, 1], sharex=ax_alpha)
 
     phi = np.linspace(0.0, 2.0 * np.pi, 361)
-    for radius, label in ((m.r0_au, "departure orbit"), (m.rf_au, "target orbit")):
-        ax_traj.plot(radius * np.cos(phi), radius * np.sin(phi), color="0.7", lw=0.8, ls=":", label=label)
+    for radius, label, color in ((m.r0_au, "departure orbit", "C2"), (m.rf_au, "target orbit", "C4")):
+        ax_traj.plot(radius * np.cos(phi), radius * np.sin(phi), color=color, lw=0.8, ls=":", label=label)
     theta = np.radians(df["theta_deg"].to_numpy())
     x, y = df["r_au"] * np.cos(theta), df["r_au"] * np.sin(theta)
     thrusting = df["throttle"].to_numpy() >= 0.5
@@ -59,22 +60,19 @@ def plot_rendezvous(solution: Solution):
     ax_traj.legend(loc="upper left", fontsize=8)
 
     t = df["t_days"]
-    ax_ctrl.plot(t, df["alpha_deg"], color="C0", label="thrust angle alpha [deg]")
-    ax_ctrl.axhline(solution.sail.alpha_max_deg, color="0.6", lw=0.8, ls=":")
-    ax_ctrl.axhline(-solution.sail.alpha_max_deg, color="0.6", lw=0.8, ls=":")
-    ax_ctrl.set_ylabel("alpha [deg]")
-    ax_thr = ax_ctrl.twinx()
-    ax_thr.plot(t, df["throttle"], color="C1", lw=1, label="throttle tau")
+    ax_alpha.plot(t, df["alpha_deg"], color="C0")
+    for bound in (solution.sail.alpha_max_deg, -solution.sail.alpha_max_deg):
+        ax_alpha.axhline(bound, color="0.6", lw=0.8, ls=":")
+    ax_alpha.set_ylabel("alpha [deg]")
+    ax_alpha.set_title("control history (alpha undefined while coasting)")
+    ax_thr.plot(t, df["throttle"], color="C1")
     ax_thr.set_ylim(-0.05, 1.05)
     ax_thr.set_ylabel("throttle tau")
-    lines = ax_ctrl.get_lines()[:1] + ax_thr.get_lines()
-    ax_ctrl.legend(lines, [ln.get_label() for ln in lines], loc="center right", fontsize=8)
-    ax_ctrl.set_title("control history")
     ax_rate.plot(t, df["sail_rate_deg_day"], color="C2")
-    ax_rate.set_ylabel("sail inertial rate [deg/day]")
+    ax_rate.set_ylabel("sail inertial\nrate [deg/day]")
     ax_rate.set_xlabel("time [days]")
     for start, end in solution.coast_arcs_days:
-        for ax in (ax_ctrl, ax_rate):
+        for ax in (ax_alpha, ax_thr, ax_rate):
             ax.axvspan(start, end, color="C1", alpha=0.1)
     return fig
 
