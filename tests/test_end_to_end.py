@@ -70,4 +70,5 @@ def test_benchmark_quick():
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     assert result["esail_ocp_s"] > 0
     assert result["esail_ocp_tf_days"] == pytest.approx(587.0, abs=1.0)  # paper value, as above
+    assert result["esail_ocp_tf_rel_error"] < 1e-4  # issue 2's mesh-convergence criterion
     assert result["speedup_vs_rockit"] is None
