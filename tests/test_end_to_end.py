@@ -72,3 +72,12 @@ def test_benchmark_quick():
     assert result["esail_ocp_tf_days"] == pytest.approx(587.0, abs=1.0)  # paper value, as above
     assert result["esail_ocp_tf_rel_error"] < 1e-4  # issue 2's mesh-convergence criterion
     assert result["speedup_vs_rockit"] is None
+
+
+def test_ci_runs_the_readme_test_command():
+    """.ci/run calls exactly the README's "install everything and run the tests" command."""
+    readme = (ROOT / "README.md").read_text()
+    commands = re.findall(r"```bash\n(.*?)\n```", readme, flags=re.S)
+    test_command = next(c for c in commands if "pytest" in c)
+    ci_lines = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text().splitlines()]
+    assert test_command.strip() in ci_lines
