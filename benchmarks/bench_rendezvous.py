@@ -96,8 +96,10 @@ def main() -> dict:
     intervals = DEFAULT_NODES - 1
     print(f"Earth-Mars, a0 = 0.5 mm/s^2, alpha_max = 20 deg, {intervals} intervals, median of {repeats} cold runs")
     esail_run = lambda: esail_ocp_run(mission, sail)  # noqa: E731
-    esail_run()  # load CasADi's IPOPT plugin once, as any session does before its first solve
+    # The first solve in a process also loads CasADi's IPOPT plugin; it is reported, not counted.
+    first_s, _ = esail_run()
     esail_s, esail_tf = median_run(esail_run, repeats)
+    print(f"  (first solve in this process, including loading the IPOPT plugin: {first_s:.3f} s)")
     print(f"  esail_ocp Hermite-Simpson : {esail_s:7.3f} s   tf = {esail_tf:.4f} days")
     # Accuracy yardstick: the same transcription on a mesh four times as fine.
     reference = solve(mission, sail, nodes=4 * intervals + 1)
@@ -108,6 +110,7 @@ def main() -> dict:
     result = {
         "esail_ocp_s": esail_s,
         "esail_ocp_tf_days": esail_tf,
+        "esail_ocp_first_solve_s": first_s,
         "reference_tf_days": ref_tf,
         "esail_ocp_tf_rel_error": error(esail_tf),
         "intervals": intervals,
@@ -139,7 +142,8 @@ def main() -> dict:
             rockit_dc_tf_rel_error=error(dc_tf),
             rockit_ms_tf_rel_error=error(ms_tf),
             speedup_vs_rockit=speedup,
-            meets_speedup_target=speedup >= TARGET_SPEEDUP,
+            # the speed-up counts only at equal or better accuracy in tf
+            meets_speedup_target=speedup >= TARGET_SPEEDUP and error(esail_tf) <= min(error(dc_tf), error(ms_tf)),
         )
     else:
         result.update(rockit_dc_s=None, rockit_ms_s=None, speedup_vs_rockit=None)

@@ -10,37 +10,38 @@ import math
 from numbers import Integral, Real
 
 
-def _as_float(name: str, value) -> float:
+def _fail(name: str, value, valid: str):
+    raise ValueError(f"{name} = {value!r} is out of range: must be {valid}")
+
+
+def _as_float(name: str, value, valid: str) -> float:
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return value
+        _fail(name, value, f"a real number {valid}")
+    v = float(value)
+    if not math.isfinite(v):
+        _fail(name, value, f"finite and {valid}")
+    return v
 
 
 def positive(name: str, value) -> float:
     """Return ``value`` as a float if it is finite and > 0."""
-    v = _as_float(name, value)
+    v = _as_float(name, value, "> 0")
     if v <= 0.0:
-        raise ValueError(f"{name} = {value!r} is out of range: must be finite and > 0")
+        _fail(name, value, "finite and > 0")
     return v
 
 
 def in_range(name: str, value, low: float, high: float, *, high_open: bool = False) -> float:
     """Return ``value`` as a float if low <= value <= high (or < high when ``high_open``)."""
-    v = _as_float(name, value)
-    too_high = v >= high if high_open else v > high
-    if v < low or too_high:
-        bracket = ")" if high_open else "]"
-        raise ValueError(f"{name} = {value!r} is out of range: must be in [{low:g}, {high:g}{bracket}")
+    valid = f"in [{low:g}, {high:g}{')' if high_open else ']'}"
+    v = _as_float(name, value, valid)
+    if v < low or (v >= high if high_open else v > high):
+        _fail(name, value, valid)
     return v
 
 
 def integer_at_least(name: str, value, low: int) -> int:
     """Return ``value`` if it is an integer >= low."""
-    if isinstance(value, bool) or not isinstance(value, Integral):
-        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    if value < low:
-        raise ValueError(f"{name} = {value!r} is out of range: must be an integer >= {low}")
+    if isinstance(value, bool) or not isinstance(value, Integral) or value < low:
+        _fail(name, value, f"an integer >= {low}")
     return int(value)

@@ -7,15 +7,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
 from .constants import R_MARS_AU, R_VENUS_AU
 from .direct import solve
-from .io import write_csv
+from .io import check_output_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
 from .thrust import KAPPA_DEFAULT, Sail
+from .verify import resimulate
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -27,17 +27,10 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _finite_float(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
-    return value
-
-
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
     return value
 
 
@@ -48,11 +41,11 @@ def _build_parser() -> argparse.ArgumentParser:
     ren = sub.add_parser("rendezvous", help="minimum-time circle-to-circle rendezvous")
     target = ren.add_mutually_exclusive_group(required=True)
     target.add_argument("--target", choices=sorted(TARGETS_AU), help="the paper's Mars or Venus orbit")
-    target.add_argument("--rf-au", type=_finite_float, help="target orbit radius [AU]")
-    ren.add_argument("--r0-au", type=_finite_float, default=1.0, help="departure orbit radius [AU] (1)")
-    ren.add_argument("--a0-mm-s2", type=_finite_float, default=0.5, help="acceleration at 1 AU [mm/s^2] (0.5)")
-    ren.add_argument("--alpha-max-deg", type=_finite_float, default=20.0, help="thrust-cone half-angle [deg] (20)")
-    ren.add_argument("--kappa", type=_finite_float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6)")
+    target.add_argument("--rf-au", type=float, help="target orbit radius [AU]")
+    ren.add_argument("--r0-au", type=float, default=1.0, help="departure orbit radius [AU] (1)")
+    ren.add_argument("--a0-mm-s2", type=float, default=0.5, help="acceleration at 1 AU [mm/s^2] (0.5)")
+    ren.add_argument("--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle [deg] (20)")
+    ren.add_argument("--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6)")
     ren.add_argument("--nodes", type=int, default=None, help="mesh points (default: automatic, >= 101)")
     ren.add_argument("--max-iter", type=_positive_int, default=None, help="IPOPT iteration limit")
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -67,12 +60,19 @@ def _build_parser() -> argparse.ArgumentParser:
 def _rendezvous(args) -> int:
     mission = Rendezvous.to_target(args.target, args.r0_au) if args.target else Rendezvous(args.rf_au, args.r0_au)
     sail = Sail(args.a0_mm_s2, args.alpha_max_deg, args.kappa)
-    for option, path in (("--csv", args.csv), ("--plot", args.plot)):
-        if path is not None and not path.parent.is_dir():
-            raise ValueError(f"{option} = {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    # Check the outputs before spending time on the solve.
+    if args.csv:
+        check_output_path("--csv", args.csv)
+    if args.plot:
+        from .plotting import check_figure_path
+
+        check_figure_path("--plot", args.plot)
     options = {"max_iter": args.max_iter} if args.max_iter else None
     solution = solve(mission, sail, nodes=args.nodes, ipopt_options=options)
+    report = solution.to_dict()
     if solution.success:
+        check = resimulate(solution)
+        report["resimulation"] = check.to_dict()
         if args.csv:
             write_csv(solution.to_dataframe(), args.csv)
         if args.plot:
@@ -80,15 +80,20 @@ def _rendezvous(args) -> int:
 
             save_figure(plot_rendezvous(solution), args.plot)
     if args.json:
-        print(json.dumps(solution.to_dict()))
+        print(json.dumps(report))
     elif solution.success:
-        arcs = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in solution.coast_arcs_days) or "none"
         print(f"{mission.name}: tf = {solution.tf_days:.2f} days ({solution.iterations} IPOPT iterations), "
-              f"coast arcs [days]: {arcs}")
+              f"coast arcs [days]: {_arcs(solution)}")
+        print(f"  re-simulated with DOP853: misses the target orbit by {check.terminal_radius_error_km:.2f} km "
+              f"and {check.terminal_velocity_error_m_s * 1e3:.2f} mm/s")
     if not solution.success:
         print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
         return EXIT_SOLVE_FAILED
     return EXIT_OK
+
+
+def _arcs(solution) -> str:
+    return ", ".join(f"{a:.1f}-{b:.1f}" for a, b in solution.coast_arcs_days) or "none"
 
 
 def _demo(args) -> int:
@@ -96,7 +101,8 @@ def _demo(args) -> int:
     from .plotting import plot_rendezvous, save_figure
 
     if not args.out.is_dir():
-        raise ValueError(f"--out = {str(args.out)!r} is not an existing folder")
+        raise ValueError(f"--out = {str(args.out)!r} is out of range: must be an existing folder")
+    check_output_path("--out", args.out / "earth_mars_rendezvous.png")
     sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
     status = EXIT_OK
     print("Minimum-time rendezvous, a0 = 0.5 mm/s^2, alpha_max = 20 deg, kappa = 7/6")
@@ -107,9 +113,10 @@ def _demo(args) -> int:
             print(f"  Earth-{target.title()}: FAILED ({solution.message}): {solution.hint}")
             status = EXIT_SOLVE_FAILED
             continue
-        arcs = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in solution.coast_arcs_days) or "none"
-        print(f"  Earth-{target.title():5s}: tf = {solution.tf_days:7.2f} days; coast arcs [days]: {arcs}; "
-              f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s")
+        check = resimulate(solution)
+        print(f"  Earth-{target.title():5s}: tf = {solution.tf_days:7.2f} days; coast arcs [days]: {_arcs(solution)}; "
+              f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s; re-simulation misses the "
+              f"target orbit by {check.terminal_radius_error_km:.1f} km, {check.terminal_velocity_error_m_s * 1e3:.1f} mm/s")
         if target == "mars":
             figure = args.out / "earth_mars_rendezvous.png"
             save_figure(plot_rendezvous(solution), figure)
@@ -126,8 +133,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "rendezvous":
             return _rendezvous(args)
         return _demo(args)
-    except ValueError as exc:
-        print(f"esail-ocp: error: {exc}", file=sys.stderr)
+    except (ValueError, OSError) as exc:
+        # OSError: an output file that passed the checks but still could not be written.
+        print(f"esail-ocp: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

@@ -90,6 +90,7 @@ def solve(
     if nodes is not None:
         nodes = _validate.integer_at_least("nodes", nodes, MIN_NODES)
     get_transcription(method)
+    mission.check_sail(sail)
     if guess is None:
         guess = mission.initial_guess(sail)
     elif isinstance(guess, Solution):
@@ -183,7 +184,12 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
     try:
         sol = opti.solve()
         value = sol.value
-    except RuntimeError:
+    except RuntimeError as exc:
+        try:
+            stats = opti.stats()
+        except RuntimeError:
+            # IPOPT never started: CasADi rejected the solver set-up, i.e. the options.
+            raise ValueError(f"ipopt_options = {dict(ipopt_options or {})!r} were rejected by CasADi/IPOPT: {exc}") from None
         value = opti.debug.value
     solve_time = time.perf_counter() - t_solve
 

@@ -8,21 +8,66 @@ from pathlib import Path
 from typing import Callable
 
 
+def check_output_path(name: str, path: str | os.PathLike) -> Path:
+    """Raise ``ValueError`` unless ``path`` names a file that can be created or replaced.
+
+    Parameters
+    ----------
+    name : str
+        The parameter or option the path came from, for the message.
+    path : str or PathLike
+        The file to be written.
+
+    Returns
+    -------
+    Path
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise ValueError(f"{name} = {str(path)!r} is a folder: must be a file name")
+    if not path.parent.is_dir():
+        raise ValueError(f"{name} = {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise ValueError(f"{name} = {str(path)!r}: folder {str(path.parent)!r} is not writable")
+    return path
+
+
 def write_atomic(path: str | os.PathLike, write: Callable[[Path], None]) -> Path:
     """Call ``write(tmp_path)`` on a temporary file beside ``path``, then rename it into place.
 
     The temporary file keeps ``path``'s suffix, so writers that pick a format from it (pandas,
     matplotlib) behave as for ``path``. On any error the temporary file is removed and
     ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Destination file.
+    write : callable
+        Writes the whole content to the path it is given.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     path = Path(path)
     if not path.parent.is_dir():
         raise ValueError(f"path = {str(path)!r}: folder {str(path.parent)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
+    if path.is_dir():
+        raise ValueError(f"path = {str(path)!r} is a folder: must be a file name")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
+    except OSError as exc:
+        raise OSError(f"cannot write {str(path)!r}: {exc.strerror}") from None
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         write(tmp_path)
+        # mkstemp creates the file private (0600); give it the permissions a plain open() would.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp_path, 0o666 & ~umask)
         os.replace(tmp_path, path)
     except BaseException:
         tmp_path.unlink(missing_ok=True)
@@ -31,5 +76,5 @@ def write_atomic(path: str | os.PathLike, write: Callable[[Path], None]) -> Path
 
 
 def write_csv(df, path: str | os.PathLike) -> Path:
-    """Write a DataFrame to CSV atomically."""
+    """Write the DataFrame ``df`` to the CSV file ``path`` atomically (no index column)."""
     return write_atomic(path, lambda p: df.to_csv(p, index=False))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import matplotlib
 
@@ -12,16 +13,34 @@ if os.environ.get("MPLBACKEND") is None and not os.environ.get("DISPLAY"):
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .io import write_atomic
+from .io import check_output_path, write_atomic
 from .solution import Solution
+
+
+def check_figure_path(name: str, path: str | os.PathLike) -> Path:
+    """Raise ``ValueError`` unless ``path`` is writable and its suffix a format matplotlib writes."""
+    path = check_output_path(name, path)
+    formats = plt.figure().canvas.get_supported_filetypes()
+    plt.close("all")
+    if path.suffix.lstrip(".").lower() not in formats:
+        raise ValueError(f"{name} = {str(path)!r}: unknown figure format {path.suffix!r}: must be one of {sorted(formats)}")
+    return path
 
 
 def plot_rendezvous(solution: Solution):
     """Trajectory in the ecliptic plane and control history (Mengali et al. 2008, Figs. 9-11).
 
-    Returns the matplotlib Figure: left, the transfer with the departure and target orbits,
-    thrust arcs solid and coast arcs dashed, thrust direction arrows; right, thrust angle,
-    throttle and the sail's inertial angular rate against time, coast arcs shaded.
+    Parameters
+    ----------
+    solution : Solution
+        A successful solve (``to_dataframe`` raises for a failed one).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left, the transfer with the departure and target orbits, thrust arcs solid and coast
+        arcs dashed, thrust direction arrows; right, thrust angle, throttle and the sail's
+        inertial angular rate against time, coast arcs shaded.
     """
     df = solution.to_dataframe()
     m = solution.mission
@@ -78,7 +97,16 @@ def plot_rendezvous(solution: Solution):
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> None:
-    """Save ``fig`` to ``path`` atomically (format from the suffix) and close it."""
+    """Save ``fig`` to ``path`` atomically and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str or PathLike
+        Destination; the format follows the suffix (png, pdf, svg, ...).
+    dpi : int
+        Resolution of raster formats.
+    """
     try:
         write_atomic(path, lambda p: fig.savefig(p, dpi=dpi))
     finally:

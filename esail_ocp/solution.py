@@ -155,7 +155,15 @@ class Solution:
         return np.hypot(self.u[0], self.u[1])
 
     def as_guess(self) -> Guess:
-        """This trajectory as an initial guess for a neighbouring problem (continuation)."""
+        """This trajectory as an initial guess for a neighbouring problem (continuation).
+
+        Returns
+        -------
+        Guess
+            Also for a failed solve that has a last iterate (e.g. to retry with more iterations).
+        """
+        if self.t.size < 2:
+            raise ValueError(f"guess = Solution with status {self.status!r} ({self.message}) has no trajectory to start from")
         tf = self.t[-1]
         return Guess(tf=float(tf), s=self.t / tf, x=self.x.copy(), u=self.u.copy())
 

@@ -13,8 +13,9 @@ The control is the throttled unit vector u = tau (cos alpha, sin alpha) in the l
 is convex and smooth almost everywhere, which is what an interior-point solver wants; alpha and
 tau are recovered afterwards and alpha is simply undefined when tau = 0 (DESIGN.md, point 1).
 
-Functions here accept floats, numpy arrays and CasADi symbols alike, so the direct solver, the
-indirect solver and re-simulation all use this single definition.
+The thrust law and the control-set constraints accept floats, numpy arrays and CasADi symbols
+alike, so the direct solver, the indirect solver and re-simulation all use this single definition;
+the angle conversions are numpy helpers for post-processing.
 """
 
 from __future__ import annotations
@@ -68,18 +69,23 @@ def angles_from_control(u_r, u_theta):
     return np.arctan2(u_theta, u_r), np.hypot(u_r, u_theta)
 
 
-def control_set_constraints(u_r, u_theta, tan_alpha_max):
+def control_set_constraints(u_r, u_theta, tan_alpha_max: float):
     """Inequality constraints g(u) <= 0 describing the admissible control set.
 
-    Returns the list [u_r^2 + u_theta^2 - 1, u_theta - u_r tan(alpha_max),
-    -u_theta - u_r tan(alpha_max)]. Together they say |u| <= 1 and |alpha| <= alpha_max with
-    u_r >= 0 (for alpha_max < 90 deg).
+    Returns [u_r^2 + u_theta^2 - 1, u_theta - u_r tan(alpha_max), -u_theta - u_r tan(alpha_max)],
+    which say |u| <= 1 and |alpha| <= alpha_max; for alpha_max > 0 they imply u_r >= 0 (the
+    E-sail pushes away from the Sun). For alpha_max = 0 they do not, so -u_r is appended: without
+    it the solver could thrust sunward. (Not appended otherwise: a redundant constraint only
+    slows IPOPT down.)
     """
-    return [
+    constraints = [
         u_r**2 + u_theta**2 - 1.0,
         u_theta - u_r * tan_alpha_max,
         -u_theta - u_r * tan_alpha_max,
     ]
+    if float(tan_alpha_max) == 0.0:
+        constraints.append(-u_r)
+    return constraints
 
 
 @dataclass(frozen=True)
@@ -121,9 +127,19 @@ class Sail:
         object.__setattr__(self, "alpha_max", math.radians(alpha_max_deg))
 
     def acceleration(self, r):
-        """Full-throttle acceleration magnitude (canonical) at Sun distance ``r`` (AU)."""
+        """Full-throttle acceleration magnitude at Sun distance ``r``.
+
+        Parameters
+        ----------
+        r : float, ndarray or CasADi expression
+            Sun distance in AU.
+
+        Returns
+        -------
+        Same type as ``r``: a0 (1 AU / r)^kappa in canonical units (GM_sun / AU^2).
+        """
         return power_law_acceleration(r, self.a0, self.kappa)
 
     def acceleration_mm_s2(self, r_au):
-        """Full-throttle acceleration magnitude in mm/s^2 at ``r_au``."""
+        """Full-throttle acceleration magnitude in mm/s^2 at Sun distance ``r_au`` (AU, array-like)."""
         return canonical_to_mm_s2(self.acceleration(np.asarray(r_au, dtype=float)))

@@ -53,12 +53,41 @@ def test_rf_au_csv_and_plot(tmp_path, capsys):
     assert df["t_days"].iloc[-1] == pytest.approx(out["tf_days"], rel=1e-9)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["venus.csv", "venus.png"]  # no temp files left
+    assert csv.stat().st_mode & 0o044 == 0o044  # readable by others, like any file the user writes
 
 
 def test_human_readable_output(capsys):
-    assert main(["rendezvous", "--target", "venus", "--alpha-max-deg", "30", "--a0-mm-s2", "1", "--kappa", "1"]) == 0
+    assert main(["rendezvous", "--target", "venus"]) == 0
+    first, second = capsys.readouterr().out.strip().splitlines()
+    tf_days = float(first.split("tf = ")[1].split()[0])
+    assert tf_days == pytest.approx(327.0, abs=1.0)  # paper: 327 days
+    assert first.startswith("rendezvous 1 AU -> 0.723332 AU: tf = ")
+    assert "re-simulated" in second
+
+
+def test_json_reports_resimulation(capsys):
+    assert main(["rendezvous", "--target", "mars", "--json"]) == 0
+    check = json.loads(capsys.readouterr().out)["resimulation"]
+    # The paper's own boundary tolerances (Mengali et al. 2008, "Numerical Simulations").
+    assert check["terminal_radius_error_km"] < 100.0
+    assert check["terminal_velocity_error_m_s"] < 0.1
+
+
+def test_demo_main_job(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("rendezvous 1 AU -> 0.723332 AU: tf = ")
+    lines = {ln.split(":")[0].strip(): ln for ln in out.splitlines()}
+    # Mengali et al. 2008, "Numerical Simulations": 587 and 327 days (whole days; tolerance 1 day)
+    mars = float(lines["Earth-Mars"].split("tf =")[1].split()[0])
+    venus = float(lines["Earth-Venus"].split("tf =")[1].split()[0])
+    assert mars == pytest.approx(587.0, abs=1.0) and venus == pytest.approx(327.0, abs=1.0)
+    assert (tmp_path / "earth_mars_rendezvous.png").read_bytes()[:4] == b"\x89PNG"
+    assert len(pd.read_csv(tmp_path / "earth_mars_rendezvous.csv")) > 100
+
+
+def test_demo_bad_folder(capsys):
+    assert main(["demo", "--out", "/no/such/folder"]) == 2
+    assert "--out" in capsys.readouterr().err
 
 
 def test_solver_failure_exits_1(capsys):
@@ -76,7 +105,13 @@ def test_solver_failure_exits_1(capsys):
     [
         (["--target", "mars", "--a0-mm-s2", "0"], "a0_mm_s2"),
         (["--target", "mars", "--a0-mm-s2", "-1"], "a0_mm_s2"),
-        (["--target", "mars", "--a0-mm-s2", "nan"], "--a0-mm-s2"),
+        (["--target", "mars", "--a0-mm-s2", "nan"], "a0_mm_s2 = nan"),
+        (["--target", "mars", "--a0-mm-s2", "abc"], "--a0-mm-s2"),
+        (["--target", "mars", "--alpha-max-deg", "0"], "alpha_max_deg = 0.0"),
+        (["--target", "mars", "--kappa", "1e308"], "kappa"),
+        (["--target", "mars", "--max-iter", "0"], "--max-iter"),
+        (["--target", "mars", "--csv", "/"], "is a folder"),
+        (["--target", "mars", "--plot", "figure.xyz"], "unknown figure format"),
         (["--target", "mars", "--alpha-max-deg", "90"], "alpha_max_deg"),
         (["--target", "mars", "--alpha-max-deg", "-5"], "alpha_max_deg"),
         (["--rf-au", "1.0"], "rf_au"),

@@ -19,6 +19,17 @@ ALPHA = [5.0, 20.0, 60.0]
 RF = [0.3, 0.723332, 1.52368, 5.0]
 
 
+# Always-run sample of the sweep below: the box's extremes that solve in about a second each.
+FAST_CORNERS = [(6.0, 5.0, 5.0), (6.0, 60.0, 0.3), (0.05, 60.0, 1.52368), (0.5, 5.0, 0.723332), (1.0, 20.0, 5.0)]
+
+
+@pytest.mark.parametrize("a0, alpha_max, rf", FAST_CORNERS)
+def test_default_guess_converges_at_corners(a0, alpha_max, rf):
+    sol = solve(Rendezvous(rf_au=rf), Sail(a0, alpha_max))
+    assert sol.status == "optimal", sol.hint
+    assert abs(sol.x[0, -1] - rf) < 1e-8 and abs(sol.x[2, -1]) < 1e-8
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("alpha_max, rf", list(itertools.product(ALPHA, RF)))
 def test_default_guess_over_design_space(alpha_max, rf):

@@ -114,3 +114,26 @@ def test_warm_start_from_neighbour(mars_solution):
     assert neighbour.status == "optimal"
     assert neighbour.iterations < mars_solution.iterations
     assert neighbour.tf_days < mars_solution.tf_days  # more thrust, shorter flight
+
+
+@pytest.mark.parametrize("target", ["mars", "venus"])
+def test_resimulation_meets_paper_tolerance(target, mars_solution, venus_solution):
+    """Integrating the collocated control with DOP853 reaches the target orbit within the
+    paper's own boundary tolerances: 100 km and 0.1 m/s (Mengali et al. 2008, "Numerical
+    Simulations")."""
+    from esail_ocp.verify import resimulate
+
+    check = resimulate(mars_solution if target == "mars" else venus_solution)
+    assert check.terminal_radius_error_km < 100.0
+    assert check.terminal_velocity_error_m_s < 0.1
+    df = check.to_dataframe()
+    assert list(df.columns) == ["t_days", "position_error_km", "velocity_error_m_s"]
+    assert df["position_error_km"].iloc[0] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_resimulation_refuses_failed_solution():
+    from esail_ocp.verify import resimulate
+
+    failed = solve(Rendezvous.to_target("mars"), Sail(0.5, 20), ipopt_options={"max_iter": 3})
+    with pytest.raises(ValueError, match="status = 'failed'"):
+        resimulate(failed)

@@ -72,6 +72,14 @@ def test_control_set_cone_and_throttle():
         assert max(control_set_constraints(ur, ut, tan20)) > 0
 
 
+def test_control_set_radial_only():
+    # alpha_max = 0: purely radial thrust, away from the Sun only (Mengali et al. 2012's model).
+    for ur, ut in [(0.0, 0.0), (0.4, 0.0), (1.0, 0.0)]:
+        assert max(control_set_constraints(ur, ut, 0.0)) <= 0
+    for ur, ut in [(-1.0, 0.0), (-0.2, 0.0), (0.5, 1e-3), (0.5, -1e-3)]:
+        assert max(control_set_constraints(ur, ut, 0.0)) > 0
+
+
 def test_angles_round_trip():
     alpha = RNG.uniform(-1.0, 1.0, 50)
     tau = RNG.uniform(0.1, 1.0, 50)

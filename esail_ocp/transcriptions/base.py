@@ -73,6 +73,16 @@ class Transcription(ABC):
     def samples(self, value) -> Samples:
         """Numbers at every collocation point, sorted by time."""
 
+    @staticmethod
+    @abstractmethod
+    def interpolate_controls(t: np.ndarray, u: np.ndarray, t_query) -> np.ndarray:
+        """The control at times ``t_query`` as the method represents it between its samples.
+
+        ``t`` and ``u`` are the sorted sample times and controls of :meth:`samples` (scaled to
+        physical time). Re-simulation uses this, so that it flies the control the transcription
+        actually integrated.
+        """
+
     @abstractmethod
     def defect_multipliers(self, value) -> np.ndarray:
         """Multipliers of the state-defect constraints, shape (nx, intervals).

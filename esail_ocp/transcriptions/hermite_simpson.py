@@ -71,6 +71,17 @@ class HermiteSimpson(Transcription):
         is_node[0::2] = True
         return Samples(s=s, x=x, u=u, is_node=is_node)
 
+    @staticmethod
+    def interpolate_controls(t: np.ndarray, u: np.ndarray, t_query) -> np.ndarray:
+        """Quadratic through (u_k, u_m, u_k+1) on each interval, as Hermite-Simpson assumes."""
+        t_nodes = t[0::2]
+        tq = np.asarray(t_query, dtype=float)
+        k = np.clip(np.searchsorted(t_nodes, tq, side="right") - 1, 0, len(t_nodes) - 2)
+        xi = (tq - t_nodes[k]) / (t_nodes[k + 1] - t_nodes[k])
+        u0, um, u1 = u[:, 2 * k], u[:, 2 * k + 1], u[:, 2 * k + 2]
+        # Lagrange basis on xi = 0, 1/2, 1
+        return u0 * (2 * xi - 1) * (xi - 1) + um * 4 * xi * (1 - xi) + u1 * xi * (2 * xi - 1)
+
     def defect_multipliers(self, value) -> np.ndarray:
         # The Simpson (quadrature) defect x_k+1 - x_k - ... = 0 carries the costate estimate.
         # ca.vec stacks the (nx, intervals) matrix column by column.
