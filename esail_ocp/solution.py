@@ -36,7 +36,19 @@ DATAFRAME_COLUMNS = (
 def find_coast_arcs(t: np.ndarray, throttle: np.ndarray, threshold: float = COAST_THRESHOLD):
     """Intervals where ``throttle`` < ``threshold``, ends located by linear interpolation.
 
-    Returns a tuple of (start, end) pairs in the units of ``t``.
+    Parameters
+    ----------
+    t : ndarray (m,)
+        Increasing sample times.
+    throttle : ndarray (m,)
+        Throttle tau at ``t``, in [0, 1].
+    threshold : float
+        Throttle below which a sample coasts (0.5: half-way between the bang-bang values).
+
+    Returns
+    -------
+    tuple of (start, end)
+        Coast arcs in the units of ``t``; an arc touching either end starts or ends there.
     """
     coasting = throttle < threshold
     arcs = []
@@ -142,6 +154,7 @@ class Solution:
 
     @property
     def t_days(self) -> np.ndarray:
+        """Times of the samples in days from departure."""
         return self.t * TU_DAYS
 
     @property
@@ -152,6 +165,7 @@ class Solution:
 
     @property
     def throttle(self) -> np.ndarray:
+        """Throttle tau = |u| at every sample, in [0, 1]."""
         return np.hypot(self.u[0], self.u[1])
 
     def as_guess(self) -> Guess:
@@ -170,9 +184,21 @@ class Solution:
     def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
         """Time histories in mission units, one row per collocation point.
 
-        Columns are :data:`DATAFRAME_COLUMNS`; ``alpha_deg`` and ``sail_rate_deg_day`` are NaN on
-        coast arcs, where the thrust direction is undefined. A failed solve raises
-        ``RuntimeError`` unless ``allow_failed`` (the last iterate is then returned).
+        Parameters
+        ----------
+        allow_failed : bool
+            Return the last iterate of a failed solve instead of raising.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns :data:`DATAFRAME_COLUMNS`; ``alpha_deg`` and ``sail_rate_deg_day`` are NaN on
+            coast arcs, where the thrust direction is undefined.
+
+        Raises
+        ------
+        RuntimeError
+            If the solve failed and ``allow_failed`` is False.
         """
         if not self.success and not allow_failed:
             raise RuntimeError(
