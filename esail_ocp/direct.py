@@ -186,7 +186,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
         value = sol.value
     except RuntimeError as exc:
         try:
-            stats = opti.stats()
+            opti.stats()  # available whenever IPOPT ran, whatever its outcome
         except RuntimeError:
             # IPOPT never started: CasADi rejected the solver set-up, i.e. the options.
             raise ValueError(f"ipopt_options = {dict(ipopt_options or {})!r} were rejected by CasADi/IPOPT: {exc}") from None
