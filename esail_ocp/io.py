@@ -51,11 +51,7 @@ def write_atomic(path: str | os.PathLike, write: Callable[[Path], None]) -> Path
     Path
         ``path``.
     """
-    path = Path(path)
-    if not path.parent.is_dir():
-        raise ValueError(f"path = {str(path)!r}: folder {str(path.parent)!r} does not exist")
-    if path.is_dir():
-        raise ValueError(f"path = {str(path)!r} is a folder: must be a file name")
+    path = check_output_path("path", path)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=path.parent)
     except OSError as exc:
