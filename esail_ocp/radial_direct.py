@@ -1,0 +1,350 @@
+"""Direct (collocation) formulations of the radial-thrust minimum-acceleration missions.
+
+Each mission is posed as Mengali, Quarta & Aliasi 2012 pose it (DESIGN.md point 4): the thrust is
+radial (alpha = 0) and on at full throttle from switch-on until one jettison, after which the
+spacecraft coasts on a Keplerian orbit. The decision variables are the characteristic
+acceleration beta (the objective), the two phase durations and the collocated states; the
+dynamics are the package's single :func:`esail_ocp.dynamics.polar_dynamics` with the power law
+of :mod:`esail_ocp.thrust`. Nothing here uses the closed-form analysis of
+:mod:`esail_ocp.radial`: the guess comes from integrating the motion with a generic beta, so the
+two answers are independent.
+
+Phases:
+
+* ``distance``: powered phase, then a coast that ends at r = R with v_r = 0, i.e. R is an apsis
+  of the coast orbit (its aphelion for an outward target; for an inward one, its perihelion,
+  reached after the coast's aphelion);
+* ``resonance``: the same, with R the aphelion of the target orbit (Eq. (36)): with the parking
+  orbit's angular momentum kept, the orbit with that aphelion is the target orbit;
+* ``escape``: powered phase ending on the energy V_inf^2 / 2, no coast.
+
+The powered phase lasts at most ``max_powered_days``. Where the minimum is an infimum (escape, and
+targets beyond the tangency radius r_t) the bound is active and the answer approaches the infimum
+from above as the bound grows; the result says so (``bound_active``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from . import _validate
+from .constants import TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm_s2, days_to_tu
+from .dynamics import polar_dynamics
+from .radial import ParkingOrbit, parse_ratio
+from .thrust import KAPPA_DEFAULT, power_law_acceleration
+from .transcriptions import get_transcription
+
+#: Mesh points per phase.
+DEFAULT_NODES = 101
+#: IPOPT settings (see :data:`esail_ocp.direct.IPOPT_DEFAULTS`).
+IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 3000, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
+#: Characteristic acceleration (canonical) of the first guess; doubled until the guess arrives.
+GUESS_BETA = 0.3
+#: Default bound on the powered phase, days (10 years).
+DEFAULT_MAX_POWERED_DAYS = 3652.5
+
+
+def _phase_function(kappa: float, powered: bool) -> ca.Function:
+    """(x, p) -> x' with p = [beta]; the thrust is radial and on (powered) or off (coast)."""
+    x = ca.SX.sym("x", 4)
+    p = ca.SX.sym("p", 1)
+    throttle = 1.0 if powered else 0.0
+    xdot = polar_dynamics(x, [throttle, 0.0], lambda r: power_law_acceleration(r, p[0], kappa))
+    return ca.Function("f", [x, p], [xdot], ["x", "u"], ["xdot"])
+
+
+def _energy(x):
+    """Specific orbital energy (canonical) of a state column."""
+    return 0.5 * (x[2] ** 2 + x[3] ** 2) - 1.0 / x[0]
+
+
+@dataclass(frozen=True)
+class RadialDirectSolution:
+    """A direct solution of a radial minimum-acceleration mission.
+
+    Attributes
+    ----------
+    status : str
+        ``"optimal"`` or ``"failed"``; ``message`` holds IPOPT's return status.
+    beta : float or None
+        Minimum dimensionless characteristic acceleration (None unless optimal).
+    jettison_au : float or None
+        Sun distance at the end of the powered phase.
+    powered_days, coast_days : float or None
+        Phase durations.
+    bound_active : bool
+        True when the powered phase runs into ``max_powered_days``: the optimum is then an
+        infimum that a longer bound would lower.
+    t_days, x, phase : ndarray
+        Samples of both phases in time order: time, canonical state (4, m) and phase index
+        (0 powered, 1 coast).
+    """
+
+    mission: str
+    target: dict
+    kappa: float
+    orbit: ParkingOrbit
+    status: str
+    message: str
+    beta: float | None
+    jettison_au: float | None
+    powered_days: float | None
+    coast_days: float | None
+    max_powered_days: float
+    bound_active: bool
+    nodes: int
+    iterations: int
+    solve_time_s: float
+    t_days: np.ndarray
+    x: np.ndarray
+    phase: np.ndarray
+
+    @property
+    def success(self) -> bool:
+        return self.status == "optimal"
+
+    @property
+    def a0_mm_s2(self) -> float | None:
+        return None if self.beta is None else float(canonical_to_mm_s2(self.beta))
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary (no histories)."""
+        return {
+            "status": self.status,
+            "message": self.message,
+            "beta": self.beta,
+            "a0_mm_s2": self.a0_mm_s2,
+            "jettison_au": self.jettison_au,
+            "powered_days": self.powered_days,
+            "coast_days": self.coast_days,
+            "max_powered_days": self.max_powered_days,
+            "bound_active": self.bound_active,
+            "nodes": self.nodes,
+            "iterations": self.iterations,
+            "solve_time_s": self.solve_time_s,
+        }
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """Time histories: t_days, phase, r_au, theta_deg, vr_km_s, vtheta_km_s, energy."""
+        return pd.DataFrame(
+            {
+                "t_days": self.t_days,
+                "phase": np.where(self.phase == 0, "powered", "coast"),
+                "r_au": self.x[0],
+                "theta_deg": np.degrees(self.x[1]),
+                "vr_km_s": canonical_to_km_s(self.x[2]),
+                "vtheta_km_s": canonical_to_km_s(self.x[3]),
+                "energy": _energy(self.x),
+            }
+        )
+
+
+def _simulate(x0, beta, t_max, event, direction=0.0, powered=True, kappa=1.0):
+    """Integrate the radial motion until ``event(x)`` crosses zero in ``direction``, or t_max."""
+    accel = (lambda r: power_law_acceleration(r, beta, kappa)) if powered else (lambda r: 0.0)
+    u = [1.0 if powered else 0.0, 0.0]
+
+    def rhs(_t, x):
+        return polar_dynamics(x, u, accel)
+
+    def ev(_t, x):
+        return event(x)
+
+    ev.terminal = True
+    ev.direction = direction
+    out = solve_ivp(rhs, (0.0, t_max), x0, method="DOP853", rtol=1e-11, atol=1e-12, events=ev, dense_output=True)
+    if out.status != 1:
+        return None, None
+    return float(out.t_events[0][0]), out.sol
+
+
+def _guess(x0, kappa, e_jettison, max_tu, apsis_direction):
+    """A feasible first trajectory: a generic beta (doubled until it is enough), thrust until the
+    energy reaches ``e_jettison``, then (if ``apsis_direction``) coast to the next apsis of that
+    kind (-1: aphelion, +1: perihelion)."""
+    beta = GUESS_BETA
+    for _ in range(12):
+        t1, sol1 = _simulate(x0, beta, max_tu, lambda x: _energy(x) - e_jettison, kappa=kappa)
+        if t1 is not None:
+            break
+        beta *= 2.0
+    else:
+        raise ValueError(f"no first guess reaches the energy {e_jettison:g} within the powered-phase bound, even with beta = {beta:g}")
+    if apsis_direction == 0:
+        return beta, t1, sol1, 0.0, None
+    x1 = sol1(t1)
+    if abs(x1[2]) < 1e-12:  # already at the apsis
+        return beta, t1, sol1, 0.0, None
+    t2, sol2 = _simulate(x1, 0.0, 1e3, lambda x: x[2], direction=apsis_direction, powered=False)
+    if t2 is None:
+        raise ValueError("the first guess's coast never reaches the target apsis")
+    return beta, t1, sol1, t2, sol2
+
+
+def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_au, e_escape,
+           max_powered_days: float, nodes: int, ipopt_options) -> RadialDirectSolution:
+    """Two-phase problem ending at the apsis ``apsis_au`` of the coast, or (escape) one phase
+    ending on the energy ``e_escape``."""
+    x0 = orbit.state()
+    max_tu = days_to_tu(max_powered_days)
+    h = x0[0] * x0[3]  # conserved angular momentum under radial thrust (Eq. (2))
+    if apsis_au is not None:
+        # Energy of the Keplerian orbit with angular momentum h and an apsis at R; raised a little
+        # so the guess's coast reaches its apsis just beyond (outward) or inside (inward) R.
+        R = apsis_au
+        e_apsis = 0.5 * h * h / R**2 - 1.0 / R
+        inward = R < x0[0]
+        e_jet = e_apsis + 0.1 * (0.0 - e_apsis) if inward else e_apsis
+        beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_jet, max_tu, +1 if inward else -1)
+    else:
+        beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_escape, max_tu, 0)
+    n = nodes - 1
+    hs = get_transcription("hermite-simpson")
+
+    opti = ca.Opti()
+    beta_ratio = opti.variable()
+    opti.set_initial(beta_ratio, 1.0)
+    beta = beta_g * beta_ratio
+    t1_ratio = opti.variable()
+    opti.set_initial(t1_ratio, 1.0)
+    T1 = t1g * t1_ratio
+    powered = hs(n)
+    powered.build(
+        opti, _phase_function(kappa, True), T1,
+        x_guess=lambda s: sol1(s * t1g), u_guess=lambda s: np.full((1, np.size(s)), beta_g),
+    )
+    opti.subject_to(powered.u_all == beta)  # one characteristic acceleration for the whole phase
+    opti.subject_to(powered.x_nodes[:, 0] == x0)
+    opti.subject_to(opti.bounded(1e-3, t1_ratio, max_tu / t1g))
+    opti.subject_to(beta_ratio >= 1e-4)
+    opti.subject_to(powered.x_nodes[0, :] >= 0.1 * orbit.r0_au)
+    x_jet = powered.x_nodes[:, -1]
+    coast, T2 = None, None
+    if apsis_au is not None:
+        t2_scale = t2g if t2g > 1e-6 else 1.0
+        t2_ratio = opti.variable()
+        opti.set_initial(t2_ratio, t2g / t2_scale)
+        opti.subject_to(opti.bounded(0.0, t2_ratio, 1e3 / t2_scale))
+        T2 = t2_scale * t2_ratio
+        x1g = sol1(t1g)
+        x2_guess = (lambda s: sol2(s * t2g)) if sol2 is not None else (lambda s: np.tile(x1g[:, None], (1, np.size(s))))
+        coast = hs(n)
+        coast.build(opti, _phase_function(kappa, False), T2, x_guess=x2_guess, u_guess=lambda s: np.zeros((1, np.size(s))))
+        opti.subject_to(coast.u_all == 0)
+        opti.subject_to(coast.x_nodes[:, 0] == x_jet)
+        opti.subject_to(coast.x_nodes[0, :] >= 0.1 * orbit.r0_au)
+        # arrive at R as an apsis of the coast (v_r = 0): the paper's optimal strategies all do,
+        # and it keeps the constraint Jacobian regular where r(t) peaks at R
+        opti.subject_to(coast.x_nodes[0, -1] == R)
+        opti.subject_to(coast.x_nodes[2, -1] == 0)
+    else:
+        opti.subject_to(_energy(x_jet) >= e_escape)
+    opti.minimize(beta_ratio)
+    options = dict(IPOPT_DEFAULTS)
+    options.update(ipopt_options or {})
+    opti.solver("ipopt", {"expand": True, "print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}})
+    t_start = time.perf_counter()
+    try:
+        sol = opti.solve()
+        value = sol.value
+    except RuntimeError:
+        value = opti.debug.value
+    elapsed = time.perf_counter() - t_start
+    stats = opti.stats()
+    message = str(stats.get("return_status", "unknown"))
+    ok = bool(stats.get("success", False)) and message == "Solve_Succeeded"
+
+    s1 = powered.samples(value)
+    T1v = float(value(T1))
+    t_all, x_all, ph = [s1.s * T1v], [s1.x], [np.zeros(s1.s.size, dtype=int)]
+    T2v = 0.0
+    if coast is not None:
+        s2 = coast.samples(value)
+        T2v = float(value(T2))
+        t_all.append(T1v + s2.s * T2v)
+        x_all.append(s2.x)
+        ph.append(np.ones(s2.s.size, dtype=int))
+    beta_v = float(value(beta))
+    return RadialDirectSolution(
+        mission=mission,
+        target=target,
+        kappa=kappa,
+        orbit=orbit,
+        status="optimal" if ok else "failed",
+        message=message,
+        beta=beta_v if ok else None,
+        jettison_au=float(s1.x[0, -1]) if ok else None,
+        powered_days=T1v * TU_DAYS if ok else None,
+        coast_days=(T2v * TU_DAYS if ok else None),
+        max_powered_days=max_powered_days,
+        bound_active=bool(ok and T1v >= max_tu * (1.0 - 1e-6)),
+        nodes=nodes,
+        iterations=int(stats.get("iter_count", 0)),
+        solve_time_s=elapsed,
+        t_days=np.concatenate(t_all) * TU_DAYS,
+        x=np.hstack(x_all),
+        phase=np.concatenate(ph),
+    )
+
+
+def _common(orbit, kappa, nodes, max_powered_days):
+    orbit = orbit or ParkingOrbit()
+    kappa = _validate.positive("kappa", kappa)
+    nodes = _validate.integer_at_least("nodes", nodes, 11)
+    max_days = _validate.positive("max_powered_days", max_powered_days)
+    return orbit, kappa, nodes, max_days
+
+
+def solve_distance(distance_au: float, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *,
+                   nodes: int = DEFAULT_NODES, max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
+                   ipopt_options=None) -> RadialDirectSolution:
+    """Minimum beta to reach the Sun distance ``distance_au`` (powered phase, then coast to r = R).
+
+    See :func:`esail_ocp.radial.distance` for the closed-form answer it is checked against.
+    """
+    orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)
+    R = _validate.positive("distance_au", distance_au)
+    if R <= 0.5 * orbit.r0_au:
+        raise ValueError(f"distance_au = {distance_au!r} is out of range: must exceed r0/2 = {0.5 * orbit.r0_au:g} AU (Eq. (30))")
+    return _solve("distance", {"distance_au": R}, orbit, kappa, R, None, max_days, nodes, ipopt_options)
+
+
+def solve_resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *,
+                    nodes: int = DEFAULT_NODES, max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
+                    ipopt_options=None) -> RadialDirectSolution:
+    """Minimum beta to reach the Keplerian orbit of period ratio ``ratio`` (Eq. (37) energy).
+
+    The powered phase ends on the energy -1 / (2 a_k), a_k = ratio^(2/3) a; one target period of
+    coast follows.
+    """
+    orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)
+    q = parse_ratio(ratio)
+    if q <= 1.0:
+        raise ValueError(f"ratio = {ratio!r} is out of range: must be > 1 (outward thrust only lengthens the period)")
+    if not orbit.is_circular:
+        raise ValueError(f"e0 = {orbit.e0!r} is out of range for a resonance mission: must be 0 (circular parking orbit)")
+    a_k = q ** (2.0 / 3.0) * orbit.a_au
+    # the target orbit keeps the parking orbit's semilatus rectum p0 = a: its aphelion, Eq. (36)
+    r_a = a_k * (1.0 + math.sqrt(1.0 - orbit.a_au / a_k))
+    return _solve("resonance", {"ratio": q}, orbit, kappa, r_a, None, max_days, nodes, ipopt_options)
+
+
+def solve_escape(orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *, v_inf_km_s: float = 0.0,
+                 nodes: int = DEFAULT_NODES, max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
+                 ipopt_options=None) -> RadialDirectSolution:
+    """Minimum beta to reach the energy V_inf^2 / 2 within ``max_powered_days``.
+
+    The unbounded-time minimum beta* is an infimum (DESIGN.md point 4); this bounded problem's
+    answer lies above it and approaches it as the bound grows.
+    """
+    orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)
+    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, math.inf)
+    v = v_inf * 1e3 / VU_M_S
+    return _solve("escape", {"v_inf_km_s": v_inf}, orbit, kappa, None, 0.5 * v * v, max_days, nodes, ipopt_options)
