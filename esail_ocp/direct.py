@@ -11,7 +11,7 @@ import numpy as np
 from . import _validate
 from .constants import TU_DAYS
 from .dynamics import polar_dynamics
-from .missions import Guess, Rendezvous
+from .missions import Guess, Rendezvous, Unreachable
 from .solution import Solution, find_coast_arcs
 from .thrust import Sail, control_set_constraints
 from .transcriptions import get_transcription
@@ -82,8 +82,9 @@ def solve(
     Returns
     -------
     Solution
-        ``status == "optimal"`` with ``tf_days`` set when IPOPT converged; otherwise
-        ``status == "failed"``, ``message`` holding IPOPT's return status, ``tf_days = None``.
+        ``status == "optimal"`` with ``tf_days`` set when IPOPT converged;
+        ``status == "unreachable"`` (reason in ``hint``) when the mission's first-guess flight
+        never meets the target (e.g. radial thrust below beta*); otherwise ``status == "failed"``, ``message`` holding IPOPT's return status, ``tf_days = None``.
         A converged solution on a mesh with fewer than ``MIN_INTERVALS_PER_REV`` intervals per
         revolution is also reported as failed (message ``Mesh_Too_Coarse``).
     """
@@ -92,7 +93,10 @@ def solve(
     get_transcription(method)
     mission.check_sail(sail)
     if guess is None:
-        guess = mission.initial_guess(sail)
+        try:
+            guess = mission.initial_guess(sail)
+        except Unreachable as exc:
+            return _empty_failure(mission, sail, method, 0, status="unreachable", message="Unreachable", hint=str(exc))
     elif isinstance(guess, Solution):
         guess = guess.as_guess()
     if nodes is not None:
@@ -114,19 +118,25 @@ def solve(
 
 def _not_attempted(mission, sail, method, needed_nodes: int, revolutions: float) -> Solution:
     """A failed Solution for a spiral too long for the automatic mesh."""
+    hint = (
+        f"the transfer spirals about {revolutions:.0f} times around the Sun and needs about "
+        f"{needed_nodes} nodes, more than the automatic limit of {MAX_AUTO_NODES}; pass "
+        f"nodes={needed_nodes} explicitly (slow), or raise a0_mm_s2 or alpha_max_deg"
+    )
+    return _empty_failure(mission, sail, method, needed_nodes, status="failed", message="Not_Attempted", hint=hint)
+
+
+def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: str, hint: str) -> Solution:
+    """A Solution without a trajectory: not attempted, or the target is unreachable."""
     empty = np.zeros((0,))
     return Solution(
-        status="failed",
-        message="Not_Attempted",
-        hint=(
-            f"the transfer spirals about {revolutions:.0f} times around the Sun and needs about "
-            f"{needed_nodes} nodes, more than the automatic limit of {MAX_AUTO_NODES}; pass "
-            f"nodes={needed_nodes} explicitly (slow), or raise a0_mm_s2 or alpha_max_deg"
-        ),
+        status=status,
+        message=message,
+        hint=hint,
         mission=mission,
         sail=sail,
         method=method,
-        nodes=needed_nodes,
+        nodes=nodes,
         tf_days=None,
         iterations=0,
         build_time_s=0.0,
@@ -169,10 +179,16 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
 
     opti.subject_to(x[:, 0] == mission.initial_state())
     opti.subject_to(ca.vertcat(*mission.terminal_constraints(x[:, -1])) == 0)
-    for g in control_set_constraints(u[0, :], u[1, :], np.tan(sail.alpha_max)):
-        opti.subject_to(g <= 0)
+    if sail.alpha_max == 0.0:
+        # Radial thrust: u_theta = 0 as an equality. The two inequalities +-u_theta <= 0 would
+        # leave IPOPT's interior-point method no interior, and it then wanders off the optimum.
+        opti.subject_to(u[1, :] == 0)
+        opti.subject_to(opti.bounded(0.0, u[0, :], 1.0))
+    else:
+        for g in control_set_constraints(u[0, :], u[1, :], np.tan(sail.alpha_max)):
+            opti.subject_to(g <= 0)
     # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
-    opti.subject_to(x[0, :] >= 0.1 * min(mission.r0_au, mission.rf_au))
+    opti.subject_to(x[0, :] >= mission.radius_floor_au)
     opti.subject_to(tf_ratio >= 1e-3)
     opti.minimize(tf_ratio)
 

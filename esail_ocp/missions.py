@@ -15,8 +15,9 @@ from typing import ClassVar
 import numpy as np
 
 from . import _validate
-from .constants import AU_M, R_MARS_AU, R_VENUS_AU, VU_M_S
-from .dynamics import circular_state
+from .constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
+from .dynamics import circular_state, polar_dynamics
+from .radial import ParkingOrbit, parse_ratio, ratio_label, tangency
 from .thrust import Sail
 
 #: The paper's target radii, Mengali et al. 2008, section "Numerical Simulations".
@@ -138,6 +139,11 @@ class Rendezvous:
                 "transfer exists; the radial-thrust missions are escape, distance and resonant orbit)"
             )
 
+    @property
+    def radius_floor_au(self) -> float:
+        """Lower bound on r imposed by the direct solver: a guard against r = 0, never active."""
+        return 0.1 * min(self.r0_au, self.rf_au)
+
     def initial_state(self) -> np.ndarray:
         """Eq. (19): circular orbit at r0 with theta = 0, as (r, theta, v_r, v_theta), canonical."""
         return circular_state(self.r0_au)
@@ -217,3 +223,262 @@ class Rendezvous:
     def to_dict(self) -> dict:
         """The mission's parameters, JSON-ready."""
         return {"mission": "rendezvous", "r0_au": self.r0_au, "rf_au": self.rf_au}
+
+
+class Unreachable(ValueError):
+    """The sail cannot reach the target at all; the message says why."""
+
+
+#: Longest first-guess integration for the parking-orbit missions, canonical (~64 years).
+MAX_GUESS_TU = 400.0
+
+
+def _energy(x):
+    """Specific orbital energy (canonical) of the state ``x`` (numpy or CasADi)."""
+    return 0.5 * (x[2] ** 2 + x[3] ** 2) - 1.0 / x[0]
+
+
+@dataclass(frozen=True)
+class _ParkingOrbitMission:
+    """Common part of the minimum-time missions that start from a parking orbit.
+
+    The thrust is switched on at the orbit's ``theta0_deg``; the final polar angle is free. The
+    terminal condition is one scalar psi(x(tf)) = 0 (:meth:`terminal_constraints`).
+    """
+
+    theta_free: ClassVar[bool] = True
+
+    def initial_state(self) -> np.ndarray:
+        """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""
+        return self.orbit.state()
+
+    def check_sail(self, sail: Sail) -> None:
+        """Every cone, alpha_max = 0 included, is accepted; reachability is decided by the guess."""
+
+    @property
+    def r0_au(self) -> float:
+        return self.orbit.r0_au
+
+    @property
+    def radius_floor_au(self) -> float:
+        return 0.1 * min(self.orbit.r0_au, self._target_radius())
+
+    def _target_radius(self) -> float:
+        return self.orbit.r0_au
+
+    def _steering_sign(self) -> float:
+        """+1: prograde circumferential thrust (raise the energy); -1: retrograde."""
+        return 1.0
+
+    def flight_time_estimate(self, sail: Sail) -> float:
+        return self.initial_guess(sail).tf
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """Fly full thrust at the cone edge (prograde, or retrograde to fall inwards) until
+        psi = 0, integrating the package's dynamics; with a radial-only sail and an inward
+        target, thrust until the energy of an orbit through the target, then coast.
+
+        Raises
+        ------
+        Unreachable
+            If that flight never meets the target within ``MAX_GUESS_TU``.
+        """
+        x0 = self.initial_state()
+        alpha = self._steering_sign() * sail.alpha_max
+        u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
+        psi = lambda x: float(self.terminal_constraints(x)[0])  # noqa: E731
+        two_phase = sail.alpha_max == 0.0 and self._steering_sign() < 0
+        if two_phase:
+            h = x0[0] * x0[3]
+            R = self._target_radius()
+            e_R = 0.5 * h * h / R**2 - 1.0 / R
+            if R <= 0.5 * h * h:
+                raise Unreachable(
+                    f"unreachable: with radial thrust the angular momentum is kept, and no coast orbit of the "
+                    f"parking orbit's semilatus rectum {h * h:g} AU reaches {R:g} AU (at most half of it, Mengali et al. 2012, Eq. (30))"
+                )
+            e_jet = e_R + 0.1 * (0.0 - e_R)
+            first = lambda x: _energy(x) - e_jet  # noqa: E731
+        else:
+            first = psi
+        t1, sol1 = _fly(x0, u_thrust, sail, first, MAX_GUESS_TU)
+        if t1 is None:
+            raise Unreachable(self._unreachable_reason(sail))
+        if two_phase:
+            t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, psi, MAX_GUESS_TU)
+            if t2 is None:
+                raise Unreachable(self._unreachable_reason(sail))
+        else:
+            t2, sol2 = 0.0, None
+        tf = t1 + t2
+        s = np.linspace(0.0, 1.0, n)
+        t = s * tf
+        x = np.empty((4, n))
+        u = np.empty((2, n))
+        first_arc = t <= t1
+        x[:, first_arc] = sol1(t[first_arc])
+        u[:, first_arc] = u_thrust[:, None]
+        if sol2 is not None:
+            x[:, ~first_arc] = sol2(t[~first_arc] - t1)
+            u[:, ~first_arc] = 0.0
+        return Guess(tf=tf, s=s, x=x, u=u)
+
+    def _unreachable_reason(self, sail: Sail) -> str:
+        text = (
+            f"unreachable: full thrust at alpha = {self._steering_sign() * sail.alpha_max_deg:g} deg "
+            f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
+        )
+        if sail.alpha_max == 0.0:
+            tan = tangency(self.orbit, sail.kappa)
+            text += (
+                f"; with radial thrust the energy line of a0 = {sail.a0_mm_s2:g} mm/s^2 meets the potential well first "
+                f"(beta* = {tan.beta_star:.6g}, {tan.a0_star_mm_s2:.6g} mm/s^2; Mengali et al. 2012, section 3)"
+            )
+        return text
+
+    def terminal_miss(self, xf) -> tuple[float, float]:
+        """(radius error [km], velocity error [m/s]) of ``xf`` against the target condition.
+
+        An energy condition is converted to the speed change |psi| / |v| that would meet it.
+        """
+        xf = np.asarray(xf, dtype=float)
+        value = abs(float(self.terminal_constraints(xf)[0]))
+        if self._psi_is_radius:
+            return value * AU_M * 1e-3, 0.0
+        return 0.0, value / math.hypot(xf[2], xf[3]) * VU_M_S
+
+
+@dataclass(frozen=True)
+class EscapeMission(_ParkingOrbitMission):
+    """Minimum-time escape from the Sun: reach the energy V_inf^2 / 2.
+
+    Parameters
+    ----------
+    orbit : ParkingOrbit
+        Where the sail is switched on.
+    v_inf_km_s : float
+        Hyperbolic excess speed, km/s, >= 0 (0: parabolic escape, Mengali et al. 2012, Eq. (24)).
+    """
+
+    orbit: ParkingOrbit = ParkingOrbit()
+    v_inf_km_s: float = 0.0
+    _psi_is_radius: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "v_inf_km_s", _validate.in_range("v_inf_km_s", self.v_inf_km_s, 0.0, math.inf))
+
+    @property
+    def name(self) -> str:
+        return f"escape from {self.orbit.a_au:g} AU (V_inf = {self.v_inf_km_s:g} km/s)"
+
+    def terminal_constraints(self, xf) -> list:
+        """[E(xf) - V_inf^2 / 2] with E the specific orbital energy (canonical)."""
+        v = self.v_inf_km_s * 1e3 / VU_M_S
+        return [_energy(xf) - 0.5 * v * v]
+
+    def to_dict(self) -> dict:
+        return {"mission": "escape", **self.orbit.to_dict(), "v_inf_km_s": self.v_inf_km_s}
+
+
+@dataclass(frozen=True)
+class DistanceMission(_ParkingOrbitMission):
+    """Minimum-time flight to the Sun distance R (any velocity on arrival).
+
+    Parameters
+    ----------
+    distance_au : float
+        Target distance R in AU, finite, > 0, different from the switch-on distance.
+    orbit : ParkingOrbit
+    """
+
+    distance_au: float = 1.524
+    orbit: ParkingOrbit = ParkingOrbit()
+    _psi_is_radius: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        R = _validate.positive("distance_au", self.distance_au)
+        if abs(R - self.orbit.r0_au) <= 1e-9 * R:
+            raise ValueError(f"distance_au = {self.distance_au!r} is out of range: must differ from the switch-on distance {self.orbit.r0_au:g} AU")
+        object.__setattr__(self, "distance_au", R)
+
+    @property
+    def name(self) -> str:
+        return f"distance {self.orbit.r0_au:g} AU -> {self.distance_au:g} AU"
+
+    @property
+    def rf_au(self) -> float:
+        return self.distance_au
+
+    def _target_radius(self) -> float:
+        return self.distance_au
+
+    def _steering_sign(self) -> float:
+        return 1.0 if self.distance_au > self.orbit.r0_au else -1.0
+
+    def terminal_constraints(self, xf) -> list:
+        """[r(tf) - R]."""
+        return [xf[0] - self.distance_au]
+
+    def to_dict(self) -> dict:
+        return {"mission": "distance", **self.orbit.to_dict(), "distance_au": self.distance_au}
+
+
+@dataclass(frozen=True)
+class ResonanceMission(_ParkingOrbitMission):
+    """Minimum-time flight to an orbit of period ratio T / T_0 with the parking orbit.
+
+    The target is any Keplerian orbit with that period: energy -1 / (2 a_k), a_k = ratio^(2/3) a
+    (Mengali et al. 2012, Eqs. (34), (37)); with steering its angular momentum is free.
+
+    Parameters
+    ----------
+    ratio : float or str
+        T / T_0 > 1, as a number or ``"p:q"``.
+    orbit : ParkingOrbit
+    """
+
+    ratio: float = 1.5
+    orbit: ParkingOrbit = ParkingOrbit()
+    _psi_is_radius: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        q = parse_ratio(self.ratio)
+        if q <= 1.0:
+            raise Unreachable(f"ratio = {self.ratio!r} is unreachable: must be > 1 (outward thrust only lengthens the period)")
+        object.__setattr__(self, "ratio", q)
+
+    @property
+    def a_k_au(self) -> float:
+        return self.ratio ** (2.0 / 3.0) * self.orbit.a_au
+
+    @property
+    def name(self) -> str:
+        return f"resonance {ratio_label(self.ratio)} with the {self.orbit.a_au:g} AU orbit"
+
+    def terminal_constraints(self, xf) -> list:
+        """[E(xf) + 1 / (2 a_k)]."""
+        return [_energy(xf) + 0.5 / self.a_k_au]
+
+    def to_dict(self) -> dict:
+        return {"mission": "resonance", **self.orbit.to_dict(), "ratio": self.ratio}
+
+
+def _fly(x0, u, sail: Sail, event, t_max):
+    """Integrate with the fixed control ``u`` until ``event(x)`` changes sign, or ``t_max``."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(_t, x):
+        return polar_dynamics(x, u, sail.acceleration)
+
+    def ev(_t, x):
+        return event(x)
+
+    def fell(_t, x):  # a spiral into the Sun is not a guess
+        return x[0] - 0.02
+
+    ev.terminal = True
+    fell.terminal = True
+    out = solve_ivp(rhs, (0.0, t_max), x0, method="DOP853", rtol=1e-10, atol=1e-12, events=[ev, fell], dense_output=True)
+    if out.status != 1 or out.t_events[0].size == 0:
+        return None, None
+    return float(out.t_events[0][0]), out.sol
