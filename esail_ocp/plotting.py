@@ -158,3 +158,132 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> None:
         write_atomic(path, lambda p: fig.savefig(p, dpi=dpi))
     finally:
         plt.close(fig)
+
+
+def plot_energy_plane(result, beta: float | None = None, ax=None):
+    """The energy plane of Mengali et al. 2012 (as Figs. 1, 9, 11, 13 and 16).
+
+    Parameters
+    ----------
+    result : esail_ocp.radial.RadialResult
+        An analytic radial-mission result (:func:`esail_ocp.radial.escape`, ``distance`` or
+        ``resonance``); its parking orbit, kappa and tangency are drawn.
+    beta : float, optional
+        Slope of the energy line to draw; by default the result's ``beta_min``.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The well boundary E~_w(x) (Eq. (15)) with the forbidden region below it shaded, the energy
+        line (Eq. (14), curved for kappa != 1) from P0, the tangency point Pt, and, where they
+        exist, the target orbit's segment Pp-Pa, the jettison point Pj and the points Pa, Pb where
+        a line below beta* meets the well.
+    """
+    from . import radial
+
+    orbit, kappa, tan = result.orbit, result.kappa, result.tangency
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 5), layout="constrained")
+    else:
+        fig = ax.figure
+    beta = result.beta_min if beta is None else beta
+    x_hi = max(2.0, 1.3 * (tan.x_t or 2.0))
+    if result.jettison_au:
+        x_hi = max(x_hi, 1.15 * np.log(result.jettison_au / orbit.r0_au))
+    x_lo = -0.75 if result.mission == "distance" and result.target.get("distance_au", 2) < orbit.r0_au else -0.1
+    x = np.linspace(x_lo, x_hi, 800)
+    well = radial.well_energy(x, orbit)
+    floor = min(well.min(), orbit.energy0) - 0.1
+    ax.plot(x, well, color="k", lw=1.5, label=r"well boundary $\tilde{\mathcal{E}}_w$ (Eq. 15)")
+    ax.fill_between(x, floor, well, color="0.85", label="forbidden region")
+    e0 = orbit.energy0
+    ax.plot([0.0], [e0], "o", color="C0")
+    ax.annotate(r"$P_0$", (0.0, e0), textcoords="offset points", xytext=(-14, 6))
+    if tan.x_t is not None:
+        ax.plot([tan.x_t], [tan.energy_t], "s", color="C3")
+        ax.annotate(r"$P_t$", (tan.x_t, tan.energy_t), textcoords="offset points", xytext=(4, -14))
+        xs = np.linspace(0.0, x_hi, 400)
+        ax.plot(xs, radial.energy_line(xs, tan.beta_star, orbit, kappa), color="C3", lw=0.8, ls="--",
+                label=rf"$\beta^* = {tan.beta_star:.6f}$")
+    if beta is not None and (tan.x_t is None or abs(beta - tan.beta_star) > 1e-12 * tan.beta_star):
+        x_end = x_hi
+        r_a = radial.aphelion(beta, orbit, kappa)
+        if r_a is not None:
+            x_end = np.log(r_a / orbit.r0_au)
+            e_a = radial.well_energy(x_end, orbit)
+            ax.plot([x_end], [e_a], "^", color="C0")
+            ax.annotate(r"$P_a$", (x_end, e_a), textcoords="offset points", xytext=(4, 6))
+            xs_b = np.linspace(x_end, x_hi, 400)
+            F = radial.energy_line(xs_b, beta, orbit, kappa) - radial.well_energy(xs_b, orbit)
+            k = np.flatnonzero((F[:-1] < 0) & (F[1:] >= 0))
+            if k.size:
+                xb = xs_b[k[0]]
+                ax.plot([xb], [radial.well_energy(xb, orbit)], "v", color="C0")
+                ax.annotate(r"$P_b$", (xb, radial.well_energy(xb, orbit)), textcoords="offset points", xytext=(4, -14))
+                ax.plot(xs_b, radial.energy_line(xs_b, beta, orbit, kappa), color="C0", lw=0.8, ls=":")
+        xs = np.linspace(0.0, x_end, 400)
+        ax.plot(xs, radial.energy_line(xs, beta, orbit, kappa), color="C0", lw=1.5, label=rf"energy line, $\beta = {beta:.6f}$")
+    if result.target_energy is not None and result.target_apsides_au is not None:
+        xp, xa = (np.log(r / orbit.r0_au) for r in result.target_apsides_au)
+        ax.plot([xp, xa], [result.target_energy] * 2, color="C2", lw=2, label="target Keplerian orbit")
+        for xv, name in ((xp, r"$P_p$"), (xa, r"$P_a$")):
+            ax.annotate(name, (xv, result.target_energy), textcoords="offset points", xytext=(2, 6), color="C2")
+    if result.jettison_au:
+        xj = np.log(result.jettison_au / orbit.r0_au)
+        ej = radial.energy_line(xj, result.beta_min, orbit, kappa) if result.beta_min else None
+        if ej is not None:
+            ax.plot([xj], [ej], "D", color="C1", label=f"jettison, r = {result.jettison_au:.4g} AU")
+    ax.axhline(0.0, color="0.5", lw=0.6)
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_ylim(floor, max(0.15, 0.1 + (result.target_energy or 0.0)))
+    ax.set_xlabel(r"$\tilde r = \log(r / r_0)$")
+    ax.set_ylabel(r"$\tilde{\mathcal{E}} = \mathcal{E} / (\mu_\odot / r_0)$")
+    ax.set_title(f"{result.mission}, kappa = {kappa:g}, case {result.case}")
+    ax.legend(loc="lower right", fontsize=8)
+    return fig
+
+
+def plot_radial_trajectory(solution, ax=None, label: str | None = None):
+    """Trajectory in the ecliptic plane (as Mengali et al. 2012, Figs. 2, 3, 5, 10, 12, 14, 15).
+
+    Parameters
+    ----------
+    solution : RadialDirectSolution, Solution or IndirectSolution
+        Any result with time-ordered canonical states; a radial direct solution draws its powered
+        phase solid and its coast dashed, the others draw thrust arcs solid.
+    ax : matplotlib Axes, optional
+    label : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6, 6), layout="constrained")
+    else:
+        fig = ax.figure
+    x = np.asarray(solution.x)
+    if hasattr(solution, "phase"):
+        thrusting = np.asarray(solution.phase) == 0
+        r0 = solution.orbit.r0_au
+    else:
+        thrusting = np.asarray(solution.throttle) >= 0.5
+        r0 = float(x[0, 0])
+    px, py = x[0] * np.cos(x[1]), x[0] * np.sin(x[1])
+    on = np.where(thrusting, 1.0, np.nan)
+    off = np.where(~thrusting, 1.0, np.nan)
+    # bridge the samples where the phase changes, so the curve is continuous
+    edges = np.flatnonzero(np.diff(thrusting.astype(int)) != 0)
+    off[edges] = 1.0
+    ax.plot(px * on, py * on, color="C0", lw=1.5, label=label or "thrust on")
+    ax.plot(px * off, py * off, color="C0", lw=1.2, ls="--", label="coast")
+    phi = np.linspace(0.0, 2.0 * np.pi, 361)
+    ax.plot(r0 * np.cos(phi), r0 * np.sin(phi), color="C2", lw=0.8, ls=":", label="parking orbit")
+    ax.plot([0.0], [0.0], "o", color="orange", ms=8)
+    ax.plot([px[0]], [py[0]], "o", color="C2", ms=4)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [AU]")
+    ax.set_ylabel("y [AU]")
+    ax.legend(loc="upper right", fontsize=8)
+    return fig
