@@ -774,10 +774,17 @@ def propagate(beta: float, orbit: ParkingOrbit | None = None, kappa: float = KAP
         def reach(_t, x):
             return x[0] - target
 
+        def turn(_t, x):  # the first aphelion: where a target at an apsis is touched, not crossed
+            return x[2]
+
         reach.terminal = True
-        first = solve_ivp(rhs(1.0), (0.0, t_end), x0, method="DOP853", rtol=1e-11, atol=1e-12, events=reach)
+        turn.terminal = True
+        turn.direction = -1.0
+        first = solve_ivp(rhs(1.0), (0.0, t_end), x0, method="DOP853", rtol=1e-11, atol=1e-12, events=[reach, turn])
         if first.t_events[0].size:
             t_jet = float(first.t_events[0][0])
+        elif first.t_events[1].size and first.y_events[1][0][0] >= target * (1.0 - 1e-6):
+            t_jet = float(first.t_events[1][0])
     on = solve_ivp(rhs(1.0), (0.0, t_jet), x0, method="DOP853", rtol=1e-11, atol=1e-12, dense_output=True)
     t_on = t_grid[t_grid <= t_jet]
     parts_t, parts_x, parts_p = [t_on], [on.sol(t_on)], [np.zeros(t_on.size, dtype=int)]
