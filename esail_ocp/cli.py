@@ -1,7 +1,7 @@
-"""Command line: ``esail-ocp rendezvous ...`` and ``esail-ocp demo``.
+"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | demo``.
 
 Exit status: 0 on success, 1 when the solve fails (or, with ``--indirect``, when the shooting does
-not converge), 2 on invalid input (one line on stderr).
+not converge) or the target is unreachable, 2 on invalid input (one line on stderr).
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import json
 import sys
 from pathlib import Path
 
+from . import cli_radial
 from .constants import R_MARS_AU, R_VENUS_AU
 from .direct import solve
 from .indirect import DEFAULT_MAX_ITER, solve_indirect
@@ -78,6 +79,8 @@ def _build_parser() -> argparse.ArgumentParser:
     des.add_argument("--alpha-max-deg", type=float, default=None, help="thrust-cone half-angle for --target [deg] (20)")
     des.add_argument("--full-physics", action="store_true", help="with --target: Eq. 1 thrust law instead of (1/r)^(7/6)")
     des.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+    cli_radial.add_parsers(sub)
 
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
@@ -231,6 +234,8 @@ def main(argv: list[str] | None = None) -> int:
             return _rendezvous(args)
         if args.command == "design":
             return _design(args)
+        if args.command in ("escape", "distance", "resonance"):
+            return cli_radial.run(args)
         return _demo(args)
     except (ValueError, OSError) as exc:
         # OSError: an output file that passed the checks but still could not be written.

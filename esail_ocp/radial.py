@@ -41,12 +41,13 @@ Everything here is plain numpy/scipy: no CasADi, no plotting.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import quad
+from scipy.integrate import IntegrationWarning, quad
 from scipy.optimize import brentq
 
 from . import _validate
@@ -450,11 +451,15 @@ def escape_beta_for_time(tf_days: float, orbit: ParkingOrbit, kappa: float = KAP
 
     lo = tan.beta_star * (1.0 + 1e-12)
     hi = 2.0 * tan.beta_star
-    while time_at(hi) > tf_days:
-        hi *= 2.0
-        if hi > 1e3:
-            raise ValueError(f"tf_days = {tf_days!r} is out of range: too short to escape with any beta below 1e3")
-    return brentq(lambda b: time_at(b) - tf_days, lo, hi, xtol=1e-14, rtol=1e-13)
+    with warnings.catch_warnings():
+        # Right next to beta* the thrust-on time is huge and quad warns about round-off; those
+        # trial points only bracket the root, the root itself lies where the time is tf_days.
+        warnings.simplefilter("ignore", IntegrationWarning)
+        while time_at(hi) > tf_days:
+            hi *= 2.0
+            if hi > 1e3:
+                raise ValueError(f"tf_days = {tf_days!r} is out of range: too short to escape with any beta below 1e3")
+        return brentq(lambda b: time_at(b) - tf_days, lo, hi, xtol=1e-14, rtol=1e-13)
 
 
 # -- the three missions ---------------------------------------------------------------------------

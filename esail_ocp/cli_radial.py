@@ -1,0 +1,190 @@
+"""Command line of the radial-thrust missions: ``esail-ocp escape | distance | resonance``.
+
+Every run prints the closed-form potential-well answer (Mengali, Quarta & Aliasi 2012, any kappa):
+the minimum characteristic acceleration with the thrust radial and on until one jettison.
+``--direct`` adds the two-phase collocation answer to the same question and its difference.
+``--a0-mm-s2`` (with ``--alpha-max-deg``, 20 by default) adds the minimum-time version for that
+sail, solved by collocation and checked by Pontryagin shooting.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from . import radial, radial_direct
+from .compare import compare
+from .direct import solve
+from .indirect import solve_indirect
+from .missions import DistanceMission, EscapeMission, ResonanceMission, Unreachable
+from .thrust import KAPPA_DEFAULT, Sail
+
+EXIT_OK, EXIT_FAILED = 0, 1
+
+
+def add_parsers(sub) -> None:
+    """Add the three sub-commands to an argparse sub-parser collection."""
+    helps = {
+        "escape": "minimum acceleration (radial thrust) and minimum time (steered) to escape from the Sun",
+        "distance": "minimum acceleration (radial thrust) and minimum time (steered) to reach a Sun distance",
+        "resonance": "minimum acceleration (radial thrust) and minimum time (steered) to reach an orbit of given period ratio",
+    }
+    for name, text in helps.items():
+        p = sub.add_parser(name, help=text)
+        p.add_argument("--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6; 1 reproduces Mengali et al. 2012)")
+        p.add_argument("--a-au", type=float, default=1.0, help="parking-orbit semimajor axis [AU] (1)")
+        p.add_argument("--e0", type=float, default=0.0, help="parking-orbit eccentricity (0; escape only)")
+        p.add_argument("--theta0-deg", type=float, default=0.0, help="switch-on polar angle from perihelion [deg] (0)")
+        if name == "escape":
+            p.add_argument("--v-inf-km-s", type=float, default=0.0, help="hyperbolic excess speed [km/s] (0)")
+        elif name == "distance":
+            p.add_argument("--distance-au", type=float, required=True, help="target Sun distance [AU]")
+        else:
+            p.add_argument("--ratio", type=str, required=True, help="period ratio T/T0, e.g. 3:2 or 1.5")
+        p.add_argument("--direct", action="store_true", help="also solve the minimum-acceleration problem by collocation")
+        p.add_argument("--max-powered-days", type=float, default=radial_direct.DEFAULT_MAX_POWERED_DAYS,
+                       help="bound on the thrust-on time of --direct [days] (3652.5)")
+        p.add_argument("--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version")
+        p.add_argument("--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle of the minimum-time version [deg] (20)")
+        p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+        p.add_argument("--plot", type=Path, help="write the energy plane (and the trajectory) to this figure")
+
+
+def _analysis(args, orbit):
+    if args.command == "escape":
+        return radial.escape(orbit, args.kappa, args.v_inf_km_s)
+    if args.command == "distance":
+        return radial.distance(args.distance_au, orbit, args.kappa)
+    return radial.resonance(args.ratio, orbit, args.kappa)
+
+
+def _direct(args, orbit):
+    common = {"kappa": args.kappa, "max_powered_days": args.max_powered_days}
+    if args.command == "escape":
+        return radial_direct.solve_escape(orbit, v_inf_km_s=args.v_inf_km_s, **common)
+    if args.command == "distance":
+        return radial_direct.solve_distance(args.distance_au, orbit, **common)
+    return radial_direct.solve_resonance(args.ratio, orbit, **common)
+
+
+def _mission(args, orbit):
+    if args.command == "escape":
+        return EscapeMission(orbit, args.v_inf_km_s)
+    if args.command == "distance":
+        return DistanceMission(args.distance_au, orbit)
+    return ResonanceMission(args.ratio, orbit)
+
+
+def _finite(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _min_time(args, orbit) -> tuple[dict, int]:
+    sail = Sail(args.a0_mm_s2, args.alpha_max_deg, kappa=args.kappa)
+    try:
+        mission = _mission(args, orbit)
+    except Unreachable as exc:
+        return {"status": "unreachable", "reason": str(exc)}, EXIT_FAILED
+    direct = solve(mission, sail)
+    out = {"a0_mm_s2": sail.a0_mm_s2, "alpha_max_deg": sail.alpha_max_deg, "direct": {
+        "status": direct.status, "message": direct.message, "hint": direct.hint, "tf_days": direct.tf_days,
+        "coast_arcs_days": [list(a) for a in direct.coast_arcs_days], "nodes": direct.nodes, "iterations": direct.iterations,
+    }}
+    if direct.status == "unreachable":
+        out["status"] = "unreachable"
+        out["reason"] = direct.hint
+        return out, EXIT_FAILED
+    if not direct.success:
+        out["status"] = "failed"
+        out["indirect"] = {"status": "not_attempted"}
+        return out, EXIT_FAILED
+    indirect = solve_indirect(mission, sail, direct)
+    out["indirect"] = {
+        "status": indirect.status, "message": indirect.message, "tf_days": indirect.tf_days,
+        "residual": _finite(indirect.residual), "switch_times_days": list(indirect.switch_times_days),
+    }
+    if not indirect.success:
+        out["status"] = "failed"
+        return out, EXIT_FAILED
+    cmp = compare(direct, indirect)
+    out["status"] = "optimal"
+    out["relative_difference_tf"] = cmp.relative_difference_tf
+    return out, EXIT_OK
+
+
+def run(args) -> int:
+    """Run ``escape``, ``distance`` or ``resonance``; returns the exit status."""
+    orbit = radial.ParkingOrbit(args.a_au, args.e0, args.theta0_deg)
+    result = _analysis(args, orbit)
+    out = {"case": result.case, **result.to_dict()}
+    status = EXIT_OK if result.reachable else EXIT_FAILED
+    direct = None
+    if args.direct:
+        if not result.reachable:
+            out["direct"] = {"status": "not_attempted", "reason": result.reason}
+        else:
+            direct = _direct(args, orbit)
+            d = direct.to_dict()
+            if direct.success:
+                d["relative_difference_beta"] = (direct.beta - result.beta_min) / result.beta_min
+            out["direct"] = d
+            if not direct.success:
+                status = EXIT_FAILED
+    if args.a0_mm_s2 is not None:
+        out["min_time"], code = _min_time(args, orbit)
+        status = max(status, code)
+    if args.plot is not None:
+        _plot(args.plot, result, direct)
+        out["figure"] = str(args.plot)
+    if args.json:
+        print(json.dumps(out, default=_finite))
+    else:
+        _print_text(out, result, direct)
+    return status
+
+
+def _plot(path: Path, result, direct) -> None:
+    from .plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure
+    import matplotlib.pyplot as plt
+
+    path = check_figure_path("--plot", path)
+    fig, axes = plt.subplots(1, 2 if direct is not None and direct.success else 1, figsize=(13, 5.5), layout="constrained", squeeze=False)
+    plot_energy_plane(result, ax=axes[0, 0])
+    if direct is not None and direct.success:
+        plot_radial_trajectory(direct, ax=axes[0, 1], label=f"direct, beta = {direct.beta:.6f}")
+    save_figure(fig, path)
+
+
+def _print_text(out: dict, result, direct) -> None:
+    target = {k: v for k, v in result.target.items() if k != "ratio_label"}
+    print(f"{result.mission} {target} from {result.orbit.to_dict()}, kappa = {result.kappa:g}")
+    if not result.reachable:
+        print(f"  {result.reason}")
+    else:
+        kind = "minimum (attained)" if result.attained else "infimum (approached, never attained)"
+        print(f"  case {result.case}: beta_min = {result.beta_min:.6f} ({result.a0_min_mm_s2:.4f} mm/s^2), {kind}")
+        if result.jettison_au is not None:
+            print(f"  jettison at r = {result.jettison_au:.6g} AU; beta* = {result.tangency.beta_star:.6f}, r_t = {result.tangency.r_t_au or math.inf:.6g} AU")
+        if result.flight_days is not None:
+            print(f"  flight time {result.flight_days:.2f} days (thrust {result.powered_days:.2f}, coast {result.coast_days or 0.0:.2f})")
+    if "direct" in out:
+        d = out["direct"]
+        if d.get("status") == "optimal":
+            bound = " (powered-time bound active: the infimum is approached from above)" if d["bound_active"] else ""
+            print(f"  direct: beta = {d['beta']:.8f}, relative difference {d['relative_difference_beta']:+.2e}{bound}")
+        else:
+            print(f"  direct: {d.get('status')} {d.get('message', d.get('reason', ''))}")
+    if "min_time" in out:
+        m = out["min_time"]
+        if m.get("status") == "optimal":
+            print(f"  minimum time at a0 = {m['a0_mm_s2']:g} mm/s^2, alpha_max = {m['alpha_max_deg']:g} deg: direct "
+                  f"{m['direct']['tf_days']:.4f} days, indirect {m['indirect']['tf_days']:.4f} days "
+                  f"(relative difference {m['relative_difference_tf']:+.1e})")
+        else:
+            print(f"  minimum time: {m.get('status')}: {m.get('reason') or m.get('direct', {}).get('hint') or m.get('indirect', {}).get('message')}")
+    if "figure" in out:
+        print(f"  figure: {out['figure']}")
