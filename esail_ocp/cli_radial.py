@@ -9,7 +9,6 @@ sail, solved by collocation and checked by Pontryagin shooting.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 from pathlib import Path

@@ -44,7 +44,7 @@ from .transcriptions import get_transcription
 #: Mesh points per phase.
 DEFAULT_NODES = 101
 #: IPOPT settings (see :data:`esail_ocp.direct.IPOPT_DEFAULTS`).
-IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 3000, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
+IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 500, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
 #: Characteristic acceleration (canonical) of the first guess; doubled until the guess arrives.
 GUESS_BETA = 0.3
 #: Default bound on the powered phase, days (10 years).

@@ -38,7 +38,14 @@ def test_problem_script(path, tmp_path):
     figure = tmp_path / f"{path.stem}.png"
     solution = module.main(str(figure))
     assert solution.success
-    assert solution.tf_days == pytest.approx(PAPER_TF_DAYS[path.stem], abs=1.0)
+    if path.stem in PAPER_TF_DAYS:
+        assert solution.tf_days == pytest.approx(PAPER_TF_DAYS[path.stem], abs=1.0)
+    else:
+        # the radial-mission scripts name their published reference value and its source
+        reference = module.REFERENCE
+        if reference is not None:
+            assert reference["source"]
+            assert module.figure_of_merit(solution) == pytest.approx(reference["value"], rel=reference["rel_tol"])
     assert figure.stat().st_size > 10_000
 
 

@@ -1,0 +1,106 @@
+"""Direct (two-phase collocation) radial minimum-acceleration answers against the closed form.
+
+The closed form (esail_ocp.radial) is itself checked against the paper in test_radial.py; here
+the direct formulations, which never call it, must agree with it: beta_min to <= 1e-5 relative
+where the minimum is attained, and, where it is an infimum, direct values that lie above it and
+fall towards it as the flight-time bound grows.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from esail_ocp import radial, radial_direct
+from esail_ocp.radial import ParkingOrbit
+
+KAPPAS = [1.0, 7.0 / 6.0]  # the third paper's law, and the package default (new results)
+REL = 1e-5  # the issue's acceptance threshold
+
+
+@pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
+@pytest.mark.parametrize("R", [1.524, 3.0, 0.723, 0.8], ids=lambda R: f"R{R}")
+def test_distance_attained(kappa, R):
+    analytic = radial.distance(R, kappa=kappa)
+    if not analytic.attained:
+        pytest.skip(f"R = {R} is an infimum case for kappa = {kappa}")
+    direct = radial_direct.solve_distance(R, kappa=kappa)
+    assert direct.success, direct.message
+    assert not direct.bound_active
+    assert direct.beta == pytest.approx(analytic.beta_min, rel=REL)
+    assert direct.jettison_au == pytest.approx(analytic.jettison_au, rel=REL)
+    assert direct.powered_days == pytest.approx(analytic.powered_days, rel=1e-3)  # the time is second order
+    assert direct.coast_days == pytest.approx(analytic.coast_days, abs=0.5)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
+@pytest.mark.parametrize("ratio", ["4:3", "3:2", "2", "5:2"])
+def test_resonance_attained(kappa, ratio):
+    analytic = radial.resonance(ratio, kappa=kappa)
+    assert analytic.attained
+    direct = radial_direct.solve_resonance(ratio, kappa=kappa)
+    assert direct.success, direct.message
+    assert direct.beta == pytest.approx(analytic.beta_min, rel=REL)
+    assert direct.jettison_au == pytest.approx(analytic.jettison_au, rel=REL)
+
+
+@pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
+def test_escape_approaches_beta_star_from_above(kappa):
+    """DESIGN.md point 4: beta* is an infimum. With the thrust-on time bounded by T the direct
+    answer equals the closed-form beta(T) (quadrature, radial.escape_beta_for_time) and falls
+    towards beta* from above as T grows."""
+    beta_star = radial.tangency(ParkingOrbit(), kappa).beta_star
+    previous = float("inf")
+    for T in (730.0, 1461.0, 2922.0):
+        direct = radial_direct.solve_escape(kappa=kappa, max_powered_days=T, nodes=201)
+        assert direct.success and direct.bound_active
+        assert direct.beta == pytest.approx(radial.escape_beta_for_time(T, ParkingOrbit(), kappa), rel=REL)
+        assert beta_star < direct.beta < previous
+        previous = direct.beta
+    assert (previous - beta_star) / beta_star < 0.06
+
+
+@pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
+def test_elliptic_escape_approaches_beta_star(kappa):
+    orbit = ParkingOrbit(0.3870989, 0.2056307)  # Mercury, Mengali et al. 2012 section 3.2
+    beta_star = radial.escape(orbit, kappa).beta_min
+    previous = float("inf")
+    for T, nodes in ((300.0, 201), (600.0, 301)):  # Mercury's orbit winds fast: a finer mesh
+        direct = radial_direct.solve_escape(orbit, kappa, max_powered_days=T, nodes=nodes)
+        assert direct.success, direct.message
+        assert direct.beta == pytest.approx(radial.escape_beta_for_time(T, orbit, kappa), rel=REL)
+        assert beta_star < direct.beta < previous
+        previous = direct.beta
+
+
+@pytest.mark.parametrize("solve, arg", [(radial_direct.solve_distance, 5.2), (radial_direct.solve_resonance, "5")],
+                         ids=["distance_5.2", "resonance_5"])
+def test_infimum_cases_approach_beta_star(solve, arg):
+    """Targets beyond r_t (paper cases 4.2 and 5.2): beta* is not attained; the direct answer
+    with a growing bound on the thrust-on time lies above beta* and approaches it."""
+    beta_star = radial.tangency(ParkingOrbit(), 1.0).beta_star
+    betas = []
+    for T in (1000.0, 2000.0, 4000.0):
+        direct = solve(arg, kappa=1.0, max_powered_days=T, nodes=201)
+        assert direct.success, direct.message
+        assert direct.bound_active
+        betas.append(direct.beta)
+    assert betas[0] > betas[1] > betas[2] > beta_star
+    assert (betas[2] - beta_star) / beta_star < 2e-3
+
+
+def test_direct_rejects_bad_input():
+    with pytest.raises(ValueError, match="distance_au"):
+        radial_direct.solve_distance(0.4)
+    with pytest.raises(ValueError, match="ratio"):
+        radial_direct.solve_resonance(1.0)
+    with pytest.raises(ValueError, match="max_powered_days"):
+        radial_direct.solve_escape(max_powered_days=-1.0)
+    with pytest.raises(ValueError, match="nodes"):
+        radial_direct.solve_escape(nodes=3)
+
+
+def test_direct_failure_is_reported():
+    direct = radial_direct.solve_distance(1.524, kappa=1.0, ipopt_options={"max_iter": 2})
+    assert not direct.success and direct.beta is None
+    assert direct.message == "Maximum_Iterations_Exceeded"
+    assert direct.to_dict()["beta"] is None
