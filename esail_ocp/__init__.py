@@ -9,13 +9,23 @@ The public API:
 >>> ind = solve_indirect(sol.mission, sol.sail, sol)  # Pontryagin shooting, seeded by sol  # doctest: +SKIP
 >>> compare(sol, ind).relative_difference_tf  # doctest: +SKIP
 5.7e-07
+
+Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, any kappa:
+
+>>> from esail_ocp import radial, radial_direct
+>>> round(radial.distance(1.524, kappa=1.0).beta_min, 6)
+0.140292
+>>> radial_direct.solve_distance(1.524, kappa=1.0).beta  # doctest: +SKIP
+0.1402915593...
 """
 
 from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .compare import Comparison, compare
 from .direct import DEFAULT_NODES, solve
 from .indirect import IndirectSolution, ShootingGuess, solve_indirect
-from .missions import TARGETS_AU, Guess, Rendezvous
+from .missions import TARGETS_AU, DistanceMission, EscapeMission, Guess, Rendezvous, ResonanceMission, Unreachable
+from .radial import ParkingOrbit, RadialResult
+from .radial_direct import RadialDirectSolution
 from .solution import Solution
 from .thrust import KAPPA_DEFAULT, Sail
 
@@ -29,6 +39,13 @@ __all__ = [
     "KAPPA_DEFAULT",
     "TARGETS_AU",
     "Comparison",
+    "DistanceMission",
+    "EscapeMission",
+    "ParkingOrbit",
+    "RadialDirectSolution",
+    "RadialResult",
+    "ResonanceMission",
+    "Unreachable",
     "Guess",
     "IndirectSolution",
     "Rendezvous",

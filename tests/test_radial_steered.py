@@ -1,0 +1,88 @@
+"""Steered minimum-time missions from a parking orbit: direct against indirect, and quadrature.
+
+No paper gives these (kappa = 7/6, alpha_max > 0), so the check is the independent one the
+package is built on: the collocation answer against Pontryagin shooting, to <= 1e-4 relative
+(the issue's threshold). With alpha_max = 0 and the thrust on throughout, the minimum time to
+reach a distance, or an energy, is the quadrature of the radial motion (Mengali et al. 2012,
+Eqs. (1) and (7)).
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from esail_ocp import Sail, compare, radial, solve, solve_indirect
+from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission, Unreachable
+from esail_ocp.radial import ParkingOrbit
+
+MISSIONS = {
+    "escape": EscapeMission(),
+    "escape_vinf5": EscapeMission(v_inf_km_s=5.0),
+    "distance_1.524": DistanceMission(1.524),
+    "distance_5.2": DistanceMission(5.2),
+    "distance_0.723": DistanceMission(0.723),
+    "resonance_3:2": ResonanceMission("3:2"),
+    "resonance_3": ResonanceMission(3),
+}
+
+
+@pytest.mark.parametrize("name", list(MISSIONS))
+def test_direct_and_indirect_agree(name):
+    mission = MISSIONS[name]
+    sail = Sail(a0_mm_s2=1.5, alpha_max_deg=20.0)
+    direct = solve(mission, sail)
+    assert direct.success, direct.hint
+    indirect = solve_indirect(mission, sail, direct)
+    assert indirect.success, indirect.message
+    cmp = compare(direct, indirect)
+    assert abs(cmp.relative_difference_tf) <= 1e-4
+    assert indirect.max_hamiltonian_error < 1e-8
+    assert abs(float(mission.terminal_constraints(indirect.x[:, -1])[0])) < 1e-9
+
+
+@pytest.mark.parametrize("name", ["escape", "distance_1.524", "distance_5.2", "resonance_3"])
+def test_radial_thrust_time_is_the_quadrature(name):
+    mission = MISSIONS[name]
+    sail = Sail(a0_mm_s2=2.0, alpha_max_deg=0.0)
+    orbit, beta, k = ParkingOrbit(), sail.a0, sail.kappa
+    if isinstance(mission, EscapeMission):
+        r_end = radial.escape_distance(beta, orbit, k)
+    elif isinstance(mission, DistanceMission):
+        r_end = mission.distance_au
+    else:
+        gap = -0.5 / mission.a_k_au - orbit.energy0  # E~ target - E~0 (r0 = 1)
+        b = radial.slope(beta, orbit, k)
+        x = math.log1p((1 - k) * gap / b) / (1 - k)  # g(x) = gap / b, the generalised Eq. (40)
+        r_end = math.exp(x)
+    t_quad = radial.powered_time_days(beta, r_end, orbit, k)
+    direct = solve(mission, sail)
+    indirect = solve_indirect(mission, sail, direct)
+    assert direct.success and indirect.success
+    assert indirect.tf_days == pytest.approx(t_quad, rel=1e-9)
+    assert direct.tf_days == pytest.approx(t_quad, rel=1e-6)
+
+
+def test_radial_thrust_below_beta_star_is_unreachable():
+    """With radial thrust below beta* (Eq. (20), 0.2274 for kappa = 7/6) the energy line meets the
+    well: no escape. The solve says so, with the reason, instead of returning a number."""
+    sail = Sail(a0_mm_s2=1.2, alpha_max_deg=0.0)  # beta = 0.202 < 0.2274
+    result = solve(EscapeMission(), sail)
+    assert result.status == "unreachable" and not result.success and result.tf_days is None
+    assert "beta*" in result.hint and "unreachable" in result.hint
+    # ... while a steered sail of the same a0 escapes by spiralling out
+    assert solve(EscapeMission(), Sail(a0_mm_s2=1.2, alpha_max_deg=20.0)).success
+
+
+def test_mission_input_is_checked():
+    with pytest.raises(ValueError, match="distance_au"):
+        DistanceMission(-1.0)
+    with pytest.raises(ValueError, match="distance_au"):
+        DistanceMission(1.0)  # the switch-on distance itself
+    with pytest.raises(ValueError, match="v_inf_km_s"):
+        EscapeMission(v_inf_km_s=float("nan"))
+    with pytest.raises(Unreachable, match="ratio"):
+        ResonanceMission(1.0)
+    with pytest.raises(ValueError, match="e0"):
+        EscapeMission(ParkingOrbit(e0=1.2))
