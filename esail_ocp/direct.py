@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Mapping
 
 import casadi as ca
@@ -192,26 +193,9 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
     opti.subject_to(tf_ratio >= 1e-3)
     opti.minimize(tf_ratio)
 
-    ipopt = {f"ipopt.{k}": v for k, v in options.items()}
-    opti.solver("ipopt", {"expand": True, "print_time": False, **ipopt})
     build_time = time.perf_counter() - t_start
-
-    t_solve = time.perf_counter()
-    try:
-        sol = opti.solve()
-        value = sol.value
-    except RuntimeError as exc:
-        try:
-            opti.stats()  # available whenever IPOPT ran, whatever its outcome
-        except RuntimeError:
-            # IPOPT never started: CasADi rejected the solver set-up, i.e. the options.
-            raise ValueError(f"ipopt_options = {dict(ipopt_options or {})!r} were rejected by CasADi/IPOPT: {exc}") from None
-        value = opti.debug.value
-    solve_time = time.perf_counter() - t_solve
-
-    stats = opti.stats()
-    message = str(stats.get("return_status", "unknown"))
-    converged = bool(stats.get("success", False)) and message == "Solve_Succeeded"
+    run = run_ipopt(opti, options, ipopt_options)
+    value, message, converged, stats, solve_time = run.value, run.message, run.converged, run.stats, run.solve_time_s
     samples = transcription.samples(value)
     tf_value = float(value(tf))
     t = samples.s * tf_value
@@ -252,3 +236,40 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
         defect_multipliers=transcription.defect_multipliers(value),
         coast_arcs_days=find_coast_arcs(t * TU_DAYS, throttle) if converged else (),
     )
+
+
+@dataclass(frozen=True)
+class IpoptRun:
+    """What one IPOPT solve of an Opti problem returned."""
+
+    value: object  # sol.value, or opti.debug.value after a failure
+    message: str  # IPOPT's return status
+    converged: bool  # Solve_Succeeded (acceptable points are not accepted)
+    stats: dict
+    solve_time_s: float
+
+
+def run_ipopt(opti: ca.Opti, options: Mapping, user_options: Mapping | None = None) -> IpoptRun:
+    """Solve ``opti`` with IPOPT and the given options; never raises on a failed solve.
+
+    Raises
+    ------
+    ValueError
+        If CasADi/IPOPT rejects the options before IPOPT starts (``user_options`` is named).
+    """
+    opti.solver("ipopt", {"expand": True, "print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}})
+    t_solve = time.perf_counter()
+    try:
+        value = opti.solve().value
+    except RuntimeError as exc:
+        try:
+            opti.stats()  # available whenever IPOPT ran, whatever its outcome
+        except RuntimeError:
+            # IPOPT never started: CasADi rejected the solver set-up, i.e. the options.
+            raise ValueError(f"ipopt_options = {dict(user_options or {})!r} were rejected by CasADi/IPOPT: {exc}") from None
+        value = opti.debug.value
+    solve_time = time.perf_counter() - t_solve
+    stats = opti.stats()
+    message = str(stats.get("return_status", "unknown"))
+    converged = bool(stats.get("success", False)) and message == "Solve_Succeeded"
+    return IpoptRun(value, message, converged, stats, solve_time)

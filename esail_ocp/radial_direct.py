@@ -26,7 +26,6 @@ from above as the bound grows; the result says so (``bound_active``).
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 
 import casadi as ca
@@ -36,6 +35,8 @@ from scipy.integrate import solve_ivp
 
 from . import _validate
 from .constants import TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm_s2, days_to_tu
+from .direct import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
+from .direct import run_ipopt
 from .dynamics import polar_dynamics
 from .radial import ParkingOrbit, parse_ratio
 from .thrust import KAPPA_DEFAULT, power_law_acceleration
@@ -43,8 +44,9 @@ from .transcriptions import get_transcription
 
 #: Mesh points per phase.
 DEFAULT_NODES = 101
-#: IPOPT settings (see :data:`esail_ocp.direct.IPOPT_DEFAULTS`).
-IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 500, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
+#: IPOPT settings: the direct solver's, with fewer iterations (these small problems converge in
+#: tens of iterations; a degenerate one should fail fast, not after 3000).
+IPOPT_DEFAULTS = {**DIRECT_IPOPT_DEFAULTS, "max_iter": 500}
 #: Characteristic acceleration (canonical) of the first guess; doubled until the guess arrives.
 GUESS_BETA = 0.3
 #: Default bound on the powered phase, days (10 years).
@@ -249,17 +251,8 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
     opti.minimize(beta_ratio)
     options = dict(IPOPT_DEFAULTS)
     options.update(ipopt_options or {})
-    opti.solver("ipopt", {"expand": True, "print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}})
-    t_start = time.perf_counter()
-    try:
-        sol = opti.solve()
-        value = sol.value
-    except RuntimeError:
-        value = opti.debug.value
-    elapsed = time.perf_counter() - t_start
-    stats = opti.stats()
-    message = str(stats.get("return_status", "unknown"))
-    ok = bool(stats.get("success", False)) and message == "Solve_Succeeded"
+    run = run_ipopt(opti, options, ipopt_options)
+    value, message, ok, stats, elapsed = run.value, run.message, run.converged, run.stats, run.solve_time_s
 
     s1 = powered.samples(value)
     T1v = float(value(T1))
