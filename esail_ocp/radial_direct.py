@@ -34,7 +34,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from . import _validate
-from .constants import TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm_s2, days_to_tu
+from .constants import AU_M, TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm_s2, days_to_tu
 from .direct import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
 from .direct import run_ipopt
 from .dynamics import polar_dynamics
@@ -44,9 +44,13 @@ from .transcriptions import get_transcription
 
 #: Mesh points per phase.
 DEFAULT_NODES = 101
-#: IPOPT settings: the direct solver's, with fewer iterations (these small problems converge in
-#: tens of iterations; a degenerate one should fail fast, not after 3000).
-IPOPT_DEFAULTS = {**DIRECT_IPOPT_DEFAULTS, "max_iter": 500}
+#: IPOPT settings: the direct solver's, with fewer iterations (the solves that succeed take
+#: 10-60 iterations; a hopeless one should fail in seconds, not after 3000).
+IPOPT_DEFAULTS = {**DIRECT_IPOPT_DEFAULTS, "max_iter": 150}
+#: A converged solution one of whose mesh intervals, re-integrated from its collocated start node,
+#: misses the next node by more than this fraction of the largest Sun distance reached is reported
+#: as failed (``Mesh_Too_Coarse``).
+RESIM_RTOL = 1e-6
 #: Characteristic acceleration (canonical) of the first guess; doubled until the guess arrives.
 GUESS_BETA = 0.3
 #: Default bound on the powered phase, days (10 years).
@@ -87,6 +91,12 @@ class RadialDirectSolution:
     t_days, x, phase : ndarray
         Samples of both phases in time order: time, canonical state (4, m) and phase index
         (0 powered, 1 coast).
+    max_position_deviation_km, max_velocity_deviation_m_s : float or None
+        Largest distance between the collocated trajectory and the same beta and phase durations
+        re-integrated with DOP853 (rtol 1e-12). Shown, not judged: near the unstable circular
+        orbit r_t a re-integration amplifies any difference. The solve is failed instead when one
+        mesh interval re-integrated from its start node misses the next node by more than
+        ``RESIM_RTOL`` times the largest Sun distance.
     """
 
     mission: str
@@ -107,6 +117,9 @@ class RadialDirectSolution:
     t_days: np.ndarray
     x: np.ndarray
     phase: np.ndarray
+    max_position_deviation_km: float | None = None
+    max_velocity_deviation_m_s: float | None = None
+    hint: str = ""
 
     @property
     def success(self) -> bool:
@@ -131,6 +144,9 @@ class RadialDirectSolution:
             "nodes": self.nodes,
             "iterations": self.iterations,
             "solve_time_s": self.solve_time_s,
+            "max_position_deviation_km": self.max_position_deviation_km,
+            "max_velocity_deviation_m_s": self.max_velocity_deviation_m_s,
+            "hint": self.hint,
         }
 
     def to_dataframe(self) -> pd.DataFrame:
@@ -198,13 +214,12 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
     max_tu = days_to_tu(max_powered_days)
     h = x0[0] * x0[3]  # conserved angular momentum under radial thrust (Eq. (2))
     if apsis_au is not None:
-        # Energy of the Keplerian orbit with angular momentum h and an apsis at R; raised a little
-        # so the guess's coast reaches its apsis just beyond (outward) or inside (inward) R.
+        # Jettison on the energy of the Keplerian orbit with angular momentum h and an apsis at R;
+        # the coast to that apsis then ends exactly at R with v_r = 0: a feasible first guess.
         R = apsis_au
         e_apsis = 0.5 * h * h / R**2 - 1.0 / R
         inward = R < x0[0]
-        e_jet = e_apsis + 0.1 * (0.0 - e_apsis) if inward else e_apsis
-        beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_jet, max_tu, +1 if inward else -1)
+        beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_apsis, max_tu, +1 if inward else -1)
     else:
         beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_escape, max_tu, 0)
     n = nodes - 1
@@ -256,7 +271,7 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
 
     s1 = powered.samples(value)
     T1v = float(value(T1))
-    t_all, x_all, ph = [s1.s * T1v], [s1.x], [np.zeros(s1.s.size, dtype=int)]
+    t_all, x_all, ph, node = [s1.s * T1v], [s1.x], [np.zeros(s1.s.size, dtype=int)], [s1.is_node]
     T2v = 0.0
     if coast is not None:
         s2 = coast.samples(value)
@@ -264,7 +279,24 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
         t_all.append(T1v + s2.s * T2v)
         x_all.append(s2.x)
         ph.append(np.ones(s2.s.size, dtype=int))
+        node.append(s2.is_node)
     beta_v = float(value(beta))
+    t = np.concatenate(t_all)
+    x = np.hstack(x_all)
+    phase = np.concatenate(ph)
+    is_node = np.concatenate(node)
+    pos_dev = vel_dev = None
+    hint = "" if ok else f"IPOPT stopped with {message}; try more nodes (nodes={nodes} now) or another max_powered_days"
+    if ok:
+        pos_dev, vel_dev, local = _resimulation_deviation(x0, beta_v, kappa, T1v, T2v, t, x, phase, is_node)
+        limit_km = RESIM_RTOL * float(np.max(x[0])) * AU_M * 1e-3
+        if local > limit_km:
+            ok, message = False, "Mesh_Too_Coarse"
+            hint = (
+                f"IPOPT converged, but re-integrating one mesh interval of beta = {beta_v:.6g} from its "
+                f"collocated start misses the next node by {local:.3g} km (limit {limit_km:.3g} km, "
+                f"{RESIM_RTOL:g} of the largest distance): pass more nodes (nodes={nodes} now)"
+            )
     return RadialDirectSolution(
         mission=mission,
         target=target,
@@ -281,10 +313,51 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
         nodes=nodes,
         iterations=int(stats.get("iter_count", 0)),
         solve_time_s=elapsed,
-        t_days=np.concatenate(t_all) * TU_DAYS,
-        x=np.hstack(x_all),
-        phase=np.concatenate(ph),
+        t_days=t * TU_DAYS,
+        x=x,
+        phase=phase,
+        max_position_deviation_km=pos_dev,
+        max_velocity_deviation_m_s=vel_dev,
+        hint=hint,
     )
+
+
+def _resimulation_deviation(x0, beta, kappa, T1, T2, t, x, phase, is_node) -> tuple[float, float, float]:
+    """Re-integrate the solved beta and phase durations with DOP853 (rtol 1e-12).
+
+    Returns the largest position [km] and velocity [m/s] distance of the whole re-integrated
+    flight from the collocated samples, and the largest position error [km] over one mesh
+    interval (each interval re-integrated from its collocated start node). The first shows the
+    user how far the trajectory can be trusted; the second is the collocation's local error,
+    which an unstable arc (the non-Keplerian orbit near r_t) does not amplify, and decides whether
+    the mesh resolves the flight.
+    """
+    from .verify import position_difference_km, velocity_difference_m_s
+
+    x_int = np.empty_like(x)
+    start = x0
+    local = 0.0
+    for k, (t0, duration) in enumerate(((0.0, T1), (T1, T2))):
+        mask = phase == k
+        if not mask.any():
+            continue
+        accel = (lambda r: power_law_acceleration(r, beta, kappa)) if k == 0 else (lambda r: 0.0)
+        u = [1.0 if k == 0 else 0.0, 0.0]
+        if duration <= 0.0:
+            x_int[:, mask] = start[:, None]
+            continue
+
+        def rhs(_t, y, u=u, accel=accel):
+            return polar_dynamics(y, u, accel)
+
+        out = solve_ivp(rhs, (t0, t0 + duration), start, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+        x_int[:, mask] = out.sol(np.clip(t[mask], t0, t0 + duration))
+        start = out.sol(t0 + duration)
+        nodes = np.flatnonzero(mask & is_node)
+        for a, b in zip(nodes[:-1], nodes[1:]):
+            step = solve_ivp(rhs, (t[a], t[b]), x[:, a], method="DOP853", rtol=1e-12, atol=1e-13)
+            local = max(local, float(position_difference_km(step.y[:, -1:], x[:, b:b + 1])[0]))
+    return float(position_difference_km(x, x_int).max()), float(velocity_difference_m_s(x, x_int).max()), local
 
 
 def _common(orbit, kappa, nodes, max_powered_days):

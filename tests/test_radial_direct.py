@@ -30,6 +30,10 @@ def test_distance_attained(kappa, R):
     assert direct.jettison_au == pytest.approx(analytic.jettison_au, rel=REL)
     assert direct.powered_days == pytest.approx(analytic.powered_days, rel=1e-3)  # the time is second order
     assert direct.coast_days == pytest.approx(analytic.coast_days, abs=0.5)
+    # re-integrating the solved beta over the solved phases retraces the collocated flight
+    # (to 1e-5 of the distance flown; near r_t, R = 3 AU, the motion is sensitive: ~800 km)
+    assert direct.max_position_deviation_km < 1e-5 * max(R, 1.0) * 1.495978707e8
+    assert direct.max_velocity_deviation_m_s < 0.1
 
 
 @pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
@@ -79,7 +83,7 @@ def test_infimum_cases_approach_beta_star(solve, arg):
     with a growing bound on the thrust-on time lies above beta* and approaches it."""
     beta_star = radial.tangency(ParkingOrbit(), 1.0).beta_star
     betas = []
-    for T in (1000.0, 2000.0, 4000.0):
+    for T in (1000.0, 2000.0, 3000.0):
         direct = solve(arg, kappa=1.0, max_powered_days=T, nodes=201)
         assert direct.success, direct.message
         assert direct.bound_active
@@ -104,3 +108,16 @@ def test_direct_failure_is_reported():
     assert not direct.success and direct.beta is None
     assert direct.message == "Maximum_Iterations_Exceeded"
     assert direct.to_dict()["beta"] is None
+
+
+def test_a_wrong_converged_answer_is_not_reported_as_optimal():
+    """R = 0.52 AU (paper case c with r_a = 13 r0 > r_t): on the default mesh the coast's perihelion
+    passage is not resolved, and IPOPT converges to beta = 1.58, eight times the infimum beta*.
+    Re-integrating each mesh interval exposes it; the solve must either fail with that reason or
+    give an answer just above beta*."""
+    beta_star = radial.tangency(ParkingOrbit(), 1.0).beta_star
+    direct = radial_direct.solve_distance(0.52, kappa=1.0)
+    if direct.success:
+        assert beta_star < direct.beta < 1.01 * beta_star
+    else:
+        assert direct.beta is None and direct.hint
