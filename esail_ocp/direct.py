@@ -105,6 +105,10 @@ def solve(
 
     # Automatic mesh: enough intervals for the revolutions the guess predicts ...
     auto = _nodes_for(_revolutions(guess.x[1]))
+    # ... and, where the mission asks for it, intervals no longer than its max_interval_days.
+    max_interval_days = getattr(mission, "max_interval_days", None)
+    if max_interval_days is not None:
+        auto = max(auto, int(np.ceil(guess.tf * TU_DAYS / max_interval_days)) + 1)
     if auto > MAX_AUTO_NODES:
         return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
     solution = _solve_once(mission, sail, auto, method, guess, ipopt_options, verbose)

@@ -247,6 +247,11 @@ class _ParkingOrbitMission:
     """
 
     theta_free: ClassVar[bool] = True
+    #: Longest mesh interval the automatic mesh of :func:`esail_ocp.direct.solve` uses, days. Slow
+    #: radial climbs past the unstable orbit r_t need it: escape at alpha_max = 0, a0 = 1.5 mm/s^2
+    #: takes 1931 days, and on 101 nodes (19 days apart) the direct tf is 1.7e-4 too long, with a
+    #: spurious coast at the start; on 201 nodes it is within 1e-7 of the quadrature.
+    max_interval_days: ClassVar[float] = 10.0
 
     def initial_state(self) -> np.ndarray:
         """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""

@@ -86,3 +86,15 @@ def test_mission_input_is_checked():
         ResonanceMission(1.0)
     with pytest.raises(ValueError, match="e0"):
         EscapeMission(ParkingOrbit(e0=1.2))
+
+
+def test_slow_radial_escape_near_beta_star_is_resolved():
+    """a0 = 1.5 mm/s^2 (beta = 0.253, 11 % above beta* = 0.2274): a 1931-day climb past r_t. The
+    automatic mesh (intervals of at most 10 days for these missions) matches the quadrature."""
+    sail = Sail(a0_mm_s2=1.5, alpha_max_deg=0.0)
+    orbit = ParkingOrbit()
+    t_quad = radial.powered_time_days(sail.a0, radial.escape_distance(sail.a0, orbit, sail.kappa), orbit, sail.kappa)
+    direct = solve(EscapeMission(), sail)
+    assert direct.success and direct.nodes >= 190
+    assert direct.tf_days == pytest.approx(t_quad, rel=1e-6)
+    assert direct.coast_arcs_days == ()
