@@ -222,7 +222,7 @@ def _demo(args) -> int:
             save_figure(plot_rendezvous(solution), figure)
             write_csv(solution.to_dataframe(), args.out / "earth_mars_rendezvous.csv")
             print(f"  figure: {figure}")
-    return status
+    return max(status, cli_radial.demo())
 
 
 def main(argv: list[str] | None = None) -> int:

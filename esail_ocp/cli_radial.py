@@ -187,3 +187,27 @@ def _print_text(out: dict, result, direct) -> None:
             print(f"  minimum time: {m.get('status')}: {m.get('reason') or m.get('direct', {}).get('hint') or m.get('indirect', {}).get('message')}")
     if "figure" in out:
         print(f"  figure: {out['figure']}")
+
+
+def demo() -> int:
+    """The radial part of ``esail-ocp demo``: closed form against collocation, kappa = 1 and 7/6."""
+    print("Radial thrust, minimum a0 with one jettison (Mengali, Quarta & Aliasi 2012, kappa = 1; 7/6 is new)")
+    status = EXIT_OK
+    cases = (("distance 1.524 AU", radial.distance, radial_direct.solve_distance, 1.524, "0.140291"),
+             ("resonance 3:2", radial.resonance, radial_direct.solve_resonance, "3:2", "0.1776"))
+    for label, analytic_fn, direct_fn, target, paper in cases:
+        for kappa in (1.0, 7.0 / 6.0):
+            analytic = analytic_fn(target, kappa=kappa)
+            direct = direct_fn(target, kappa=kappa)
+            published = f" (paper {paper})" if kappa == 1.0 else ""
+            if not direct.success:
+                print(f"  {label}, kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.6f}{published}; direct FAILED ({direct.message})")
+                status = EXIT_FAILED
+                continue
+            print(f"  {label + ',':18s} kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.7f}{published}, "
+                  f"direct {direct.beta:.7f} (relative difference {(direct.beta - analytic.beta_min) / analytic.beta_min:+.1e}), "
+                  f"jettison at {direct.jettison_au:.4f} AU")
+    tan = radial.tangency(radial.ParkingOrbit(), 1.0)
+    print(f"  escape from 1 AU: beta* = {tan.beta_star:.6f} (paper 0.203632), an infimum: never attained, approached "
+          "as the flight time grows")
+    return status

@@ -88,6 +88,15 @@ def test_demo_main_job(tmp_path, capsys):
         assert abs(float(line.split("relative difference")[1].split(",")[0])) <= 1e-4
     assert (tmp_path / "earth_mars_rendezvous.png").read_bytes()[:4] == b"\x89PNG"
     assert len(pd.read_csv(tmp_path / "earth_mars_rendezvous.csv")) > 100
+    # the radial part: closed form against collocation, each to 1e-5 (issue 5), and the paper's
+    # kappa = 1 values (Mengali et al. 2012, section 4.1 and Table 1, printed digits)
+    radial = [ln for ln in out.splitlines() if "closed form beta_min" in ln]
+    assert len(radial) == 4
+    for line in radial:
+        assert abs(float(line.split("relative difference")[1].split(")")[0])) <= 1e-5
+    beta = {ln.split(",")[0].strip() + ln.split("kappa = ")[1].split(":")[0]: float(ln.split("beta_min = ")[1].split()[0].rstrip(",")) for ln in radial}
+    assert beta["distance 1.524 AU1"] == pytest.approx(0.140291, rel=1e-5)
+    assert beta["resonance 3:21"] == pytest.approx(0.1776, abs=5.1e-5)
 
 
 def test_demo_bad_folder(capsys):
