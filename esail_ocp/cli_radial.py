@@ -13,6 +13,8 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
+
 from . import radial, radial_direct
 from .compare import compare
 from .direct import solve
@@ -82,6 +84,15 @@ def _finite(value):
     return value
 
 
+def _clean(value):
+    """The JSON-ready copy of ``value``: every non-finite float becomes null (JSON has no inf)."""
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return _finite(float(value)) if isinstance(value, (float, np.floating)) else value
+
+
 def _min_time(args, orbit) -> tuple[dict, int]:
     sail = Sail(args.a0_mm_s2, args.alpha_max_deg, kappa=args.kappa)
     try:
@@ -140,7 +151,7 @@ def run(args) -> int:
         _plot(args.plot, result, direct)
         out["figure"] = str(args.plot)
     if args.json:
-        print(json.dumps(out, default=_finite))
+        print(json.dumps(_clean(out), allow_nan=False))
     else:
         _print_text(out, result, direct)
     return status
@@ -165,9 +176,10 @@ def _print_text(out: dict, result, direct) -> None:
         print(f"  {result.reason}")
     else:
         kind = "minimum (attained)" if result.attained else "infimum (approached, never attained)"
-        print(f"  case {result.case}: beta_min = {result.beta_min:.6f} ({result.a0_min_mm_s2:.4f} mm/s^2), {kind}")
+        print(f"  case {result.case}: beta_min = {result.beta_min:.6g} ({result.a0_min_mm_s2:.6g} mm/s^2), {kind}")
         if result.jettison_au is not None:
-            print(f"  jettison at r = {result.jettison_au:.6g} AU; beta* = {result.tangency.beta_star:.6f}, r_t = {result.tangency.r_t_au or math.inf:.6g} AU")
+            r_t = "none (the supremum is reached as r -> infinity)" if result.tangency.r_t_au is None else f"{result.tangency.r_t_au:.6g} AU"
+            print(f"  jettison at r = {result.jettison_au:.6g} AU; beta* = {result.tangency.beta_star:.6g}, r_t = {r_t}")
         if result.flight_days is not None:
             print(f"  flight time {result.flight_days:.2f} days (thrust {result.powered_days:.2f}, coast {result.coast_days or 0.0:.2f})")
     if "direct" in out:

@@ -109,6 +109,7 @@ def solve(
     max_interval_days = getattr(mission, "max_interval_days", None)
     if max_interval_days is not None:
         auto = max(auto, int(np.ceil(guess.tf * TU_DAYS / max_interval_days)) + 1)
+    auto = max(auto, getattr(mission, "min_nodes", DEFAULT_NODES))
     if auto > MAX_AUTO_NODES:
         return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
     solution = _solve_once(mission, sail, auto, method, guess, ipopt_options, verbose)

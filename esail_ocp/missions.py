@@ -17,7 +17,7 @@ import numpy as np
 from . import _validate
 from .constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
 from .dynamics import circular_state, polar_dynamics
-from .radial import ParkingOrbit, parse_ratio, ratio_label, tangency
+from .radial import V_INF_MAX_KM_S, ParkingOrbit, parse_ratio, ratio_label, tangency
 from .thrust import Sail
 
 #: The paper's target radii, Mengali et al. 2008, section "Numerical Simulations".
@@ -252,6 +252,10 @@ class _ParkingOrbitMission:
     #: takes 1931 days, and on 101 nodes (19 days apart) the direct tf is 1.7e-4 too long, with a
     #: spurious coast at the start; on 201 nodes it is within 1e-7 of the quadrature.
     max_interval_days: ClassVar[float] = 10.0
+    #: Fewest mesh points the automatic mesh uses for these missions. From an eccentric orbit the
+    #: optimum may coast first (escape from e0 = 0.3, theta0 = 270 deg, radial thrust at 2 mm/s^2):
+    #: the switch costs collocation first-order accuracy, 1.1e-4 relative on 101 nodes, 2.3e-5 on 201.
+    min_nodes: ClassVar[int] = 201
 
     def initial_state(self) -> np.ndarray:
         """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""
@@ -292,7 +296,7 @@ class _ParkingOrbitMission:
         alpha = self._steering_sign() * sail.alpha_max
         u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
         psi = lambda x: float(self.terminal_constraints(x)[0])  # noqa: E731
-        two_phase = sail.alpha_max == 0.0 and self._steering_sign() < 0
+        two_phase = sail.alpha_max == 0.0 and self._steering_sign() < 0 and self._psi_is_radius
         if two_phase:
             h = x0[0] * x0[3]
             R = self._target_radius()
@@ -370,11 +374,11 @@ class EscapeMission(_ParkingOrbitMission):
     _psi_is_radius: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "v_inf_km_s", _validate.in_range("v_inf_km_s", self.v_inf_km_s, 0.0, math.inf))
+        object.__setattr__(self, "v_inf_km_s", _validate.in_range("v_inf_km_s", self.v_inf_km_s, 0.0, V_INF_MAX_KM_S))
 
     @property
     def name(self) -> str:
-        return f"escape from {self.orbit.a_au:g} AU (V_inf = {self.v_inf_km_s:g} km/s)"
+        return f"escape from {_orbit_label(self.orbit)} (V_inf = {self.v_inf_km_s:g} km/s)"
 
     def terminal_constraints(self, xf) -> list:
         """[E(xf) - V_inf^2 / 2] with E the specific orbital energy (canonical)."""
@@ -438,7 +442,8 @@ class ResonanceMission(_ParkingOrbitMission):
     Parameters
     ----------
     ratio : float or str
-        T / T_0 > 1, as a number or ``"p:q"``.
+        T / T_0, as a number or ``"p:q"``, positive and not 1. Below 1 the sail must lower its
+        energy by retrograde thrust, which needs alpha_max > 0.
     orbit : ParkingOrbit
     """
 
@@ -448,9 +453,21 @@ class ResonanceMission(_ParkingOrbitMission):
 
     def __post_init__(self) -> None:
         q = parse_ratio(self.ratio)
-        if q <= 1.0:
-            raise Unreachable(f"ratio = {self.ratio!r} is unreachable: must be > 1 (outward thrust only lengthens the period)")
+        if abs(q - 1.0) <= 1e-9:
+            raise ValueError(f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)")
         object.__setattr__(self, "ratio", q)
+
+    def _steering_sign(self) -> float:
+        # a shorter period needs a lower energy: retrograde thrust (a radial-only sail cannot)
+        return 1.0 if self.ratio > 1.0 else -1.0
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        if self.ratio < 1.0 and sail.alpha_max == 0.0:
+            raise Unreachable(
+                f"unreachable: ratio = {self.ratio:g} < 1 needs a lower orbital energy, and outward radial thrust "
+                "(alpha_max = 0) only raises it (Mengali et al. 2012, section 5)"
+            )
+        return super().initial_guess(sail, n)
 
     @property
     def a_k_au(self) -> float:
@@ -458,7 +475,7 @@ class ResonanceMission(_ParkingOrbitMission):
 
     @property
     def name(self) -> str:
-        return f"resonance {ratio_label(self.ratio)} with the {self.orbit.a_au:g} AU orbit"
+        return f"resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
 
     def terminal_constraints(self, xf) -> list:
         """[E(xf) + 1 / (2 a_k)]."""
@@ -466,6 +483,12 @@ class ResonanceMission(_ParkingOrbitMission):
 
     def to_dict(self) -> dict:
         return {"mission": "resonance", **self.orbit.to_dict(), "ratio": self.ratio}
+
+
+def _orbit_label(orbit: ParkingOrbit) -> str:
+    if orbit.is_circular:
+        return f"{orbit.a_au:g} AU"
+    return f"a = {orbit.a_au:g} AU, e0 = {orbit.e0:g}, theta0 = {orbit.theta0_deg:g} deg"
 
 
 def _fly(x0, u, sail: Sail, event, t_max):

@@ -60,6 +60,12 @@ X_MAX = 15.0
 GRID_POINTS = 30001
 #: Largest thrust-law exponent accepted by the analysis.
 KAPPA_MAX = 3.0
+#: Largest period ratio accepted (the target's aphelion stays within exp(X_MAX) r0).
+RATIO_MAX = 1e6
+#: Largest hyperbolic excess speed accepted, km/s.
+V_INF_MAX_KM_S = 1000.0
+#: Parking-orbit semimajor axes accepted, AU.
+A_AU_RANGE = (1e-3, 1e3)
 
 
 def _kappa(kappa) -> float:
@@ -121,7 +127,7 @@ class ParkingOrbit:
     theta0_deg: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "a_au", _validate.positive("a_au", self.a_au))
+        object.__setattr__(self, "a_au", _validate.in_range("a_au", self.a_au, *A_AU_RANGE, low_open=True))
         object.__setattr__(self, "e0", _validate.in_range("e0", self.e0, 0.0, 1.0, high_open=True))
         theta = _validate.in_range("theta0_deg", self.theta0_deg, -math.inf, math.inf)
         object.__setattr__(self, "theta0_deg", 0.0 if self.e0 == 0.0 else theta % 360.0)
@@ -245,30 +251,59 @@ class Tangency:
         return float(canonical_to_mm_s2(self.beta_star))
 
 
+def _ratio(x, orbit: ParkingOrbit, kappa: float):
+    """h(x) = (E~_w(x) - E~0) / g(x): the slope of the energy line from P0 through the well at x."""
+    return -_gap0(x, orbit) / work(x, kappa)
+
+
+def _max_ratio(orbit: ParkingOrbit, kappa: float, x_hi: float = X_MAX) -> tuple[float, float | None]:
+    """Supremum of h over (0, x_hi) and where it is reached.
+
+    Candidates: the grid maximum polished by Brent's method on dh/dx = 0 (the tangency condition,
+    Eq. (17)); the limit x -> 0+ when the switch-on is at an apsis (v_r0 = 0: h -> 1 - c, the
+    tangency is at P0 itself); and, for the whole half-line with kappa > 1, the limit
+    r -> infinity, -E~0 (kappa - 1), where the finite total work of the law decides (returned
+    with x = None). With x_hi < X_MAX the value at x_hi itself is a candidate too (h rising all
+    the way), returned with x = x_hi.
+    """
+    xs = np.linspace(x_hi / GRID_POINTS, x_hi, GRID_POINTS)
+    ratio = _ratio(xs, orbit, kappa)
+    i = int(np.argmax(ratio))
+    best, x_best = float(ratio[i]), float(xs[i])
+    if 0 < i < GRID_POINTS - 1:
+
+        def condition(x):
+            # numerator of dh/dx
+            dw = -orbit.c * math.exp(-2.0 * x) + math.exp(-x)
+            return dw * float(work(x, kappa)) + float(_gap0(x, orbit)) * math.exp((1.0 - kappa) * x)
+
+        lo, hi = xs[i - 1], xs[i + 1]
+        if condition(lo) * condition(hi) < 0:
+            x_best = brentq(condition, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+            best = float(_ratio(x_best, orbit, kappa))
+    if abs(float(_gap0(0.0, orbit))) < 1e-15:  # v_r0 = 0 (sin(theta0) = 0 up to round-off)
+        at_zero = 1.0 - orbit.c  # lim h(x), x -> 0+, when E~0 = E~_w(0)
+        if at_zero >= best:
+            best, x_best = at_zero, 0.0
+    if x_hi >= X_MAX and (i == GRID_POINTS - 1 or kappa > 1.0):
+        at_infinity = -orbit.energy0 * (kappa - 1.0) if kappa > 1.0 else best
+        if at_infinity >= best or i == GRID_POINTS - 1:
+            return max(at_infinity, best), None
+    return best, x_best
+
+
 def tangency(orbit: ParkingOrbit, kappa: float = KAPPA_DEFAULT) -> Tangency:
     """beta*, x_t and E~_t for a parking orbit and switch-on angle (Eqs. (17)-(21), Fig. 7).
 
-    beta* is the supremum over x > 0 of (E~_w - E~0) / g; the global maximum is bracketed on a grid
-    and polished by solving d/dx [(E~_w - E~0) / g] = 0 (the tangency condition of Eq. (17)) with
-    Brent's method.
+    beta* is the supremum over x > 0 of (E~_w - E~0) / g (see :func:`_max_ratio`). x_t is None when
+    the supremum is reached only as r -> infinity (kappa > 1, e.g. kappa >= 2 from a circle), and
+    0 when the tangency is at P0 itself (switch-on at the aphelion of an eccentric orbit, where the
+    thrust must at once balance the inward pull: beta* r0^(2 - kappa) = e0).
     """
     kappa = _kappa(kappa)
-    xs = np.linspace(X_MAX / GRID_POINTS, X_MAX, GRID_POINTS)
-    ratio = -_gap0(xs, orbit) / work(xs, kappa)
-    i = int(np.argmax(ratio))
-    # For kappa > 1, g -> 1 / (kappa - 1): the ratio tends to -E~0 (kappa - 1) as r -> infinity.
-    at_infinity = -orbit.energy0 * (kappa - 1.0) if kappa > 1.0 else -math.inf
-    if i == GRID_POINTS - 1 or at_infinity >= ratio[i]:
-        return Tangency(beta_from_slope(max(at_infinity, float(ratio[i])), orbit, kappa), None, None, orbit.r0_au)
-
-    def condition(x):
-        # derivative of (E~_w - E~0) / g, numerator only
-        dw = -orbit.c * math.exp(-2.0 * x) + math.exp(-x)
-        return dw * float(work(x, kappa)) + float(_gap0(x, orbit)) * math.exp((1.0 - kappa) * x)
-
-    lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, GRID_POINTS - 1)]
-    x_t = brentq(condition, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps) if condition(lo) * condition(hi) < 0 else xs[i]
-    b_star = float(-_gap0(x_t, orbit) / work(x_t, kappa))
+    b_star, x_t = _max_ratio(orbit, kappa)
+    if x_t is None:
+        return Tangency(beta_from_slope(b_star, orbit, kappa), None, None, orbit.r0_au)
     return Tangency(beta_from_slope(b_star, orbit, kappa), float(x_t), float(well_energy(x_t, orbit)), orbit.r0_au)
 
 
@@ -296,6 +331,8 @@ def aphelion(beta: float, orbit: ParkingOrbit, kappa: float = KAPPA_DEFAULT) -> 
     tan = tangency(orbit, kappa)
     if beta >= tan.beta_star:
         return None
+    if tan.x_t == 0.0:
+        return orbit.r0_au  # switched on at the aphelion and too weak to hold it: falls inwards at once
     b = slope(beta, orbit, kappa)
     top = tan.x_t if tan.x_t is not None else X_MAX
     xs = np.linspace(top / GRID_POINTS, top, GRID_POINTS)
@@ -319,7 +356,7 @@ def escape_distance(beta: float, orbit: ParkingOrbit, kappa: float = KAPPA_DEFAU
     """
     beta = _validate.positive("beta", beta)
     kappa = _kappa(kappa)
-    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, math.inf)
+    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, V_INF_MAX_KM_S)
     if beta <= tangency(orbit, kappa).beta_star:
         return None
     x = _x_for_work((_target_energy_vinf(v_inf, orbit) - orbit.energy0) / slope(beta, orbit, kappa), kappa)
@@ -587,7 +624,7 @@ def escape(orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, v_in
     """
     orbit = orbit or ParkingOrbit()
     kappa = _kappa(kappa)
-    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, math.inf)
+    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, V_INF_MAX_KM_S)
     target = {"v_inf_km_s": v_inf}
     tan = tangency(orbit, kappa)
     e_target = _target_energy_vinf(v_inf, orbit)
@@ -616,38 +653,42 @@ def escape(orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, v_in
     )
 
 
-def _to_keplerian(mission, target, kappa, orbit, tan, e_target, x_target, inward) -> RadialResult:
-    """Reach the coast orbit of energy e_target (parking angular momentum) and then x_target."""
+def _to_keplerian(mission, target, kappa, orbit, tan, gap, root, x_target, inward) -> RadialResult:
+    """Reach the coast orbit (parking angular momentum) whose energy is E~0 + gap, then x_target.
+
+    ``root`` = sqrt(1 + 2 c E~_target), passed in by the caller in a form that keeps its digits for
+    targets close to the parking orbit. The cheapest energy line ends on the well at the target's
+    aphelion x_a if no slope through the well at a smaller x is steeper (case a, attained);
+    otherwise the steepest such slope M (the tangency, beta* in the paper) is an infimum, and the
+    line of slope M reaches the target energy at the jettison point (Eqs. (33), (40)).
+    """
+    e_target = orbit.energy0 + gap
     # apsides of the target orbit: E~_w(x) = e_target is a quadratic in y = exp(-x) (Eq. (15))
-    if e_target >= 0.0:
-        x_a, apsides = None, None
-    else:
-        root = math.sqrt(1.0 + 2.0 * orbit.c * e_target)
-        x_a = -math.log((1.0 - root) / orbit.c)
-        apsides = (orbit.r0_au * orbit.c / (1.0 + root), orbit.r0_au * orbit.c / (1.0 - root))
-    gap = e_target - orbit.energy0
-    if tan.x_t is not None and x_a is not None and x_a <= tan.x_t:
-        b = gap / float(work(x_a, kappa))  # Eqs. (28), (32), (39)
-        beta = beta_from_slope(b, orbit, kappa)
-        case = ("c (r_a <= r_t)" if inward else "a")
-        powered = _leg_time(0.0, x_a, b, orbit, kappa) * TU_DAYS
-        r_j = orbit.r0_au * math.exp(x_a)
-        coast = 0.0
-        if x_target is not None and x_target < x_a:
-            coast = _leg_time(x_target, x_a, 0.0, orbit, 1.0, e_target - orbit.energy0) * TU_DAYS
+    x_a = -math.log((1.0 - root) / orbit.c)
+    apsides = (orbit.r0_au * orbit.c / (1.0 + root), orbit.r0_au * orbit.c / (1.0 - root))
+    h_a = gap / float(work(x_a, kappa))
+    M, x_m = _max_ratio(orbit, kappa, x_a)
+    if x_m == x_a or h_a >= M * (1.0 - 1e-12):
+        beta = beta_from_slope(h_a, orbit, kappa)  # Eqs. (28), (32), (39)
+        case = "c (r_a <= r_t)" if inward else "a"
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", IntegrationWarning)  # targets within ~1e-6 of r0
+            powered = _leg_time(0.0, x_a, h_a, orbit, kappa) * TU_DAYS
+            coast = 0.0
+            if x_target is not None and x_target < x_a:
+                coast = _leg_time(x_target, x_a, 0.0, orbit, 1.0, gap) * TU_DAYS
         return RadialResult(
             mission, target, kappa, orbit, True, "minimum attained: the energy line ends on the well at the target aphelion",
-            case, beta, True, r_j, e_target, apsides, tan, powered, coast,
+            case, beta, True, apsides[1], e_target, apsides, tan, powered, coast,
         )
-    b_star = slope(tan.beta_star, orbit, kappa)
-    x_j = _x_for_work(gap / b_star, kappa)
-    case = ("c (r_a > r_t)" if inward else "b")
+    x_j = _x_for_work(gap / M, kappa)
+    case = "c (r_a > r_t)" if inward else "b"
     if x_j is None:
-        return _unreachable(mission, target, kappa, orbit, tan, "the finite total thrust work of the kappa > 1 law cannot supply the target energy at beta*")
+        return _unreachable(mission, target, kappa, orbit, tan, "the finite total thrust work of the kappa > 1 law cannot supply the target energy")
     return RadialResult(
         mission, target, kappa, orbit, True,
-        "infimum: the target lies beyond r_t, so the energy line must clear the well; every beta above beta* works, beta* itself never does",
-        case, tan.beta_star, False, orbit.r0_au * math.exp(x_j), e_target, apsides, tan,
+        "infimum: the target lies beyond the tangency r_t, so the energy line must clear the well there; every larger beta works, this one never does",
+        case, beta_from_slope(M, orbit, kappa), False, orbit.r0_au * math.exp(x_j), e_target, apsides, tan,
     )
 
 
@@ -666,16 +707,20 @@ def distance(distance_au: float, orbit: ParkingOrbit | None = None, kappa: float
     target = {"distance_au": R}
     tan = tangency(orbit, kappa)
     r0 = orbit.r0_au
-    if abs(R - r0) <= 1e-12 * r0:
-        raise ValueError(f"distance_au = {distance_au!r} is out of range: must differ from the parking radius {r0:g} AU")
+    if abs(R - r0) <= 1e-9 * r0 or R > r0 * math.exp(X_MAX):
+        raise ValueError(
+            f"distance_au = {distance_au!r} is out of range: must differ from the parking radius {r0:g} AU by more "
+            f"than 1e-9 of it, and be at most {r0 * math.exp(X_MAX):.3g} AU"
+        )
     if R <= 0.5 * r0:
         return _unreachable(
             "distance", target, kappa, orbit, tan,
             f"unreachable: outward radial thrust keeps the angular momentum, so no coast orbit has its perihelion at or below r0/2 = {0.5 * r0:g} AU (Eq. (30))",
         )
     X = math.log(R / r0)
-    e_target = float(well_energy(X, orbit))  # Eq. (27)
-    return _to_keplerian("distance", target, kappa, orbit, tan, e_target, X, inward=X < 0)
+    gap = -float(_gap0(X, orbit))  # E~_R - E~0, Eq. (27) minus -1/2, kept to full precision
+    root = abs(math.expm1(-X))  # sqrt(1 + 2 E~_R) = |1 - exp(-X)| on a circle (c = 1)
+    return _to_keplerian("distance", target, kappa, orbit, tan, gap, root, X, inward=X < 0)
 
 
 def resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT) -> RadialResult:
@@ -692,14 +737,17 @@ def resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEF
     q = parse_ratio(ratio)
     target = {"ratio": q, "ratio_label": ratio_label(q)}
     tan = tangency(orbit, kappa)
-    if q <= 1.0 + 1e-12:
+    if q <= 1.0 + 1e-9:
         return _unreachable(
             "resonance", target, kappa, orbit, tan,
             f"unreachable: ratio = {q:g} <= 1; outward radial thrust only raises the energy, so the period can only grow (ratio 1 is the parking orbit)",
         )
-    a_k = q ** (2.0 / 3.0) * orbit.r0_au
-    e_target = -orbit.r0_au / (2.0 * a_k)  # Eq. (34)
-    return _to_keplerian("resonance", target, kappa, orbit, tan, e_target, None, inward=False)
+    if q > RATIO_MAX:
+        raise ValueError(f"ratio = {ratio!r} is out of range: must be at most {RATIO_MAX:g}")
+    # E~_k = -r0 / (2 a_k) with a_k = ratio^(2/3) r0 (Eqs. (34), (37)); the gap to E~0 = -1/2 and
+    # sqrt(1 + 2 E~_k) = e_k (Eq. (38)) written to keep their digits for ratios near 1
+    one_minus = -math.expm1(-(2.0 / 3.0) * math.log(q))  # 1 - r0 / a_k
+    return _to_keplerian("resonance", target, kappa, orbit, tan, 0.5 * one_minus, math.sqrt(one_minus), None, inward=False)
 
 
 def motion(beta: float, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT) -> dict:

@@ -38,7 +38,7 @@ from .constants import AU_M, TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm
 from .direct import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
 from .direct import run_ipopt
 from .dynamics import polar_dynamics
-from .radial import ParkingOrbit, parse_ratio
+from .radial import KAPPA_MAX, V_INF_MAX_KM_S, ParkingOrbit, parse_ratio
 from .thrust import KAPPA_DEFAULT, power_law_acceleration
 from .transcriptions import get_transcription
 
@@ -362,7 +362,7 @@ def _resimulation_deviation(x0, beta, kappa, T1, T2, t, x, phase, is_node) -> tu
 
 def _common(orbit, kappa, nodes, max_powered_days):
     orbit = orbit or ParkingOrbit()
-    kappa = _validate.positive("kappa", kappa)
+    kappa = _validate.in_range("kappa", kappa, 0.0, KAPPA_MAX, low_open=True)
     nodes = _validate.integer_at_least("nodes", nodes, 11)
     max_days = _validate.positive("max_powered_days", max_powered_days)
     return orbit, kappa, nodes, max_days
@@ -387,8 +387,8 @@ def solve_resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAP
                     ipopt_options=None) -> RadialDirectSolution:
     """Minimum beta to reach the Keplerian orbit of period ratio ``ratio`` (Eq. (37) energy).
 
-    The powered phase ends on the energy -1 / (2 a_k), a_k = ratio^(2/3) a; one target period of
-    coast follows.
+    The coast ends at the target orbit's aphelion (Eq. (36)): with the parking orbit's angular
+    momentum kept, that is the orbit of energy -1 / (2 a_k), a_k = ratio^(2/3) a.
     """
     orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)
     q = parse_ratio(ratio)
@@ -411,6 +411,6 @@ def solve_escape(orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT
     answer lies above it and approaches it as the bound grows.
     """
     orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)
-    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, math.inf)
+    v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, V_INF_MAX_KM_S)
     v = v_inf * 1e3 / VU_M_S
     return _solve("escape", {"v_inf_km_s": v_inf}, orbit, kappa, None, 0.5 * v * v, max_days, nodes, ipopt_options)

@@ -87,6 +87,11 @@ def test_unreachable_is_an_answer_not_a_number(capsys, argv):
         (["escape", "--a-au", "0"], "a_au"),
         (["escape", "--theta0-deg", "nan"], "theta0_deg"),
         (["distance", "--distance-au", "2", "--a0-mm-s2", "-1"], "a0_mm_s2"),
+        (["distance", "--distance-au", "1e17"], "distance_au"),
+        (["distance", "--distance-au", "1.000000000001"], "distance_au"),
+        (["resonance", "--ratio", "1e25"], "ratio"),
+        (["escape", "--v-inf-km-s", "1e200", "--json"], "v_inf_km_s"),
+        (["escape", "--a-au", "1e-300"], "a_au"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(capsys, argv, name):

@@ -268,6 +268,44 @@ def test_kappa_7_6_tangency_is_a_tangency():
     assert np.all(F(xs[np.abs(xs - tan.x_t) > 1e-3]) > 0)
 
 
+def test_kappa_2_has_no_tangency_and_case_a_everywhere():
+    """kappa = 2 from a circle, derived by hand from Eqs. (14)-(15) with g(x) = 1 - exp(-x):
+    (E~_w - E~0) / g = (1 - exp(-x)) / 2 rises for ever, so beta* = 1/2 is reached only as
+    r -> infinity, and every distance is case a with beta_min = (1 - r0 / R) / 2."""
+    tan = radial.tangency(CIRCLE, 2.0)
+    assert tan.x_t is None and tan.beta_star == pytest.approx(0.5, rel=1e-12)
+    for R in (1.524, 5.2, 30.0):
+        r = radial.distance(R, kappa=2.0)
+        assert r.case == "a" and r.attained
+        assert r.beta_min == pytest.approx((1.0 - 1.0 / R) / 2.0, rel=1e-10)
+
+
+def test_tangency_at_the_switch_on_point():
+    """Switch-on at the aphelion (theta0 = 180 deg) of an e0 = 0.9 orbit, kappa = 1: F(0) = 0 and
+    F'(0) = b - e0 (Eqs. (14)-(15)), so the thrust must at once hold the spacecraft up:
+    beta* = e0 / r0 = 0.9 / 1.9, tangency at P0 itself. Checked by integration: 1.001 beta*
+    escapes, 0.999 beta* falls inwards and never gets beyond r0."""
+    orbit = ParkingOrbit(1.0, 0.9, 180.0)
+    tan = radial.tangency(orbit, 1.0)
+    assert tan.beta_star == pytest.approx(0.9 / 1.9, rel=1e-12) and tan.x_t == 0.0
+    up = radial.propagate(1.001 * tan.beta_star, orbit, 1.0, t_days=6000.0)
+    energy = 0.5 * (up.x[2] ** 2 + up.x[3] ** 2) - 1.0 / up.x[0]
+    assert energy[-1] > 0.0
+    down = radial.propagate(0.999 * tan.beta_star, orbit, 1.0, t_days=6000.0)
+    assert down.x[0].max() <= orbit.r0_au * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("R", [1 - 1e-7, 1 + 1e-8, 1 - 1e-8, 1 + 2e-9])
+def test_targets_next_to_the_parking_orbit_keep_their_digits(R):
+    """Eq. (28) (and Eq. (32) inside r0), written with expm1 so it is exact for small R~:
+    beta_min = (1 - exp(-R~))^2 / (2 R~_a) -> |R~| / 2."""
+    X = math.log(R)
+    x_a = X if X > 0 else math.log(R / (2 * R - 1))  # Eq. (31)
+    expected = math.expm1(-X) ** 2 / (2 * x_a)
+    assert radial.distance(R, kappa=1.0).beta_min == pytest.approx(expected, rel=1e-7)
+    assert radial.resonance(1.0 + 1e-7, kappa=1.0).beta_min > 0
+
+
 # -- bad input ----------------------------------------------------------------------------------
 @pytest.mark.parametrize(
     "call, name",
@@ -287,6 +325,12 @@ def test_kappa_7_6_tangency_is_a_tangency():
         (lambda: radial.escape(kappa=float("nan")), "kappa"),
         (lambda: radial.escape(v_inf_km_s=-1.0), "v_inf_km_s"),
         (lambda: radial.aphelion(float("nan"), CIRCLE), "beta"),
+        (lambda: radial.distance(1e17), "distance_au"),
+        (lambda: radial.distance(1.0 + 1e-12), "distance_au"),
+        (lambda: radial.resonance(1e25), "ratio"),
+        (lambda: radial.escape(v_inf_km_s=1e200), "v_inf_km_s"),
+        (lambda: ParkingOrbit(a_au=1e-300), "a_au"),
+        (lambda: radial.escape(kappa=3.5), "kappa"),
     ],
 )
 def test_bad_input_raises(call, name):

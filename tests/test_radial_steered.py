@@ -82,7 +82,7 @@ def test_mission_input_is_checked():
         DistanceMission(1.0)  # the switch-on distance itself
     with pytest.raises(ValueError, match="v_inf_km_s"):
         EscapeMission(v_inf_km_s=float("nan"))
-    with pytest.raises(Unreachable, match="ratio"):
+    with pytest.raises(ValueError, match="ratio"):
         ResonanceMission(1.0)
     with pytest.raises(ValueError, match="e0"):
         EscapeMission(ParkingOrbit(e0=1.2))
@@ -98,3 +98,29 @@ def test_slow_radial_escape_near_beta_star_is_resolved():
     assert direct.success and direct.nodes >= 190
     assert direct.tf_days == pytest.approx(t_quad, rel=1e-6)
     assert direct.coast_arcs_days == ()
+
+
+def test_shorter_period_needs_steering():
+    """A 2:3 resonance (shorter period) needs retrograde thrust: a steered sail reaches it, direct and
+    indirect agreeing; a radial-only sail cannot, and the solve says so."""
+    mission = ResonanceMission("2:3")
+    sail = Sail(a0_mm_s2=1.5, alpha_max_deg=20.0)
+    direct = solve(mission, sail)
+    indirect = solve_indirect(mission, sail, direct)
+    assert direct.success and indirect.success
+    assert abs(compare(direct, indirect).relative_difference_tf) <= 1e-4
+    radial_only = solve(mission, Sail(a0_mm_s2=1.5, alpha_max_deg=0.0))
+    assert radial_only.status == "unreachable" and "raises" in radial_only.hint
+
+
+@pytest.mark.parametrize("alpha_max_deg", [0.0, 20.0])
+def test_elliptic_start_with_a_coast(alpha_max_deg):
+    """Escape from e0 = 0.3, switched on at theta0 = 270 deg (falling inwards): the optimum coasts
+    first, then thrusts. The switch makes collocation first order; the automatic mesh (>= 201
+    nodes for these missions) keeps direct and indirect within 1e-4."""
+    mission = EscapeMission(ParkingOrbit(1.0, 0.3, 270.0))
+    sail = Sail(a0_mm_s2=2.0, alpha_max_deg=alpha_max_deg)
+    direct = solve(mission, sail)
+    indirect = solve_indirect(mission, sail, direct)
+    assert direct.success and indirect.success, indirect.message
+    assert abs(compare(direct, indirect).relative_difference_tf) <= 1e-4
