@@ -159,6 +159,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
     """One Opti build and IPOPT solve on a mesh of ``nodes`` points."""
     transcription_cls = get_transcription(method)
     options = dict(IPOPT_DEFAULTS)
+    options.update(getattr(mission, "ipopt_options", {}))  # a mission's own settings, below the user's
     if verbose:
         options["print_level"] = 5
     options.update(ipopt_options or {})

@@ -256,6 +256,11 @@ class _ParkingOrbitMission:
     #: optimum may coast first (escape from e0 = 0.3, theta0 = 270 deg, radial thrust at 2 mm/s^2):
     #: the switch costs collocation first-order accuracy, 1.1e-4 relative on 101 nodes, 2.3e-5 on 201.
     min_nodes: ClassVar[int] = 201
+    #: IPOPT settings for these missions, over the direct solver's defaults. With psi = r - R the
+    #: costate of the velocity vanishes at arrival, so the last controls hardly matter and IPOPT's
+    #: monotone barrier update wanders: distance 5.2 AU at 1.5 mm/s^2, 20 deg on 201 nodes took 111
+    #: iterations and 153 s; the adaptive update takes 13 iterations and 0.6 s.
+    ipopt_options: ClassVar[dict] = {"mu_strategy": "adaptive"}
 
     def initial_state(self) -> np.ndarray:
         """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""
