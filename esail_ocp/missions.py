@@ -18,6 +18,9 @@ from . import _validate
 from .constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
 from .dynamics import circular_state, polar_dynamics
 from .radial import V_INF_MAX_KM_S, ParkingOrbit, parse_ratio, ratio_label, tangency
+from .radial import distance as radial_distance
+from .radial import escape as radial_escape
+from .radial import resonance as radial_resonance
 from .thrust import Sail
 
 #: The paper's target radii, Mengali et al. 2008, section "Numerical Simulations".
@@ -342,13 +345,25 @@ class _ParkingOrbitMission:
             f"unreachable: full thrust at alpha = {self._steering_sign() * sail.alpha_max_deg:g} deg "
             f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
         )
-        if sail.alpha_max == 0.0:
-            tan = tangency(self.orbit, sail.kappa)
-            text += (
-                f"; with radial thrust the energy line of a0 = {sail.a0_mm_s2:g} mm/s^2 meets the potential well first "
-                f"(beta* = {tan.beta_star:.6g}, {tan.a0_star_mm_s2:.6g} mm/s^2; Mengali et al. 2012, section 3)"
-            )
+        if sail.alpha_max == 0.0 and sail.law is None:
+            try:
+                need = self._radial_analysis(sail.kappa)
+            except ValueError:  # outside the closed form's range (e.g. kappa > 3, elliptic distance)
+                need = None
+            if need is not None and need.reachable:
+                text += (
+                    f"; with radial thrust the energy line of a0 = {sail.a0_mm_s2:g} mm/s^2 (beta = {sail.a0:.6g}) meets "
+                    f"the potential well first: this target needs beta {'>=' if need.attained else '>'} {need.beta_min:.6g} ({need.a0_min_mm_s2:.6g} "
+                    f"mm/s^2, beta* = {need.tangency.beta_star:.6g}; Mengali et al. 2012, case {need.case})"
+                )
+            else:
+                tan = tangency(self.orbit, sail.kappa)
+                text += f" with radial thrust (beta* = {tan.beta_star:.6g}, {tan.a0_star_mm_s2:.6g} mm/s^2; Mengali et al. 2012, section 3)"
         return text
+
+    def _radial_analysis(self, kappa: float):
+        """The closed-form minimum of this target with radial thrust (esail_ocp.radial)."""
+        return radial_escape(self.orbit, kappa)
 
     def terminal_miss(self, xf) -> tuple[float, float]:
         """(radius error [km], velocity error [m/s]) of ``xf`` against the target condition.
@@ -384,6 +399,9 @@ class EscapeMission(_ParkingOrbitMission):
     @property
     def name(self) -> str:
         return f"escape from {_orbit_label(self.orbit)} (V_inf = {self.v_inf_km_s:g} km/s)"
+
+    def _radial_analysis(self, kappa: float):
+        return radial_escape(self.orbit, kappa, self.v_inf_km_s)
 
     def terminal_constraints(self, xf) -> list:
         """[E(xf) - V_inf^2 / 2] with E the specific orbital energy (canonical)."""
@@ -428,6 +446,9 @@ class DistanceMission(_ParkingOrbitMission):
 
     def _steering_sign(self) -> float:
         return 1.0 if self.distance_au > self.orbit.r0_au else -1.0
+
+    def _radial_analysis(self, kappa: float):
+        return radial_distance(self.distance_au, self.orbit, kappa)
 
     def terminal_constraints(self, xf) -> list:
         """[r(tf) - R]."""
@@ -481,6 +502,9 @@ class ResonanceMission(_ParkingOrbitMission):
     @property
     def name(self) -> str:
         return f"resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
+
+    def _radial_analysis(self, kappa: float):
+        return radial_resonance(self.ratio, self.orbit, kappa)
 
     def terminal_constraints(self, xf) -> list:
         """[E(xf) + 1 / (2 a_k)]."""

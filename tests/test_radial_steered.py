@@ -124,3 +124,15 @@ def test_elliptic_start_with_a_coast(alpha_max_deg):
     indirect = solve_indirect(mission, sail, direct)
     assert direct.success and indirect.success, indirect.message
     assert abs(compare(direct, indirect).relative_difference_tf) <= 1e-4
+
+
+def test_radial_thrust_below_the_targets_need_names_it():
+    """The issue's 'a0 below what the target needs': 0.5 mm/s^2 radial cannot reach 1.524 AU, which
+    needs beta >= 0.145275 with kappa = 7/6 (the closed form of test_radial.py's method; with
+    kappa = 1 it is the paper's 0.140291). The answer says unreachable and names the need."""
+    result = solve(DistanceMission(1.524), Sail(a0_mm_s2=0.5, alpha_max_deg=0.0))
+    assert result.status == "unreachable" and result.tf_days is None
+    need = radial.distance(1.524, kappa=7.0 / 6.0).beta_min
+    assert f"beta >= {need:.6g}" in result.hint
+    paper = solve(DistanceMission(1.524), Sail(a0_mm_s2=0.5, alpha_max_deg=0.0, kappa=1.0))
+    assert paper.status == "unreachable" and "beta >= 0.140292" in paper.hint  # Eq. (28): 0.1402916
