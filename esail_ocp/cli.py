@@ -18,7 +18,6 @@ from .indirect import DEFAULT_MAX_ITER, solve_indirect
 from .io import check_output_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
 from .thrust import KAPPA_DEFAULT, Sail
-from .verify import resimulate
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -138,8 +137,7 @@ def _rendezvous(args) -> int:
     solution = solve(mission, sail, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()
     if solution.success:
-        check = resimulate(solution)
-        report["resimulation"] = check.to_dict()
+        check = solution.verification  # the control history flown by DOP853, attached by solve
         if args.csv:
             write_csv(solution.to_dataframe(), args.csv)
         if args.plot:
@@ -205,7 +203,7 @@ def _demo(args) -> int:
             print(f"  Earth-{target.title()}: FAILED ({solution.message}): {solution.hint}")
             status = EXIT_SOLVE_FAILED
             continue
-        check = resimulate(solution)
+        check = solution.verification
         print(f"  Earth-{target.title():5s}: tf = {solution.tf_days:8.3f} days; coast arcs [days]: {_arcs(solution)}; "
               f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s; re-simulation misses the "
               f"target orbit by {check.terminal_radius_error_km:.1f} km, {check.terminal_velocity_error_m_s * 1e3:.1f} mm/s")

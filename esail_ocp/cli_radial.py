@@ -103,6 +103,7 @@ def _min_time(args, orbit) -> tuple[dict, int]:
     out = {"a0_mm_s2": sail.a0_mm_s2, "alpha_max_deg": sail.alpha_max_deg, "direct": {
         "status": direct.status, "message": direct.message, "hint": direct.hint, "tf_days": direct.tf_days,
         "coast_arcs_days": [list(a) for a in direct.coast_arcs_days], "nodes": direct.nodes, "iterations": direct.iterations,
+        "verification": None if direct.verification is None else direct.verification.to_dict(),
     }}
     if direct.status == "unreachable":
         out["status"] = "unreachable"

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping
 
 import casadi as ca
@@ -223,7 +223,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
             f"try more nodes (nodes={nodes} now), a larger ipopt max_iter, or a guess from a solved "
             "neighbouring problem (guess=solution)"
         )
-    return Solution(
+    solution = Solution(
         status="optimal" if converged else "failed",
         message=message,
         hint=hint,
@@ -242,6 +242,12 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
         defect_multipliers=transcription.defect_multipliers(value),
         coast_arcs_days=find_coast_arcs(t * TU_DAYS, throttle) if converged else (),
     )
+    if not converged:
+        return solution
+    # Every answer verifies itself: the control history flown by DOP853 (issue 6, item 1).
+    from .verify import resimulate
+
+    return replace(solution, verification=resimulate(solution))
 
 
 @dataclass(frozen=True)

@@ -165,6 +165,9 @@ class Solution(TrajectoryResult):
         Multipliers of the collocation defects (costate estimates, CasADi's sign convention).
     coast_arcs_days : tuple of (start, end)
         Coast arcs (throttle < 0.5), in days from departure.
+    verification : esail_ocp.verify.Resimulation or None
+        The control history re-integrated with DOP853 (:func:`esail_ocp.verify.resimulate`):
+        boundary-condition error and largest state deviation. Set on every optimal solve.
     """
 
     status: str
@@ -184,6 +187,7 @@ class Solution(TrajectoryResult):
     defect_multipliers: np.ndarray = field(repr=False)
     coast_arcs_days: tuple = ()
     hint: str = ""
+    verification: object = field(default=None, repr=False)
 
     def as_guess(self) -> Guess:
         """This trajectory as an initial guess for a neighbouring problem (continuation).
@@ -251,6 +255,7 @@ class Solution(TrajectoryResult):
             "alpha_max_deg": self.sail.alpha_max_deg,
             "kappa": self.sail.kappa,
             "thrust_law": "power law (1 AU / r)^kappa" if self.sail.law is None else repr(self.sail.law),
+            "verification": None if self.verification is None else self.verification.to_dict(),
         }
 
     def __post_init__(self) -> None:

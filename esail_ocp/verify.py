@@ -38,6 +38,12 @@ class Resimulation:
         includes the drift along the orbit, which the free final polar angle does not constrain).
     max_position_error_km : float
         Largest position difference along the trajectory.
+    final_state_error : float
+        Largest |psi_i| of the mission's terminal constraints at the integrated final state,
+        canonical units (AU, AU/TU, ...): the boundary-condition error of the flown control.
+    max_state_deviation : float
+        Largest distance, canonical, between the integrated and the collocated states over all
+        samples: max(|position difference| [AU], |velocity difference| [AU/TU]).
     """
 
     t: np.ndarray
@@ -48,10 +54,14 @@ class Resimulation:
     final_position_error_km: float
     final_velocity_error_m_s: float
     max_position_error_km: float
+    final_state_error: float
+    max_state_deviation: float
 
     def to_dict(self) -> dict:
         """The scalar figures, JSON-ready."""
         return {
+            "final_state_error": self.final_state_error,
+            "max_state_deviation": self.max_state_deviation,
             "terminal_radius_error_km": self.terminal_radius_error_km,
             "terminal_velocity_error_m_s": self.terminal_velocity_error_m_s,
             "final_position_error_km": self.final_position_error_km,
@@ -121,6 +131,8 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
     radius_error_km, velocity_error_m_s = solution.mission.terminal_miss(x_int[:, -1])
     pos = position_difference_km(solution.x, x_int)
     vel = velocity_difference_m_s(solution.x, x_int)
+    psi = np.asarray([float(v) for v in solution.mission.terminal_constraints(x_int[:, -1])])
+    deviation = max(float(pos.max()) * 1e3 / AU_M, float(vel.max()) / VU_M_S)
     return Resimulation(
         t=t,
         x_direct=solution.x,
@@ -130,4 +142,6 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
         final_position_error_km=float(pos[-1]),
         final_velocity_error_m_s=float(vel[-1]),
         max_position_error_km=float(pos.max()),
+        final_state_error=float(np.max(np.abs(psi))),
+        max_state_deviation=deviation,
     )

@@ -67,10 +67,13 @@ def test_human_readable_output(capsys):
 
 def test_json_reports_resimulation(capsys):
     assert main(["rendezvous", "--target", "mars", "--json"]) == 0
-    check = json.loads(capsys.readouterr().out)["resimulation"]
+    check = json.loads(capsys.readouterr().out)["verification"]
     # The paper's own boundary tolerances (Mengali et al. 2008, "Numerical Simulations").
     assert check["terminal_radius_error_km"] < 100.0
     assert check["terminal_velocity_error_m_s"] < 0.1
+    # canonical: 100 km = 6.7e-7 AU, 0.1 m/s = 3.4e-6 AU/TU
+    assert 0.0 < check["final_state_error"] < 3.4e-6
+    assert 0.0 < check["max_state_deviation"] < 1e-4
 
 
 def test_demo_main_job(tmp_path, capsys):

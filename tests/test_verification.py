@@ -1,0 +1,40 @@
+"""Every optimal direct solution carries its own re-simulation (issue 6, item 1).
+
+The tolerances are the first paper's boundary tolerances (Mengali et al. 2008, "Numerical
+Simulations": 100 km and 0.1 m/s), in canonical units: 100 km = 6.7e-7 AU, 0.1 m/s = 3.4e-6 AU/TU.
+"""
+
+from __future__ import annotations
+
+import math
+
+from esail_ocp import DistanceMission, Rendezvous, Sail, solve
+from esail_ocp.constants import AU_M, VU_M_S
+from esail_ocp.verify import resimulate
+
+
+def test_optimal_solution_carries_its_verification():
+    solution = solve(Rendezvous.to_target("venus"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    check = solution.verification
+    assert solution.success and check is not None
+    assert 0.0 < check.final_state_error < 0.1 / VU_M_S
+    assert check.terminal_radius_error_km < 100.0 and check.terminal_velocity_error_m_s < 0.1
+    # the same numbers as an explicit re-simulation, and in the JSON summary
+    again = resimulate(solution)
+    assert math.isclose(again.final_state_error, check.final_state_error, rel_tol=1e-9, abs_tol=1e-15)
+    assert solution.to_dict()["verification"]["max_state_deviation"] == check.max_state_deviation
+    # max_state_deviation is the larger of the position [AU] and velocity [AU/TU] differences
+    assert check.max_state_deviation >= check.max_position_error_km * 1e3 / AU_M
+
+
+def test_failed_solution_has_no_verification():
+    failed = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), ipopt_options={"max_iter": 3})
+    assert not failed.success and failed.verification is None
+    assert failed.to_dict()["verification"] is None
+
+
+def test_parking_orbit_missions_are_verified_too():
+    solution = solve(DistanceMission(1.524), Sail(a0_mm_s2=1.5, alpha_max_deg=20.0))
+    assert solution.success
+    # psi = r - R at the integrated final state, canonical (AU): within the paper's 100 km
+    assert solution.verification.final_state_error < 100e3 / AU_M
