@@ -530,7 +530,8 @@ class RadialResult:
         itself never does.
     jettison_au : float or None
         The earliest Sun distance at which the sail can be jettisoned with the target still reached
-        (for an infimum, the limit as beta -> beta_min); None when unreachable.
+        (for an infimum, the limit as beta -> beta_min); None when unreachable, and for an
+        ``"asymptotic"`` escape, where the sail must thrust for ever.
     target_energy : float or None
         Dimensionless energy E~ the coast orbit needs (the horizontal segment of Figs. 13 and 16).
     target_apsides_au : tuple or None
