@@ -103,3 +103,18 @@ def test_indirect_benchmark_quick():
     assert result["max_abs_relative_difference_tf"] <= 1e-4
     assert result["max_residual"] < 1e-9
     assert result["max_h_error"] <= 1e-8
+
+
+def test_radial_benchmark_quick():
+    """Small, always-run version of benchmarks/bench_radial.py."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "bench_radial.py"), "--quick"],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    # issue 5's acceptance criteria
+    assert result["minima"] == result["minima_converged"] == 4
+    assert result["max_abs_relative_difference_beta"] <= 1e-5
+    assert result["steered"] == result["steered_converged"] == 2
+    assert result["max_abs_relative_difference_tf"] <= 1e-4
