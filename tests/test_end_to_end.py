@@ -67,14 +67,16 @@ def test_readme_python_examples(tmp_path, monkeypatch):
         exec(compile(code, "README.md", "exec"), {"__name__": "__readme__"})
 
 
+def _run_benchmark(script: str, *args: str) -> dict:
+    """Run a benchmarks/ script; return the JSON object on its last line."""
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), *args], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def test_benchmark_quick():
     """Small, always-run version of benchmarks/bench_rendezvous.py (one cold run, no rockit)."""
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks" / "bench_rendezvous.py"), "--quick", "--no-rockit"],
-        capture_output=True, text=True, timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    result = _run_benchmark("bench_rendezvous.py", "--quick", "--no-rockit")
     assert result["esail_ocp_s"] > 0
     assert result["esail_ocp_tf_days"] == pytest.approx(587.0, abs=1.0)  # paper value, as above
     assert result["esail_ocp_tf_rel_error"] < 1e-4  # issue 2's mesh-convergence criterion
@@ -92,12 +94,7 @@ def test_ci_runs_the_readme_test_command():
 
 def test_indirect_benchmark_quick():
     """Small, always-run version of benchmarks/bench_indirect.py (the paper's two cases)."""
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks" / "bench_indirect.py"), "--quick"],
-        capture_output=True, text=True, timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    result = _run_benchmark("bench_indirect.py", "--quick")
     # issue 3's acceptance criteria
     assert result["cases"] == result["converged"] == 2
     assert result["max_abs_relative_difference_tf"] <= 1e-4
@@ -107,12 +104,7 @@ def test_indirect_benchmark_quick():
 
 def test_radial_benchmark_quick():
     """Small, always-run version of benchmarks/bench_radial.py."""
-    proc = subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks" / "bench_radial.py"), "--quick"],
-        capture_output=True, text=True, timeout=300,
-    )
-    assert proc.returncode == 0, proc.stderr
-    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    result = _run_benchmark("bench_radial.py", "--quick")
     # issue 5's acceptance criteria
     assert result["minima"] == result["minima_converged"] == 4
     assert result["max_abs_relative_difference_beta"] <= 1e-5
