@@ -56,6 +56,7 @@ def solve(
     guess: Guess | Solution | None = None,
     ipopt_options: Mapping | None = None,
     verbose: bool = False,
+    retries: bool = True,
 ) -> Solution:
     """Solve the minimum-time problem of ``mission`` for ``sail`` by direct collocation.
 
@@ -79,6 +80,12 @@ def solve(
         IPOPT options overriding :data:`IPOPT_DEFAULTS`, e.g. ``{"max_iter": 50}``.
     verbose : bool
         Print IPOPT's iteration log.
+    retries : bool
+        When IPOPT fails, try again by :data:`RETRY_POLICY` (another barrier strategy, more
+        iterations from the last iterate, a stretched guess), keeping every option the caller
+        set. The Solution's ``attempts`` lists what was tried; if all fail, the first failure is
+        returned with that list in its hint. The policy is deterministic: identical inputs give
+        identical outputs.
 
     Returns
     -------
@@ -101,7 +108,7 @@ def solve(
     elif isinstance(guess, Solution):
         guess = guess.as_guess()
     if nodes is not None:
-        return _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose)
+        return _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries)
 
     # Automatic mesh: enough intervals for the revolutions the guess predicts ...
     auto = _nodes_for(_revolutions(guess.x[1]))
@@ -112,14 +119,57 @@ def solve(
     auto = max(auto, getattr(mission, "min_nodes", DEFAULT_NODES))
     if auto > MAX_AUTO_NODES:
         return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
-    solution = _solve_once(mission, sail, auto, method, guess, ipopt_options, verbose)
+    solution = _solve_retrying(mission, sail, auto, method, guess, ipopt_options, verbose, retries)
     # ... and once more if the optimum turned out to wind more than predicted.
     if solution.message == "Mesh_Too_Coarse":
         auto = _nodes_for(_revolutions(solution.x[1]))
         if auto > MAX_AUTO_NODES:
             return _not_attempted(mission, sail, method, auto, _revolutions(solution.x[1]))
-        solution = _solve_once(mission, sail, auto, method, solution.as_guess(), ipopt_options, verbose)
+        solution = _solve_retrying(mission, sail, auto, method, solution.as_guess(), ipopt_options, verbose, retries)
     return solution
+
+
+#: What :func:`solve` tries, in order, after IPOPT fails: (description, IPOPT options, start).
+#: Options the caller set are never overridden. Starts: the same guess, the failed attempt's
+#: last iterate, or the guess with its flight time stretched by 30 %.
+RETRY_POLICY = (
+    ("adaptive barrier update (mu_strategy adaptive)", {"mu_strategy": "adaptive"}, "guess"),
+    ("three times the iterations, from the last iterate", {"max_iter": 3 * IPOPT_DEFAULTS["max_iter"]}, "last iterate"),
+    ("flight time of the guess stretched by 30 %, adaptive barrier", {"mu_strategy": "adaptive"}, "stretched guess"),
+)
+
+
+def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries) -> Solution:
+    """:func:`_solve_once`, then the retry policy while IPOPT keeps failing."""
+    first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose)
+    if first.success or not retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted"):
+        return first
+    user = dict(ipopt_options or {})
+    asked = "the caller's options" if user else "the default options"
+    attempts = [f"IPOPT with {asked}: {first.message}"]
+    last = first
+    for description, options, start in RETRY_POLICY:
+        merged = {**options, **user}  # the caller's settings win
+        kept = sorted(k for k in options if k in user)
+        if start == "last iterate":
+            if last.t.size < 2:
+                continue
+            start_guess = last.as_guess()
+        elif start == "stretched guess":
+            start_guess = Guess(tf=1.3 * guess.tf, s=guess.s, x=guess.x, u=guess.u)
+        else:
+            start_guess = guess
+        if all(merged.get(k) == (ipopt_options or {}).get(k, IPOPT_DEFAULTS.get(k)) for k in merged) and start == "guess":
+            continue  # nothing would change
+        attempt = _solve_once(mission, sail, nodes, method, start_guess, merged, verbose)
+        note = f" (kept the caller's {', '.join(kept)})" if kept else ""
+        attempts.append(f"{description}{note}: {attempt.message}")
+        if attempt.success:
+            return replace(attempt, attempts=tuple(attempts))
+        if attempt.t.size >= 2:
+            last = attempt
+    tried = "; ".join(attempts)
+    return replace(first, attempts=tuple(attempts), hint=f"{first.hint}. Tried: {tried}")
 
 
 def _not_attempted(mission, sail, method, needed_nodes: int, revolutions: float) -> Solution:

@@ -165,6 +165,9 @@ class Solution(TrajectoryResult):
         Multipliers of the collocation defects (costate estimates, CasADi's sign convention).
     coast_arcs_days : tuple of (start, end)
         Coast arcs (throttle < 0.5), in days from departure.
+    attempts : tuple of str
+        When the first IPOPT solve failed: each attempt of the retry policy and its outcome
+        (:data:`esail_ocp.direct.RETRY_POLICY`); empty when the first solve succeeded.
     verification : esail_ocp.verify.Resimulation or None
         The control history re-integrated with DOP853 (:func:`esail_ocp.verify.resimulate`):
         boundary-condition error and largest state deviation. Set on every optimal solve.
@@ -188,6 +191,7 @@ class Solution(TrajectoryResult):
     coast_arcs_days: tuple = ()
     hint: str = ""
     verification: object = field(default=None, repr=False)
+    attempts: tuple = ()
 
     def as_guess(self) -> Guess:
         """This trajectory as an initial guess for a neighbouring problem (continuation).
@@ -256,6 +260,7 @@ class Solution(TrajectoryResult):
             "kappa": self.sail.kappa,
             "thrust_law": "power law (1 AU / r)^kappa" if self.sail.law is None else repr(self.sail.law),
             "verification": None if self.verification is None else self.verification.to_dict(),
+            "attempts": list(self.attempts),
         }
 
     def __post_init__(self) -> None:
