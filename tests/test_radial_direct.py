@@ -21,8 +21,9 @@ REL = 1e-5  # the issue's acceptance threshold
 @pytest.mark.parametrize("R", [1.524, 3.0, 0.723, 0.8], ids=lambda R: f"R{R}")
 def test_distance_attained(kappa, R):
     analytic = radial.distance(R, kappa=kappa)
-    if not analytic.attained:
-        pytest.skip(f"R = {R} is an infimum case for kappa = {kappa}")
+    # every R here lies inside r_t (3.51 r0 at kappa = 1, 4.31 r0 at 7/6; inward, r_a = R / (2R - 1)
+    # inside it too): paper cases a and c (r_a <= r_t), where the minimum is attained
+    assert analytic.attained, analytic.case
     direct = radial_direct.solve_distance(R, kappa=kappa)
     assert direct.success, direct.message
     assert not direct.bound_active
