@@ -229,17 +229,32 @@ class Solution(TrajectoryResult):
             raise RuntimeError(
                 f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate"
             )
-        theta = self.x[1]
         accel = self.sail.acceleration(self.x[0])
-        alpha = self.alpha
         data = {
             **self._trajectory_columns(),
             "accel_r_mm_s2": canonical_to_mm_s2(accel * self.u[0]),
             "accel_theta_mm_s2": canonical_to_mm_s2(accel * self.u[1]),
-            "sail_rate_deg_day": rate_canonical_to_deg_day(sail_inertial_rate(self.t, theta, alpha)),
+            "sail_rate_deg_day": rate_canonical_to_deg_day(self._sail_rate()),
             "is_node": self.is_node,
         }
         return pd.DataFrame(data, columns=list(DATAFRAME_COLUMNS))
+
+    def _sail_rate(self) -> np.ndarray:
+        """d(theta + alpha)/dt [canonical] at every sample."""
+        return sail_inertial_rate(self.t, self.x[1], self.alpha)
+
+    def control_segments(self) -> list:
+        """The control history as the transcription represents it: [(t_start, t_end, u(t))].
+
+        One segment here (the transcription's interpolant over the whole flight); a refined
+        solution has one per phase. Re-simulation (:func:`esail_ocp.verify.resimulate`)
+        integrates segment by segment.
+        """
+        from .transcriptions import get_transcription
+
+        interpolate = get_transcription(self.method).interpolate_controls
+        t, u = self.t, self.u
+        return [(float(t[0]), float(t[-1]), lambda tq: interpolate(t, u, tq))]
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no time histories)."""

@@ -17,7 +17,6 @@ from scipy.integrate import solve_ivp
 from .constants import AU_M, TU_DAYS, VU_M_S
 from .dynamics import polar_dynamics
 from .solution import Solution
-from .transcriptions import get_transcription
 
 
 @dataclass(frozen=True)
@@ -102,7 +101,8 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
     The control between collocation points is the transcription's own interpolant (for
     Hermite-Simpson, the quadratic through node, midpoint and node of each interval): a linear
     interpolation would smear each thrust switch differently from what the collocation integrated
-    and miss the target by some 1e5 km.
+    and miss the target by some 1e5 km. A refined solution is integrated phase by phase, each
+    under its own control law (:meth:`Solution.control_segments`).
 
     Parameters
     ----------
@@ -117,17 +117,25 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
     """
     if not solution.success:
         raise ValueError(f"solution.status = {solution.status!r}: only an optimal solution can be re-simulated")
-    t, u = solution.t, solution.u
+    t = solution.t
     accel = solution.sail.acceleration
-    interpolate = get_transcription(solution.method).interpolate_controls
+    parts, x_start, taken = [], solution.x[:, 0], 0
+    for t0, t1, control in solution.control_segments():
+        # The samples not yet taken up to the segment's end. A sample at a boundary (the state is
+        # continuous there, the control is not) is evaluated with the state at that time.
+        sel = np.arange(taken, int(np.searchsorted(t, t1, side="right")))
+        taken = sel[-1] + 1 if sel.size else taken
 
-    def rhs(time, x):
-        return polar_dynamics(x, interpolate(t, u, time), accel)
+        def rhs(time, x, control=control):
+            return polar_dynamics(x, control(time), accel)
 
-    out = solve_ivp(rhs, (t[0], t[-1]), solution.x[:, 0], method="DOP853", t_eval=t, rtol=rtol, atol=atol)
-    if not out.success:
-        raise RuntimeError(f"re-simulation failed: {out.message}")
-    x_int = out.y
+        times, repeat = np.unique(t[sel], return_inverse=True)  # solve_ivp wants distinct times
+        out = solve_ivp(rhs, (t0, t1), x_start, method="DOP853", t_eval=times, rtol=rtol, atol=atol, dense_output=True)
+        if not out.success:
+            raise RuntimeError(f"re-simulation failed: {out.message}")
+        parts.append(out.y[:, repeat.ravel()])
+        x_start = out.y[:, -1] if sel.size and times[-1] == t1 else out.sol(t1)
+    x_int = np.hstack(parts)
     radius_error_km, velocity_error_m_s = solution.mission.terminal_miss(x_int[:, -1])
     pos = position_difference_km(solution.x, x_int)
     vel = velocity_difference_m_s(solution.x, x_int)

@@ -37,7 +37,10 @@ class Samples:
 
 
 class Transcription(ABC):
-    """Base class of direct transcriptions on a uniform mesh of ``intervals`` intervals.
+    """Base class of direct transcriptions on a mesh of ``intervals`` intervals.
+
+    The mesh is uniform unless ``mesh`` gives the normalised node times (increasing from 0 to
+    1, ``intervals + 1`` of them), as mesh refinement does (:mod:`esail_ocp.refine`).
 
     Contract
     --------
@@ -51,7 +54,9 @@ class Transcription(ABC):
     * keep the defect constraint expressions so that their multipliers can be read back.
 
     After ``build``, ``x_nodes`` is the (nx, intervals + 1) state matrix at the mesh nodes,
-    ``u_all`` the (nu, m) matrix of every control sample on which path constraints are imposed,
+    ``u_all`` the (nu, m) matrix of every control sample on which path constraints are imposed
+    (nu may be 0: a control fixed in the dynamics function, as on the phases of a refinement),
+    ``u_nodes`` the (nu, intervals + 1) controls at the mesh nodes,
     and ``samples(value)`` returns the numbers at every collocation point, where ``value`` is
     ``sol.value`` or ``opti.debug.value``.
     """
@@ -59,10 +64,20 @@ class Transcription(ABC):
     #: Registry name of the method.
     name: str = ""
 
-    def __init__(self, intervals: int) -> None:
+    def __init__(self, intervals: int, mesh: np.ndarray | None = None) -> None:
         self.intervals = int(intervals)
+        if mesh is None:
+            mesh = np.linspace(0.0, 1.0, self.intervals + 1)
+        mesh = np.asarray(mesh, dtype=float)
+        if mesh.shape != (self.intervals + 1,) or abs(mesh[0]) > 1e-12 or abs(mesh[-1] - 1.0) > 1e-12 or np.any(np.diff(mesh) <= 0):
+            raise ValueError(
+                f"mesh has {mesh.size} points: must be {self.intervals + 1} normalised node times increasing strictly from 0 to 1"
+            )
+        #: Normalised node times t / tf, shape (intervals + 1,).
+        self.mesh = mesh
         self.x_nodes: ca.MX | None = None
         self.u_all: ca.MX | None = None
+        self.u_nodes: ca.MX | None = None
         self.defects: list[ca.MX] = []
 
     @abstractmethod

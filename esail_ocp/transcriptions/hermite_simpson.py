@@ -20,14 +20,14 @@ from .base import Samples, Transcription
 
 
 class HermiteSimpson(Transcription):
-    """Separated Hermite-Simpson collocation on a uniform mesh."""
+    """Separated Hermite-Simpson collocation on a uniform or given mesh."""
 
     name = "hermite-simpson"
 
     def build(self, opti: ca.Opti, f: ca.Function, tf, x_guess, u_guess) -> None:
         n = self.intervals
         nx, nu = f.size1_in(0), f.size1_in(1)
-        s_nodes = np.linspace(0.0, 1.0, n + 1)
+        s_nodes = self.mesh
         s_mid = 0.5 * (s_nodes[:-1] + s_nodes[1:])
 
         X = opti.variable(nx, n + 1)
@@ -36,14 +36,16 @@ class HermiteSimpson(Transcription):
         Um = opti.variable(nu, n)
         for var, s in ((X, s_nodes), (Xm, s_mid)):
             opti.set_initial(var, x_guess(s))
-        for var, s in ((U, s_nodes), (Um, s_mid)):
-            opti.set_initial(var, u_guess(s))
+        if nu > 0:
+            for var, s in ((U, s_nodes), (Um, s_mid)):
+                opti.set_initial(var, u_guess(s))
 
         F = f.map(n + 1)(X, U)
         Fm = f.map(n)(Xm, Um)
-        h = tf / n
-        hermite = Xm - 0.5 * (X[:, :-1] + X[:, 1:]) - h / 8 * (F[:, :-1] - F[:, 1:])
-        simpson = X[:, 1:] - X[:, :-1] - h / 6 * (F[:, :-1] + 4 * Fm + F[:, 1:])
+        # Interval lengths h_k = tf * (s_k+1 - s_k), applied column by column.
+        h = ca.diag(ca.DM(np.diff(s_nodes))) * tf  # sparse diagonal
+        hermite = Xm - 0.5 * (X[:, :-1] + X[:, 1:]) - ca.mtimes(F[:, :-1] - F[:, 1:], h) / 8
+        simpson = X[:, 1:] - X[:, :-1] - ca.mtimes(F[:, :-1] + 4 * Fm + F[:, 1:], h) / 6
         opti.subject_to(ca.vec(hermite) == 0)
         simpson_constraint = ca.vec(simpson) == 0
         opti.subject_to(simpson_constraint)
@@ -52,6 +54,7 @@ class HermiteSimpson(Transcription):
         self._s = (s_nodes, s_mid)
         self.x_nodes = X
         self.u_all = ca.horzcat(U, Um)
+        self.u_nodes = U
         self.defects = [hermite, simpson]
         self._simpson_dual = opti.dual(simpson_constraint)
         self._nx = nx
