@@ -17,6 +17,8 @@ from .direct import solve
 from .indirect import DEFAULT_MAX_ITER, solve_indirect
 from .io import check_output_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
+from ._validate import in_range
+from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
 from .thrust import KAPPA_DEFAULT, Sail
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -54,8 +56,9 @@ def _build_parser() -> argparse.ArgumentParser:
                      help="also solve by shooting on Pontryagin's conditions, seeded by the direct costates")
     ren.add_argument("--indirect-max-iter", type=_positive_int, default=DEFAULT_MAX_ITER,
                      help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITER})")
+    add_refine_arguments(ren)
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    ren.add_argument("--csv", type=Path, help="write the time histories to this CSV file")
+    ren.add_argument("--csv", type=Path, help="write the time histories to this CSV file (the refined ones with --refine)")
     ren.add_argument("--plot", type=Path, help="write a figure of trajectory and controls (png, pdf, svg)")
 
     des = sub.add_parser("design", help="a0, voltage, tether length and power of a sail design (Mengali et al. 2008)")
@@ -84,6 +87,31 @@ def _build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
     return parser
+
+
+def add_refine_arguments(parser) -> None:
+    """``--refine`` and ``--tolerance``, shared by every command with a minimum-time direct solve."""
+    parser.add_argument("--refine", action="store_true",
+                        help="refine the direct solution: switching structure as phases with free durations, "
+                             "mesh refined to --tolerance (JSON: 'refinement')")
+    parser.add_argument("--tolerance", type=float, default=None,
+                        help=f"with --refine: local-error tolerance, canonical units ({DEFAULT_TOLERANCE:g})")
+
+
+def check_refine_arguments(args) -> None:
+    """Reject --tolerance without --refine, and a tolerance out of range, before any solve."""
+    if args.tolerance is None:
+        return
+    if not args.refine:
+        raise ValueError(f"--tolerance = {args.tolerance!r} is out of range: it applies only with --refine")
+    in_range("--tolerance", args.tolerance, *TOLERANCE_RANGE)
+
+
+def run_refinement(args, solution):
+    """The refined solution when ``--refine`` was given and the plain solve succeeded, else None."""
+    if not args.refine or not solution.success:
+        return None
+    return refine(solution, tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
 
 
 def _voltage(text: str):
@@ -134,26 +162,34 @@ def _rendezvous(args) -> int:
 
         check_figure_path("--plot", args.plot)
     options = {"max_iter": args.max_iter} if args.max_iter else None
+    check_refine_arguments(args)
     solution = solve(mission, sail, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()
+    refined = run_refinement(args, solution)
+    if refined is not None:
+        report["refinement"] = refined.refinement_dict()
+    best = refined if refined is not None and refined.success else solution  # what the files show
     if solution.success:
         check = solution.verification  # the control history flown by DOP853, attached by solve
         if args.csv:
-            write_csv(solution.to_dataframe(), args.csv)
+            write_csv(best.to_dataframe(), args.csv)
         if args.plot:
             from .plotting import plot_rendezvous, save_figure
 
-            save_figure(plot_rendezvous(solution), args.plot)
+            save_figure(plot_rendezvous(best), args.plot)
     indirect = None
     if args.indirect:
-        indirect = _indirect(solution, args.indirect_max_iter)
+        indirect = _indirect(best, args.indirect_max_iter)
         report["indirect"] = indirect.to_dict() if indirect else {
             "status": "not_attempted", "message": "the direct solve failed, so there are no costates to start from",
             "tf_days": None, "residual": None,
         }
-        report["relative_difference_tf"] = (
-            (indirect.tf_days - solution.tf_days) / solution.tf_days if indirect and indirect.success else None
-        )
+        ok = indirect is not None and indirect.success
+        report["relative_difference_tf"] = (indirect.tf_days - solution.tf_days) / solution.tf_days if ok else None
+        if refined is not None:
+            report["refinement"]["relative_difference_tf"] = (
+                (indirect.tf_days - refined.tf_days) / refined.tf_days if ok and refined.success else None
+            )
     if args.json:
         print(json.dumps(report))
     elif solution.success:
@@ -161,12 +197,21 @@ def _rendezvous(args) -> int:
               f"coast arcs [days]: {_arcs(solution)}")
         print(f"  re-simulated with DOP853: misses the target orbit by {check.terminal_radius_error_km:.2f} km "
               f"and {check.terminal_velocity_error_m_s * 1e3:.2f} mm/s")
+        if refined is not None and refined.success:
+            print(f"  refined: tf = {refined.tf_days:.6f} days, arcs {' | '.join(a.label for a in refined.arcs)}, "
+                  f"switches [days]: {', '.join(f'{t:.4f}' for t in refined.switch_times_days) or 'none'}; "
+                  f"local error {refined.max_local_error:.1e} <= {refined.tolerance:g}, re-simulated final-state "
+                  f"error {refined.verification.final_state_error:.1e}")
         if indirect is not None and indirect.success:
-            print(f"  indirect (shooting): tf = {indirect.tf_days:.4f} days, residual {indirect.residual:.1e}, "
-                  f"relative difference {report['relative_difference_tf']:.2e}; switches [days]: "
-                  + ", ".join(f"{t:.2f}" for t in indirect.switch_times_days))
+            print(f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "
+                  f"relative difference {report['relative_difference_tf']:.2e}"
+                  + (f" (refined: {report['refinement']['relative_difference_tf']:.2e})" if refined is not None and refined.success else "")
+                  + "; switches [days]: " + ", ".join(f"{t:.4f}" for t in indirect.switch_times_days))
     if not solution.success:
         print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    if refined is not None and not refined.success:
+        print(f"esail-ocp: refinement failed: {refined.message}: {refined.hint}", file=sys.stderr)
         return EXIT_SOLVE_FAILED
     if indirect is not None and not indirect.success:
         print(f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e}): {indirect.hint}",

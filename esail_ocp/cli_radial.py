@@ -4,7 +4,8 @@ Every run prints the closed-form potential-well answer (Mengali, Quarta & Aliasi
 the minimum characteristic acceleration with the thrust radial and on until one jettison.
 ``--direct`` adds the two-phase collocation answer to the same question and its difference.
 ``--a0-mm-s2`` (with ``--alpha-max-deg``, 20 by default) adds the minimum-time version for that
-sail, solved by collocation and checked by Pontryagin shooting.
+sail, solved by collocation and checked by Pontryagin shooting; ``--refine`` refines that
+collocation solution (:mod:`esail_ocp.refine`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ EXIT_OK, EXIT_FAILED = 0, 1
 
 def add_parsers(sub) -> None:
     """Add the three sub-commands to an argparse sub-parser collection."""
+    from .cli import add_refine_arguments  # cli imports this module: import here, not at the top
+
     helps = {
         "escape": "minimum acceleration (radial thrust) and minimum time (steered) to escape from the Sun",
         "distance": "minimum acceleration (radial thrust) and minimum time (steered) to reach a Sun distance",
@@ -49,6 +52,7 @@ def add_parsers(sub) -> None:
                        help="bound on the thrust-on time of --direct [days] (3652.5)")
         p.add_argument("--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version")
         p.add_argument("--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle of the minimum-time version [deg] (20)")
+        add_refine_arguments(p)
         p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
         p.add_argument("--plot", type=Path, help="write the energy plane (and the trajectory) to this figure")
 
@@ -94,6 +98,8 @@ def _clean(value):
 
 
 def _min_time(args, orbit) -> tuple[dict, int]:
+    from .cli import run_refinement
+
     sail = Sail(args.a0_mm_s2, args.alpha_max_deg, kappa=args.kappa)
     try:
         mission = _mission(args, orbit)
@@ -124,11 +130,23 @@ def _min_time(args, orbit) -> tuple[dict, int]:
     cmp = compare(direct, indirect)
     out["status"] = "optimal"
     out["relative_difference_tf"] = cmp.relative_difference_tf
+    refined = run_refinement(args, direct)
+    if refined is not None:
+        out["refinement"] = refined.refinement_dict()
+        if not refined.success:
+            out["status"] = "failed"
+            return out, EXIT_FAILED
+        out["refinement"]["relative_difference_tf"] = (indirect.tf_days - refined.tf_days) / refined.tf_days
     return out, EXIT_OK
 
 
 def run(args) -> int:
     """Run ``escape``, ``distance`` or ``resonance``; returns the exit status."""
+    from .cli import check_refine_arguments
+
+    check_refine_arguments(args)
+    if args.refine and args.a0_mm_s2 is None:
+        raise ValueError("--refine refines the minimum-time solve: it needs --a0-mm-s2 (the closed form needs no refinement)")
     orbit = radial.ParkingOrbit(args.a_au, args.e0, args.theta0_deg)
     result = _analysis(args, orbit)
     out = {"case": result.case, **result.to_dict()}
@@ -196,6 +214,11 @@ def _print_text(out: dict, result, direct) -> None:
             print(f"  minimum time at a0 = {m['a0_mm_s2']:g} mm/s^2, alpha_max = {m['alpha_max_deg']:g} deg: direct "
                   f"{m['direct']['tf_days']:.4f} days, indirect {m['indirect']['tf_days']:.4f} days "
                   f"(relative difference {m['relative_difference_tf']:+.1e})")
+            if "refinement" in m:
+                r = m["refinement"]
+                print(f"  refined: tf = {r['tf_days']:.6f} days, relative difference to the indirect "
+                      f"{r['relative_difference_tf']:+.1e}, switches [days]: "
+                      f"{', '.join(f'{t:.4f}' for t in r['switch_times_days']) or 'none'}")
         else:
             print(f"  minimum time: {m.get('status')}: {m.get('reason') or m.get('direct', {}).get('hint') or m.get('indirect', {}).get('message')}")
     if "figure" in out:

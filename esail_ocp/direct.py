@@ -57,6 +57,8 @@ def solve(
     ipopt_options: Mapping | None = None,
     verbose: bool = False,
     retries: bool = True,
+    refine: bool = False,
+    tolerance: float | None = None,
 ) -> Solution:
     """Solve the minimum-time problem of ``mission`` for ``sail`` by direct collocation.
 
@@ -86,6 +88,14 @@ def solve(
         set. The Solution's ``attempts`` lists what was tried; if all fail, the first failure is
         returned with that list in its hint. The policy is deterministic: identical inputs give
         identical outputs.
+    refine : bool
+        Refine the converged solution to its switching structure and a local-error tolerance
+        (:func:`esail_ocp.refine.refine`) and return the :class:`~esail_ocp.refine.RefinedSolution`
+        (its ``plain`` is this solve). A failed refinement is returned as such, with status
+        ``"failed"``; a failed plain solve is returned unrefined.
+    tolerance : float, optional
+        With ``refine``: the local-error tolerance, canonical, in [1e-13, 1e-3]
+        (default :data:`esail_ocp.refine.DEFAULT_TOLERANCE`).
 
     Returns
     -------
@@ -98,6 +108,18 @@ def solve(
     """
     if nodes is not None:
         nodes = _validate.integer_at_least("nodes", nodes, MIN_NODES)
+    if tolerance is not None and not refine:
+        raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")
+    if refine:
+        from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE
+
+        tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
+        plain = solve(mission, sail, nodes=nodes, method=method, guess=guess, ipopt_options=ipopt_options, verbose=verbose, retries=retries)
+        if not plain.success:
+            return plain
+        from .refine import refine as refine_solution
+
+        return refine_solution(plain, tolerance=tolerance, ipopt_options=ipopt_options)
     get_transcription(method)
     mission.check_sail(sail)
     if guess is None:

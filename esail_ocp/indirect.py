@@ -152,14 +152,15 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     if not solution.success:
         raise ValueError(f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to estimate costates")
     raw = np.asarray(solution.defect_multipliers, dtype=float)
-    t_nodes = solution.t[solution.is_node]
-    if raw.ndim != 2 or raw.shape != (4, t_nodes.size - 1) or raw.shape[1] < 2:
-        raise ValueError(
-            f"solution.defect_multipliers has shape {raw.shape}: must be (4, nodes - 1) = (4, {t_nodes.size - 1}) with nodes >= 3"
-        )
-    t_mid = 0.5 * (t_nodes[:-1] + t_nodes[1:])
-    # State and control at the interval midpoints (samples interleave node, midpoint, node ...).
+    # State and control at the interval midpoints (samples interleave node, midpoint, node ...;
+    # a refined solution does so phase by phase), one multiplier column per interval.
     mid = np.flatnonzero(~solution.is_node)
+    if raw.ndim != 2 or raw.shape != (4, mid.size) or raw.shape[1] < 2:
+        raise ValueError(
+            f"solution.defect_multipliers has shape {raw.shape}: must be (4, intervals) = (4, {mid.size}) with >= 2 intervals"
+        )
+    t_mid = solution.t[mid]
+    t_nodes = solution.t[[0, -1]]
     f_mid = polar_dynamics(solution.x[:, mid], solution.u[:, mid], solution.sail.acceleration)
     h_raw = np.sum(raw * f_mid, axis=0)
     h_median = float(np.median(h_raw))

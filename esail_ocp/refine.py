@@ -219,18 +219,28 @@ class RefinedSolution(Solution):
         df["phase"] = self.phase
         return df
 
-    def to_dict(self) -> dict:
-        out = super().to_dict()
-        out["refinement"] = {
+    def refinement_dict(self) -> dict:
+        """JSON-ready summary of the refinement (the ``refinement`` object of the CLI's JSON)."""
+        return {
+            "status": self.status,
+            "message": self.message,
+            "hint": self.hint,
             "tf_days": self.tf_days,
             "switch_times_days": list(self.switch_times_days),
-            "arcs": [arc.to_dict() for arc in self.arcs],
+            "coast_arcs_days": [list(arc) for arc in self.coast_arcs_days],
+            "arcs": [arc.to_dict() for arc in self.arcs] if self.success else [],
             "tolerance": self.tolerance,
             "max_local_error": self.max_local_error,
+            "nodes": self.nodes,
             "plain_tf_days": None if self.plain is None else self.plain.tf_days,
+            "verification": None if self.verification is None else self.verification.to_dict(),
             "steps": [step.to_dict() for step in self.steps],
+            "solve_time_s": self.solve_time_s,
         }
-        return out
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary: :meth:`Solution.to_dict` plus ``refinement``."""
+        return {**super().to_dict(), "refinement": self.refinement_dict()}
 
 
 # ----------------------------------------------------------------------------------------------
@@ -719,7 +729,7 @@ def _package(plain, result, errors, steps, converged, reason, tolerance, elapsed
         hint="" if converged else f"refinement stopped: {reason}; the plain solution (.plain) is unaffected",
         mission=plain.mission,
         sail=plain.sail,
-        method=f"{plain.method}, multi-phase",
+        method=plain.method,
         nodes=nodes,
         tf_days=float(result.durations.sum()) * TU_DAYS if converged else None,
         iterations=sum(s.iterations for s in steps),
