@@ -59,6 +59,7 @@ def solve(
     retries: bool = True,
     refine: bool = False,
     tolerance: float | None = None,
+    dual_warm_start: bool = True,
 ) -> Solution:
     """Solve the minimum-time problem of ``mission`` for ``sail`` by direct collocation.
 
@@ -77,7 +78,10 @@ def solve(
         Transcription, a key of :data:`esail_ocp.transcriptions.TRANSCRIPTIONS`.
     guess : Guess or Solution, optional
         Initial guess; by default the mission's own (:meth:`Rendezvous.initial_guess`). A solved
-        neighbour makes a good guess (continuation).
+        neighbour makes a good guess (continuation). A neighbouring :class:`Solution` of the same
+        kind of mission on the same mesh also gives its constraint multipliers: a primal-dual
+        warm start (:data:`WARM_START_OPTIONS`), which typically saves a third to a half of the
+        IPOPT iterations; ``Solution.dual_warm_start`` says whether it was used.
     ipopt_options : mapping, optional
         IPOPT options overriding :data:`IPOPT_DEFAULTS`, e.g. ``{"max_iter": 50}``.
     verbose : bool
@@ -96,6 +100,9 @@ def solve(
     tolerance : float, optional
         With ``refine``: the local-error tolerance, canonical, in [1e-13, 1e-3]
         (default :data:`esail_ocp.refine.DEFAULT_TOLERANCE`).
+    dual_warm_start : bool
+        Use a neighbouring Solution's multipliers when its NLP has the same shape (default);
+        False starts the multipliers from IPOPT's own initialisation (primal warm start only).
 
     Returns
     -------
@@ -114,7 +121,8 @@ def solve(
         from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE
 
         tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
-        plain = solve(mission, sail, nodes=nodes, method=method, guess=guess, ipopt_options=ipopt_options, verbose=verbose, retries=retries)
+        plain = solve(mission, sail, nodes=nodes, method=method, guess=guess, ipopt_options=ipopt_options, verbose=verbose,
+                      retries=retries, dual_warm_start=dual_warm_start)
         if not plain.success:
             return plain
         from .refine import refine as refine_solution
@@ -127,10 +135,12 @@ def solve(
             guess = mission.initial_guess(sail)
         except Unreachable as exc:
             return _empty_failure(mission, sail, method, 0, status="unreachable", message="Unreachable", hint=str(exc))
-    elif isinstance(guess, Solution):
+    neighbour = None
+    if isinstance(guess, Solution):
+        neighbour = guess if dual_warm_start and guess.duals is not None else None
         guess = guess.as_guess()
     if nodes is not None:
-        return _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries)
+        return _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour)
 
     # Automatic mesh: enough intervals for the revolutions the guess predicts ...
     auto = _nodes_for(_revolutions(guess.x[1]))
@@ -141,7 +151,7 @@ def solve(
     auto = max(auto, getattr(mission, "min_nodes", DEFAULT_NODES))
     if auto > MAX_AUTO_NODES:
         return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
-    solution = _solve_retrying(mission, sail, auto, method, guess, ipopt_options, verbose, retries)
+    solution = _solve_retrying(mission, sail, auto, method, guess, ipopt_options, verbose, retries, neighbour)
     # ... and once more if the optimum turned out to wind more than predicted.
     if solution.message == "Mesh_Too_Coarse":
         auto = _nodes_for(_revolutions(solution.x[1]))
@@ -161,9 +171,13 @@ RETRY_POLICY = (
 )
 
 
-def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries) -> Solution:
-    """:func:`_solve_once`, then the retry policy while IPOPT keeps failing."""
-    first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose)
+def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None) -> Solution:
+    """:func:`_solve_once`, then the retry policy while IPOPT keeps failing.
+
+    Only the first attempt is warm-started from ``neighbour``'s multipliers: the retries are
+    meant to start differently.
+    """
+    first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour)
     if first.success or not retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted"):
         return first
     user = dict(ipopt_options or {})
@@ -227,7 +241,29 @@ def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: s
     )
 
 
-def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> Solution:
+#: IPOPT options of a primal-dual warm start (the caller's options win). The pushes keep the
+#: neighbour's point and multipliers almost where they are, and a small initial barrier
+#: parameter does not throw them back to the centre of the feasible region. Measured on
+#: Earth-Mars, a0 0.5 -> 0.51 / 0.55 / 0.7 mm/s^2: 23-24 iterations instead of 32-40
+#: (benchmarks/bench_refine.py prints the comparison).
+WARM_START_OPTIONS = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-6, "warm_start_mult_bound_push": 1e-6, "mu_init": 1e-4}
+
+
+def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, ng: int):
+    """The neighbour's multipliers if its NLP has exactly this one's shape, else None."""
+    if neighbour is None or neighbour.duals is None:
+        return None
+    same = (
+        type(neighbour.mission) is type(mission)
+        and neighbour.nodes == nodes
+        and neighbour.method == method
+        and (neighbour.sail.alpha_max == 0.0) == (sail.alpha_max == 0.0)
+        and neighbour.duals.size == ng
+    )
+    return neighbour.duals if same else None
+
+
+def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None) -> Solution:
     """One Opti build and IPOPT solve on a mesh of ``nodes`` points."""
     transcription_cls = get_transcription(method)
     options = dict(IPOPT_DEFAULTS)
@@ -271,6 +307,10 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
     opti.subject_to(tf_ratio >= 1e-3)
     opti.minimize(tf_ratio)
 
+    duals = _compatible_duals(neighbour, mission, sail, nodes, transcription.name, opti.ng)
+    if duals is not None:
+        opti.set_initial(opti.lam_g, duals)
+        options = {**options, **{k: v for k, v in WARM_START_OPTIONS.items() if k not in (ipopt_options or {})}}
     build_time = time.perf_counter() - t_start
     run = run_ipopt(opti, options, ipopt_options)
     value, message, converged, stats, solve_time = run.value, run.message, run.converged, run.stats, run.solve_time_s
@@ -313,6 +353,8 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose) -> 
         is_node=samples.is_node,
         defect_multipliers=transcription.defect_multipliers(value),
         coast_arcs_days=find_coast_arcs(t * TU_DAYS, throttle) if converged else (),
+        duals=np.asarray(value(opti.lam_g), dtype=float).ravel() if converged else None,
+        dual_warm_start=duals is not None,
     )
     if not converged:
         return solution

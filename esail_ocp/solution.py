@@ -171,6 +171,12 @@ class Solution(TrajectoryResult):
     verification : esail_ocp.verify.Resimulation or None
         The control history re-integrated with DOP853 (:func:`esail_ocp.verify.resimulate`):
         boundary-condition error and largest state deviation. Set on every optimal solve.
+    duals : ndarray or None
+        Every constraint multiplier of the converged NLP (``opti.lam_g``): what a neighbouring
+        solve on the same mesh warm-starts from.
+    dual_warm_start : bool
+        True when the solve started from a neighbouring Solution's multipliers as well as its
+        trajectory (:func:`esail_ocp.solve`, ``guess``).
     """
 
     status: str
@@ -192,6 +198,8 @@ class Solution(TrajectoryResult):
     hint: str = ""
     verification: object = field(default=None, repr=False)
     attempts: tuple = ()
+    duals: np.ndarray | None = field(default=None, repr=False)
+    dual_warm_start: bool = False
 
     def as_guess(self) -> Guess:
         """This trajectory as an initial guess for a neighbouring problem (continuation).
@@ -276,6 +284,7 @@ class Solution(TrajectoryResult):
             "thrust_law": "power law (1 AU / r)^kappa" if self.sail.law is None else repr(self.sail.law),
             "verification": None if self.verification is None else self.verification.to_dict(),
             "attempts": list(self.attempts),
+            "dual_warm_start": self.dual_warm_start,
         }
 
     def __post_init__(self) -> None:
