@@ -98,7 +98,7 @@ def solve(
         (its ``plain`` is this solve). A failed refinement is returned as such, with status
         ``"failed"``; a failed plain solve is returned unrefined.
     tolerance : float, optional
-        With ``refine``: the local-error tolerance, canonical, in [1e-13, 1e-3]
+        With ``refine``: the local-error tolerance, canonical, in [1e-11, 1e-3]
         (default :data:`esail_ocp.refine.DEFAULT_TOLERANCE`).
     dual_warm_start : bool
         Use a neighbouring Solution's multipliers when its NLP has the same shape (default);

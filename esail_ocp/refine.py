@@ -48,8 +48,9 @@ from .transcriptions import HermiteSimpson
 #: Default tolerance on the local (per-interval) error, canonical units: the largest state
 #: component mismatch of one interval re-integrated from its start node.
 DEFAULT_TOLERANCE = 1e-9
-#: Tolerances accepted.
-TOLERANCE_RANGE = (1e-13, 1e-3)
+#: Tolerances accepted. Below 1e-11 the NLP's own convergence tolerance (IPOPT tol = 1e-10)
+#: dominates the measured local errors, and refining the mesh further stops helping.
+TOLERANCE_RANGE = (1e-11, 1e-3)
 #: Structure and mesh iterations before giving up.
 MAX_ITERATIONS = 10
 #: Fewest intervals on a phase.
@@ -650,7 +651,7 @@ def refine(
     solution : Solution
         A successful direct solution (:func:`esail_ocp.solve`); its mission and sail are re-solved.
     tolerance : float
-        Largest per-interval error accepted, canonical units (AU, AU/TU, rad), in [1e-13, 1e-3]:
+        Largest per-interval error accepted, canonical units (AU, AU/TU, rad), in [1e-11, 1e-3]:
         each interval re-integrated from its start node under the phase's control must land
         within ``tolerance`` of the next node.
     max_iterations : int

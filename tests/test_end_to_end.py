@@ -110,3 +110,15 @@ def test_radial_benchmark_quick():
     assert result["max_abs_relative_difference_beta"] <= 1e-5
     assert result["steered"] == result["steered_converged"] == 2
     assert result["max_abs_relative_difference_tf"] <= 1e-4
+
+
+def test_refine_benchmark_quick():
+    """Small, always-run version of benchmarks/bench_refine.py (the paper's two cases)."""
+    result = _run_benchmark("bench_refine.py", "--quick")
+    # issue 6's acceptance criteria, against the indirect extremal
+    assert result["cases"] == result["refined_and_confirmed"] == 2
+    assert result["max_abs_rel_tf_refined"] <= 1e-7
+    assert result["max_switch_diff_days"] <= 1e-3
+    assert result["max_final_state_error"] <= 1e-6
+    # the primal-dual warm start saves IPOPT iterations on a continuation step
+    assert all(d < p for d, p in zip(result["warm_start_iterations_primal_dual"], result["warm_start_iterations_primal"]))

@@ -141,7 +141,7 @@ def test_identical_inputs_give_identical_outputs(venus_solution):
 
 
 def test_refinement_failure_is_reported_with_ipopt_message(mars_solution):
-    failed = refine(mars_solution, ipopt_options={"max_iter": 1}, tolerance=1e-12)
+    failed = refine(mars_solution, ipopt_options={"max_iter": 1}, tolerance=1e-11)
     assert failed.status == "failed" and failed.tf_days is None
     assert failed.message == "Maximum_Iterations_Exceeded"
     assert "refinement stopped" in failed.hint and failed.steps
@@ -150,8 +150,8 @@ def test_refinement_failure_is_reported_with_ipopt_message(mars_solution):
 
 
 def test_refinement_out_of_iterations_is_not_converged(mars_solution):
-    # one solve cannot both find the structure and meet 1e-12 on the initial mesh
-    failed = refine(mars_solution, tolerance=1e-12, max_iterations=1)
+    # one solve cannot both find the structure and meet 1e-11 on the initial mesh
+    failed = refine(mars_solution, tolerance=1e-11, max_iterations=1)
     assert failed.status == "failed" and failed.message == "Refinement_Not_Converged"
     assert "max_iterations = 1" in failed.hint
 
@@ -243,8 +243,8 @@ def test_cli_refine_text_and_bad_tolerance(capsys):
 def test_cli_refine_failure_exit_status(capsys, monkeypatch):
     import esail_ocp.cli as cli
 
-    # one multi-phase solve cannot both settle the structure and meet 1e-12
-    monkeypatch.setattr(cli, "refine", lambda solution, tolerance: refine(solution, tolerance=1e-12, max_iterations=1))
+    # one multi-phase solve cannot both settle the structure and meet 1e-11
+    monkeypatch.setattr(cli, "refine", lambda solution, tolerance: refine(solution, tolerance=1e-11, max_iterations=1))
     code = main(["rendezvous", "--target", "mars", "--refine", "--json"])
     captured = capsys.readouterr()
     assert code == 1
