@@ -175,3 +175,35 @@ def test_cli_rendezvous_never_tracebacks(a0, alpha, rf, kappa):
     if code != 2:
         report = json.loads(out.getvalue(), parse_constant=lambda c: pytest.fail(f"non-finite {c} in the JSON of {argv}"))
         assert (report["status"] == "optimal") == (code == 0)
+
+
+@settings(derandomize=True, deadline=None, max_examples=5)
+@given(a0=st.floats(min_value=0.3, max_value=6.0), alpha=st.floats(min_value=10.0, max_value=50.0),
+       rf=st.floats(min_value=0.6, max_value=2.5), tolerance=st.floats(min_value=1e-11, max_value=1e-5))
+def test_refinement_is_finite_or_failed(a0, alpha, rf, tolerance):
+    """A refined solution marked optimal is finite, meets its tolerance and stays near the plain one."""
+    if abs(rf - 1.0) < 0.05:
+        rf += 0.1
+    solution = solve(Rendezvous(rf_au=rf), Sail(a0, alpha), ipopt_options={"max_iter": 500}, refine=True, tolerance=tolerance)
+    _finite_if_optimal(solution)
+    if solution.success and hasattr(solution, "plain"):
+        assert solution.max_local_error <= tolerance
+        # the plain solve's first-order switch error is far below 1e-3 on these meshes
+        assert abs(solution.tf_days - solution.plain.tf_days) <= 1e-3 * solution.plain.tf_days
+        assert json.dumps(solution.to_dict(), allow_nan=False)
+
+
+@settings(derandomize=True, deadline=None, max_examples=40)
+@given(tolerance=st.one_of(numbers, st.just("1e-9")), refine=st.booleans())
+def test_cli_refine_flags_never_traceback(tolerance, refine):
+    argv = ["rendezvous", "--target", "venus", "--tolerance", tolerance, "--max-iter", "1", "--json"] + (["--refine"] if refine else [])
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+    assert code in (1, 2), (argv, code)  # max_iter 1 cannot converge; bad tolerances are refused
+    assert "Traceback" not in err.getvalue()
+    if not refine:
+        assert code == 2 and "--tolerance" in err.getvalue()
