@@ -729,11 +729,27 @@ def solve_indirect(
     attempts.append(f"single shot from the {start.source}: {message}")
 
     if not ok and isinstance(guess, Solution):
-        p_m, norm_m, iterations_m, message_m, steps = _multiple_then_single(shooting, guess, tol, max_iter)
+        p_m, norm_m, iterations_m, message_m, steps, multiple = _multiple_then_single(shooting, guess, tol, max_iter)
         ok_m, message_m, prop_m = _extremal_check(shooting, p_m, norm_m, message_m, tol)
         attempts.extend(steps if ok_m or norm_m >= tol else [*steps, f"check of that extremal: {message_m}"])
         if ok_m:
             p, norm, iterations, message, ok, prop = p_m, norm_m, iterations_m, message_m, True, prop_m
+        elif multiple is not None:
+            # The single shot from the multiple-shooting extremal failed: over many revolutions
+            # lambda(0) alone is too sensitive. The multiple-shooting extremal itself satisfies
+            # the same necessary conditions (continuity at the cuts to tol) and is adopted,
+            # after the same check of the control law on every arc.
+            P, fractions, norm_ms, iterations_ms = multiple
+            prop_ms = _multiple_propagation(shooting, P, fractions)
+            violation = _law_violation(prop_ms, sail.alpha_max) if prop_ms.ok else prop_ms.message
+            if violation:
+                attempts.append(f"the multiple-shooting extremal itself: {violation}")
+            else:
+                n_cut = 8 * (len(fractions) - 2)
+                p = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
+                norm, iterations, ok, prop = norm_ms, iterations_ms, True, prop_ms
+                message = f"converged (multiple shooting on {len(fractions) - 1} arcs)"
+                attempts.append(f"adopted the multiple-shooting extremal ({len(fractions) - 1} arcs, residual {norm_ms:.1e})")
 
     if not ok and neighbour is not None:
         p_c, norm_c, iterations_c, message_c, steps = _continuation(mission, sail, neighbour, tol, max_iter)
@@ -775,12 +791,40 @@ def _multiple_then_single(shooting: Shooting, direct: Solution, tol: float, max_
     P, norm, iterations, message = shooting.multiple_newton(P0, fractions, tol=tol, max_iter=max_iter)
     steps = [f"multiple shooting on {arcs} arcs from the direct solution: {message}"]
     if norm >= tol:
-        return P, norm, iterations, message, steps
+        return P, norm, iterations, message, steps, None
+    multiple = (P, fractions, norm, iterations)
     n_cut = 8 * (arcs - 1)
     p0 = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
     p, norm, iterations_s, message = shooting.newton(p0, tol=tol, max_iter=max_iter)
     steps.append(f"single shot from the multiple-shooting solution: {message}")
-    return p, norm, iterations + iterations_s, message, steps
+    return p, norm, iterations + iterations_s, message, steps, multiple
+
+
+class _Shifted:
+    """A dense output of one multiple-shooting arc, called with flight times."""
+
+    def __init__(self, dense, offset: float) -> None:
+        self.dense, self.offset = dense, offset
+
+    def __call__(self, t):
+        return self.dense(np.asarray(t, dtype=float) - self.offset)
+
+
+def _multiple_propagation(shooting: Shooting, P: np.ndarray, fractions: np.ndarray) -> _Propagation:
+    """The multiple-shooting extremal as one propagation: each arc from its cut, times shifted."""
+    K = len(fractions) - 1
+    n_cut = 8 * (K - 1)
+    tf = float(P[4 + n_cut])
+    starts = [np.concatenate([shooting.x0, P[:4]]), *P[4 : 4 + n_cut].reshape(K - 1, 8)]
+    events, segments, prop = [], [], None
+    for k in range(K):
+        offset = float(fractions[k]) * tf
+        prop = shooting.propagate_from(starts[k], float(fractions[k + 1] - fractions[k]) * tf, stm=True, dense=True)
+        if not prop.ok:
+            return prop
+        events.extend((t + offset, kind, mode) for t, kind, mode in prop.events)
+        segments.extend((t0 + offset, t1 + offset, mode, _Shifted(dense, offset)) for t0, t1, mode, dense in prop.segments)
+    return _Propagation(True, "", prop.zf, prop.mode_f, None, tuple(events), tuple(segments))
 
 
 def _check_neighbour(mission, sail: Sail, neighbour) -> None:

@@ -52,7 +52,7 @@ DEFAULT_TOLERANCE = 1e-9
 #: dominates the measured local errors, and refining the mesh further stops helping.
 TOLERANCE_RANGE = (1e-11, 1e-3)
 #: Structure and mesh iterations before giving up.
-MAX_ITERATIONS = 10
+MAX_ITERATIONS = 25
 #: Fewest intervals on a phase.
 MIN_PHASE_INTERVALS = 4
 #: At most this many pieces per interval in one mesh-refinement step, and this many intervals
@@ -170,8 +170,8 @@ class RefinedSolution(Solution):
         Largest per-interval re-integration error of the returned mesh (canonical).
     steps : tuple of RefinementStep
         Every multi-phase solve, in order.
-    plain : Solution
-        The direct solution the refinement started from.
+    plain : Solution or None
+        The direct solution the refinement started from (None for :func:`continue_refined`).
     """
 
     arcs: tuple = ()
@@ -615,16 +615,22 @@ def local_errors(result: _PhaseResult, sail: Sail, rtol: float = 1e-12, atol: fl
     return errors
 
 
-def _refine_mesh(result: _PhaseResult, errors: list, tolerance: float) -> list:
+def _labels(phases: list) -> tuple:
+    return tuple(p.arc.label for p in phases)
+
+
+def _refine_mesh(result: _PhaseResult, errors: list, tolerance: float, stalled: bool = False) -> list:
     """Phases with every interval whose error exceeds ``tolerance`` subdivided.
 
     Hermite-Simpson's local error is O(h^5) on a smooth arc, so an interval with error e is cut
     into ceil((e / tolerance)^(1/4)) pieces: a margin over the 1/5 power that would just meet
-    the tolerance.
+    the tolerance. When the last refinement did not halve the largest error (``stalled``), the
+    error is not O(h^5) there and every interval above tolerance is cut into MAX_SPLIT pieces.
     """
     phases = []
     for arc, mesh, err in zip(result.arcs, result.meshes, errors):
-        pieces = np.where(err > tolerance, np.clip(np.ceil((err / tolerance) ** 0.25), 2, MAX_SPLIT), 1).astype(int)
+        cut = MAX_SPLIT if stalled else np.clip(np.ceil((err / tolerance) ** 0.25), 2, MAX_SPLIT)
+        pieces = np.where(err > tolerance, cut, 1).astype(int)
         new_mesh = [0.0]
         for k, m in enumerate(pieces):
             new_mesh.extend(np.linspace(mesh[k], mesh[k + 1], m + 1)[1:])
@@ -667,24 +673,78 @@ def refine(
         otherwise ``status == "failed"`` with the reason in ``message`` / ``hint`` and the last
         multi-phase iterate, and ``steps`` lists every solve made.
     """
-    from .direct import IPOPT_DEFAULTS
-    from .verify import resimulate
-
     if not isinstance(solution, Solution):
         raise ValueError(f"solution = {type(solution).__name__} is not supported: must be a direct Solution")
     if not solution.success:
         raise ValueError(f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine")
-    tolerance = _validate.in_range("tolerance", tolerance, *TOLERANCE_RANGE)
-    max_iterations = _validate.integer_at_least("max_iterations", max_iterations, 1)
-    options = {**IPOPT_DEFAULTS, **getattr(solution.mission, "ipopt_options", {}), **dict(ipopt_options or {})}
-    sail, mission = solution.sail, solution.mission
-
-    t_start = time.perf_counter()
     arcs = detect_structure(solution)
     density = (solution.nodes - 1) / solution.tf_days
     phases = [_Phase(a, _uniform_mesh(a, density)) for a in arcs]
     guess = _Trajectory(solution.t, solution.x, solution.u)
+    return _refine(solution.mission, solution.sail, phases, guess, solution, tolerance, max_iterations, ipopt_options)
+
+
+def continue_refined(
+    previous: RefinedSolution,
+    mission,
+    sail: Sail | None = None,
+    *,
+    guess=None,
+    tolerance: float | None = None,
+    max_iterations: int = MAX_ITERATIONS,
+    ipopt_options: Mapping | None = None,
+) -> RefinedSolution:
+    """Continuation: solve a neighbouring problem with a refined solution's switching structure.
+
+    The multi-phase problem starts from ``previous``'s arcs (their durations scaled to the
+    guess's flight time) and mesh density, then is refined as by :func:`refine`. Because the
+    structure is imposed, the continuation stays on the family of ``previous`` (e.g. a number of
+    revolutions) where a plain solve of the new problem may land on another one.
+
+    Parameters
+    ----------
+    previous : RefinedSolution
+        A successful refinement of the neighbouring problem.
+    mission, sail
+        The new problem (``sail`` defaults to ``previous.sail``).
+    guess : Guess, optional
+        Trajectory to start from (e.g. ``previous`` mapped onto the new boundary conditions);
+        by default ``previous``'s own.
+    tolerance : float, optional
+        Default ``previous.tolerance``.
+
+    Returns
+    -------
+    RefinedSolution
+        With ``plain = None``: no single-phase solve was made.
+    """
+    if not isinstance(previous, RefinedSolution) or not previous.success:
+        raise ValueError(f"previous = {type(previous).__name__} is out of range: must be a successful RefinedSolution")
+    sail = previous.sail if sail is None else sail
+    guess = previous.as_guess() if guess is None else guess
+    scale = guess.tf * TU_DAYS / previous.tf_days
+    density = (previous.nodes - len(previous.arcs)) / previous.tf_days  # intervals per day
+    phases = []
+    for arc in previous.arcs:
+        scaled = Arc(arc.kind, arc.sign, arc.start_days * scale, arc.end_days * scale)
+        phases.append(_Phase(scaled, _uniform_mesh(arc, density)))
+    trajectory = _Trajectory(guess.s * guess.tf, guess.x, guess.u)
+    tolerance = previous.tolerance if tolerance is None else tolerance
+    return _refine(mission, sail, phases, trajectory, None, tolerance, max_iterations, ipopt_options, method=previous.method)
+
+
+def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipopt_options, method=None) -> RefinedSolution:
+    """The refinement loop: solve the phases, check the structure, refine the mesh, repeat."""
+    from .direct import IPOPT_DEFAULTS
+    from .verify import resimulate
+
+    tolerance = _validate.in_range("tolerance", tolerance, *TOLERANCE_RANGE)
+    max_iterations = _validate.integer_at_least("max_iterations", max_iterations, 1)
+    options = {**IPOPT_DEFAULTS, **getattr(mission, "ipopt_options", {}), **dict(ipopt_options or {})}
+    t_start = time.perf_counter()
     steps, result, errors, reason = [], None, None, ""
+    visited = {_labels(phases)}
+    previous_worst = math.inf
     for _ in range(max_iterations):
         structure = " | ".join(p.arc.label for p in phases)
         intervals = sum(p.mesh.size - 1 for p in phases)
@@ -696,7 +756,10 @@ def refine(
             break
         guess = _Trajectory(result.t, result.x, result.u)
         new_phases, change = _restructure(result, sail)
-        if new_phases:
+        # A structure met before would cycle: an arc far shorter than the mesh resolves is
+        # split off by the law check and collapses again. The current structure is kept then.
+        if new_phases and _labels(new_phases) not in visited:
+            visited.add(_labels(new_phases))
             steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, None, change))
             phases = new_phases
             continue
@@ -705,7 +768,11 @@ def refine(
         if worst <= tolerance:
             steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, worst, "converged"))
             break
-        phases = _refine_mesh(result, errors, tolerance)
+        # An error that refinement barely reduced sits at a kink inside an interval (an arc the
+        # structure does not resolve): cut such intervals as finely as allowed.
+        stalled = worst > 0.5 * previous_worst
+        previous_worst = worst
+        phases = _refine_mesh(result, errors, tolerance, stalled)
         new_intervals = sum(p.mesh.size - 1 for p in phases)
         steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, worst, f"mesh refined to {new_intervals} intervals"))
         if new_intervals > MAX_INTERVALS:
@@ -714,10 +781,11 @@ def refine(
     else:
         reason = f"no stable structure and mesh within max_iterations = {max_iterations}"
     converged = bool(steps) and steps[-1].action == "converged"
-    return _package(solution, result, errors, steps, converged, reason, tolerance, time.perf_counter() - t_start, resimulate)
+    elapsed = time.perf_counter() - t_start
+    return _package(mission, sail, method or plain.method, plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate)
 
 
-def _package(plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate) -> RefinedSolution:
+def _package(mission, sail, method, plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate) -> RefinedSolution:
     arcs = result.arcs
     switches = tuple(a.end_days for a, b in zip(arcs[:-1], arcs[1:]) if a.thrust != b.thrust)
     coasts = tuple((a.start_days, a.end_days) for a in arcs if not a.thrust)
@@ -727,10 +795,10 @@ def _package(plain, result, errors, steps, converged, reason, tolerance, elapsed
     refined = RefinedSolution(
         status="optimal" if converged else "failed",
         message=message,
-        hint="" if converged else f"refinement stopped: {reason}; the plain solution (.plain) is unaffected",
-        mission=plain.mission,
-        sail=plain.sail,
-        method=plain.method,
+        hint="" if converged else f"refinement stopped: {reason}" + ("; the plain solution (.plain) is unaffected" if plain else ""),
+        mission=mission,
+        sail=sail,
+        method=method,
         nodes=nodes,
         tf_days=float(result.durations.sum()) * TU_DAYS if converged else None,
         iterations=sum(s.iterations for s in steps),

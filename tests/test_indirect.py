@@ -191,8 +191,8 @@ def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect):
         e[k] = 1e-6 * max(1.0, abs(P[k]))
         fd[:, k] = (shooting.multiple_residual(P + e, fractions) - shooting.multiple_residual(P - e, fractions)) / (2 * e[k])
     assert np.max(np.abs(jac - fd)) <= 1e-6 * np.max(np.abs(jac))
-    p, norm, _, message, steps = _multiple_then_single(shooting, mars_solution, 1e-10, 40)
-    assert norm < 1e-10 and message == "converged" and len(steps) == 2
+    p, norm, _, message, steps, multiple = _multiple_then_single(shooting, mars_solution, 1e-10, 40)
+    assert norm < 1e-10 and message == "converged" and len(steps) == 2 and multiple is not None
     assert p[4] * TU_DAYS == pytest.approx(mars_indirect.tf_days, rel=1e-9)
 
 
@@ -271,3 +271,19 @@ def test_cli_indirect_not_attempted_after_direct_failure(capsys):
     assert out["status"] == "failed" and out["tf_days"] is None
     assert out["indirect"]["status"] == "not_attempted" and out["indirect"]["tf_days"] is None
     assert out["relative_difference_tf"] is None
+
+
+def test_multiple_shooting_extremal_is_adopted_when_the_single_shot_fails():
+    """Fig. 13 range of Mengali et al. 2008 at r_f = 3.9 AU (a0 = 0.5 mm/s^2, alpha_max = 30 deg,
+    1.8 revolutions, two coast arcs): single shots from lambda(0) diverge, multiple shooting
+    converges and is adopted. Checks: issue 3's residual < 1e-9 and |H - 1| <= 1e-8; the
+    refined direct flight time within issue 6's 1e-7."""
+    mission, sail = Rendezvous(rf_au=3.9), Sail(0.5, 30.0)
+    refined = solve(mission, sail, refine=True)
+    assert refined.success, refined.hint
+    indirect = solve_indirect(mission, sail, refined)
+    assert indirect.success, indirect.attempts
+    assert indirect.attempts[-1].startswith("adopted the multiple-shooting extremal")
+    assert indirect.residual < RESIDUAL_MAX and indirect.max_hamiltonian_error <= H_ERROR_MAX
+    assert abs(indirect.tf_days - refined.tf_days) / indirect.tf_days <= 1e-7
+    assert len(indirect.switch_times_days) == len(refined.switch_times_days) == 4
