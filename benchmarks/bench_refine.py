@@ -27,8 +27,6 @@ import argparse
 import itertools
 import json
 import math
-import os
-import tempfile
 import time
 from pathlib import Path
 
@@ -36,6 +34,7 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import Rendezvous, Sail, solve, solve_indirect
+from esail_ocp.io import write_atomic
 from esail_ocp.refine import refine
 
 PAPER = [("mars", 0.5, 20.0), ("venus", 0.5, 20.0)]
@@ -120,15 +119,6 @@ def markdown(table: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_whole(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` whole or not at all (a temporary file, then a rename)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".tmp")
-    with os.fdopen(fd, "w") as handle:
-        handle.write(text)
-    os.replace(tmp, path)
-
-
 def main() -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="the paper's two cases only")
@@ -143,7 +133,8 @@ def main() -> dict:
     print(warm.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     ok = [r for r in rows if r.get("refined_status") == "optimal" and r.get("indirect_status") == "optimal"]
     if args.markdown and ok:
-        write_whole(args.markdown, markdown(pd.DataFrame(ok)))
+        text = markdown(pd.DataFrame(ok))
+        write_atomic(args.markdown, lambda tmp: tmp.write_text(text))  # whole or not at all
     result = {
         "cases": len(rows),
         "refined_and_confirmed": len(ok),

@@ -383,7 +383,11 @@ def run_ipopt(opti: ca.Opti, options: Mapping, user_options: Mapping | None = No
     ValueError
         If CasADi/IPOPT rejects the options before IPOPT starts (``user_options`` is named).
     """
-    opti.solver("ipopt", {"expand": True, "print_time": False, **{f"ipopt.{k}": v for k, v in options.items()}})
+    # show_eval_warnings off: a NaN at an IPOPT trial point (r < 0 on a wild step) is handled by
+    # IPOPT's own backtracking; CasADi's console warning for each one only buries the outcome,
+    # which is reported in full either way.
+    opti.solver("ipopt", {"expand": True, "print_time": False, "show_eval_warnings": False,
+                          **{f"ipopt.{k}": v for k, v in options.items()}})
     t_solve = time.perf_counter()
     try:
         value = opti.solve().value

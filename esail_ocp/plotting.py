@@ -287,3 +287,34 @@ def plot_radial_trajectory(solution, ax=None, label: str | None = None):
     ax.set_ylabel("y [AU]")
     ax.legend(loc="upper right", fontsize=8)
     return fig
+
+
+def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
+    """Flight time of every confirmed local optimum against a parameter, the fastest joined.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per candidate with columns ``x``, ``tf_days``, ``coast_arcs``, ``confirmed`` and
+        ``best`` (e.g. ``Fig13Result.to_dataframe()`` of ``problems/rendezvous_fig13.py``).
+    x : str
+        The column swept.
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    else:
+        fig = ax.figure
+    confirmed = table[table["confirmed"]]
+    for arcs, group in confirmed.groupby("coast_arcs"):
+        ax.plot(group[x], group["tf_days"], "o", ms=4, mfc="none", label=f"local optimum, {int(arcs)} coast arc(s)")
+    fastest = confirmed[confirmed["best"]].sort_values(x)
+    ax.plot(fastest[x], fastest["tf_days"], "-", color="k", lw=1.2, label="minimum time (indirect-confirmed)")
+    ax.set(xlabel="target orbit radius r_f [AU]" if x == "rf_au" else x, ylabel="flight time [days]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig

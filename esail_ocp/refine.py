@@ -67,6 +67,9 @@ COLLAPSE_FRACTION = 1e-7
 #: A run of fewer samples than this in the direct solution (one interval and its midpoint) is the
 #: smearing of a switch across an interval, not an arc.
 MIN_RUN_SAMPLES = 3
+#: A structure is solved at most this many times in one refinement (a second time with the
+#: thrust direction of the costate estimates, after an arc collapsed); then the cycle is broken.
+MAX_STRUCTURE_VISITS = 2
 #: Consecutive interval midpoints on which the law must disagree with a phase to split it.
 MIN_DISAGREEING_MIDPOINTS = 2
 
@@ -202,21 +205,19 @@ class RefinedSolution(Solution):
         base = replace(self, t=self.t[keep], x=self.x[:, keep], u=self.u[:, keep])
         return Solution.as_guess(base)
 
-    def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
-        """Time histories, as :meth:`Solution.to_dataframe`, with a ``phase`` column; the sail's
-        inertial rate is differentiated phase by phase."""
-        df = super().to_dataframe(allow_failed=allow_failed) if self.t.size else pd.DataFrame()
-        if df.empty:
-            return df
+    def _sail_rate(self) -> np.ndarray:
+        """d(theta + alpha)/dt, differentiated phase by phase (never across a control jump)."""
         rate = np.full(self.t.size, np.nan)
         alpha = self.alpha
         for k in range(len(self.arcs)):
             sel = np.flatnonzero(self.phase == k)
-            if sel.size > 1:
+            if sel.size > 1 and self.t[sel[-1]] > self.t[sel[0]]:
                 rate[sel] = sail_inertial_rate(self.t[sel], self.x[1, sel], alpha[sel])
-        from .constants import rate_canonical_to_deg_day
+        return rate
 
-        df["sail_rate_deg_day"] = rate_canonical_to_deg_day(rate)
+    def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
+        """Time histories, as :meth:`Solution.to_dataframe`, with a ``phase`` column."""
+        df = super().to_dataframe(allow_failed=allow_failed)
         df["phase"] = self.phase
         return df
 
@@ -508,29 +509,59 @@ def _costates(result: _PhaseResult, sail: Sail) -> list:
     return [(t, raw / h_median) for t, raw in per_phase]
 
 
-def _restructure(result: _PhaseResult, sail: Sail) -> tuple[list, str]:
-    """New phases if the structure must change, with a description; ([], "") if it is stable."""
+def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory") -> tuple[list, str, "_Trajectory"]:
+    """New phases if the structure must change, a description, and the guess to start them from.
+
+    Returns ([], "", guess) when the structure is stable.
+    """
     arcs = list(result.arcs)
     tf_days = float(result.durations.sum()) * TU_DAYS
     # 1. collapsed phases
     alive = [a for a in arcs if a.end_days - a.start_days > COLLAPSE_FRACTION * tf_days]
     if len(alive) < len(arcs):
         removed = [a.label for a in arcs if a not in alive]
-        return _merge(alive, result), f"removed collapsed arc(s) {', '.join(removed)}"
+        return _merge(alive, result), f"removed collapsed arc(s) {', '.join(removed)}", guess
     # 2. the control law from the costate estimates
     costates = _costates(result, sail)
     if not costates:
-        return [], ""
-    new_arcs, changes = [], []
+        return [], "", guess
+    new_arcs, changes, primer = [], [], []
     for arc, (t_mid, lam) in zip(arcs, costates):
         branches = [_law_branch(lam[:, j], sail.alpha_max) for j in range(lam.shape[1])]
         pieces = _split_by_law(arc, t_mid * TU_DAYS, branches)
         if len(pieces) > 1:
             changes.append(f"split {arc.label} [{arc.start_days:.3f}, {arc.end_days:.3f}] d into {' | '.join(p.label for p in pieces)}")
+            primer.append((t_mid, lam))
         new_arcs.extend(pieces)
     if not changes:
-        return [], ""
-    return _merge(new_arcs, result), "; ".join(changes)
+        return [], "", guess
+    return _merge(new_arcs, result), "; ".join(changes), _steer_by_primer(guess, new_arcs, primer, sail.alpha_max)
+
+
+def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list, alpha_max: float) -> "_Trajectory":
+    """The guess with its thrust direction on new free arcs set to the estimated primer vector.
+
+    A free arc split off a cone-edge arc would otherwise start at the edge, where the free
+    phase can collapse onto a degenerate stationary point (a zero-length arc changes nothing at
+    first order); Eq. (26) with the costate estimate starts it near the optimum instead.
+    """
+    if not primer:
+        return guess
+    t_mid = np.concatenate([p[0] for p in primer])
+    lam = np.hstack([p[1] for p in primer])
+    order = np.argsort(t_mid)
+    t_mid, lam = t_mid[order], lam[:, order]
+    u = guess.u.copy()
+    bound = 0.999 * alpha_max
+    for arc in arcs:
+        if arc.kind != "free":
+            continue
+        inside = (guess.t * TU_DAYS >= arc.start_days) & (guess.t * TU_DAYS <= arc.end_days)
+        if not np.any(inside) or t_mid.size < 2:
+            continue
+        alpha = np.clip(np.arctan2(np.interp(guess.t[inside], t_mid, lam[3]), np.interp(guess.t[inside], t_mid, lam[2])), -bound, bound)
+        u[:, inside] = np.vstack([np.cos(alpha), np.sin(alpha)])
+    return _Trajectory(guess.t, guess.x, u)
 
 
 def _split_by_law(arc: Arc, t_days: np.ndarray, branches: list) -> list:
@@ -743,7 +774,7 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
     options = {**IPOPT_DEFAULTS, **getattr(mission, "ipopt_options", {}), **dict(ipopt_options or {})}
     t_start = time.perf_counter()
     steps, result, errors, reason = [], None, None, ""
-    visited = {_labels(phases)}
+    visited = [_labels(phases)]
     previous_worst = math.inf
     for _ in range(max_iterations):
         structure = " | ".join(p.arc.label for p in phases)
@@ -755,13 +786,13 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
             reason = f"the multi-phase solve of structure {structure} on {intervals} intervals stopped with {result.message}"
             break
         guess = _Trajectory(result.t, result.x, result.u)
-        new_phases, change = _restructure(result, sail)
-        # A structure met before would cycle: an arc far shorter than the mesh resolves is
-        # split off by the law check and collapses again. The current structure is kept then.
-        if new_phases and _labels(new_phases) not in visited:
-            visited.add(_labels(new_phases))
+        new_phases, change, new_guess = _restructure(result, sail, guess)
+        # A structure met twice already would cycle: an arc far shorter than the mesh resolves
+        # is split off by the law check and collapses again. The current structure is kept then.
+        if new_phases and visited.count(_labels(new_phases)) < MAX_STRUCTURE_VISITS:
+            visited.append(_labels(new_phases))
             steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, None, change))
-            phases = new_phases
+            phases, guess = new_phases, new_guess
             continue
         errors = local_errors(result, sail)
         worst = float(max(np.max(e) if e.size else 0.0 for e in errors))

@@ -129,11 +129,14 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
         def rhs(time, x, control=control):
             return polar_dynamics(x, control(time), accel)
 
+        if t1 <= t0:  # a phase of zero length (a collapsed arc kept by the refinement)
+            parts.append(np.repeat(x_start[:, None], sel.size, axis=1))
+            continue
         times, repeat = np.unique(t[sel], return_inverse=True)  # solve_ivp wants distinct times
         out = solve_ivp(rhs, (t0, t1), x_start, method="DOP853", t_eval=times, rtol=rtol, atol=atol, dense_output=True)
         if not out.success:
             raise RuntimeError(f"re-simulation failed: {out.message}")
-        parts.append(out.y[:, repeat.ravel()])
+        parts.append(out.y[:, repeat.ravel()] if sel.size else np.zeros((4, 0)))
         x_start = out.y[:, -1] if sel.size and times[-1] == t1 else out.sol(t1)
     x_int = np.hstack(parts)
     radius_error_km, velocity_error_m_s = solution.mission.terminal_miss(x_int[:, -1])

@@ -31,7 +31,15 @@ def test_there_is_something_to_run():
     assert PROBLEMS and NOTEBOOKS
 
 
-@pytest.mark.parametrize("path", PROBLEMS, ids=lambda p: p.stem)
+#: Scripts whose main() takes minutes: run with -m slow; each has a fast test of its own below.
+SLOW_PROBLEMS = {"rendezvous_fig13"}
+
+
+@pytest.mark.parametrize(
+    "path",
+    [pytest.param(p, marks=pytest.mark.slow) if p.stem in SLOW_PROBLEMS else p for p in PROBLEMS],
+    ids=lambda p: p.stem,
+)
 def test_problem_script(path, tmp_path):
     module = _load(path)
     assert callable(module.setup) and callable(module.main)
@@ -122,3 +130,22 @@ def test_refine_benchmark_quick():
     assert result["max_final_state_error"] <= 1e-6
     # the primal-dual warm start saves IPOPT iterations on a continuation step
     assert all(d < p for d, p in zip(result["warm_start_iterations_primal_dual"], result["warm_start_iterations_primal"]))
+
+
+def test_fig13_script_quick(tmp_path):
+    """The Fig. 13 procedure of problems/rendezvous_fig13.py on 2.6-2.8 AU, where the plain solve
+    stops being the fastest (no published numbers: every point is confirmed by the indirect
+    solver to issue 6's 1e-7, and the flight time must increase with r_f)."""
+    module = _load(ROOT / "problems" / "rendezvous_fig13.py")
+    result = module.main(str(tmp_path / "fig13.png"), rf_values=(2.6, 2.7, 2.8))
+    assert result.success, result.to_dataframe()
+    best = result.best()
+    assert all(c.confirmed for c in best.values())
+    # At 2.8 AU the plain solve lands on a slower local optimum (two coast arcs); the family
+    # carried by continuation from 2.6 AU is faster, and confirmed.
+    table = result.to_dataframe()
+    at = table[table["rf_au"] == 2.8]
+    plain = at[at["source"] == "plain"]
+    assert at[at["best"]]["source"].item() != "plain"
+    assert at[at["best"]]["tf_days"].item() < plain["tf_days"].min()
+    assert (tmp_path / "fig13.png").stat().st_size > 10_000
