@@ -53,6 +53,13 @@ DEFAULT_TOLERANCE = 1e-9
 TOLERANCE_RANGE = (1e-11, 1e-3)
 #: Structure and mesh iterations before giving up.
 MAX_ITERATIONS = 25
+#: IPOPT settings of the multi-phase solves (the caller's options win). Every solve starts next
+#: to its optimum; with the default monotone barrier update, IPOPT's first large barrier
+#: parameter can throw it into another local optimum (seen at r_f = 3.3 AU, a0 = 0.5 mm/s^2,
+#: 30 deg: two arcs collapsed and the flight time went from 1799 to 1827 days). The adaptive
+#: update stays, and needs about half the iterations. A solve that needs more than max_iter has
+#: lost its way.
+REFINE_IPOPT_OPTIONS = {"mu_strategy": "adaptive", "max_iter": 1000}
 #: Fewest intervals on a phase.
 MIN_PHASE_INTERVALS = 4
 #: At most this many pieces per interval in one mesh-refinement step, and this many intervals
@@ -771,7 +778,7 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
 
     tolerance = _validate.in_range("tolerance", tolerance, *TOLERANCE_RANGE)
     max_iterations = _validate.integer_at_least("max_iterations", max_iterations, 1)
-    options = {**IPOPT_DEFAULTS, **getattr(mission, "ipopt_options", {}), **dict(ipopt_options or {})}
+    options = {**IPOPT_DEFAULTS, **REFINE_IPOPT_OPTIONS, **getattr(mission, "ipopt_options", {}), **dict(ipopt_options or {})}
     t_start = time.perf_counter()
     steps, result, errors, reason = [], None, None, ""
     visited = [_labels(phases)]

@@ -16,7 +16,8 @@ them; between about 2.6 and 3.1 AU it is not the fastest. So every point keeps e
 each candidate is confirmed by the indirect solver, and the fastest confirmed one is the point's
 answer. ``main`` returns a :class:`Fig13Result` with every candidate.
 
-Run: ``python problems/rendezvous_fig13.py [figure.png]`` (about 3 minutes on 2 cores).
+Run: ``python problems/rendezvous_fig13.py [figure.png [candidates.csv]]`` (about 4 minutes on
+2 cores); the exit status is 1 unless every point is confirmed and the curve increases.
 """
 
 from __future__ import annotations
@@ -219,4 +220,10 @@ def plot(result: Fig13Result, path: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else None)
+    # python problems/rendezvous_fig13.py [figure.png [candidates.csv]]
+    outcome = main(sys.argv[1] if len(sys.argv) > 1 else None)
+    if len(sys.argv) > 2:
+        from esail_ocp.io import write_csv
+
+        write_csv(outcome.to_dataframe(), sys.argv[2])
+    sys.exit(0 if outcome.success else 1)
