@@ -23,6 +23,7 @@ PAPER_TF_DAYS = {"rendezvous_earth_mars": 587.0, "rendezvous_earth_venus": 327.0
 def _load(path: Path):
     spec = importlib.util.spec_from_file_location(path.stem, path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses defined in a script look their module up here
     spec.loader.exec_module(module)
     return module
 
