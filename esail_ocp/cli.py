@@ -260,6 +260,14 @@ def _demo(args) -> int:
         else:
             print(f"               indirect check FAILED: {indirect.message} (residual {indirect.residual:.3e})")
             status = EXIT_SOLVE_FAILED
+        refined = refine(solution)
+        if refined.success and indirect.success:
+            print(f"               refined (switches as phase boundaries, local error <= {refined.tolerance:g}): "
+                  f"tf = {refined.tf_days:.6f} days, relative difference to the indirect "
+                  f"{(indirect.tf_days - refined.tf_days) / refined.tf_days:+.1e}")
+        elif not refined.success:
+            print(f"               refinement FAILED: {refined.message}: {refined.hint}")
+            status = EXIT_SOLVE_FAILED
         if target == "mars":
             figure = args.out / "earth_mars_rendezvous.png"
             save_figure(plot_rendezvous(solution), figure)

@@ -89,6 +89,11 @@ def test_demo_main_job(tmp_path, capsys):
     assert len(checks) == 2
     for line in checks:
         assert abs(float(line.split("relative difference")[1].split(",")[0])) <= 1e-4
+    # and by its refinement; issue 6: refined and indirect agree to 1e-7 relative
+    refined = [ln for ln in out.splitlines() if "refined (switches" in ln]
+    assert len(refined) == 2
+    for line in refined:
+        assert abs(float(line.split("relative difference to the indirect")[1])) <= 1e-7
     assert (tmp_path / "earth_mars_rendezvous.png").read_bytes()[:4] == b"\x89PNG"
     assert len(pd.read_csv(tmp_path / "earth_mars_rendezvous.csv")) > 100
     # the radial part: closed form against collocation, each to 1e-5 (issue 5), and the paper's

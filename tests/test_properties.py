@@ -31,6 +31,17 @@ anything = st.floats(allow_nan=True, allow_infinity=True)
 plausible = st.floats(min_value=1e-3, max_value=1e3)
 
 
+def _run_cli(argv: list) -> tuple[int, io.StringIO, io.StringIO]:
+    """Run the esail-ocp command in-process: (exit status, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(argv)
+        except SystemExit as exc:  # argparse's own usage errors
+            code = exc.code
+    return code, out, err
+
+
 def _names(exc: ValueError, *names: str) -> bool:
     return any(n in str(exc) for n in names)
 
@@ -111,12 +122,7 @@ def test_cli_radial_never_tracebacks(command, kappa, a, e0, theta0, target):
         argv += ["--ratio", target]
     else:
         argv += ["--v-inf-km-s", target]
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(argv)
-        except SystemExit as exc:  # argparse's own usage errors
-            code = exc.code
+    code, out, err = _run_cli(argv)
     assert code in (0, 1, 2), (argv, code)
     if code == 2:
         assert err.getvalue().count("\n") == 1 and "Traceback" not in err.getvalue()
@@ -164,12 +170,7 @@ def test_parking_orbit_solve_is_finite_failed_or_unreachable(kind, a0, alpha, ta
 def test_cli_rendezvous_never_tracebacks(a0, alpha, rf, kappa):
     argv = ["rendezvous", "--rf-au", rf, "--a0-mm-s2", a0, "--alpha-max-deg", alpha, "--kappa", kappa,
             "--max-iter", "100", "--json"]
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(argv)
-        except SystemExit as exc:
-            code = exc.code
+    code, out, err = _run_cli(argv)
     assert code in (0, 1, 2), (argv, code)
     assert "Traceback" not in err.getvalue()
     if code != 2:
@@ -197,12 +198,7 @@ def test_refinement_is_finite_or_failed(a0, alpha, rf, tolerance):
 @given(tolerance=st.one_of(numbers, st.just("1e-9")), refine=st.booleans())
 def test_cli_refine_flags_never_traceback(tolerance, refine):
     argv = ["rendezvous", "--target", "venus", "--tolerance", tolerance, "--max-iter", "1", "--json"] + (["--refine"] if refine else [])
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            code = main(argv)
-        except SystemExit as exc:
-            code = exc.code
+    code, out, err = _run_cli(argv)
     assert code in (1, 2), (argv, code)  # max_iter 1 cannot converge; bad tolerances are refused
     assert "Traceback" not in err.getvalue()
     if not refine:
