@@ -138,6 +138,12 @@ def test_identical_inputs_give_identical_outputs(venus_solution):
     b = refine(venus_solution)
     assert a.tf_days == b.tf_days and a.switch_times_days == b.switch_times_days
     assert np.array_equal(a.x, b.x)
+    # the plain solve too, also when the retry policy runs (max_iter 36 fails first)
+    for options in (None, {"max_iter": 36}):
+        first = solve(venus_solution.mission, venus_solution.sail, ipopt_options=options)
+        again = solve(venus_solution.mission, venus_solution.sail, ipopt_options=options)
+        assert first.status == again.status and first.attempts == again.attempts
+        assert first.tf_days == again.tf_days and np.array_equal(first.x, again.x)
 
 
 def test_refinement_failure_is_reported_with_ipopt_message(mars_solution):
