@@ -263,6 +263,9 @@ class Shooting:
                 return value
 
             y0 = np.concatenate([z, phi.ravel(order="F")]) if stm else z
+            if not np.all(np.isfinite(y0)):
+                # e.g. a saltation matrix that overflowed at a nearly grazing switch
+                return self._failed(f"non-finite state-costate or variational state at t = {t:.6g}", z, mode, events, segments)
             event_fns = self._event_functions(mode)
             try:
                 sol = solve_ivp(fun, (t, tf), y0, method="DOP853", rtol=RTOL, atol=ATOL, events=event_fns, dense_output=dense)

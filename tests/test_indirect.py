@@ -287,3 +287,17 @@ def test_multiple_shooting_extremal_is_adopted_when_the_single_shot_fails():
     assert indirect.residual < RESIDUAL_MAX and indirect.max_hamiltonian_error <= H_ERROR_MAX
     assert abs(indirect.tf_days - refined.tf_days) / indirect.tf_days <= 1e-7
     assert len(indirect.switch_times_days) == len(refined.switch_times_days) == 4
+
+
+@pytest.mark.slow
+def test_overflowing_saltation_is_a_failure_not_an_exception():
+    """1 AU -> 2.7 AU at a0 = 0.5 mm/s^2, alpha_max = 30 deg from the 101-node direct solution (a
+    non-global two-coast optimum): a multiple-shooting trial once produced a non-finite
+    variational state at a nearly grazing switch and solve_ivp raised. It must end as a failed
+    status with the attempts listed."""
+    mission, sail = Rendezvous(rf_au=2.7), Sail(0.5, 30.0)
+    direct = solve(mission, sail, nodes=101)
+    result = solve_indirect(mission, sail, direct)
+    assert result.status in ("optimal", "failed") and result.attempts
+    if not result.success:
+        assert result.tf_days is None and math.isfinite(result.residual)
