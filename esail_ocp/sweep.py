@@ -1,0 +1,173 @@
+"""Parameter sweeps: many solves, one tidy table, continuation from neighbour to neighbour.
+
+A sweep is a grid over named parameters (``a0_mm_s2``, ``alpha_max_deg``, ``kappa``,
+``rf_au``, ``r0_au`` for a rendezvous, or anything a ``problem`` factory understands). The points
+are visited in a snake order, so that each one differs from the previous one in one parameter by
+one step and starts from that solved neighbour (primal-dual warm start, :func:`esail_ocp.solve`).
+A failed point is recorded with its status and the sweep goes on. With ``out`` the table is
+rewritten after every point, whole or not at all, and a rerun skips the points already there.
+
+Serial execution only, for now: the process-pool and Dask back-ends, the progress bar and the
+``esail-ocp sweep`` command are issue 7's remaining items.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+import pandas as pd
+
+from .direct import solve
+from .io import check_output_path, write_csv
+from .missions import Rendezvous
+from .thrust import KAPPA_DEFAULT, Sail
+
+#: Parameters understood by :func:`rendezvous_problem`.
+RENDEZVOUS_PARAMETERS = ("a0_mm_s2", "alpha_max_deg", "kappa", "rf_au", "r0_au")
+
+
+def rendezvous_problem(point: Mapping) -> tuple[Rendezvous, Sail]:
+    """(mission, sail) of a rendezvous sweep point; missing parameters take the paper's values."""
+    unknown = sorted(set(point) - set(RENDEZVOUS_PARAMETERS))
+    if unknown:
+        raise ValueError(f"parameters = {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
+    mission = Rendezvous(rf_au=point.get("rf_au", 1.52368), r0_au=point.get("r0_au", 1.0))
+    sail = Sail(point.get("a0_mm_s2", 0.5), point.get("alpha_max_deg", 20.0), kappa=point.get("kappa", KAPPA_DEFAULT))
+    return mission, sail
+
+
+def snake_order(grid: Mapping[str, Sequence]) -> list[dict]:
+    """Every point of the grid, ordered so that consecutive points differ in one parameter by one step.
+
+    The last parameter varies fastest and reverses direction each time an earlier one steps
+    (a boustrophedon), so a continuation never jumps across the grid.
+    """
+    names = list(grid)
+    values = [list(grid[n]) for n in names]
+    if not names or any(len(v) == 0 for v in values):
+        raise ValueError(f"grid = {dict(grid)!r} is out of range: must name at least one parameter, each with values")
+    points: list[tuple] = [()]
+    for vals in values:
+        extended = []
+        for k, prefix in enumerate(points):
+            extended.extend(prefix + (v,) for v in (vals if k % 2 == 0 else vals[::-1]))
+        points = extended
+    return [dict(zip(names, p)) for p in points]
+
+
+def _key(point: Mapping, names: Sequence[str]) -> tuple:
+    return tuple(float(point[n]) for n in names)
+
+
+def sweep(
+    grid: Mapping[str, Sequence],
+    *,
+    problem: Callable[[Mapping], tuple] = rendezvous_problem,
+    indirect: bool = False,
+    refine: bool = False,
+    out: str | Path | None = None,
+    continuation: bool = True,
+) -> pd.DataFrame:
+    """Solve every point of ``grid`` and return one row per point.
+
+    Parameters
+    ----------
+    grid : mapping
+        Parameter name -> values, e.g. ``{"alpha_max_deg": [20, 25], "a0_mm_s2": [0.5, 1, 2]}``.
+    problem : callable
+        Point (dict) -> (mission, sail); :func:`rendezvous_problem` by default.
+    indirect : bool
+        Also solve each point indirectly (seeded by the direct solution) and report the difference.
+    refine : bool
+        Refine each direct solution (:func:`esail_ocp.refine.refine`).
+    out : path, optional
+        CSV file holding the table, rewritten atomically after every point. If it exists, the
+        points already in it are kept and not solved again (a stopped sweep resumes).
+    continuation : bool
+        Start each point from the previous solved one (default); False solves every point cold.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns: the parameters, ``status``, ``message``, ``tf_days``, ``iterations``, ``nodes``,
+        ``dual_warm_start``, ``final_state_error``, ``solve_s`` and, if asked, ``tf_indirect_days``,
+        ``indirect_status``, ``relative_difference_tf``, ``tf_refined_days``, ``refined_status``.
+        A point whose input is invalid has status ``"invalid"`` and the reason in ``message``;
+        one whose solve raised a RuntimeError, ``"error"``. Neither stops the sweep.
+    """
+    names = list(grid)
+    if problem is rendezvous_problem:
+        unknown = sorted(set(names) - set(RENDEZVOUS_PARAMETERS))
+        if unknown:  # a misspelt name is the caller's error, not a failed point
+            raise ValueError(f"grid parameters {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
+    points = snake_order(grid)
+    done: dict[tuple, dict] = {}
+    if out is not None:
+        out = check_output_path("out", out)
+        if out.exists() and out.stat().st_size > 0:
+            previous = pd.read_csv(out)
+            missing = [n for n in names if n not in previous.columns]
+            if missing:
+                raise ValueError(f"out = {str(out)!r} holds another sweep: it has no column(s) {missing}")
+            for row in previous.to_dict("records"):
+                done[_key(row, names)] = row
+    rows, neighbour = [], None
+    for point in points:
+        key = _key(point, names)
+        if key in done:
+            rows.append(done[key])
+            neighbour = None  # the solution itself is not kept in the file
+            continue
+        row, solution = _solve_point(point, problem, neighbour if continuation else None, indirect, refine)
+        rows.append(row)
+        neighbour = solution if solution is not None and solution.success else None
+        if out is not None:
+            write_csv(pd.DataFrame(rows), out)
+    return pd.DataFrame(rows)
+
+
+def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
+    """One row of the table, and the direct solution (None if the input was invalid)."""
+    row = {**point}
+    t0 = time.perf_counter()
+    try:
+        mission, sail = problem(point)
+        solution = solve(mission, sail, guess=neighbour) if neighbour is not None else solve(mission, sail)
+    except ValueError as exc:  # the point's input is out of range
+        row.update(status="invalid", message=" ".join(str(exc).split()), tf_days=math.nan)
+        return row, None
+    except RuntimeError as exc:  # e.g. a re-simulation that could not be integrated
+        row.update(status="error", message=" ".join(str(exc).split()), tf_days=math.nan)
+        return row, None
+    if neighbour is not None and not solution.success:
+        # a neighbour from across a fold of the solution set can mislead: retry cold
+        solution = solve(mission, sail)
+    row.update(
+        status=solution.status,
+        message=solution.message,
+        tf_days=solution.tf_days if solution.success else math.nan,
+        iterations=solution.iterations,
+        nodes=solution.nodes,
+        dual_warm_start=solution.dual_warm_start,
+        final_state_error=solution.verification.final_state_error if solution.success else math.nan,
+    )
+    if solution.success and indirect:
+        from .indirect import solve_indirect
+
+        ind = solve_indirect(mission, sail, solution)
+        row.update(indirect_status=ind.status, tf_indirect_days=ind.tf_days if ind.success else math.nan,
+                   relative_difference_tf=(ind.tf_days - solution.tf_days) / solution.tf_days if ind.success else math.nan)
+    if solution.success and refine:
+        from .refine import refine as refine_solution
+
+        refined = refine_solution(solution)
+        row.update(refined_status=refined.status, tf_refined_days=refined.tf_days if refined.success else math.nan)
+    row["solve_s"] = time.perf_counter() - t0
+    return row, solution
+
+
+__all__ = ["RENDEZVOUS_PARAMETERS", "rendezvous_problem", "snake_order", "sweep"]
+

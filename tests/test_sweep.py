@@ -1,0 +1,92 @@
+"""Parameter sweeps (issue 7, item 1: the serial engine, continuation, failures, resume).
+
+Reference values and tolerances:
+  * Mengali, Quarta & Janhunen 2008, "Numerical Simulations": 587 days to Mars at a0 = 0.5 mm/s^2,
+    alpha_max = 20 deg (whole days; tolerance 1 day).
+  * A warm-started point solves the same NLP as a cold one: the two flight times agree to IPOPT's
+    tolerance (tol = 1e-10 on the scaled problem; 1e-8 relative is a safe bound).
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from esail_ocp import Rendezvous, Sail, solve
+from esail_ocp.sweep import snake_order, sweep
+
+GRID = {"alpha_max_deg": [20.0, 30.0], "a0_mm_s2": [0.5, 0.75, 1.0]}
+
+
+def test_snake_order_steps_one_parameter_at_a_time():
+    grid = {"a": [1, 2, 3], "b": [10, 20], "c": [0, 1, 2, 3]}
+    points = snake_order(grid)
+    assert len(points) == 24 and len({tuple(p.values()) for p in points}) == 24
+    index = [{k: grid[k].index(p[k]) for k in grid} for p in points]
+    for a, b in zip(index[:-1], index[1:]):
+        assert sum(abs(a[k] - b[k]) for k in grid) == 1
+    with pytest.raises(ValueError, match="grid"):
+        snake_order({"a": []})
+
+
+def test_sweep_continues_from_neighbours_and_matches_cold_solves():
+    table = sweep(GRID)
+    assert list(table["status"]) == ["optimal"] * 6
+    first = table.iloc[0]
+    assert (first["alpha_max_deg"], first["a0_mm_s2"]) == (20.0, 0.5)
+    assert first["tf_days"] == pytest.approx(587.0, abs=1.0)
+    assert not first["dual_warm_start"] and table["dual_warm_start"].iloc[1:].all()
+    for _, row in table.iterrows():
+        cold = solve(Rendezvous.to_target("mars"), Sail(row["a0_mm_s2"], row["alpha_max_deg"]))
+        assert row["tf_days"] == pytest.approx(cold.tf_days, rel=1e-8)
+
+
+def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
+    table = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, -1.0, 1.0]}, indirect=True)
+    assert list(table["status"]) == ["optimal", "invalid", "optimal"]
+    assert "a0_mm_s2" in table["message"].iloc[1]
+    # issue 3's direct-indirect agreement on the default mesh
+    assert table["relative_difference_tf"].dropna().abs().max() <= 1e-4
+
+
+def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path):
+    """Kill a sweep midway (SIGKILL), run it again: every point once, the finished ones kept."""
+    out = tmp_path / "sweep.csv"
+    code = f"from esail_ocp.sweep import sweep; sweep({GRID!r}, out={str(out)!r})"
+    proc = subprocess.Popen([sys.executable, "-c", code])
+    seen = 0
+    deadline = time.monotonic() + 120
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if out.exists():
+                seen = len(pd.read_csv(out))  # written whole or not at all: always parseable
+                if seen >= 2:
+                    break
+            time.sleep(0.05)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    assert 2 <= seen < 6, "the sweep must be stopped midway for this test to mean anything"
+    before = pd.read_csv(out)
+    table = sweep(GRID, out=out)
+    after = pd.read_csv(out)
+    assert len(table) == len(after) == 6
+    assert not after.duplicated(subset=list(GRID)).any()
+    pd.testing.assert_frame_equal(after.iloc[: len(before)].reset_index(drop=True), before, check_dtype=False)
+    assert list(after["status"]) == ["optimal"] * 6
+
+
+def test_out_of_another_sweep_is_refused(tmp_path):
+    out = tmp_path / "other.csv"
+    pd.DataFrame({"kappa": [1.0], "status": ["optimal"]}).to_csv(out, index=False)
+    with pytest.raises(ValueError, match="another sweep"):
+        sweep(GRID, out=out)
+    with pytest.raises(ValueError, match="not known"):
+        sweep({"voltage_kv": [20.0]})
+    assert Path(out).read_text().startswith("kappa")
