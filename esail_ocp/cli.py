@@ -1,4 +1,4 @@
-"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | demo``.
+"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | reproduce | demo``.
 
 Exit status: 0 on success, 1 when the solve fails (or, with ``--indirect``, when the shooting does
 not converge) or the target is unreachable, 2 on invalid input (one line on stderr).
@@ -10,6 +10,8 @@ import argparse
 import json
 import sys
 from pathlib import Path
+
+import pandas as pd
 
 from . import cli_radial
 from .constants import R_MARS_AU, R_VENUS_AU
@@ -83,6 +85,12 @@ def _build_parser() -> argparse.ArgumentParser:
     des.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
     cli_radial.add_parsers(sub)
+
+    rep = sub.add_parser("reproduce", help="a figure of the papers: writes OUT/NAME.png and the table OUT/NAME.csv")
+    rep.add_argument("name", nargs="?", help="figure name (see --list)")
+    rep.add_argument("--list", action="store_true", help="list the figures available")
+    rep.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and its table (.)")
+    rep.add_argument("--serial", action="store_true", help="one process instead of every core")
 
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
@@ -276,6 +284,21 @@ def _demo(args) -> int:
     return max(status, cli_radial.demo())
 
 
+def _reproduce(args) -> int:
+    from .figures import FIGURES, reproduce
+
+    if args.list or not args.name:
+        for name, figure in FIGURES.items():
+            print(f"{name:8s} {figure.title}")
+        return EXIT_OK if args.list else EXIT_BAD_INPUT
+    png, csv, table = reproduce(args.name, args.out, backend="serial" if args.serial else "processes")
+    failed = int((table["status"] != "optimal").sum())
+    unconfirmed = int((table.get("indirect_status", pd.Series(dtype=str)) != "optimal").sum())
+    print(f"{args.name}: {len(table)} points, {failed} failed, {unconfirmed} not confirmed by the indirect solver; "
+          f"figure {png}, table {csv}")
+    return EXIT_OK if failed == 0 and unconfirmed == 0 else EXIT_SOLVE_FAILED
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``esail-ocp`` command."""
     parser = _build_parser()
@@ -287,6 +310,8 @@ def main(argv: list[str] | None = None) -> int:
             return _design(args)
         if args.command in ("escape", "distance", "resonance"):
             return cli_radial.run(args)
+        if args.command == "reproduce":
+            return _reproduce(args)
         return _demo(args)
     except (ValueError, OSError) as exc:
         # OSError: an output file that passed the checks but still could not be written.

@@ -318,3 +318,32 @@ def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return fig
+
+
+def plot_sweep_curves(table, x: str = "a0_mm_s2", group: str = "alpha_max_deg", title: str = "", ax=None):
+    """Flight time against ``x``, one curve per value of ``group``, as the papers' Fig. 8.
+
+    Points that did not converge are left out; points the indirect solver did not confirm are
+    drawn hollow.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    labels = {"a0_mm_s2": "a0 (acceleration at 1 AU) [mm/s²]", "alpha_max_deg": "alpha_max", "rf_au": "r_f [AU]"}
+    units = {"alpha_max_deg": "deg", "rf_au": "AU", "a0_mm_s2": "mm/s²"}
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    else:
+        fig = ax.figure
+    ok = table[table["status"] == "optimal"]
+    for value, curve in ok.groupby(group):
+        curve = curve.sort_values(x)
+        (line,) = ax.plot(curve[x], curve["tf_days"], "-o", ms=3.5, label=f"{labels.get(group, group)} = {value:g} {units.get(group, '')}")
+        if "indirect_status" in curve:
+            bad = curve[curve["indirect_status"] != "optimal"]
+            ax.plot(bad[x], bad["tf_days"], "o", mfc="white", color=line.get_color())
+    ax.set(xlabel=labels.get(x, x), ylabel="minimum flight time [days]", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig

@@ -4,22 +4,27 @@ A sweep is a grid over named parameters (``a0_mm_s2``, ``alpha_max_deg``, ``kapp
 ``rf_au``, ``r0_au`` for a rendezvous, or anything a ``problem`` factory understands). The points
 are visited in a snake order, so that each one differs from the previous one in one parameter by
 one step and starts from that solved neighbour (primal-dual warm start, :func:`esail_ocp.solve`).
+The run of the last parameter at fixed leading ones is a continuation chain; each chain starts
+cold, so that chains are independent and every back-end gives the same table.
 A failed point is recorded with its status and the sweep goes on. With ``out`` the table is
 rewritten after every point, whole or not at all, and a rerun skips the points already there.
 
-Serial execution only, for now: the process-pool and Dask back-ends, the progress bar and the
-``esail-ocp sweep`` command are issue 7's remaining items.
+Back-ends: serial, or the continuation chains (one per value of the leading parameters) spread
+over local processes. The Dask back-end, the progress bar and the ``esail-ocp sweep`` command
+are issue 7's remaining items.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import time
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import pandas as pd
 
+from . import _validate
 from .direct import solve
 from .io import check_output_path, write_csv
 from .missions import Rendezvous
@@ -62,6 +67,30 @@ def _key(point: Mapping, names: Sequence[str]) -> tuple:
     return tuple(float(point[n]) for n in names)
 
 
+#: Execution back-ends of :func:`sweep`.
+BACKENDS = ("serial", "processes")
+
+
+def chains(points: list[dict]) -> list[list[int]]:
+    """Split a snake-ordered point list into continuation chains: runs of the last parameter.
+
+    Within a chain every point starts from the previous one; chains are independent of each
+    other, so they are what runs in parallel.
+    """
+    if not points:
+        return []
+    names = list(points[0])
+    head = names[:-1]
+    out, current = [], [0]
+    for k in range(1, len(points)):
+        if any(points[k][n] != points[k - 1][n] for n in head):
+            out.append(current)
+            current = []
+        current.append(k)
+    out.append(current)
+    return out
+
+
 def sweep(
     grid: Mapping[str, Sequence],
     *,
@@ -70,6 +99,8 @@ def sweep(
     refine: bool = False,
     out: str | Path | None = None,
     continuation: bool = True,
+    backend: str = "serial",
+    workers: int | None = None,
 ) -> pd.DataFrame:
     """Solve every point of ``grid`` and return one row per point.
 
@@ -88,6 +119,12 @@ def sweep(
         points already in it are kept and not solved again (a stopped sweep resumes).
     continuation : bool
         Start each point from the previous solved one (default); False solves every point cold.
+    backend : str
+        ``"serial"`` (one chain after another in this process) or ``"processes"`` (the
+        continuation chains, :func:`chains`, spread over ``workers`` processes; ``problem`` must
+        then be a module-level function). Rows are written to ``out`` as they arrive.
+    workers : int, optional
+        Processes of the ``"processes"`` back-end (default: every core).
 
     Returns
     -------
@@ -114,19 +151,64 @@ def sweep(
                 raise ValueError(f"out = {str(out)!r} holds another sweep: it has no column(s) {missing}")
             for row in previous.to_dict("records"):
                 done[_key(row, names)] = row
-    rows, neighbour = [], None
-    for point in points:
-        key = _key(point, names)
-        if key in done:
-            rows.append(done[key])
-            neighbour = None  # the solution itself is not kept in the file
-            continue
-        row, solution = _solve_point(point, problem, neighbour if continuation else None, indirect, refine)
-        rows.append(row)
-        neighbour = solution if solution is not None and solution.success else None
-        if out is not None:
-            write_csv(pd.DataFrame(rows), out)
+    if backend not in BACKENDS:
+        raise ValueError(f"backend = {backend!r} is not known: must be one of {list(BACKENDS)}")
+    if workers is not None:
+        workers = _validate.integer_at_least("workers", workers, 1)
+    rows: list = [done.get(_key(p, names)) for p in points]
+    todo = [[k for k in chain if rows[k] is None] for chain in chains(points)]
+    todo = [chain for chain in todo if chain]
+
+    def record(index: int, row: dict) -> None:
+        rows[index] = row
+        if out is not None:  # finished points only, in grid order, whole or not at all
+            write_csv(pd.DataFrame([r for r in rows if r is not None]), out)
+
+    options = (problem, continuation, indirect, refine)
+    if backend == "serial" or not todo:
+        for chain in todo:
+            for index, row in _run_chain([(k, points[k]) for k in chain], options):
+                record(index, row)
+    else:
+        _run_processes(todo, points, options, workers or os.cpu_count() or 1, record)
     return pd.DataFrame(rows)
+
+
+def _run_chain(chain: list, options: tuple):
+    """Yield (index, row) for each point of a continuation chain, each from the previous one."""
+    problem, continuation, indirect, refine = options
+    neighbour = None
+    for index, point in chain:
+        row, solution = _solve_point(point, problem, neighbour if continuation else None, indirect, refine)
+        neighbour = solution if solution is not None and solution.success else None
+        yield index, row
+
+
+def _chain_worker(chain: list, options: tuple, queue) -> None:
+    for index, row in _run_chain(chain, options):
+        queue.put((index, row))
+
+
+def _run_processes(todo: list, points: list, options: tuple, workers: int, record) -> None:
+    """Run the chains on a process pool; rows stream back through a queue as points finish."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    context = mp.get_context("spawn")  # no fork of a process holding CasADi/IPOPT state
+    with context.Manager() as manager, ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=context) as pool:
+        queue = manager.Queue()
+        futures = [pool.submit(_chain_worker, [(k, points[k]) for k in chain], options, queue) for chain in todo]
+        remaining = sum(len(chain) for chain in todo)
+        while remaining:
+            try:
+                index, row = queue.get(timeout=1.0)
+            except Exception:  # queue.Empty: check that no worker died
+                for f in futures:
+                    if f.done() and f.exception() is not None:
+                        raise RuntimeError(f"a sweep worker failed: {f.exception()!r}") from f.exception()
+                continue
+            record(index, row)
+            remaining -= 1
 
 
 def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
@@ -169,5 +251,5 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
     return row, solution
 
 
-__all__ = ["RENDEZVOUS_PARAMETERS", "rendezvous_problem", "snake_order", "sweep"]
+__all__ = ["BACKENDS", "RENDEZVOUS_PARAMETERS", "chains", "rendezvous_problem", "snake_order", "sweep"]
 

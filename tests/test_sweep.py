@@ -19,7 +19,7 @@ import pandas as pd
 import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
-from esail_ocp.sweep import snake_order, sweep
+from esail_ocp.sweep import chains, snake_order, sweep
 
 GRID = {"alpha_max_deg": [20.0, 30.0], "a0_mm_s2": [0.5, 0.75, 1.0]}
 
@@ -41,7 +41,11 @@ def test_sweep_continues_from_neighbours_and_matches_cold_solves():
     first = table.iloc[0]
     assert (first["alpha_max_deg"], first["a0_mm_s2"]) == (20.0, 0.5)
     assert first["tf_days"] == pytest.approx(587.0, abs=1.0)
-    assert not first["dual_warm_start"] and table["dual_warm_start"].iloc[1:].all()
+    # each continuation chain (one alpha_max, a0 running) starts cold, then warm from its neighbour
+    heads = [c[0] for c in chains(snake_order(GRID))]
+    assert heads == [0, 3]
+    assert not table["dual_warm_start"].iloc[heads].any()
+    assert table["dual_warm_start"].drop(index=heads).all()
     for _, row in table.iterrows():
         cold = solve(Rendezvous.to_target("mars"), Sail(row["a0_mm_s2"], row["alpha_max_deg"]))
         assert row["tf_days"] == pytest.approx(cold.tf_days, rel=1e-8)
@@ -90,3 +94,37 @@ def test_out_of_another_sweep_is_refused(tmp_path):
     with pytest.raises(ValueError, match="not known"):
         sweep({"voltage_kv": [20.0]})
     assert Path(out).read_text().startswith("kappa")
+
+
+def test_process_backend_gives_the_serial_table():
+    """Chains spread over processes: the same rows, in the same (grid) order, bit for bit."""
+    serial = sweep(GRID)
+    parallel = sweep(GRID, backend="processes", workers=2)
+    columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
+    pd.testing.assert_frame_equal(serial[columns], parallel[columns])
+    with pytest.raises(ValueError, match="backend"):
+        sweep(GRID, backend="threads")
+    with pytest.raises(ValueError, match="workers"):
+        sweep(GRID, backend="processes", workers=0)
+
+
+def test_reproduce_fig8b(tmp_path, capsys):
+    """Mengali et al. 2008, Fig. 8b: 48 Earth-Venus points, every one converged and confirmed by the
+    indirect solver (issue 3's 1e-4); the paper's 327 days at a0 = 0.5 mm/s^2, 20 deg (tolerance
+    1 day); the minimum time cannot grow with a0 or alpha_max (a larger control set contains the
+    smaller one), checked to 1e-6 relative."""
+    from esail_ocp.cli import main
+
+    assert main(["reproduce", "fig8b", "--out", str(tmp_path)]) == 0
+    assert "0 failed, 0 not confirmed" in capsys.readouterr().out
+    table = pd.read_csv(tmp_path / "fig8b.csv")
+    assert len(table) == 48 and (table["status"] == "optimal").all() and (table["indirect_status"] == "optimal").all()
+    assert table["relative_difference_tf"].abs().max() <= 1e-4
+    paper = table[(table["a0_mm_s2"] == 0.5) & (table["alpha_max_deg"] == 20.0)]["tf_days"].item()
+    assert paper == pytest.approx(327.0, abs=1.0)
+    pivot = table.pivot(index="a0_mm_s2", columns="alpha_max_deg", values="tf_days")
+    assert (pivot.diff(axis=0).dropna() <= 1e-6 * pivot.iloc[1:]).all().all()
+    assert (pivot.diff(axis=1).dropna(axis=1) <= 1e-6 * pivot.iloc[:, 1:]).all().all()
+    assert (tmp_path / "fig8b.png").stat().st_size > 10_000
+    assert main(["reproduce", "--list"]) == 0 and "fig8a" in capsys.readouterr().out
+    assert main(["reproduce", "fig99", "--out", str(tmp_path)]) == 2
