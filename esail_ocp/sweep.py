@@ -9,9 +9,10 @@ cold, so that chains are independent and every back-end gives the same table.
 A failed point is recorded with its status and the sweep goes on. With ``out`` the table is
 rewritten after every point, whole or not at all, and a rerun skips the points already there.
 
-Back-ends: serial, or the continuation chains (one per value of the leading parameters) spread
-over local processes. The Dask back-end, the progress bar and the ``esail-ocp sweep`` command
-are issue 7's remaining items.
+Back-ends: serial; the continuation chains (one per value of the leading parameters) spread
+over local processes; or the chains as tasks of a Dask cluster (a scheduler address, or a
+LocalCluster). The progress bar and the ``esail-ocp sweep`` command are issue 7's remaining
+items.
 """
 
 from __future__ import annotations
@@ -68,7 +69,7 @@ def _key(point: Mapping, names: Sequence[str]) -> tuple:
 
 
 #: Execution back-ends of :func:`sweep`.
-BACKENDS = ("serial", "processes")
+BACKENDS = ("serial", "processes", "dask")
 
 
 def chains(points: list[dict]) -> list[list[int]]:
@@ -101,6 +102,7 @@ def sweep(
     continuation: bool = True,
     backend: str = "serial",
     workers: int | None = None,
+    scheduler: str | None = None,
 ) -> pd.DataFrame:
     """Solve every point of ``grid`` and return one row per point.
 
@@ -124,7 +126,13 @@ def sweep(
         continuation chains, :func:`chains`, spread over ``workers`` processes; ``problem`` must
         then be a module-level function). Rows are written to ``out`` as they arrive.
     workers : int, optional
-        Processes of the ``"processes"`` back-end (default: every core).
+        Processes of the ``"processes"`` back-end (default: every core), or workers of the Dask
+        LocalCluster started when no ``scheduler`` is given.
+    scheduler : str, optional
+        With ``backend="dask"``: the address of a running Dask scheduler
+        (``"tcp://host:8786"``); without it a LocalCluster on loopback is started and closed.
+        Needs ``pip install 'esail-ocp[parallel]'``. Each chain is one Dask task; its rows are
+        written to ``out`` when the chain finishes.
 
     Returns
     -------
@@ -165,13 +173,43 @@ def sweep(
             write_csv(pd.DataFrame([r for r in rows if r is not None]), out)
 
     options = (problem, continuation, indirect, refine)
+    if scheduler is not None and backend != "dask":
+        raise ValueError(f"scheduler = {scheduler!r} is out of range: it applies only with backend='dask'")
     if backend == "serial" or not todo:
         for chain in todo:
             for index, row in _run_chain([(k, points[k]) for k in chain], options):
                 record(index, row)
-    else:
+    elif backend == "processes":
         _run_processes(todo, points, options, workers or os.cpu_count() or 1, record)
+    else:
+        _run_dask(todo, points, options, workers, scheduler, record)
     return pd.DataFrame(rows)
+
+
+def _chain_rows(chain: list, options: tuple) -> list:
+    """Every (index, row) of one chain: the unit of work of the Dask back-end."""
+    return list(_run_chain(chain, options))
+
+
+def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, record) -> None:
+    """Run the chains as Dask tasks on a scheduler, or on a LocalCluster on loopback."""
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise ValueError("backend = 'dask' needs dask.distributed: pip install 'esail-ocp[parallel]'") from None
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None)
+    try:
+        with Client(scheduler if scheduler is not None else cluster) as client:
+            futures = [client.submit(_chain_rows, [(k, points[k]) for k in chain], options, pure=False) for chain in todo]
+            for future in as_completed(futures):
+                for index, row in future.result():
+                    record(index, row)
+    finally:
+        if cluster is not None:
+            cluster.close()
 
 
 def _run_chain(chain: list, options: tuple):

@@ -128,3 +128,16 @@ def test_reproduce_fig8b(tmp_path, capsys):
     assert (tmp_path / "fig8b.png").stat().st_size > 10_000
     assert main(["reproduce", "--list"]) == 0 and "fig8a" in capsys.readouterr().out
     assert main(["reproduce", "fig99", "--out", str(tmp_path)]) == 2
+
+
+def test_dask_local_cluster_gives_the_serial_table(tmp_path):
+    """Issue 7: the same sweep through a Dask LocalCluster (on loopback) gives the serial table."""
+    pytest.importorskip("dask.distributed", reason="dask[distributed] is part of the [test] extra")
+    serial = sweep(GRID)
+    out = tmp_path / "dask.csv"
+    distributed = sweep(GRID, backend="dask", workers=2, out=out)
+    columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
+    pd.testing.assert_frame_equal(serial[columns], distributed[columns])
+    pd.testing.assert_frame_equal(pd.read_csv(out)[columns], serial[columns], check_dtype=False)
+    with pytest.raises(ValueError, match="scheduler"):
+        sweep(GRID, scheduler="tcp://127.0.0.1:8786")
