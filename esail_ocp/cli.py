@@ -1,4 +1,4 @@
-"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | reproduce | demo``.
+"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | sweep | reproduce | demo``.
 
 Exit status: 0 on success, 1 when the solve fails (or, with ``--indirect``, when the shooting does
 not converge) or the target is unreachable, 2 on invalid input (one line on stderr).
@@ -85,6 +85,21 @@ def _build_parser() -> argparse.ArgumentParser:
     des.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
     cli_radial.add_parsers(sub)
+
+    swp = sub.add_parser("sweep", help="rendezvous over a grid of a0, alpha_max, kappa and r_f: one table row per point")
+    swp_target = swp.add_mutually_exclusive_group()
+    swp_target.add_argument("--target", choices=sorted(TARGETS_AU), default=None, help="the paper's Mars or Venus orbit (mars)")
+    swp_target.add_argument("--rf-au", type=float, nargs="+", help="target orbit radii [AU]")
+    swp.add_argument("--a0-mm-s2", type=float, nargs="+", default=[0.5], help="accelerations at 1 AU [mm/s^2] (0.5)")
+    swp.add_argument("--alpha-max-deg", type=float, nargs="+", default=[20.0], help="thrust-cone half-angles [deg] (20)")
+    swp.add_argument("--kappa", type=float, nargs="+", default=[KAPPA_DEFAULT], help="thrust-law exponents (7/6)")
+    swp.add_argument("--indirect", action="store_true", help="check every point by the indirect solver")
+    swp.add_argument("--refine", action="store_true", help="refine every point (esail_ocp.refine)")
+    swp.add_argument("--out", type=Path, help="CSV table, written after every point; a rerun resumes it")
+    swp.add_argument("--backend", choices=["serial", "processes", "dask"], default="processes", help="where to run (processes)")
+    swp.add_argument("--workers", type=_positive_int, default=None, help="processes or Dask workers (every core)")
+    swp.add_argument("--scheduler", default=None, help="with --backend dask: scheduler address (default: a LocalCluster)")
+    swp.add_argument("--progress", action="store_true", help="progress bar on stderr")
 
     rep = sub.add_parser("reproduce", help="a figure of the papers: writes OUT/NAME.png and the table OUT/NAME.csv")
     rep.add_argument("name", nargs="?", help="figure name (see --list)")
@@ -284,6 +299,25 @@ def _demo(args) -> int:
     return max(status, cli_radial.demo())
 
 
+def _sweep(args) -> int:
+    from .sweep import sweep
+
+    rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
+    grid = {"rf_au": rf, "kappa": args.kappa, "alpha_max_deg": args.alpha_max_deg, "a0_mm_s2": args.a0_mm_s2}
+    if args.out:
+        check_output_path("--out", args.out)
+    table = sweep(grid, indirect=args.indirect, refine=args.refine, out=args.out, backend=args.backend,
+                  workers=args.workers, scheduler=args.scheduler, progress=args.progress)
+    columns = [c for c in ("rf_au", "kappa", "alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations",
+                           "relative_difference_tf", "tf_refined_days") if c in table]
+    with pd.option_context("display.width", 200, "display.max_rows", 10_000):
+        print(table[columns].to_string(index=False, float_format=lambda v: f"{v:.6g}"))
+    failed = int((table["status"] != "optimal").sum())
+    if failed:
+        print(f"esail-ocp: {failed} of {len(table)} points failed (status and message in the table)", file=sys.stderr)
+    return EXIT_OK if failed == 0 else EXIT_SOLVE_FAILED
+
+
 def _reproduce(args) -> int:
     from .figures import FIGURES, reproduce
 
@@ -312,6 +346,8 @@ def main(argv: list[str] | None = None) -> int:
             return cli_radial.run(args)
         if args.command == "reproduce":
             return _reproduce(args)
+        if args.command == "sweep":
+            return _sweep(args)
         return _demo(args)
     except (ValueError, OSError) as exc:
         # OSError: an output file that passed the checks but still could not be written.

@@ -11,8 +11,7 @@ rewritten after every point, whole or not at all, and a rerun skips the points a
 
 Back-ends: serial; the continuation chains (one per value of the leading parameters) spread
 over local processes; or the chains as tasks of a Dask cluster (a scheduler address, or a
-LocalCluster). The progress bar and the ``esail-ocp sweep`` command are issue 7's remaining
-items.
+LocalCluster). ``progress=True`` shows a tqdm bar; ``esail-ocp sweep`` is the command line.
 """
 
 from __future__ import annotations
@@ -103,6 +102,7 @@ def sweep(
     backend: str = "serial",
     workers: int | None = None,
     scheduler: str | None = None,
+    progress: bool = False,
 ) -> pd.DataFrame:
     """Solve every point of ``grid`` and return one row per point.
 
@@ -133,6 +133,8 @@ def sweep(
         (``"tcp://host:8786"``); without it a LocalCluster on loopback is started and closed.
         Needs ``pip install 'esail-ocp[parallel]'``. Each chain is one Dask task; its rows are
         written to ``out`` when the chain finishes.
+    progress : bool
+        Show a progress bar (tqdm, on stderr) over the points still to solve.
 
     Returns
     -------
@@ -167,10 +169,14 @@ def sweep(
     todo = [[k for k in chain if rows[k] is None] for chain in chains(points)]
     todo = [chain for chain in todo if chain]
 
+    bar = _progress_bar(sum(len(c) for c in todo)) if progress else None
+
     def record(index: int, row: dict) -> None:
         rows[index] = row
         if out is not None:  # finished points only, in grid order, whole or not at all
             write_csv(pd.DataFrame([r for r in rows if r is not None]), out)
+        if bar is not None:
+            bar.update(1)
 
     options = (problem, continuation, indirect, refine)
     if scheduler is not None and backend != "dask":
@@ -183,7 +189,17 @@ def sweep(
         _run_processes(todo, points, options, workers or os.cpu_count() or 1, record)
     else:
         _run_dask(todo, points, options, workers, scheduler, record)
+    if bar is not None:
+        bar.close()
     return pd.DataFrame(rows)
+
+
+def _progress_bar(total: int):
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        raise ValueError("progress = True needs tqdm: pip install 'esail-ocp[parallel]'") from None
+    return tqdm(total=total, unit="point", desc="sweep")
 
 
 def _chain_rows(chain: list, options: tuple) -> list:

@@ -141,3 +141,22 @@ def test_dask_local_cluster_gives_the_serial_table(tmp_path):
     pd.testing.assert_frame_equal(pd.read_csv(out)[columns], serial[columns], check_dtype=False)
     with pytest.raises(ValueError, match="scheduler"):
         sweep(GRID, scheduler="tcp://127.0.0.1:8786")
+
+
+def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
+    from esail_ocp.cli import main
+
+    out = tmp_path / "table.csv"
+    argv = ["sweep", "--target", "venus", "--a0-mm-s2", "0.5", "-1", "--alpha-max-deg", "20", "--backend", "serial",
+            "--out", str(out), "--progress"]
+    assert main(argv) == 1  # one invalid point: recorded, reported, and the exit status says so
+    captured = capsys.readouterr()
+    assert "1 of 2 points failed" in captured.err and "sweep" in captured.err  # the tqdm bar is on stderr
+    first = pd.read_csv(out)
+    assert list(first["status"]) == ["optimal", "invalid"]
+    assert first["tf_days"].iloc[0] == pytest.approx(327.0, abs=1.0)  # Mengali et al. 2008, Venus
+    assert main(argv[:-1]) == 1  # resumed from the file: nothing solved again
+    pd.testing.assert_frame_equal(pd.read_csv(out), first)
+    with pytest.raises(SystemExit) as usage:  # argparse's own usage error
+        main(["sweep", "--backend", "threads"])
+    assert usage.value.code == 2
