@@ -849,3 +849,19 @@ def propagate(beta: float, orbit: ParkingOrbit | None = None, kappa: float = KAP
         parts_x.append(off.sol(t_off))
         parts_p.append(np.ones(t_off.size, dtype=int))
     return RadialTrajectory(np.concatenate(parts_t) * TU_DAYS, np.hstack(parts_x), np.concatenate(parts_p), orbit)
+
+
+def keplerian_orbit_xy(state, samples: int = 721) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) [AU] of the whole Keplerian orbit through the canonical polar state ``state`` (mu = 1).
+
+    For drawing the coast after a jettison: ``state`` is (r, theta, v_r, v_theta) at the jettison.
+    """
+    r, theta, v_r, v_t = (float(v) for v in state)
+    h = r * v_t
+    p = h * h
+    ecos, esin = p / r - 1.0, v_r * h
+    e = np.hypot(ecos, esin)
+    periapsis = theta - np.arctan2(esin, ecos)
+    th = np.linspace(0.0, 2.0 * np.pi, samples)
+    rr = p / (1.0 + e * np.cos(th - periapsis))
+    return rr * np.cos(th), rr * np.sin(th)

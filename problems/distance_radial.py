@@ -63,19 +63,6 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
     return solution
 
 
-def coast_orbit(x_jettison, samples: int = 721) -> tuple[np.ndarray, np.ndarray]:
-    """(x, y) [AU] of the Keplerian orbit through the canonical state ``x_jettison`` (mu = 1)."""
-    r, theta, v_r, v_t = (float(v) for v in x_jettison)
-    h = r * v_t
-    p = h * h
-    ecos, esin = p / r - 1.0, v_r * h
-    e = np.hypot(ecos, esin)
-    periapsis = theta - np.arctan2(esin, ecos)
-    th = np.linspace(0.0, 2.0 * np.pi, samples)
-    rr = p / (1.0 + e * np.cos(th - periapsis))
-    return rr * np.cos(th), rr * np.sin(th)
-
-
 def plot(solution: RadialDirectSolution, path: str) -> None:
     """Energy plane (Fig. 9) and transfer trajectory with the coast orbit after the jettison (Fig. 10)."""
     import matplotlib.pyplot as plt
@@ -87,7 +74,7 @@ def plot(solution: RadialDirectSolution, path: str) -> None:
     plot_energy_plane(radial.distance(R, solution.orbit, kappa=solution.kappa), ax=ax_e)
     plot_radial_trajectory(solution, ax=ax_t, label=f"thrust on, beta = {solution.beta:.6f}")
     jet = solution.x[:, np.flatnonzero(solution.phase == 0)[-1]]
-    ax_t.plot(*coast_orbit(jet), color="C1", lw=1.0, ls="--", label="Keplerian orbit after the jettison")
+    ax_t.plot(*radial.keplerian_orbit_xy(jet), color="C1", lw=1.0, ls="--", label="Keplerian orbit after the jettison")
     ax_t.plot([jet[0] * np.cos(jet[1])], [jet[0] * np.sin(jet[1])], "D", color="C1")
     ax_t.set_title(f"transfer to R = {R:g} AU (jettison at R)")
     ax_t.legend(loc="upper right", fontsize=8)
