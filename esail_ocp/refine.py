@@ -42,6 +42,7 @@ from .constants import TU_DAYS
 from .dynamics import polar_dynamics
 from .pmp import mode_of
 from .solution import ALPHA_UNDEFINED_BELOW, COAST_THRESHOLD, Solution, sail_inertial_rate
+from .missions import Guess
 from .thrust import Sail, angles_from_control
 from .transcriptions import HermiteSimpson
 
@@ -758,6 +759,12 @@ def continue_refined(
     """
     if not isinstance(previous, RefinedSolution) or not previous.success:
         raise ValueError(f"previous = {type(previous).__name__} is out of range: must be a successful RefinedSolution")
+    if not (callable(getattr(mission, "initial_state", None)) and callable(getattr(mission, "terminal_constraints", None))):
+        raise ValueError(f"mission = {mission!r} is out of range: must be a mission with initial_state() and terminal_constraints()")
+    if sail is not None and not isinstance(sail, Sail):
+        raise ValueError(f"sail = {sail!r} is out of range: must be a Sail or None")
+    if guess is not None and not isinstance(guess, Guess):
+        raise ValueError(f"guess = {type(guess).__name__} is out of range: must be a Guess or None")
     sail = previous.sail if sail is None else sail
     guess = previous.as_guess() if guess is None else guess
     scale = guess.tf * TU_DAYS / previous.tf_days

@@ -260,3 +260,21 @@ def test_cli_refine_failure_exit_status(capsys, monkeypatch):
 
 def test_arc_labels():
     assert Arc("edge", -1).label == "edge -" and Arc("coast").label == "coast" and not Arc("coast").thrust
+
+
+def test_continue_refined_input_checks(mars_solution):
+    from esail_ocp.refine import continue_refined
+
+    refined = refine(mars_solution)
+    with pytest.raises(ValueError, match="previous"):
+        continue_refined(mars_solution, mars_solution.mission)
+    with pytest.raises(ValueError, match="mission"):
+        continue_refined(refined, None)
+    with pytest.raises(ValueError, match="guess"):
+        continue_refined(refined, mars_solution.mission, guess=mars_solution)
+    # the same problem again from its own refinement (on a fresh uniform mesh per arc): within
+    # issue 6's 1e-7 of the indirect extremal
+    again = continue_refined(refined, mars_solution.mission)
+    assert again.success and again.plain is None
+    indirect = solve_indirect(mars_solution.mission, mars_solution.sail, refined)
+    assert abs(again.tf_days - indirect.tf_days) <= REL_TF_MAX * indirect.tf_days
