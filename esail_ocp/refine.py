@@ -41,7 +41,7 @@ from . import _validate
 from .constants import TU_DAYS
 from .dynamics import polar_dynamics
 from .pmp import mode_of
-from .solution import ALPHA_UNDEFINED_BELOW, COAST_THRESHOLD, Solution, sail_inertial_rate
+from .solution import COAST_THRESHOLD, Solution, sail_inertial_rate
 from .missions import Guess
 from .thrust import Sail, angles_from_control
 from .transcriptions import HermiteSimpson
