@@ -74,3 +74,43 @@ def write_atomic(path: str | os.PathLike, write: Callable[[Path], None]) -> Path
 def write_csv(df, path: str | os.PathLike) -> Path:
     """Write the DataFrame ``df`` to the CSV file ``path`` atomically (no index column)."""
     return write_atomic(path, lambda p: df.to_csv(p, index=False))
+
+
+#: Table formats :func:`write_table` and :func:`read_table` know, by file suffix.
+TABLE_SUFFIXES = (".csv", ".parquet")
+
+
+def check_table_path(name: str, path: str | os.PathLike) -> Path:
+    """Raise ``ValueError`` unless ``path`` is a writable ``.csv`` or ``.parquet`` file name.
+
+    Parquet needs pyarrow (``pip install 'esail-ocp[parquet]'``); without it a ``.parquet`` path
+    is refused here, before any work is done, rather than after a long sweep.
+    """
+    path = check_output_path(name, path)
+    suffix = path.suffix.lower()
+    if suffix not in TABLE_SUFFIXES:
+        raise ValueError(f"{name} = {str(path)!r}: unknown table format {path.suffix!r}: must be one of {list(TABLE_SUFFIXES)}")
+    if suffix == ".parquet":
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            raise ValueError(f"{name} = {str(path)!r}: Parquet needs pyarrow: pip install 'esail-ocp[parquet]'") from None
+    return path
+
+
+def write_table(df, path: str | os.PathLike) -> Path:
+    """Write ``df`` atomically as CSV or Parquet, chosen by the suffix of ``path``."""
+    path = check_table_path("path", path)
+    if path.suffix.lower() == ".parquet":
+        return write_atomic(path, lambda p: df.to_parquet(p, index=False))
+    return write_csv(df, path)
+
+
+def read_table(path: str | os.PathLike):
+    """Read a table written by :func:`write_table` (CSV or Parquet, by suffix)."""
+    import pandas as pd
+
+    path = Path(path)
+    if path.suffix.lower() == ".parquet":
+        return pd.read_parquet(path)
+    return pd.read_csv(path)

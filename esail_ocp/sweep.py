@@ -26,7 +26,7 @@ import pandas as pd
 
 from . import _validate
 from .direct import solve
-from .io import check_output_path, write_csv
+from .io import check_table_path, read_table, write_table
 from .missions import Rendezvous
 from .thrust import KAPPA_DEFAULT, Sail
 
@@ -99,10 +99,11 @@ def sweep(
     refine: bool = False,
     out: str | Path | None = None,
     continuation: bool = True,
-    backend: str = "serial",
+    backend: str = "processes",
     workers: int | None = None,
     scheduler: str | None = None,
     progress: bool = False,
+    retry_failed: bool = False,
 ) -> pd.DataFrame:
     """Solve every point of ``grid`` and return one row per point.
 
@@ -117,14 +118,17 @@ def sweep(
     refine : bool
         Refine each direct solution (:func:`esail_ocp.refine.refine`).
     out : path, optional
-        CSV file holding the table, rewritten atomically after every point. If it exists, the
+        CSV (``.csv``) or Parquet (``.parquet``, needs pyarrow) file holding the table,
+        rewritten atomically after every point. If it exists, the
         points already in it are kept and not solved again (a stopped sweep resumes).
     continuation : bool
         Start each point from the previous solved one (default); False solves every point cold.
     backend : str
-        ``"serial"`` (one chain after another in this process) or ``"processes"`` (the
-        continuation chains, :func:`chains`, spread over ``workers`` processes; ``problem`` must
-        then be a module-level function). Rows are written to ``out`` as they arrive.
+        ``"processes"`` (default: the continuation chains, :func:`chains`, spread over
+        ``workers`` processes; ``problem`` must then be a module-level function),
+        ``"serial"`` (one chain after another in this process) or ``"dask"``. Rows are written
+        to ``out`` as they arrive. A sweep of one chain runs serially whatever is asked: there is
+        nothing to spread, and starting processes would only cost time.
     workers : int, optional
         Processes of the ``"processes"`` back-end (default: every core), or workers of the Dask
         LocalCluster started when no ``scheduler`` is given.
@@ -135,6 +139,9 @@ def sweep(
         written to ``out`` when the chain finishes.
     progress : bool
         Show a progress bar (tqdm, on stderr) over the points still to solve.
+    retry_failed : bool
+        On resuming from ``out``, solve again the points recorded there with a status other
+        than ``"optimal"`` (default False: every recorded point counts as finished).
 
     Returns
     -------
@@ -153,13 +160,15 @@ def sweep(
     points = snake_order(grid)
     done: dict[tuple, dict] = {}
     if out is not None:
-        out = check_output_path("out", out)
+        out = check_table_path("out", out)
         if out.exists() and out.stat().st_size > 0:
-            previous = pd.read_csv(out)
+            previous = read_table(out)
             missing = [n for n in names if n not in previous.columns]
             if missing:
                 raise ValueError(f"out = {str(out)!r} holds another sweep: it has no column(s) {missing}")
             for row in previous.to_dict("records"):
+                if retry_failed and row.get("status") != "optimal":
+                    continue
                 done[_key(row, names)] = row
     if backend not in BACKENDS:
         raise ValueError(f"backend = {backend!r} is not known: must be one of {list(BACKENDS)}")
@@ -174,14 +183,14 @@ def sweep(
     def record(index: int, row: dict) -> None:
         rows[index] = row
         if out is not None:  # finished points only, in grid order, whole or not at all
-            write_csv(pd.DataFrame([r for r in rows if r is not None]), out)
+            write_table(pd.DataFrame([r for r in rows if r is not None]), out)
         if bar is not None:
             bar.update(1)
 
     options = (problem, continuation, indirect, refine)
     if scheduler is not None and backend != "dask":
         raise ValueError(f"scheduler = {scheduler!r} is out of range: it applies only with backend='dask'")
-    if backend == "serial" or not todo:
+    if backend == "serial" or len(todo) <= 1 and scheduler is None:
         for chain in todo:
             for index, row in _run_chain([(k, points[k]) for k in chain], options):
                 record(index, row)
