@@ -17,7 +17,7 @@ from . import cli_radial
 from .constants import R_MARS_AU, R_VENUS_AU
 from .direct import solve
 from .indirect import DEFAULT_MAX_ITER, solve_indirect
-from .io import check_output_path, write_csv
+from .io import check_output_path, check_table_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
 from ._validate import in_range
 from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
@@ -95,7 +95,8 @@ def _build_parser() -> argparse.ArgumentParser:
     swp.add_argument("--kappa", type=float, nargs="+", default=[KAPPA_DEFAULT], help="thrust-law exponents (7/6)")
     swp.add_argument("--indirect", action="store_true", help="check every point by the indirect solver")
     swp.add_argument("--refine", action="store_true", help="refine every point (esail_ocp.refine)")
-    swp.add_argument("--out", type=Path, help="CSV table, written after every point; a rerun resumes it")
+    swp.add_argument("--out", type=Path, help="table (.csv, or .parquet with pyarrow), written after every point; a rerun resumes it")
+    swp.add_argument("--retry-failed", action="store_true", help="on resuming --out, solve its failed points again")
     swp.add_argument("--backend", choices=["serial", "processes", "dask"], default="processes", help="where to run (processes)")
     swp.add_argument("--workers", type=_positive_int, default=None, help="processes or Dask workers (every core)")
     swp.add_argument("--scheduler", default=None, help="with --backend dask: scheduler address (default: a LocalCluster)")
@@ -305,9 +306,9 @@ def _sweep(args) -> int:
     rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
     grid = {"rf_au": rf, "kappa": args.kappa, "alpha_max_deg": args.alpha_max_deg, "a0_mm_s2": args.a0_mm_s2}
     if args.out:
-        check_output_path("--out", args.out)
+        check_table_path("--out", args.out)
     table = sweep(grid, indirect=args.indirect, refine=args.refine, out=args.out, backend=args.backend,
-                  workers=args.workers, scheduler=args.scheduler, progress=args.progress)
+                  workers=args.workers, scheduler=args.scheduler, progress=args.progress, retry_failed=args.retry_failed)
     columns = [c for c in ("rf_au", "kappa", "alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations",
                            "relative_difference_tf", "tf_refined_days") if c in table]
     with pd.option_context("display.width", 200, "display.max_rows", 10_000):
@@ -322,15 +323,22 @@ def _reproduce(args) -> int:
     from .figures import FIGURES, reproduce
 
     if args.list or not args.name:
+        width = max(len(n) for n in FIGURES)
         for name, figure in FIGURES.items():
-            print(f"{name:8s} {figure.title}")
+            print(f"{name:{width}s}  {figure.title}" + (f"  [{figure.note}]" if figure.note else ""))
+        if not args.list:
+            print("esail-ocp reproduce: give a NAME from the list above", file=sys.stderr)
         return EXIT_OK if args.list else EXIT_BAD_INPUT
-    png, csv, table = reproduce(args.name, args.out, backend="serial" if args.serial else "processes")
-    failed = int((table["status"] != "optimal").sum())
-    unconfirmed = int((table.get("indirect_status", pd.Series(dtype=str)) != "optimal").sum())
-    print(f"{args.name}: {len(table)} points, {failed} failed, {unconfirmed} not confirmed by the indirect solver; "
-          f"figure {png}, table {csv}")
-    return EXIT_OK if failed == 0 and unconfirmed == 0 else EXIT_SOLVE_FAILED
+    try:
+        result = reproduce(args.name, args.out, backend="serial" if args.serial else "processes")
+    except RuntimeError as exc:  # a solve that failed with nothing to draw
+        print(f"esail-ocp reproduce {args.name}: {exc}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    print(f"{args.name}: {result.summary}")
+    print(f"  figure {result.figure_path}, table {result.table_path} ({len(result.table)} rows)")
+    if not result.ok:
+        print(f"esail-ocp reproduce {args.name}: not every check passed (see the table)", file=sys.stderr)
+    return EXIT_OK if result.ok else EXIT_SOLVE_FAILED
 
 
 def main(argv: list[str] | None = None) -> int:

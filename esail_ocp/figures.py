@@ -1,66 +1,468 @@
 """The papers' figures as reproducible tables: ``esail-ocp reproduce NAME``.
 
-Each entry builds the table behind one published figure (a sweep, :mod:`esail_ocp.sweep`), and
-:mod:`esail_ocp.plotting` draws it with the paper's axes and units. Available so far: the first
-paper's Figs. 8a and 8b (Mengali, Quarta & Janhunen 2008: minimum-time circle-to-circle
-rendezvous with Mars and Venus against a0, for alpha_max = 20, 25, 30 and 35 deg), each point
-checked by the indirect solver. The other figures of issue 7 are still to come.
+Each entry of :data:`FIGURES` builds the table behind one published figure (a sweep, a solve,
+or the closed-form analysis) and draws it with the paper's axes and units
+(:mod:`esail_ocp.plotting`). :func:`reproduce` writes ``DIR/NAME.png`` and ``DIR/NAME.csv``.
+
+The names: ``fig8a`` ... ``fig13`` are the first paper's (Mengali, Quarta & Janhunen 2008, the
+rendezvous); ``js2007-fig1`` is Janhunen & Sandroos 2007's; ``mqa2012-*`` are Mengali, Quarta &
+Aliasi 2012's (radial thrust, the 1/r law, kappa = 1, as in that paper). Every solved point is
+checked independently: by the indirect solver for the rendezvous figures, against the paper's
+printed numbers for the closed-form ones, and :attr:`Reproduction.ok` says whether every check
+passed.
+
+The papers' figures are missing from their text extractions, so axis ranges the text does not
+state are chosen here, and each entry's ``note`` says which.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import functools
+import math
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable, Mapping
 
+import numpy as np
 import pandas as pd
 
 from .constants import R_MARS_AU, R_VENUS_AU
-from .sweep import sweep
 
 #: a0 values of Fig. 8 [mm/s^2]: 12 points over the paper's axis, 0.5 to 6.
 FIG8_A0_MM_S2 = (0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 6.0)
 #: Cone half-angles of Fig. 8 [deg].
 FIG8_ALPHA_MAX_DEG = (20.0, 25.0, 30.0, 35.0)
+#: a0 values of Fig. 12 [mm/s^2] ("small values of a0"; the range is not in the text: it is
+#: chosen to reach below the paper's 0.4 mm/s^2 knee and past its 1.6 mm/s^2 crossover).
+FIG12_A0_MM_S2 = (0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 1.75, 2.0)
+#: Cone half-angles of Fig. 12 [deg] (Mengali et al. 2008, text before Fig. 12).
+FIG12_ALPHA_MAX_DEG = (20.0, 30.0)
+#: Target radii of Fig. 13 [AU]: the paper's range, r_f in [1.1, 4], in steps of 0.1.
+FIG13_RF_AU = tuple(round(1.1 + 0.1 * k, 1) for k in range(30))
+
+#: Mengali, Quarta & Aliasi 2012, Table 1, as printed: T_k/T_0 -> (r_p/r0, r_a/r0,
+#: beta_min r0/r_earth, r_j/r0, case). Drawn beside the package's values.
+TABLE_1_PUBLISHED = {
+    "2": (0.6218, 2.5530, 0.1974, 2.5530, "a"), "3": (0.5812, 3.5790, 0.2036, 3.5786, "b"),
+    "4": (0.5629, 4.4768, 0.2036, 4.3972, "b"), "5": (0.5521, 5.2959, 0.2036, 5.0313, "b"),
+    "6": (0.5450, 6.0589, 0.2036, 5.5388, "b"), "7": (0.5398, 6.7788, 0.2036, 5.9560, "b"),
+    "8": (0.5359, 7.4641, 0.2036, 6.3063, "b"), "9": (0.5328, 8.1207, 0.2036, 6.6056, "b"),
+    "10": (0.5303, 8.7529, 0.2036, 6.8648, "b"), "3:2": (0.6726, 1.9481, 0.1776, 1.9481, "a"),
+    "5:2": (0.5966, 3.0874, 0.2027, 3.0874, "a"), "7:2": (0.5706, 4.0398, 0.2036, 4.0159, "b"),
+    "9:2": (0.5569, 4.8945, 0.2036, 4.7330, "b"), "4:3": (0.7053, 1.7175, 0.1613, 1.7175, "a"),
+    "5:3": (0.6505, 2.1609, 0.1873, 2.1609, "a"), "7:3": (0.6035, 2.9149, 0.2017, 2.9149, "a"),
+    "10:3": (0.5738, 3.8891, 0.2036, 3.8769, "b"),
+}
+#: Table 1 prints four decimals: half a unit of the last digit, and a little for rounding.
+TABLE_1_TOLERANCE = 5.1e-5
+#: Refined direct and indirect flight times must agree to this for a rendezvous to be confirmed (issue 6).
+CONFIRM_REL_TF = 1e-7
+#: A plain direct solve and its indirect check must agree to this (the direct method's accuracy
+#: on 201 nodes, issue 3).
+SWEEP_REL_TF = 1e-4
 
 
 @dataclass(frozen=True)
-class Figure:
-    """One reproducible figure: what it shows and the sweep behind it."""
+class Reproduction:
+    """A reproduced figure: where it was written, the table behind it, and its checks.
+
+    Attributes
+    ----------
+    name : str
+    figure_path, table_path : Path
+    table : pandas.DataFrame
+        What the CSV holds.
+    ok : bool
+        Every point solved and every independent check passed.
+    summary : str
+        The checks in one or two lines, with the paper's values where it prints any.
+    """
+
+    name: str
+    figure_path: Path
+    table_path: Path
+    table: pd.DataFrame = field(repr=False)
+    ok: bool
+    summary: str
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The table behind the figure."""
+        return self.table
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """One reproducible figure.
+
+    ``build(parameters, backend, workers)`` returns ``(table, ok, summary)``; ``draw(table,
+    parameters)`` returns the matplotlib figure. ``parameters`` are the defaults, which
+    :func:`reproduce` lets a caller override (a coarser grid, another cone angle).
+    """
 
     name: str
     title: str
-    rf_au: float
-
-    def table(self, backend: str = "processes", workers: int | None = None) -> pd.DataFrame:
-        """The sweep behind the figure, one row per point, with the indirect check."""
-        grid = {"rf_au": [self.rf_au], "alpha_max_deg": list(FIG8_ALPHA_MAX_DEG), "a0_mm_s2": list(FIG8_A0_MM_S2)}
-        return sweep(grid, indirect=True, backend=backend, workers=workers)
+    parameters: Mapping
+    build: Callable = field(repr=False)
+    draw: Callable = field(repr=False)
+    note: str = ""
 
 
-FIGURES = {
-    "fig8a": Figure("fig8a", "Mengali et al. 2008, Fig. 8a: minimum-time Earth-Mars rendezvous", R_MARS_AU),
-    "fig8b": Figure("fig8b", "Mengali et al. 2008, Fig. 8b: minimum-time Earth-Venus rendezvous", R_VENUS_AU),
+# -- rendezvous sweeps: Figs. 8 and 12 ---------------------------------------------------------------
+def _sweep_summary(table: pd.DataFrame) -> tuple[bool, str]:
+    n = len(table)
+    converged = int((table["status"] == "optimal").sum())
+    confirmed = table["indirect_status"].eq("optimal") & (table["relative_difference_tf"].abs() <= SWEEP_REL_TF)
+    worst = float(table["relative_difference_tf"].abs().max()) if converged else math.nan
+    ok = converged == n and bool(confirmed.all())
+    return ok, (f"{converged} of {n} points converged, {int(confirmed.sum())} confirmed by the indirect solver "
+                f"(largest |relative difference in tf| {worst:.1e}, bound {SWEEP_REL_TF:g})")
+
+
+def _rendezvous_sweep(rf_au: float):
+    def build(p, backend, workers):
+        from .sweep import sweep
+
+        grid = {"rf_au": [rf_au], "alpha_max_deg": list(p["alpha_max_deg"]), "a0_mm_s2": list(p["a0_mm_s2"])}
+        table = sweep(grid, indirect=True, backend=backend, workers=workers)
+        ok, summary = _sweep_summary(table)
+        return table, ok, summary
+
+    return build
+
+
+def _draw_sweep(title: str):
+    def draw(table, p):
+        from .plotting import plot_sweep_curves
+
+        return plot_sweep_curves(table, x="a0_mm_s2", group="alpha_max_deg", title=title)
+
+    return draw
+
+
+# -- one Earth-Mars transfer: Figs. 9, 10, 11 ---------------------------------------------------------
+@functools.lru_cache(maxsize=4)
+def _earth_mars(a0_mm_s2: float, alpha_max_deg: float):
+    """The refined minimum-time Earth-Mars transfer and its indirect check (one solve for Figs. 9-11)."""
+    from .direct import solve
+    from .indirect import solve_indirect
+    from .missions import Rendezvous
+    from .refine import refine
+    from .thrust import Sail
+
+    mission, sail = Rendezvous(rf_au=R_MARS_AU), Sail(a0_mm_s2, alpha_max_deg)
+    plain = solve(mission, sail)
+    refined = refine(plain) if plain.success else plain
+    indirect = solve_indirect(mission, sail, refined) if refined.success else None
+    return refined, indirect
+
+
+def _transfer_table(p, backend, workers):
+    refined, indirect = _earth_mars(float(p["a0_mm_s2"]), float(p["alpha_max_deg"]))
+    if not refined.success:  # nothing to draw: say why, as IPOPT said it
+        raise RuntimeError(f"the Earth-Mars solve failed: {refined.status} ({refined.message})")
+    table = refined.to_dataframe()
+    table.insert(0, "alpha_max_deg", float(p["alpha_max_deg"]))
+    table.insert(0, "a0_mm_s2", float(p["a0_mm_s2"]))
+    table["x_au"] = table["r_au"] * np.cos(np.radians(table["theta_deg"]))
+    table["y_au"] = table["r_au"] * np.sin(np.radians(table["theta_deg"]))
+    coasts = [end - start for start, end in refined.coast_arcs_days]
+    rate = float(np.nanmax(np.abs(table["sail_rate_deg_day"])))
+    confirmed = indirect is not None and indirect.success and abs(refined.tf_days - indirect.tf_days) <= CONFIRM_REL_TF * indirect.tf_days
+    ind = f"indirect {indirect.tf_days:.4f} days" if indirect is not None and indirect.success else \
+        f"indirect check failed ({None if indirect is None else indirect.status})"
+    summary = (f"tf {refined.tf_days:.4f} days (refined direct), {ind}; coast arcs "
+               f"{', '.join(f'{c:.1f}' for c in coasts) or 'none'} days (paper, a0 = 0.5, 20 deg: one of about 85); "
+               f"largest |sail rate| {rate:.3f} deg/day (paper: always below 1)")
+    return table, bool(confirmed), summary
+
+
+def _transfer_title(p, what: str) -> str:
+    return (f"Mengali et al. 2008, {what}: Earth-Mars, a0 = {float(p['a0_mm_s2']):g} mm/s², "
+            f"alpha_max = {float(p['alpha_max_deg']):g} deg")
+
+
+def _draw_fig9(table, p):
+    from .plotting import plot_control_history
+
+    return plot_control_history(table, float(p["alpha_max_deg"]), title=_transfer_title(p, "Fig. 9"))
+
+
+def _draw_fig10(table, p):
+    from .plotting import plot_transfer_orbit
+
+    return plot_transfer_orbit(table, 1.0, R_MARS_AU, title=_transfer_title(p, "Fig. 10"))
+
+
+def _draw_fig11(table, p):
+    from .plotting import plot_sail_rate
+
+    return plot_sail_rate(table, title=_transfer_title(p, "Fig. 11"))
+
+
+# -- Fig. 13: every solution family along r_f ----------------------------------------------------------
+def _fig13_table(p, backend, workers):
+    from .families import follow_families
+    from .thrust import Sail
+
+    curve = follow_families(p["rf_au"], Sail(float(p["a0_mm_s2"]), float(p["alpha_max_deg"])))
+    table = curve.to_dataframe()
+    best = [c for c in curve.best().values() if c is not None]
+    worst = max((abs(c.row()["rel_difference"]) for c in best), default=math.nan)
+    summary = (f"{len(best)} of {len(curve.rf_au)} radii confirmed by the indirect solver (largest |relative "
+               f"difference in tf| {worst:.1e}); minimum time increasing with r_f: {curve.monotone}")
+    return table, curve.success, summary
+
+
+def _draw_fig13(table, p):
+    from .plotting import plot_flight_time_curve
+
+    fig = plot_flight_time_curve(table)
+    fig.axes[0].set_title(f"Mengali et al. 2008, Fig. 13: E-sail, a0 = {float(p['a0_mm_s2']):g} mm/s², "
+                          f"alpha_max = {float(p['alpha_max_deg']):g} deg", fontsize=10)
+    return fig
+
+
+# -- Janhunen & Sandroos 2007, Fig. 1 ------------------------------------------------------------------
+def _js_fig1_table(p, backend, workers):
+    from .physics import SolarWind, force_per_length_n_m
+
+    wind = SolarWind()
+    rows = []
+    for te in p["te_ev"]:
+        v0 = np.asarray(p["v0_kv"], dtype=float)
+        force = force_per_length_n_m(v0 * 1e3, wind.density_m3(), float(te), wind.v_m_s, float(p["rw_um"]) * 1e-6)
+        rows.append(pd.DataFrame({"te_ev": float(te), "v0_kv": v0, "force_nN_m": np.asarray(force) * 1e9}))
+    table = pd.concat(rows, ignore_index=True)
+    at = float(force_per_length_n_m(15e3, wind.density_m3(), 12.0, wind.v_m_s, float(p["rw_um"]) * 1e-6)) * 1e9
+    ok = bool(np.isfinite(table["force_nN_m"]).all())
+    return table, ok, f"dF/dz at 15 kV, 12 eV: {at:.1f} nN/m (paper, text: (5 +- 1) x 10^-8 N/m = 50 +- 10 nN/m)"
+
+
+def _draw_js_fig1(table, p):
+    from .plotting import plot_curves
+
+    return plot_curves(table, "v0_kv", "force_nN_m", "te_ev", xlabel="V0 [kV]", ylabel="dF/dz [nN/m]",
+                       group_label="T_e = {:g} eV", styles=("-k", ":k", "--k"),
+                       title=(f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
+                              f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"))
+
+
+# -- Mengali, Quarta & Aliasi 2012: Figs. 4, 7, 8 and Table 1 (kappa = 1) -------------------------------
+def _mqa_fig4_table(p, backend, workers):
+    from . import radial
+
+    orbit, kappa = radial.ParkingOrbit(), float(p["kappa"])
+    b_star = radial.tangency(orbit, kappa).beta_star
+    rows = []
+    for f in p["beta_fraction"]:
+        m = radial.motion(float(f) * b_star, orbit, kappa)
+        rows.append({"kappa": kappa, "beta": float(f) * b_star, "beta_over_beta_star": float(f),
+                     "aphelion_r0": m["aphelion_au"], "aphelion_accel": m["aphelion_accel"]})
+    table = pd.DataFrame(rows)
+    r_a = radial.aphelion(0.9 * b_star, orbit, kappa)
+    ok = bool(table["aphelion_r0"].notna().all() and (table["aphelion_accel"] < 0).all())
+    return table, ok, (f"beta* = {b_star:.6f} (paper, kappa = 1: 0.203632); r_a at 0.9 beta* = {r_a:.4f} r0 "
+                       f"(paper: about 2.06); r'' at r_a negative throughout: {ok}")
+
+
+def _draw_mqa_fig4(table, p):
+    import matplotlib.pyplot as plt
+
+    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    ax_a.plot(table["beta"], table["aphelion_r0"], "-k", label="aphelion distance r_a / r0")
+    ax_b.plot(table["beta"], table["aphelion_accel"], "-k", label="radial acceleration at r_a")
+    ax_a.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r_a / r0", title="(a) aphelion distance")
+    ax_b.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r'' at r_a [mu_sun / r0²]",
+             title="(b) radial component of acceleration")
+    for ax in (ax_a, ax_b):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"Mengali et al. 2012, Fig. 4: circular parking orbit, beta < beta*, kappa = {float(p['kappa']):g}", fontsize=10)
+    return fig
+
+
+def _mqa_fig7_table(p, backend, workers):
+    from . import radial
+
+    kappa, p0 = float(p["kappa"]), float(p["p0_au"])
+    rows = []
+    for e0 in p["e0"]:
+        for th in p["theta0_deg"]:
+            tan = radial.tangency(radial.ParkingOrbit(p0 / (1.0 - float(e0) ** 2), float(e0), float(th)), kappa)
+            rows.append({"p0_au": p0, "e0": float(e0), "theta0_deg": float(th), "beta_star": tan.beta_star,
+                         "r_t_tilde": tan.x_t})
+    table = pd.DataFrame(rows)
+    rising = all(bool(np.all(np.diff(g.sort_values("theta0_deg")["beta_star"]) >= -1e-12))
+                 for e0, g in table.groupby("e0") if e0 > 0)
+    return table, bool(rising and table["beta_star"].notna().all()), \
+        f"beta* rises with theta0 for every e0 > 0 (paper, text after Fig. 7): {rising}"
+
+
+def _draw_mqa_fig7(table, p):
+    import matplotlib.pyplot as plt
+
+    from .plotting import plot_curves
+
+    fig, (ax_b, ax_x) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    common = dict(group_label="e0 = {:g}", styles=("-k", "--k", "-.k", ":k"))
+    plot_curves(table, "theta0_deg", "beta_star", "e0", xlabel="initial polar angle theta0 [deg]",
+                ylabel="beta*", title="(a) dimensionless characteristic acceleration", ax=ax_b, **common)
+    plot_curves(table, "theta0_deg", "r_t_tilde", "e0", xlabel="initial polar angle theta0 [deg]",
+                ylabel="r~_t = ln(r_t / r0)", title="(b) non-Keplerian orbit dimensionless radius", ax=ax_x, **common)
+    fig.suptitle(f"Mengali et al. 2012, Fig. 7: escape from an elliptic orbit, p0 = {float(p['p0_au']):g} AU, "
+                 f"kappa = {float(p['kappa']):g}", fontsize=10)
+    return fig
+
+
+def _mqa_fig8_table(p, backend, workers):
+    from . import radial
+
+    kappa = float(p["kappa"])
+    rows = []
+    for p0 in p["p0_au"]:
+        for e0 in p["e0"]:
+            beta, theta0 = radial.beta_star_min(float(p0) / (1.0 - float(e0) ** 2), float(e0), kappa)
+            rows.append({"p0_au": float(p0), "e0": float(e0), "beta_star_min": beta, "theta0_min_deg": theta0,
+                         "beta_p0": beta * float(p0), "eq26": -0.2036 * float(e0) + 0.2036})  # Eq. (26)
+    table = pd.DataFrame(rows)
+    table["eq26_rel_error"] = (table["eq26"] - table["beta_p0"]) / table["beta_p0"]
+    within = table[table["e0"] <= 0.5]
+    worst = float(within["eq26_rel_error"].abs().max()) if len(within) else math.nan
+    at_perihelion = bool((table["theta0_min_deg"] == 0.0).all())
+    return table, bool(table["beta_star_min"].notna().all()), (
+        f"minimum at theta0 = 0 (the perihelion) everywhere: {at_perihelion} (paper: yes); largest |Eq. (26) - exact| "
+        f"/ exact for e0 <= 0.5: {worst:.2%} (paper: below 0.6 %; its own Mercury value, 0.449, also disagrees "
+        f"with Eq. (26), see the README)")
+
+
+def _draw_mqa_fig8(table, p):
+    from .plotting import plot_curves
+
+    fig = plot_curves(table, "e0", "beta_star_min", "p0_au", xlabel="parking orbit eccentricity e0",
+                      ylabel="beta*_min", group_label="p0 = {:g} AU", styles=("-k", "--k", "-.k", ":k"),
+                      title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}")
+    ax = fig.axes[0]
+    for p0, g in table.groupby("p0_au"):
+        ax.plot(g["e0"], g["eq26"] / p0, "o", ms=2.5, color="C3", label="Eq. (26) / p0" if p0 == table["p0_au"].iloc[0] else None)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def _mqa_table1_table(p, backend, workers):
+    from . import radial
+
+    rows = []
+    for ratio in p["ratio"]:
+        res = radial.resonance(ratio, kappa=float(p["kappa"]))
+        r_p, r_a = res.target_apsides_au
+        row = {"T_k/T_0": ratio, "r_p/r0": r_p, "r_a/r0": r_a, "beta_min": res.beta_min, "r_j/r0": res.jettison_au,
+               "case": res.case}
+        if ratio in TABLE_1_PUBLISHED and float(p["kappa"]) == 1.0:
+            printed = TABLE_1_PUBLISHED[ratio]
+            row.update({"paper r_p/r0": printed[0], "paper r_a/r0": printed[1], "paper beta_min": printed[2],
+                        "paper r_j/r0": printed[3], "paper case": printed[4]})
+            row["max |diff|"] = max(abs(a - b) for a, b in zip((r_p, r_a, res.beta_min, res.jettison_au), printed[:4]))
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    if "max |diff|" not in table:
+        return table, True, "no published values to compare with (Table 1 is for kappa = 1)"
+    worst = float(table["max |diff|"].max())
+    same_case = bool((table["case"] == table["paper case"]).all())
+    ok = worst <= TABLE_1_TOLERANCE and same_case
+    return table, ok, (f"largest |ours - Table 1| over {len(table)} rows: {worst:.1e} (Table 1 prints 4 decimals, "
+                       f"bound {TABLE_1_TOLERANCE:g}); same case everywhere: {same_case}")
+
+
+def _draw_mqa_table1(table, p):
+    from .plotting import plot_table
+
+    shown = table[[c for c in ("T_k/T_0", "r_p/r0", "r_a/r0", "beta_min", "r_j/r0", "case", "max |diff|") if c in table]].copy()
+    if "max |diff|" in shown:  # below the printed digits: shown in full
+        shown["max |diff|"] = [f"{v:.1e}" for v in shown["max |diff|"]]
+    return plot_table(shown, title="Mengali et al. 2012, Table 1: resonant orbits (max |diff|: against the printed table)")
+
+
+_MQJ = "Mengali, Quarta & Janhunen 2008"
+_MQA = "Mengali, Quarta & Aliasi 2012"
+
+#: Every reproducible figure, by name.
+FIGURES: dict[str, FigureSpec] = {
+    spec.name: spec
+    for spec in (
+        FigureSpec("fig8a", f"{_MQJ}, Fig. 8a: minimum-time Earth-Mars rendezvous against a0",
+                   {"alpha_max_deg": FIG8_ALPHA_MAX_DEG, "a0_mm_s2": FIG8_A0_MM_S2}, _rendezvous_sweep(R_MARS_AU),
+                   _draw_sweep(f"{_MQJ}, Fig. 8a: Earth-Mars rendezvous")),
+        FigureSpec("fig8b", f"{_MQJ}, Fig. 8b: minimum-time Earth-Venus rendezvous against a0",
+                   {"alpha_max_deg": FIG8_ALPHA_MAX_DEG, "a0_mm_s2": FIG8_A0_MM_S2}, _rendezvous_sweep(R_VENUS_AU),
+                   _draw_sweep(f"{_MQJ}, Fig. 8b: Earth-Venus rendezvous")),
+        FigureSpec("fig9", f"{_MQJ}, Fig. 9: Earth-Mars transfer, thrust angle, switching parameter and radius",
+                   {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig9,
+                   note="panels chosen from the text (alpha, tau; r added)"),
+        FigureSpec("fig10", f"{_MQJ}, Fig. 10: the Earth-Mars transfer trajectory",
+                   {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig10),
+        FigureSpec("fig11", f"{_MQJ}, Fig. 11: sail angular rate in the inertial frame, Earth-Mars",
+                   {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig11),
+        FigureSpec("fig12", f"{_MQJ}, Fig. 12: Earth-Mars minimum time for small a0 (E-sail curves)",
+                   {"alpha_max_deg": FIG12_ALPHA_MAX_DEG, "a0_mm_s2": FIG12_A0_MM_S2}, _rendezvous_sweep(R_MARS_AU),
+                   _draw_sweep(f"{_MQJ}, Fig. 12: Earth-Mars, small a0 (E-sail)"),
+                   note="a0 range 0.1-2 mm/s^2 chosen (not in the text); the solar-sail curves are issue 8"),
+        FigureSpec("fig13", f"{_MQJ}, Fig. 13: minimum time against target radius r_f in [1.1, 4] AU (E-sail)",
+                   {"rf_au": FIG13_RF_AU, "a0_mm_s2": 0.5, "alpha_max_deg": 30.0}, _fig13_table, _draw_fig13,
+                   note="every local-optimum family followed (esail_ocp.families); runs in one process, about 3 minutes"),
+        FigureSpec("js2007-fig1", "Janhunen & Sandroos 2007, Fig. 1: tether force per unit length against voltage",
+                   {"te_ev": (12.0, 6.0, 24.0), "v0_kv": tuple(np.round(np.linspace(0.5, 40.0, 80), 3)), "rw_um": 10.0},
+                   _js_fig1_table, _draw_js_fig1, note="voltage axis 0.5-40 kV chosen (not in the text)"),
+        FigureSpec("mqa2012-fig4", f"{_MQA}, Fig. 4: aphelion distance and radial acceleration there, beta < beta*",
+                   {"kappa": 1.0, "beta_fraction": tuple(np.round(np.linspace(0.01, 0.99, 99), 4))},
+                   _mqa_fig4_table, _draw_mqa_fig4),
+        FigureSpec("mqa2012-fig7", f"{_MQA}, Fig. 7: beta* and r_t against theta0, elliptic parking orbits",
+                   {"kappa": 1.0, "p0_au": 1.0, "e0": (0.0, 0.1, 0.3, 0.5), "theta0_deg": tuple(range(0, 181, 5))},
+                   _mqa_fig7_table, _draw_mqa_fig7, note="p0 = 1 AU and e0 in {0, 0.1, 0.3, 0.5} chosen (not in the text)"),
+        FigureSpec("mqa2012-fig8", f"{_MQA}, Fig. 8: minimum beta* to escape against p0 and e0, with Eq. (26)",
+                   {"kappa": 1.0, "p0_au": (0.5, 1.0, 1.5), "e0": tuple(np.round(np.linspace(0.0, 0.9, 19), 3))},
+                   _mqa_fig8_table, _draw_mqa_fig8, note="p0 values chosen (not in the text)"),
+        FigureSpec("mqa2012-table1", f"{_MQA}, Table 1: reaching a resonant orbit, next to the printed values",
+                   {"kappa": 1.0, "ratio": tuple(TABLE_1_PUBLISHED)}, _mqa_table1_table, _draw_mqa_table1),
+    )
 }
 
 
-def reproduce(name: str, out_dir: str | Path, backend: str = "processes", workers: int | None = None) -> tuple[Path, Path, pd.DataFrame]:
+def reproduce(name: str, out_dir: str | Path, backend: str = "processes", workers: int | None = None,
+              parameters: Mapping | None = None) -> Reproduction:
     """Write ``out_dir/NAME.png`` and the table behind it, ``out_dir/NAME.csv``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`FIGURES` (``esail-ocp reproduce --list``).
+    out_dir : str or Path
+        An existing folder. Both files are written whole or not at all.
+    backend, workers
+        Where the sweeps run (:func:`esail_ocp.sweep.sweep`); ignored by figures that are not sweeps.
+    parameters : mapping, optional
+        Overrides of the figure's defaults (``FIGURES[name].parameters``), e.g. a coarser grid
+        ``{"a0_mm_s2": (0.5, 1.0)}``. Unknown keys raise ``ValueError``.
 
     Returns
     -------
-    (figure path, table path, table)
+    Reproduction
     """
     from .io import check_output_path, write_csv
-    from .plotting import plot_sweep_curves, save_figure
+    from .plotting import save_figure
 
     if name not in FIGURES:
         raise ValueError(f"NAME = {name!r} is not known: must be one of {sorted(FIGURES)}")
     out_dir = Path(out_dir)
     if not out_dir.is_dir():
         raise ValueError(f"--out = {str(out_dir)!r} is out of range: must be an existing folder")
-    png, csv = check_output_path("--out", out_dir / f"{name}.png"), check_output_path("--out", out_dir / f"{name}.csv")
-    figure = FIGURES[name]
-    table = figure.table(backend=backend, workers=workers)
+    spec = FIGURES[name]
+    unknown = sorted(set(parameters or {}) - set(spec.parameters))
+    if unknown:
+        raise ValueError(f"parameters {unknown} are not known for {name}: must be among {sorted(spec.parameters)}")
+    params = {**spec.parameters, **(parameters or {})}
+    png = check_output_path("--out", out_dir / f"{name}.png")
+    csv = check_output_path("--out", out_dir / f"{name}.csv")
+    table, ok, summary = spec.build(params, backend, workers)
     write_csv(table, csv)
-    save_figure(plot_sweep_curves(table, x="a0_mm_s2", group="alpha_max_deg", title=figure.title), png)
-    return png, csv, table
+    save_figure(spec.draw(table, params), png)
+    return Reproduction(name=name, figure_path=png, table_path=csv, table=table, ok=bool(ok), summary=summary)

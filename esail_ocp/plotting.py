@@ -52,15 +52,7 @@ def plot_rendezvous(solution: Solution):
     ax_thr = fig.add_subplot(grid[1, 1], sharex=ax_alpha)
     ax_rate = fig.add_subplot(grid[2, 1], sharex=ax_alpha)
 
-    phi = np.linspace(0.0, 2.0 * np.pi, 361)
-    for radius, label, color in ((m.r0_au, "departure orbit", "C2"), (m.rf_au, "target orbit", "C4")):
-        ax_traj.plot(radius * np.cos(phi), radius * np.sin(phi), color=color, lw=0.8, ls=":", label=label)
-    theta = np.radians(df["theta_deg"].to_numpy())
-    x, y = df["r_au"] * np.cos(theta), df["r_au"] * np.sin(theta)
-    thrusting = df["throttle"].to_numpy() >= 0.5
-    ax_traj.plot(x, y, color="C0", lw=0.6, alpha=0.5)
-    ax_traj.plot(np.where(thrusting, x, np.nan), np.where(thrusting, y, np.nan), color="C0", lw=2, label="thrust arc")
-    ax_traj.plot(np.where(~thrusting, x, np.nan), np.where(~thrusting, y, np.nan), color="C1", lw=2, ls="--", label="coast arc")
+    theta, x, y = _draw_transfer(ax_traj, df, m.r0_au, m.rf_au)
     # Thrust direction every few samples, in the inertial frame.
     step = max(1, len(df) // 30)
     sel = slice(0, None, step)
@@ -68,10 +60,6 @@ def plot_rendezvous(solution: Solution):
     ax_x = a_r * np.cos(theta) - a_t * np.sin(theta)
     ax_y = a_r * np.sin(theta) + a_t * np.cos(theta)
     ax_traj.quiver(x[sel], y[sel], ax_x[sel], ax_y[sel], color="C3", width=0.003, label="thrust direction")
-    ax_traj.plot([0], [0], marker="*", color="gold", ms=14, ls="none")
-    ax_traj.set_aspect("equal")
-    ax_traj.set_xlabel("x [AU]")
-    ax_traj.set_ylabel("y [AU]")
     ax_traj.set_title(
         f"{m.name}: {solution.tf_days:.1f} days\n"
         f"a0 = {solution.sail.a0_mm_s2:g} mm/s$^2$, alpha_max = {solution.sail.alpha_max_deg:g} deg, "
@@ -95,6 +83,26 @@ def plot_rendezvous(solution: Solution):
         for ax in (ax_alpha, ax_thr, ax_rate):
             ax.axvspan(start, end, color="C1", alpha=0.1)
     return fig
+
+
+def _draw_transfer(ax, df, r0_au: float, rf_au: float):
+    """Departure and target orbits, the transfer (thrust solid, coast dashed) and the Sun on ``ax``.
+
+    Returns the samples' polar angle [rad] and x, y [AU].
+    """
+    phi = np.linspace(0.0, 2.0 * np.pi, 361)
+    for radius, label, color in ((r0_au, "departure orbit", "C2"), (rf_au, "target orbit", "C4")):
+        ax.plot(radius * np.cos(phi), radius * np.sin(phi), color=color, lw=0.8, ls=":", label=f"{label} ({radius:g} AU)")
+    theta = np.radians(df["theta_deg"].to_numpy())
+    x, y = df["r_au"].to_numpy() * np.cos(theta), df["r_au"].to_numpy() * np.sin(theta)
+    thrusting = df["throttle"].to_numpy() >= 0.5
+    ax.plot(x, y, color="C0", lw=0.6, alpha=0.5)
+    ax.plot(np.where(thrusting, x, np.nan), np.where(thrusting, y, np.nan), color="C0", lw=2, label="thrust arc")
+    ax.plot(np.where(~thrusting, x, np.nan), np.where(~thrusting, y, np.nan), color="C1", lw=2, ls="--", label="coast arc")
+    ax.plot([0], [0], marker="*", color="gold", ms=14, ls="none", label="Sun")
+    ax.set_aspect("equal")
+    ax.set(xlabel="x [AU]", ylabel="y [AU]")
+    return theta, x, y
 
 
 def plot_comparison(comparison):
@@ -346,4 +354,161 @@ def plot_sweep_curves(table, x: str = "a0_mm_s2", group: str = "alpha_max_deg", 
     ax.set(xlabel=labels.get(x, x), ylabel="minimum flight time [days]", title=title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
+    return fig
+
+
+def _coast_spans(df) -> list:
+    """(start, end) days of the coast runs of a trajectory table (throttle below 1/2)."""
+    coasting = df["throttle"].to_numpy() < 0.5
+    t = df["t_days"].to_numpy()
+    spans, start = [], None
+    for k, c in enumerate(coasting):
+        if c and start is None:
+            start = t[k]
+        elif not c and start is not None:
+            spans.append((start, t[k]))
+            start = None
+    if start is not None:
+        spans.append((start, t[-1]))
+    return spans
+
+
+def plot_control_history(df, alpha_max_deg: float, title: str = ""):
+    """Thrust angle, throttle and radius against time (Mengali et al. 2008, Fig. 9).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A trajectory table (``Solution.to_dataframe()``): ``t_days``, ``alpha_deg``,
+        ``throttle``, ``r_au``.
+    alpha_max_deg : float
+        The cone bound, drawn as dotted lines.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, (ax_a, ax_t, ax_r) = plt.subplots(3, 1, figsize=(7, 7), sharex=True, layout="constrained")
+    t = df["t_days"]
+    ax_a.plot(t, df["alpha_deg"], color="C0", label="thrust cone angle alpha")
+    for bound in (alpha_max_deg, -alpha_max_deg):
+        ax_a.axhline(bound, color="0.5", lw=0.8, ls=":")
+    ax_a.plot([], [], color="0.5", lw=0.8, ls=":", label=f"|alpha| = alpha_max = {alpha_max_deg:g} deg")
+    ax_a.set_ylabel("alpha [deg]")
+    ax_t.plot(t, df["throttle"], color="C1", label="switching parameter tau (1 on, 0 coast)")
+    ax_t.set_ylim(-0.05, 1.05)
+    ax_t.set_ylabel("tau")
+    ax_r.plot(t, df["r_au"], color="C2", label="Sun-spacecraft distance")
+    ax_r.set_ylabel("r [AU]")
+    ax_r.set_xlabel("time [days]")
+    for start, end in _coast_spans(df):
+        for ax in (ax_a, ax_t, ax_r):
+            ax.axvspan(start, end, color="C1", alpha=0.12)
+    ax_a.axvspan(np.nan, np.nan, color="C1", alpha=0.12, label="coast arc")
+    for ax in (ax_a, ax_t, ax_r):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    ax_a.set_title(title, fontsize=10)
+    return fig
+
+
+def plot_transfer_orbit(df, r0_au: float, rf_au: float, title: str = ""):
+    """The transfer in the ecliptic plane, thrust arcs solid, coast arcs dashed (Mengali et al. 2008, Fig. 10).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A trajectory table with ``r_au``, ``theta_deg`` and ``throttle``.
+    r0_au, rf_au : float
+        Departure and target orbit radii, drawn as dotted circles.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, ax = plt.subplots(figsize=(6.5, 6.5), layout="constrained")
+    _, x, y = _draw_transfer(ax, df, r0_au, rf_au)
+    ax.plot([x[0]], [y[0]], "o", color="C2", ms=5, label="departure")
+    ax.plot([x[-1]], [y[-1]], "s", color="C4", ms=5, label="arrival")
+    ax.set_title(title)
+    ax.title.set_fontsize(10)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    return fig
+
+
+def plot_sail_rate(df, title: str = ""):
+    """The sail's inertial angular rate against time (Mengali et al. 2008, Fig. 11).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A trajectory table with ``t_days``, ``sail_rate_deg_day`` and ``throttle``.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    ax.plot(df["t_days"], df["sail_rate_deg_day"], color="C2", label="d(theta + alpha)/dt (thrust direction, inertial)")
+    for k, (start, end) in enumerate(_coast_spans(df)):
+        ax.axvspan(start, end, color="C1", alpha=0.12, label="coast arc (no thrust direction)" if k == 0 else None)
+    ax.set(xlabel="time [days]", ylabel="sail angular rate [deg/day]", title=title)
+    ax.title.set_fontsize(10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, group_label: str,
+                title: str = "", styles=None, ax=None, reference=None):
+    """One line of ``y`` against ``x`` per value of ``group``: the papers' parametric figures.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+    x, y, group : str
+        Columns.
+    xlabel, ylabel : str
+        Axis labels, with units.
+    group_label : str
+        Legend label format, e.g. ``"T_e = {:g} eV"``.
+    styles : sequence of str, optional
+        Line styles, one per group in order (the papers draw in black and white).
+    ax : matplotlib Axes, optional
+    reference : str, optional
+        A second y column drawn dashed for each group (a published fit), labelled by its name.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.5, 4.5), layout="constrained")
+    else:
+        fig = ax.figure
+    for k, (value, curve) in enumerate(table.groupby(group, sort=False)):
+        curve = curve.sort_values(x)
+        style = styles[k % len(styles)] if styles else "-"
+        (line,) = ax.plot(curve[x], curve[y], style, label=group_label.format(value))
+        if reference is not None:
+            ax.plot(curve[x], curve[reference], "--", color=line.get_color(), lw=0.9,
+                    label=f"{reference}" if k == 0 else None)
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    ax.title.set_fontsize(10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_table(table, title: str = "", float_format: str = "{:.4f}"):
+    """A table as a figure (Mengali et al. 2012, Table 1), numbers formatted to the paper's digits."""
+    cells = [[float_format.format(v) if isinstance(v, (float, np.floating)) else str(v) for v in row]
+             for row in table.itertuples(index=False)]
+    fig, ax = plt.subplots(figsize=(min(2 + 1.1 * len(table.columns), 16), 0.6 + 0.24 * (len(table) + 1)), layout="constrained")
+    ax.axis("off")
+    tab = ax.table(cellText=cells, colLabels=list(table.columns), loc="center", cellLoc="center")
+    tab.auto_set_font_size(False)
+    tab.set_fontsize(8)
+    ax.set_title(title, fontsize=10)
     return fig

@@ -36,7 +36,7 @@ def test_snake_order_steps_one_parameter_at_a_time():
 
 
 def test_sweep_continues_from_neighbours_and_matches_cold_solves():
-    table = sweep(GRID)
+    table = sweep(GRID, backend="serial")
     assert list(table["status"]) == ["optimal"] * 6
     first = table.iloc[0]
     assert (first["alpha_max_deg"], first["a0_mm_s2"]) == (20.0, 0.5)
@@ -52,17 +52,20 @@ def test_sweep_continues_from_neighbours_and_matches_cold_solves():
 
 
 def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
-    table = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, -1.0, 1.0]}, indirect=True)
+    table = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, -1.0, 1.0]}, indirect=True, backend="serial")
     assert list(table["status"]) == ["optimal", "invalid", "optimal"]
     assert "a0_mm_s2" in table["message"].iloc[1]
     # issue 3's direct-indirect agreement on the default mesh
     assert table["relative_difference_tf"].dropna().abs().max() <= 1e-4
 
 
-def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path):
-    """Kill a sweep midway (SIGKILL), run it again: every point once, the finished ones kept."""
+@pytest.mark.parametrize("backend", ["serial", "processes"])
+def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path, backend):
+    """Kill a sweep midway (SIGKILL), run it again: every point once, the finished ones kept.
+    With the processes back-end (the default) the killed parent's workers are orphaned; the rows
+    the parent had recorded are what counts."""
     out = tmp_path / "sweep.csv"
-    code = f"from esail_ocp.sweep import sweep; sweep({GRID!r}, out={str(out)!r})"
+    code = f"from esail_ocp.sweep import sweep; sweep({GRID!r}, out={str(out)!r}, backend={backend!r})"
     proc = subprocess.Popen([sys.executable, "-c", code])
     seen = 0
     deadline = time.monotonic() + 120
@@ -78,11 +81,14 @@ def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path):
         proc.wait()
     assert 2 <= seen < 6, "the sweep must be stopped midway for this test to mean anything"
     before = pd.read_csv(out)
-    table = sweep(GRID, out=out)
+    table = sweep(GRID, out=out, backend="serial")
     after = pd.read_csv(out)
     assert len(table) == len(after) == 6
     assert not after.duplicated(subset=list(GRID)).any()
-    pd.testing.assert_frame_equal(after.iloc[: len(before)].reset_index(drop=True), before, check_dtype=False)
+    # the finished rows are kept as they were (with processes they need not be a prefix of the grid)
+    keys = list(GRID)
+    kept = after.set_index(keys).loc[before.set_index(keys).index]
+    pd.testing.assert_frame_equal(kept, before.set_index(keys), check_dtype=False)
     assert list(after["status"]) == ["optimal"] * 6
 
 
@@ -98,7 +104,7 @@ def test_out_of_another_sweep_is_refused(tmp_path):
 
 def test_process_backend_gives_the_serial_table():
     """Chains spread over processes: the same rows, in the same (grid) order, bit for bit."""
-    serial = sweep(GRID)
+    serial = sweep(GRID, backend="serial")
     parallel = sweep(GRID, backend="processes", workers=2)
     columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
     pd.testing.assert_frame_equal(serial[columns], parallel[columns])
@@ -116,7 +122,7 @@ def test_reproduce_fig8b(tmp_path, capsys):
     from esail_ocp.cli import main
 
     assert main(["reproduce", "fig8b", "--out", str(tmp_path)]) == 0
-    assert "0 failed, 0 not confirmed" in capsys.readouterr().out
+    assert "48 of 48 points converged, 48 confirmed by the indirect solver" in capsys.readouterr().out
     table = pd.read_csv(tmp_path / "fig8b.csv")
     assert len(table) == 48 and (table["status"] == "optimal").all() and (table["indirect_status"] == "optimal").all()
     assert table["relative_difference_tf"].abs().max() <= 1e-4
@@ -133,7 +139,7 @@ def test_reproduce_fig8b(tmp_path, capsys):
 def test_dask_local_cluster_gives_the_serial_table(tmp_path):
     """Issue 7: the same sweep through a Dask LocalCluster (on loopback) gives the serial table."""
     pytest.importorskip("dask.distributed", reason="dask[distributed] is part of the [test] extra")
-    serial = sweep(GRID)
+    serial = sweep(GRID, backend="serial")
     out = tmp_path / "dask.csv"
     distributed = sweep(GRID, backend="dask", workers=2, out=out)
     columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
@@ -160,3 +166,35 @@ def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
     with pytest.raises(SystemExit) as usage:  # argparse's own usage error
         main(["sweep", "--backend", "threads"])
     assert usage.value.code == 2
+
+
+def test_parquet_output_resumes_and_bad_suffixes_are_refused(tmp_path):
+    """Issue 7: CSV or Parquet, written atomically; a rerun resumes from either."""
+    pytest.importorskip("pyarrow", reason="pyarrow is part of the [test] extra")
+    out = tmp_path / "sweep.parquet"
+    grid = {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0]}
+    first = sweep(grid, out=out, backend="serial")
+    stored = pd.read_parquet(out)
+    assert list(stored["status"]) == ["optimal", "optimal"]
+    assert stored["tf_days"].iloc[0] == pytest.approx(587.0, abs=1.0)  # Mengali et al. 2008, Mars
+    again = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0, 1.5]}, out=out, backend="serial")
+    assert len(pd.read_parquet(out)) == 3 and not again.duplicated(subset=list(grid)).any()
+    # the two points already there were not solved again: their rows are the stored ones
+    pd.testing.assert_frame_equal(again.iloc[:2][first.columns].reset_index(drop=True), first, check_dtype=False)
+    for bad in ("sweep.xlsx", "sweep"):
+        with pytest.raises(ValueError, match="unknown table format"):
+            sweep(grid, out=tmp_path / bad)
+
+
+def test_retry_failed_solves_recorded_failures_again(tmp_path):
+    out = tmp_path / "sweep.csv"
+    grid = {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0]}
+    sweep(grid, out=out, backend="serial")
+    table = pd.read_csv(out)
+    table.loc[1, ["status", "tf_days"]] = ["maxiter", float("nan")]  # as a failed point would be stored
+    table.to_csv(out, index=False)
+    kept = sweep(grid, out=out, backend="serial")
+    assert list(kept["status"]) == ["optimal", "maxiter"]  # by default a recorded point is finished
+    retried = sweep(grid, out=out, backend="serial", retry_failed=True)
+    assert list(retried["status"]) == ["optimal", "optimal"]
+    assert len(pd.read_csv(out)) == 2

@@ -1,0 +1,143 @@
+"""``esail-ocp reproduce``: every figure of the papers is written, looks like the paper's, and
+passes its independent checks (issue 7, item 3).
+
+Reference values and tolerances (each typed from the paper's text):
+  * Mengali, Quarta & Janhunen 2008 (MQJ), "Numerical Simulations": 587 days to Mars at
+    a0 = 0.5 mm/s^2, alpha_max = 20 deg (whole days; tolerance 1 day); its coast arc "about
+    85 days" (read as +-5 days); "the required sail angular rate ... is always less than
+    1 deg/day" (Fig. 11).
+  * Janhunen & Sandroos 2007, abstract: (5 +- 1) x 10^-8 N/m at 15 kV under average solar wind
+    at 1 AU (Fig. 1's 12 eV curve).
+  * Mengali, Quarta & Aliasi 2012: beta* = 0.203632 (Eq. (20), six printed decimals, tolerance
+    1e-6); r_a ~ 2.06 r0 at 0.9 beta* (Fig. 5 text, tolerance 0.005); beta*_min at theta0 = 0
+    (text after Fig. 7); Table 1 (four printed decimals).
+  * Direct against indirect: issue 3's 1e-4 on the default mesh, issue 6's 1e-7 refined.
+"""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import pandas as pd
+import pytest
+
+from esail_ocp.cli import main
+from esail_ocp.figures import FIGURES, reproduce
+
+#: Figures cheap enough to reproduce at full size in the default run (a few seconds each).
+QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7", "mqa2012-fig8", "mqa2012-table1")
+#: The rest, with a coarse grid in the default run; full size under -m slow (fig8b runs full in test_sweep).
+COARSE = {
+    "fig8a": {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)},
+    "fig12": {"alpha_max_deg": (20.0, 30.0), "a0_mm_s2": (0.2, 0.3, 0.5)},
+    "fig13": {"rf_au": (1.5, 1.6)},
+}
+
+
+def test_every_figure_is_tested():
+    assert set(QUICK) | set(COARSE) | {"fig8b"} == set(FIGURES)
+
+
+def _check_looks_like_a_paper_figure(name, reproduction, tmp_path):
+    """Written, non-empty, and drawn with labelled axes (units in brackets) and a legend."""
+    assert reproduction.figure_path == tmp_path / f"{name}.png" and reproduction.figure_path.stat().st_size > 10_000
+    table = pd.read_csv(reproduction.table_path)
+    assert len(table) == len(reproduction.table) > 0
+    spec = FIGURES[name]
+    fig = spec.draw(reproduction.table, {**spec.parameters})
+    axes = [ax for ax in fig.axes if ax.axison]
+    if name == "mqa2012-table1":  # a table: no axes, but every column of Table 1
+        assert not axes
+        return
+    assert axes
+    assert all(ax.get_xlabel() for ax in axes if not ax.get_shared_x_axes().get_siblings(ax)[1:]) and axes[-1].get_xlabel()
+    for ax in axes:
+        assert ax.get_ylabel()
+        assert ax.get_legend() is not None and ax.get_legend().get_texts()
+    # every axis names its unit, or is dimensionless by the paper's definition
+    dimensionless = ("tau", "beta", "r_a / r0", "r~_t", "e0", "r'' at r_a")
+    for label in [ax.get_xlabel() for ax in axes if ax.get_xlabel()] + [ax.get_ylabel() for ax in axes]:
+        assert "[" in label or label.startswith(dimensionless) or "beta" in label or "eccentricity" in label, label
+    assert any(ax.get_title() for ax in axes) or fig._suptitle is not None
+
+
+@pytest.mark.parametrize("name", QUICK)
+def test_quick_figures_reproduce_and_pass_their_checks(name, tmp_path):
+    result = reproduce(name, tmp_path)
+    assert result.ok, result.summary
+    _check_looks_like_a_paper_figure(name, result, tmp_path)
+    table = result.table
+    if name in ("fig9", "fig10", "fig11"):
+        t = table["t_days"]
+        assert t.iloc[-1] == pytest.approx(587.0, abs=1.0)  # MQJ 2008
+        coasting = table["throttle"] < 0.5
+        coast = t[coasting].max() - t[coasting].min()
+        assert coast == pytest.approx(85.0, abs=5.0)  # "about 85 days"
+        assert table["sail_rate_deg_day"].abs().max() < 1.0  # "always less than 1 deg/day"
+        assert table.loc[~coasting, "alpha_deg"].abs().max() == pytest.approx(20.0, abs=1e-6)  # alpha at the cone edge
+    elif name == "js2007-fig1":
+        at = table[(table["te_ev"] == 12.0)]
+        force_15kv = at.iloc[(at["v0_kv"] - 15.0).abs().argmin()]["force_nN_m"]
+        assert 40.0 <= force_15kv <= 60.0  # (5 +- 1) x 10^-8 N/m
+        # hotter electrons, wider sheath, more force (J&S text on Fig. 1), where e V0 >> k T_e
+        by_te = table.pivot(index="v0_kv", columns="te_ev", values="force_nN_m")
+        by_te = by_te[by_te.index >= 1.0]
+        assert (by_te[24.0] > by_te[12.0]).all() and (by_te[12.0] > by_te[6.0]).all()
+    elif name == "mqa2012-fig4":
+        b_star = table["beta"].iloc[0] / table["beta_over_beta_star"].iloc[0]
+        assert b_star == pytest.approx(0.203632, abs=1e-6)  # Eq. (20)
+        at = table.iloc[(table["beta_over_beta_star"] - 0.9).abs().argmin()]
+        assert at["aphelion_r0"] == pytest.approx(2.06, abs=0.005)
+        assert (table["aphelion_accel"] < 0).all()  # Fig. 4(b): negative on (0, beta*)
+    elif name == "mqa2012-fig8":
+        assert (table["theta0_min_deg"] == 0.0).all()  # the minimum is at the perihelion
+        circular = table[table["e0"] == 0.0]
+        assert (circular["beta_p0"] - 0.203632).abs().max() <= 1e-6  # Eq. (20): beta* p0 for e0 = 0
+    elif name == "mqa2012-table1":
+        assert len(table) == 17 and table["max |diff|"].max() <= 5.1e-5  # four printed decimals
+
+
+@pytest.mark.parametrize("name", sorted(COARSE))
+def test_sweep_figures_on_a_coarse_grid(name, tmp_path):
+    result = reproduce(name, tmp_path, parameters=COARSE[name])
+    assert result.ok, result.summary
+    _check_looks_like_a_paper_figure(name, result, tmp_path)
+    table = result.table
+    if name == "fig13":
+        best = table[table["best"]]
+        assert len(best) == 2 and best["confirmed"].all() and best["tf_days"].is_monotonic_increasing
+    else:
+        assert (table["status"] == "optimal").all() and (table["relative_difference_tf"].abs() <= 1e-4).all()
+        paper = table[(table["a0_mm_s2"] == 0.5) & (table["alpha_max_deg"] == 20.0)]["tf_days"].item()
+        assert paper == pytest.approx(587.0, abs=1.0)  # MQJ 2008, Mars
+        for _, curve in table.groupby("alpha_max_deg"):  # minimum time cannot grow with a0
+            tf = curve.sort_values("a0_mm_s2")["tf_days"].to_numpy()
+            assert all(b <= a * (1 + 1e-6) for a, b in zip(tf[:-1], tf[1:]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["fig8a", "fig12", "fig13"])
+def test_sweep_figures_full_size(name, tmp_path):
+    result = reproduce(name, tmp_path)
+    assert result.ok, result.summary
+    _check_looks_like_a_paper_figure(name, result, tmp_path)
+
+
+def test_reproduce_command_line(tmp_path, capsys):
+    assert main(["reproduce", "--list"]) == 0
+    listed = capsys.readouterr().out
+    assert all(name in listed for name in FIGURES)
+    assert main(["reproduce"]) == 2 and "give a NAME" in capsys.readouterr().err
+    assert main(["reproduce", "fig99", "--out", str(tmp_path)]) == 2
+    assert main(["reproduce", "mqa2012-fig4", "--out", str(tmp_path / "missing")]) == 2
+    assert main(["reproduce", "mqa2012-table1", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "same case everywhere: True" in out and (tmp_path / "mqa2012-table1.csv").exists()
+
+
+def test_reproduce_refuses_unknown_parameters(tmp_path):
+    with pytest.raises(ValueError, match="voltage"):
+        reproduce("fig8a", tmp_path, parameters={"voltage": 3})
+    assert not list(tmp_path.iterdir())  # refused before anything was written
