@@ -10,8 +10,8 @@ A failed point is recorded with its status and the sweep goes on. With ``out`` t
 rewritten after every point, whole or not at all, and a rerun skips the points already there.
 
 Back-ends: serial; the continuation chains (one per value of the leading parameters) spread
-over local processes; or the chains as tasks of a Dask cluster (a scheduler address, or a
-LocalCluster). ``progress=True`` shows a tqdm bar; ``esail-ocp sweep`` is the command line.
+over local processes; or the points as tasks of a Dask cluster (a scheduler address, or a
+LocalCluster), each depending on its chain predecessor. ``progress=True`` shows a tqdm bar; ``esail-ocp sweep`` is the command line.
 """
 
 from __future__ import annotations
@@ -135,8 +135,8 @@ def sweep(
     scheduler : str, optional
         With ``backend="dask"``: the address of a running Dask scheduler
         (``"tcp://host:8786"``); without it a LocalCluster on loopback is started and closed.
-        Needs ``pip install 'esail-ocp[parallel]'``. Each chain is one Dask task; its rows are
-        written to ``out`` when the chain finishes.
+        Needs ``pip install 'esail-ocp[parallel]'``. Each point is one Dask task that takes its
+        chain predecessor's solution as input; rows are written to ``out`` as points finish.
     progress : bool
         Show a progress bar (tqdm, on stderr) over the points still to solve.
     retry_failed : bool
@@ -211,13 +211,16 @@ def _progress_bar(total: int):
     return tqdm(total=total, unit="point", desc="sweep")
 
 
-def _chain_rows(chain: list, options: tuple) -> list:
-    """Every (index, row) of one chain: the unit of work of the Dask back-end."""
-    return list(_run_chain(chain, options))
+def _dask_point(index: int, point: dict, options: tuple, previous):
+    """One point as a Dask task: ``previous`` is the (index, row, solution) of its chain predecessor."""
+    problem, continuation, indirect, refine = options
+    neighbour = previous[2] if previous is not None else None
+    row, solution = _solve_point(point, problem, neighbour if continuation else None, indirect, refine)
+    return index, row, solution if solution is not None and solution.success else None
 
 
 def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, record) -> None:
-    """Run the chains as Dask tasks on a scheduler, or on a LocalCluster on loopback."""
+    """Run the points as Dask tasks (each depending on its chain predecessor), on a scheduler or a LocalCluster."""
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
@@ -228,10 +231,15 @@ def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, reco
                                host="127.0.0.1", dashboard_address=None)
     try:
         with Client(scheduler if scheduler is not None else cluster) as client:
-            futures = [client.submit(_chain_rows, [(k, points[k]) for k in chain], options, pure=False) for chain in todo]
-            for future in as_completed(futures):
-                for index, row in future.result():
-                    record(index, row)
+            futures = []
+            for chain in todo:
+                previous = None
+                for k in chain:  # the predecessor's future is an argument: Dask runs the chain in order
+                    previous = client.submit(_dask_point, k, points[k], options, previous, pure=False)
+                    futures.append(previous)
+            for future in as_completed(futures):  # rows are recorded as points finish
+                index, row, _ = future.result()
+                record(index, row)
     finally:
         if cluster is not None:
             cluster.close()
