@@ -107,6 +107,7 @@ def _build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--list", action="store_true", help="list the figures available")
     rep.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and its table (.)")
     rep.add_argument("--serial", action="store_true", help="one process instead of every core")
+    rep.add_argument("--progress", action="store_true", help="progress bar on stderr (sweeps and fig13)")
 
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
@@ -330,7 +331,7 @@ def _reproduce(args) -> int:
             print("esail-ocp reproduce: give a NAME from the list above", file=sys.stderr)
         return EXIT_OK if args.list else EXIT_BAD_INPUT
     try:
-        result = reproduce(args.name, args.out, backend="serial" if args.serial else "processes")
+        result = reproduce(args.name, args.out, backend="serial" if args.serial else "processes", progress=args.progress)
     except RuntimeError as exc:  # a solve that failed with nothing to draw
         print(f"esail-ocp reproduce {args.name}: {exc}", file=sys.stderr)
         return EXIT_SOLVE_FAILED

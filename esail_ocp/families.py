@@ -164,7 +164,7 @@ def solve_point(rf_au: float, sail: Sail, families: Sequence[RefinedSolution], r
 
 
 def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.0, max_families: int = MAX_FAMILIES,
-                    verbose: bool = False) -> FamilyCurve:
+                    verbose: bool = False, progress: bool = False) -> FamilyCurve:
     """Minimum-time rendezvous 1 AU -> each of ``rf_values``, every local-optimum family carried along.
 
     Parameters
@@ -179,6 +179,8 @@ def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.
         Families carried from one point to the next, the fastest confirmed ones.
     verbose : bool
         Print every candidate and each point's answer.
+    progress : bool
+        A progress bar (tqdm, on stderr) over the radii.
 
     Returns
     -------
@@ -192,6 +194,11 @@ def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.
     for rf in rf_values:
         Rendezvous(rf_au=rf, r0_au=r0_au)  # raises ValueError naming a bad radius
     max_families = _validate.integer_at_least("max_families", max_families, 0)
+    bar = None
+    if progress:
+        from .sweep import progress_bar
+
+        bar = progress_bar(len(rf_values), "r_f")
     families, candidates = [], []
     for rf in rf_values:
         found = solve_point(rf, sail, families, r0_au=r0_au)
@@ -206,4 +213,8 @@ def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.
             best = f"{good[0].refined.tf_days:9.3f} days ({good[0].source})" if good else "NO CONFIRMED CANDIDATE"
             others = ", ".join(f"{c.refined.tf_days:.1f}" for c in good[1:])
             print(f"  r_f = {rf:.2f} AU: {best}" + (f"; other families {others}" if others else ""), flush=True)
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
     return FamilyCurve(candidates=tuple(candidates), rf_au=rf_values)

@@ -94,7 +94,7 @@ class Reproduction:
 class FigureSpec:
     """One reproducible figure.
 
-    ``build(parameters, backend, workers)`` returns ``(table, ok, summary)``; ``draw(table,
+    ``build(parameters, backend, workers, progress)`` returns ``(table, ok, summary)``; ``draw(table,
     parameters)`` returns the matplotlib figure. ``parameters`` are the defaults, which
     :func:`reproduce` lets a caller override (a coarser grid, another cone angle).
     """
@@ -119,11 +119,11 @@ def _sweep_summary(table: pd.DataFrame) -> tuple[bool, str]:
 
 
 def _rendezvous_sweep(rf_au: float):
-    def build(p, backend, workers):
+    def build(p, backend, workers, progress=False):
         from .sweep import sweep
 
         grid = {"rf_au": [rf_au], "alpha_max_deg": list(p["alpha_max_deg"]), "a0_mm_s2": list(p["a0_mm_s2"])}
-        table = sweep(grid, indirect=True, backend=backend, workers=workers)
+        table = sweep(grid, indirect=True, backend=backend, workers=workers, progress=progress)
         ok, summary = _sweep_summary(table)
         return table, ok, summary
 
@@ -156,7 +156,7 @@ def _earth_mars(a0_mm_s2: float, alpha_max_deg: float):
     return refined, indirect
 
 
-def _transfer_table(p, backend, workers):
+def _transfer_table(p, backend, workers, progress=False):
     refined, indirect = _earth_mars(float(p["a0_mm_s2"]), float(p["alpha_max_deg"]))
     if not refined.success:  # nothing to draw: say why, as IPOPT said it
         raise RuntimeError(f"the Earth-Mars solve failed: {refined.status} ({refined.message})")
@@ -200,11 +200,11 @@ def _draw_fig11(table, p):
 
 
 # -- Fig. 13: every solution family along r_f ----------------------------------------------------------
-def _fig13_table(p, backend, workers):
+def _fig13_table(p, backend, workers, progress=False):
     from .families import follow_families
     from .thrust import Sail
 
-    curve = follow_families(p["rf_au"], Sail(float(p["a0_mm_s2"]), float(p["alpha_max_deg"])))
+    curve = follow_families(p["rf_au"], Sail(float(p["a0_mm_s2"]), float(p["alpha_max_deg"])), progress=progress)
     table = curve.to_dataframe()
     best = [c for c in curve.best().values() if c is not None]
     worst = max((abs(c.row()["rel_difference"]) for c in best), default=math.nan)
@@ -223,7 +223,7 @@ def _draw_fig13(table, p):
 
 
 # -- Janhunen & Sandroos 2007, Fig. 1 ------------------------------------------------------------------
-def _js_fig1_table(p, backend, workers):
+def _js_fig1_table(p, backend, workers, progress=False):
     from .physics import SolarWind, force_per_length_n_m
 
     wind = SolarWind()
@@ -248,7 +248,7 @@ def _draw_js_fig1(table, p):
 
 
 # -- Mengali, Quarta & Aliasi 2012: Figs. 4, 7, 8 and Table 1 (kappa = 1) -------------------------------
-def _mqa_fig4_table(p, backend, workers):
+def _mqa_fig4_table(p, backend, workers, progress=False):
     from . import radial
 
     orbit, kappa = radial.ParkingOrbit(), float(p["kappa"])
@@ -281,7 +281,7 @@ def _draw_mqa_fig4(table, p):
     return fig
 
 
-def _mqa_fig7_table(p, backend, workers):
+def _mqa_fig7_table(p, backend, workers, progress=False):
     from . import radial
 
     kappa, p0 = float(p["kappa"]), float(p["p0_au"])
@@ -314,7 +314,7 @@ def _draw_mqa_fig7(table, p):
     return fig
 
 
-def _mqa_fig8_table(p, backend, workers):
+def _mqa_fig8_table(p, backend, workers, progress=False):
     from . import radial
 
     kappa = float(p["kappa"])
@@ -348,7 +348,7 @@ def _draw_mqa_fig8(table, p):
     return fig
 
 
-def _mqa_table1_table(p, backend, workers):
+def _mqa_table1_table(p, backend, workers, progress=False):
     from . import radial
 
     rows = []
@@ -428,7 +428,7 @@ FIGURES: dict[str, FigureSpec] = {
 
 
 def reproduce(name: str, out_dir: str | Path, backend: str = "processes", workers: int | None = None,
-              parameters: Mapping | None = None) -> Reproduction:
+              parameters: Mapping | None = None, progress: bool = False) -> Reproduction:
     """Write ``out_dir/NAME.png`` and the table behind it, ``out_dir/NAME.csv``.
 
     Parameters
@@ -442,6 +442,8 @@ def reproduce(name: str, out_dir: str | Path, backend: str = "processes", worker
     parameters : mapping, optional
         Overrides of the figure's defaults (``FIGURES[name].parameters``), e.g. a coarser grid
         ``{"a0_mm_s2": (0.5, 1.0)}``. Unknown keys raise ``ValueError``.
+    progress : bool
+        A progress bar (tqdm, on stderr) over the points of a sweep or the radii of Fig. 13.
 
     Returns
     -------
@@ -462,7 +464,7 @@ def reproduce(name: str, out_dir: str | Path, backend: str = "processes", worker
     params = {**spec.parameters, **(parameters or {})}
     png = check_output_path("--out", out_dir / f"{name}.png")
     csv = check_output_path("--out", out_dir / f"{name}.csv")
-    table, ok, summary = spec.build(params, backend, workers)
+    table, ok, summary = spec.build(params, backend, workers, progress)
     write_csv(table, csv)
     save_figure(spec.draw(table, params), png)
     return Reproduction(name=name, figure_path=png, table_path=csv, table=table, ok=bool(ok), summary=summary)

@@ -178,7 +178,7 @@ def sweep(
     todo = [[k for k in chain if rows[k] is None] for chain in chains(points)]
     todo = [chain for chain in todo if chain]
 
-    bar = _progress_bar(sum(len(c) for c in todo)) if progress else None
+    bar = progress_bar(sum(len(c) for c in todo)) if progress else None
 
     def record(index: int, row: dict) -> None:
         rows[index] = row
@@ -203,12 +203,13 @@ def sweep(
     return pd.DataFrame(rows)
 
 
-def _progress_bar(total: int):
+def progress_bar(total: int, unit: str = "point"):
+    """A tqdm bar on stderr over ``total`` items; ``ValueError`` naming the extra if tqdm is missing."""
     try:
         from tqdm import tqdm
     except ImportError:
         raise ValueError("progress = True needs tqdm: pip install 'esail-ocp[parallel]'") from None
-    return tqdm(total=total, unit="point", desc="sweep")
+    return tqdm(total=total, unit=unit, desc="sweep" if unit == "point" else "reproduce")
 
 
 def _dask_point(index: int, point: dict, options: tuple, previous):

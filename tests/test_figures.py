@@ -100,9 +100,10 @@ def test_quick_figures_reproduce_and_pass_their_checks(name, tmp_path):
 
 
 @pytest.mark.parametrize("name", sorted(COARSE))
-def test_sweep_figures_on_a_coarse_grid(name, tmp_path):
-    result = reproduce(name, tmp_path, parameters=COARSE[name])
+def test_sweep_figures_on_a_coarse_grid(name, tmp_path, capsys):
+    result = reproduce(name, tmp_path, parameters=COARSE[name], progress=True)
     assert result.ok, result.summary
+    assert ("reproduce" if name == "fig13" else "sweep") in capsys.readouterr().err  # the tqdm bar
     _check_looks_like_a_paper_figure(name, result, tmp_path)
     table = result.table
     if name == "fig13":
@@ -141,3 +142,17 @@ def test_reproduce_refuses_unknown_parameters(tmp_path):
     with pytest.raises(ValueError, match="voltage"):
         reproduce("fig8a", tmp_path, parameters={"voltage": 3})
     assert not list(tmp_path.iterdir())  # refused before anything was written
+
+
+def test_follow_families_checks_its_input():
+    from esail_ocp import Sail
+    from esail_ocp.families import follow_families
+
+    with pytest.raises(ValueError, match="sail"):
+        follow_families([1.5], "0.5 mm/s^2")
+    with pytest.raises(ValueError, match="rf_values"):
+        follow_families([], Sail(0.5, 30.0))
+    with pytest.raises(ValueError, match="rf_au"):
+        follow_families([1.5, -2.0], Sail(0.5, 30.0))
+    with pytest.raises(ValueError, match="max_families"):
+        follow_families([1.5], Sail(0.5, 30.0), max_families=-1)
