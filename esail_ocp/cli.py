@@ -105,6 +105,7 @@ def _build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="a figure of the papers: writes OUT/NAME.png and the table OUT/NAME.csv")
     rep.add_argument("name", nargs="?", help="figure name (see --list)")
     rep.add_argument("--list", action="store_true", help="list the figures available")
+    rep.add_argument("--all", action="store_true", help="every figure of the list, one after another (about 5 minutes)")
     rep.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and its table (.)")
     rep.add_argument("--serial", action="store_true", help="one process instead of every core")
     rep.add_argument("--progress", action="store_true", help="progress bar on stderr (sweeps and fig13)")
@@ -323,23 +324,30 @@ def _sweep(args) -> int:
 def _reproduce(args) -> int:
     from .figures import FIGURES, reproduce
 
-    if args.list or not args.name:
+    if args.list or not (args.name or args.all):
         width = max(len(n) for n in FIGURES)
         for name, figure in FIGURES.items():
             print(f"{name:{width}s}  {figure.title}" + (f"  [{figure.note}]" if figure.note else ""))
         if not args.list:
             print("esail-ocp reproduce: give a NAME from the list above", file=sys.stderr)
         return EXIT_OK if args.list else EXIT_BAD_INPUT
-    try:
-        result = reproduce(args.name, args.out, backend="serial" if args.serial else "processes", progress=args.progress)
-    except RuntimeError as exc:  # a solve that failed with nothing to draw
-        print(f"esail-ocp reproduce {args.name}: {exc}", file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    print(f"{args.name}: {result.summary}")
-    print(f"  figure {result.figure_path}, table {result.table_path} ({len(result.table)} rows)")
-    if not result.ok:
-        print(f"esail-ocp reproduce {args.name}: not every check passed (see the table)", file=sys.stderr)
-    return EXIT_OK if result.ok else EXIT_SOLVE_FAILED
+    if args.all and args.name:
+        print("esail-ocp reproduce: give a NAME or --all, not both", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    status = EXIT_OK
+    for name in FIGURES if args.all else [args.name]:
+        try:
+            result = reproduce(name, args.out, backend="serial" if args.serial else "processes", progress=args.progress)
+        except RuntimeError as exc:  # a solve that failed with nothing to draw; with --all, go on
+            print(f"esail-ocp reproduce {name}: {exc}", file=sys.stderr)
+            status = EXIT_SOLVE_FAILED
+            continue
+        print(f"{name}: {result.summary}")
+        print(f"  figure {result.figure_path}, table {result.table_path} ({len(result.table)} rows)", flush=True)
+        if not result.ok:
+            print(f"esail-ocp reproduce {name}: not every check passed (see the table)", file=sys.stderr)
+            status = EXIT_SOLVE_FAILED
+    return status
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -132,6 +132,8 @@ def test_reproduce_command_line(tmp_path, capsys):
     assert all(name in listed for name in FIGURES)
     assert main(["reproduce"]) == 2 and "give a NAME" in capsys.readouterr().err
     assert main(["reproduce", "fig99", "--out", str(tmp_path)]) == 2
+    assert main(["reproduce", "fig9", "--all", "--out", str(tmp_path)]) == 2
+    assert main(["reproduce", "--all", "--out", str(tmp_path / "missing")]) == 2  # refused before any solve
     assert main(["reproduce", "mqa2012-fig4", "--out", str(tmp_path / "missing")]) == 2
     assert main(["reproduce", "mqa2012-table1", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
