@@ -461,7 +461,7 @@ def plot_sail_rate(df, title: str = ""):
 
 
 def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, group_label: str,
-                title: str = "", styles=None, ax=None, reference=None):
+                title: str = "", styles=None, ax=None):
     """One line of ``y`` against ``x`` per value of ``group``: the papers' parametric figures.
 
     Parameters
@@ -476,8 +476,6 @@ def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, 
     styles : sequence of str, optional
         Line styles, one per group in order (the papers draw in black and white).
     ax : matplotlib Axes, optional
-    reference : str, optional
-        A second y column drawn dashed for each group (a published fit), labelled by its name.
 
     Returns
     -------
@@ -490,10 +488,7 @@ def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, 
     for k, (value, curve) in enumerate(table.groupby(group, sort=False)):
         curve = curve.sort_values(x)
         style = styles[k % len(styles)] if styles else "-"
-        (line,) = ax.plot(curve[x], curve[y], style, label=group_label.format(value))
-        if reference is not None:
-            ax.plot(curve[x], curve[reference], "--", color=line.get_color(), lw=0.9,
-                    label=f"{reference}" if k == 0 else None)
+        ax.plot(curve[x], curve[y], style, label=group_label.format(value))
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     ax.title.set_fontsize(10)
     ax.grid(alpha=0.3)

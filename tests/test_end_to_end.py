@@ -153,8 +153,9 @@ def test_fig13_script_quick(tmp_path):
 
 
 def test_sweep_benchmark_quick():
-    """Small, always-run version of benchmarks/bench_sweep.py (12 points, three ways)."""
+    """Small, always-run version of benchmarks/bench_sweep.py (12 points, four ways)."""
     result = _run_benchmark("bench_sweep.py", "--quick")
     assert result["points"] == 12 and result["failed"] == 0 and result["not_confirmed"] == 0
     assert result["iterations_warm"] < result["iterations_cold"]  # continuation saves iterations
     assert result["max_rel_difference_serial_parallel"] == 0.0  # the same chains, the same numbers
+    assert result["max_rel_difference_serial_dask"] == 0.0
