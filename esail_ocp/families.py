@@ -27,7 +27,7 @@ import pandas as pd
 
 from . import _validate
 from .direct import solve
-from .indirect import solve_indirect
+from .indirect import IndirectSolution, solve_indirect
 
 from .refine import RefinedSolution, continue_refined, refine
 from .missions import Guess, Rendezvous
@@ -50,6 +50,17 @@ def scaled_guess(previous: RefinedSolution, rf_au: float) -> Guess:
     The radius is stretched affinely so that r0 stays and r_f moves; the flight time scales by
     the ratio of the missions' flight-time estimates; the polar angle (the revolutions) is kept;
     v_theta keeps its ratio to the local circular speed.
+
+    Parameters
+    ----------
+    previous : RefinedSolution
+        A converged solution of a neighbouring target radius.
+    rf_au : float
+        The new target radius [AU].
+
+    Returns
+    -------
+    Guess
     """
     g = previous.as_guess()
     r0, rf_old = previous.mission.r0_au, previous.mission.rf_au
@@ -63,12 +74,25 @@ def scaled_guess(previous: RefinedSolution, rf_au: float) -> Guess:
 
 @dataclass(frozen=True)
 class Candidate:
-    """One local optimum tried at one point."""
+    """One local optimum tried at one point.
+
+    Attributes
+    ----------
+    rf_au : float
+        Target radius [AU].
+    source : str
+        ``"plain"`` (the refined plain solve) or ``"continuation of family <k>"``.
+    refined : RefinedSolution
+    indirect : IndirectSolution or None
+        The indirect check, None when the refinement failed.
+    seconds : float
+        Wall time of the candidate's solves.
+    """
 
     rf_au: float
-    source: str  # "plain" or "continuation of family <k>"
+    source: str
     refined: RefinedSolution
-    indirect: object  # IndirectSolution, or None when the refinement failed
+    indirect: IndirectSolution | None
     seconds: float
 
     @property
@@ -105,10 +129,18 @@ class Candidate:
 
 @dataclass(frozen=True)
 class FamilyCurve:
-    """Every candidate of every point, and the curve of the fastest confirmed ones."""
+    """Every candidate of every point, and the curve of the fastest confirmed ones.
 
-    candidates: tuple = field(repr=False)
-    rf_au: tuple = ()
+    Attributes
+    ----------
+    candidates : tuple of Candidate
+        In the order they were solved.
+    rf_au : tuple of float
+        The target radii [AU], in the order they were solved.
+    """
+
+    candidates: tuple[Candidate, ...] = field(repr=False)
+    rf_au: tuple[float, ...] = ()
 
     def best(self) -> dict:
         """r_f -> the fastest confirmed candidate (None where no candidate was confirmed)."""
@@ -120,8 +152,9 @@ class FamilyCurve:
 
     @property
     def monotone(self) -> bool:
-        """The fastest confirmed flight time increases with r_f."""
-        tf = [c.refined.tf_days for c in self.best().values() if c is not None]
+        """The fastest confirmed flight time increases with r_f (in whatever order the radii were solved)."""
+        best = self.best()
+        tf = [best[rf].refined.tf_days for rf in sorted(best) if best[rf] is not None]
         return all(b > a for a, b in zip(tf[:-1], tf[1:]))
 
     @property
@@ -141,8 +174,24 @@ def _confirm(mission, sail, refined: RefinedSolution):
     return solve_indirect(mission, sail, refined)
 
 
-def solve_point(rf_au: float, sail: Sail, families: Sequence[RefinedSolution], r0_au: float = 1.0) -> list:
-    """The candidates at one point: the refined plain solve and the continuation of each family."""
+def solve_point(rf_au: float, sail: Sail, families: Sequence[RefinedSolution], r0_au: float = 1.0) -> list[Candidate]:
+    """The candidates at one point: the refined plain solve and the continuation of each family.
+
+    Parameters
+    ----------
+    rf_au : float
+        Target radius [AU].
+    sail : Sail
+    families : sequence of RefinedSolution
+        The families to continue, from a neighbouring radius.
+    r0_au : float
+        Departure radius [AU].
+
+    Returns
+    -------
+    list of Candidate
+        A continuation that lands on an optimum already found is left out.
+    """
     mission = Rendezvous(rf_au=rf_au, r0_au=r0_au)
     candidates = []
     t0 = time.perf_counter()
@@ -188,11 +237,14 @@ def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.
     """
     if not isinstance(sail, Sail):
         raise ValueError(f"sail = {sail!r} is out of range: must be an esail_ocp.Sail")
-    rf_values = tuple(float(rf) for rf in rf_values)
-    if not rf_values:
-        raise ValueError("rf_values = () is out of range: must hold at least one target radius")
+    if isinstance(rf_values, (str, bytes)) or not hasattr(rf_values, "__iter__"):
+        raise ValueError(f"rf_values = {rf_values!r} is out of range: must be a sequence of target radii [AU]")
+    rf_values = tuple(rf_values)
+    if not rf_values or len(set(rf_values)) != len(rf_values):
+        raise ValueError(f"rf_values = {rf_values!r} is out of range: must hold at least one target radius, none twice")
     for rf in rf_values:
         Rendezvous(rf_au=rf, r0_au=r0_au)  # raises ValueError naming a bad radius
+    rf_values = tuple(float(rf) for rf in rf_values)
     max_families = _validate.integer_at_least("max_families", max_families, 0)
     bar = None
     if progress:

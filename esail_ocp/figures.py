@@ -55,6 +55,8 @@ TABLE_1_PUBLISHED = {
 }
 #: Table 1 prints four decimals: half a unit of the last digit, and a little for rounding.
 TABLE_1_TOLERANCE = 5.1e-5
+#: The sail of the paper's Figs. 9-11: (a0 [mm/s^2], alpha_max [deg]).
+PAPER_TRANSFER = (0.5, 20.0)
 #: Refined direct and indirect flight times must agree to this for a rendezvous to be confirmed (issue 6).
 CONFIRM_REL_TF = 1e-7
 #: A plain direct solve and its indirect check must agree to this (the direct method's accuracy
@@ -111,8 +113,10 @@ class FigureSpec:
 def _sweep_summary(table: pd.DataFrame) -> tuple[bool, str]:
     n = len(table)
     converged = int((table["status"] == "optimal").sum())
-    confirmed = table["indirect_status"].eq("optimal") & (table["relative_difference_tf"].abs() <= SWEEP_REL_TF)
-    worst = float(table["relative_difference_tf"].abs().max()) if converged else math.nan
+    missing = pd.Series(math.nan, index=table.index)  # columns a sweep adds only once a point has solved
+    rel = table.get("relative_difference_tf", missing).astype(float)
+    confirmed = table.get("indirect_status", missing).eq("optimal") & (rel.abs() <= SWEEP_REL_TF)
+    worst = float(rel.abs().max()) if converged else math.nan
     ok = converged == n and bool(confirmed.all())
     return ok, (f"{converged} of {n} points converged, {int(confirmed.sum())} confirmed by the indirect solver "
                 f"(largest |relative difference in tf| {worst:.1e}, bound {SWEEP_REL_TF:g})")
@@ -171,9 +175,15 @@ def _transfer_table(p, backend, workers, progress=False):
     ind = f"indirect {indirect.tf_days:.4f} days" if indirect is not None and indirect.success else \
         f"indirect check failed ({None if indirect is None else indirect.status})"
     summary = (f"tf {refined.tf_days:.4f} days (refined direct), {ind}; coast arcs "
-               f"{', '.join(f'{c:.1f}' for c in coasts) or 'none'} days (paper, a0 = 0.5, 20 deg: one of about 85); "
-               f"largest |sail rate| {rate:.3f} deg/day (paper: always below 1)")
-    return table, bool(confirmed), summary
+               f"{', '.join(f'{c:.1f}' for c in coasts) or 'none'} days; largest |sail rate| {rate:.3f} deg/day")
+    ok = bool(confirmed)
+    if (float(p["a0_mm_s2"]), float(p["alpha_max_deg"])) == PAPER_TRANSFER:
+        # Mengali et al. 2008, text on Figs. 9-11: one coast arc of "about 85 days" (read as
+        # +-5 days) and a sail rate "always less than 1 deg/day"
+        as_paper = len(coasts) == 1 and abs(coasts[0] - 85.0) <= 5.0 and rate < 1.0
+        ok = ok and as_paper
+        summary += f" (paper: one coast arc of about 85 days, rate below 1 deg/day: {'as printed' if as_paper else 'NOT as printed'})"
+    return table, ok, summary
 
 
 def _transfer_title(p, what: str) -> str:
@@ -206,6 +216,8 @@ def _fig13_table(p, backend, workers, progress=False):
 
     curve = follow_families(p["rf_au"], Sail(float(p["a0_mm_s2"]), float(p["alpha_max_deg"])), progress=progress)
     table = curve.to_dataframe()
+    if table.empty:  # nothing to draw: not one radius converged
+        raise RuntimeError(f"no direct solve converged at any of r_f = {list(curve.rf_au)} AU")
     best = [c for c in curve.best().values() if c is not None]
     worst = max((abs(c.row()["rel_difference"]) for c in best), default=math.nan)
     summary = (f"{len(best)} of {len(curve.rf_au)} radii confirmed by the indirect solver (largest |relative "
@@ -233,9 +245,14 @@ def _js_fig1_table(p, backend, workers, progress=False):
         force = force_per_length_n_m(v0 * 1e3, wind.density_m3(), float(te), wind.v_m_s, float(p["rw_um"]) * 1e-6)
         rows.append(pd.DataFrame({"te_ev": float(te), "v0_kv": v0, "force_nN_m": np.asarray(force) * 1e9}))
     table = pd.concat(rows, ignore_index=True)
-    at = float(force_per_length_n_m(15e3, wind.density_m3(), 12.0, wind.v_m_s, float(p["rw_um"]) * 1e-6)) * 1e9
+    rw_um = float(p["rw_um"])
+    at = float(force_per_length_n_m(15e3, wind.density_m3(), 12.0, wind.v_m_s, rw_um * 1e-6)) * 1e9
     ok = bool(np.isfinite(table["force_nN_m"]).all())
-    return table, ok, f"dF/dz at 15 kV, 12 eV: {at:.1f} nN/m (paper, text: (5 +- 1) x 10^-8 N/m = 50 +- 10 nN/m)"
+    summary = f"dF/dz at 15 kV, 12 eV, r_w = {rw_um:g} um: {at:.1f} nN/m"
+    if rw_um == 10.0:  # Janhunen & Sandroos 2007, abstract: (5 +- 1) x 10^-8 N/m at 15 kV, r_w = 10 um
+        ok = ok and 40.0 <= at <= 60.0
+        summary += " (paper: (5 +- 1) x 10^-8 N/m = 50 +- 10 nN/m)"
+    return table, ok, summary
 
 
 def _draw_js_fig1(table, p):
@@ -266,19 +283,10 @@ def _mqa_fig4_table(p, backend, workers, progress=False):
 
 
 def _draw_mqa_fig4(table, p):
-    import matplotlib.pyplot as plt
+    from .plotting import plot_aphelion_curves
 
-    fig, (ax_a, ax_b) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
-    ax_a.plot(table["beta"], table["aphelion_r0"], "-k", label="aphelion distance r_a / r0")
-    ax_b.plot(table["beta"], table["aphelion_accel"], "-k", label="radial acceleration at r_a")
-    ax_a.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r_a / r0", title="(a) aphelion distance")
-    ax_b.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r'' at r_a [mu_sun / r0²]",
-             title="(b) radial component of acceleration")
-    for ax in (ax_a, ax_b):
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(f"Mengali et al. 2012, Fig. 4: circular parking orbit, beta < beta*, kappa = {float(p['kappa']):g}", fontsize=10)
-    return fig
+    return plot_aphelion_curves(table, title=f"Mengali et al. 2012, Fig. 4: circular parking orbit, beta < beta*, "
+                                             f"kappa = {float(p['kappa']):g}")
 
 
 def _mqa_fig7_table(p, backend, workers, progress=False):
@@ -299,18 +307,15 @@ def _mqa_fig7_table(p, backend, workers, progress=False):
 
 
 def _draw_mqa_fig7(table, p):
-    import matplotlib.pyplot as plt
+    from .plotting import plot_curves, subplots
 
-    from .plotting import plot_curves
-
-    fig, (ax_b, ax_x) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    fig, (ax_b, ax_x) = subplots(1, 2, figsize=(11, 4.2), title=(
+        f"Mengali et al. 2012, Fig. 7: escape from an elliptic orbit, p0 = {float(p['p0_au']):g} AU, kappa = {float(p['kappa']):g}"))
     common = dict(group_label="e0 = {:g}", styles=("-k", "--k", "-.k", ":k"))
     plot_curves(table, "theta0_deg", "beta_star", "e0", xlabel="initial polar angle theta0 [deg]",
                 ylabel="beta*", title="(a) dimensionless characteristic acceleration", ax=ax_b, **common)
     plot_curves(table, "theta0_deg", "r_t_tilde", "e0", xlabel="initial polar angle theta0 [deg]",
                 ylabel="r~_t = ln(r_t / r0)", title="(b) non-Keplerian orbit dimensionless radius", ax=ax_x, **common)
-    fig.suptitle(f"Mengali et al. 2012, Fig. 7: escape from an elliptic orbit, p0 = {float(p['p0_au']):g} AU, "
-                 f"kappa = {float(p['kappa']):g}", fontsize=10)
     return fig
 
 
@@ -329,7 +334,7 @@ def _mqa_fig8_table(p, backend, workers, progress=False):
     within = table[table["e0"] <= 0.5]
     worst = float(within["eq26_rel_error"].abs().max()) if len(within) else math.nan
     at_perihelion = bool((table["theta0_min_deg"] == 0.0).all())
-    return table, bool(table["beta_star_min"].notna().all()), (
+    return table, bool(table["beta_star_min"].notna().all()) and at_perihelion, (
         f"minimum at theta0 = 0 (the perihelion) everywhere: {at_perihelion} (paper: yes); largest |Eq. (26) - exact| "
         f"/ exact for e0 <= 0.5: {worst:.2%} (paper: below 0.6 %; its own Mercury value, 0.449, also disagrees "
         f"with Eq. (26), see the README)")
@@ -352,7 +357,7 @@ def _mqa_table1_table(p, backend, workers, progress=False):
     from . import radial
 
     rows = []
-    for ratio in p["ratio"]:
+    for ratio in (str(r) for r in p["ratio"]):
         res = radial.resonance(ratio, kappa=float(p["kappa"]))
         r_p, r_a = res.target_apsides_au
         row = {"T_k/T_0": ratio, "r_p/r0": r_p, "r_a/r0": r_a, "beta_min": res.beta_min, "r_j/r0": res.jettison_au,
@@ -365,7 +370,7 @@ def _mqa_table1_table(p, backend, workers, progress=False):
         rows.append(row)
     table = pd.DataFrame(rows)
     if "max |diff|" not in table:
-        return table, True, "no published values to compare with (Table 1 is for kappa = 1)"
+        return table, True, "nothing to compare with: Table 1 prints kappa = 1 and the ratios " + ", ".join(TABLE_1_PUBLISHED)
     worst = float(table["max |diff|"].max())
     same_case = bool((table["case"] == table["paper case"]).all())
     ok = worst <= TABLE_1_TOLERANCE and same_case
@@ -427,6 +432,68 @@ FIGURES: dict[str, FigureSpec] = {
 }
 
 
+#: Valid range of every figure parameter: (low, high, low_open, high_open), in the parameter's unit.
+PARAMETER_RANGES = {
+    "a0_mm_s2": (0.0, math.inf, True, False),
+    "alpha_max_deg": (0.0, 90.0, False, True),
+    "rf_au": (0.0, math.inf, True, False),
+    "kappa": (0.0, math.inf, True, False),
+    "te_ev": (0.0, math.inf, True, False),
+    "v0_kv": (0.0, math.inf, True, False),
+    "rw_um": (0.0, math.inf, True, False),
+    "p0_au": (0.0, math.inf, True, False),
+    "e0": (0.0, 1.0, False, True),
+    "theta0_deg": (-math.inf, math.inf, False, False),
+    "beta_fraction": (0.0, 1.0, True, True),
+}
+
+
+def check_parameters(name: str, parameters: Mapping | None) -> dict:
+    """The figure's parameters with ``parameters`` overriding them, each checked.
+
+    A parameter whose default is a tuple takes a non-empty sequence of distinct values, any
+    other a single value; numbers must lie in :data:`PARAMETER_RANGES`, resonance ratios be what
+    :func:`esail_ocp.radial.parse_ratio` reads.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter, its value and the valid range.
+    """
+    from . import _validate
+    from .radial import parse_ratio
+
+    spec = FIGURES[name]
+    parameters = {} if parameters is None else parameters
+    if not isinstance(parameters, Mapping):
+        raise ValueError(f"parameters = {parameters!r} is out of range: must be a mapping of parameter name to value(s)")
+    unknown = sorted(set(parameters) - set(spec.parameters))
+    if unknown:
+        raise ValueError(f"parameters {unknown} are not known for {name}: must be among {sorted(spec.parameters)}")
+    out = {}
+    for key, default in spec.parameters.items():
+        value = parameters.get(key, default)
+        label = f"parameters[{key!r}]"
+
+        def check(v):
+            if key == "ratio":
+                parse_ratio(str(v))  # raises naming the ratio
+                return str(v)
+            low, high, low_open, high_open = PARAMETER_RANGES[key]
+            return _validate.in_range(label, v, low, high, low_open=low_open, high_open=high_open)
+
+        if isinstance(default, tuple):
+            if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__iter__"):
+                raise ValueError(f"{label} = {value!r} is out of range: must be a non-empty sequence of values")
+            values = tuple(check(v) for v in value)
+            if not values or len(set(values)) != len(values):
+                raise ValueError(f"{label} = {value!r} is out of range: must be a non-empty sequence of distinct values")
+            out[key] = values
+        else:
+            out[key] = check(value)
+    return out
+
+
 def reproduce(name: str, out_dir: str | Path, backend: str = "processes", workers: int | None = None,
               parameters: Mapping | None = None, progress: bool = False) -> Reproduction:
     """Write ``out_dir/NAME.png`` and the table behind it, ``out_dir/NAME.csv``.
@@ -436,35 +503,50 @@ def reproduce(name: str, out_dir: str | Path, backend: str = "processes", worker
     name : str
         A key of :data:`FIGURES` (``esail-ocp reproduce --list``).
     out_dir : str or Path
-        An existing folder. Both files are written whole or not at all.
+        An existing folder. Each file is written whole or not at all, and the table only once
+        the figure has been written.
     backend, workers
-        Where the sweeps run (:func:`esail_ocp.sweep.sweep`); ignored by figures that are not sweeps.
+        Where the sweeps run (:func:`esail_ocp.sweep.sweep`; the default ``"processes"`` needs
+        the ``if __name__ == "__main__":`` guard in a script); unused by the other figures.
     parameters : mapping, optional
         Overrides of the figure's defaults (``FIGURES[name].parameters``), e.g. a coarser grid
-        ``{"a0_mm_s2": (0.5, 1.0)}``. Unknown keys raise ``ValueError``.
+        ``{"a0_mm_s2": (0.5, 1.0)}``; checked by :func:`check_parameters`.
     progress : bool
         A progress bar (tqdm, on stderr) over the points of a sweep or the radii of Fig. 13.
 
     Returns
     -------
     Reproduction
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, a folder that does not exist, or a parameter out of range.
+    RuntimeError
+        When a figure's solve failed and there is nothing to draw (IPOPT's status in the message).
     """
+    from . import _validate
     from .io import check_output_path, write_csv
     from .plotting import save_figure
+    from .sweep import BACKENDS
 
     if name not in FIGURES:
-        raise ValueError(f"NAME = {name!r} is not known: must be one of {sorted(FIGURES)}")
+        raise ValueError(f"name = {name!r} is not known: must be one of {sorted(FIGURES)}")
     out_dir = Path(out_dir)
     if not out_dir.is_dir():
-        raise ValueError(f"--out = {str(out_dir)!r} is out of range: must be an existing folder")
-    spec = FIGURES[name]
-    unknown = sorted(set(parameters or {}) - set(spec.parameters))
-    if unknown:
-        raise ValueError(f"parameters {unknown} are not known for {name}: must be among {sorted(spec.parameters)}")
-    params = {**spec.parameters, **(parameters or {})}
-    png = check_output_path("--out", out_dir / f"{name}.png")
-    csv = check_output_path("--out", out_dir / f"{name}.csv")
-    table, ok, summary = spec.build(params, backend, workers, progress)
-    write_csv(table, csv)
-    save_figure(spec.draw(table, params), png)
+        raise ValueError(f"out_dir = {str(out_dir)!r} is out of range: must be an existing folder")
+    if backend not in BACKENDS:
+        raise ValueError(f"backend = {backend!r} is not known: must be one of {list(BACKENDS)}")
+    if workers is not None:
+        workers = _validate.integer_at_least("workers", workers, 1)
+    params = check_parameters(name, parameters)
+    png = check_output_path("out_dir", out_dir / f"{name}.png")
+    csv = check_output_path("out_dir", out_dir / f"{name}.csv")
+    table, ok, summary = FIGURES[name].build(params, backend, workers, bool(progress))
+    save_figure(FIGURES[name].draw(table, params), png)  # drawn before anything is written
+    try:
+        write_csv(table, csv)
+    except BaseException:  # the pair is written together or not at all
+        png.unlink(missing_ok=True)
+        raise
     return Reproduction(name=name, figure_path=png, table_path=csv, table=table, ok=bool(ok), summary=summary)

@@ -85,6 +85,16 @@ def check_table_path(name: str, path: str | os.PathLike) -> Path:
 
     Parquet needs pyarrow (``pip install 'esail-ocp[parquet]'``); without it a ``.parquet`` path
     is refused here, before any work is done, rather than after a long sweep.
+
+    Parameters
+    ----------
+    name : str
+        The parameter or option the path came from, for the message.
+    path : str or PathLike
+
+    Returns
+    -------
+    Path
     """
     path = check_output_path(name, path)
     suffix = path.suffix.lower()
@@ -99,7 +109,13 @@ def check_table_path(name: str, path: str | os.PathLike) -> Path:
 
 
 def write_table(df, path: str | os.PathLike) -> Path:
-    """Write ``df`` atomically as CSV or Parquet, chosen by the suffix of ``path``."""
+    """Write the DataFrame ``df`` atomically as CSV or Parquet, chosen by the suffix of ``path``.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     path = check_table_path("path", path)
     if path.suffix.lower() == ".parquet":
         return write_atomic(path, lambda p: df.to_parquet(p, index=False))
@@ -107,10 +123,22 @@ def write_table(df, path: str | os.PathLike) -> Path:
 
 
 def read_table(path: str | os.PathLike):
-    """Read a table written by :func:`write_table` (CSV or Parquet, by suffix)."""
+    """Read a table written by :func:`write_table` (CSV or Parquet, by suffix).
+
+    Returns
+    -------
+    pandas.DataFrame
+
+    Raises
+    ------
+    ValueError
+        If the suffix is neither ``.csv`` nor ``.parquet``.
+    """
     import pandas as pd
 
     path = Path(path)
+    if path.suffix.lower() not in TABLE_SUFFIXES:
+        raise ValueError(f"path = {str(path)!r}: unknown table format {path.suffix!r}: must be one of {list(TABLE_SUFFIXES)}")
     if path.suffix.lower() == ".parquet":
         return pd.read_parquet(path)
     return pd.read_csv(path)

@@ -304,7 +304,7 @@ def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
     ----------
     table : pandas.DataFrame
         One row per candidate with columns ``x``, ``tf_days``, ``coast_arcs``, ``confirmed`` and
-        ``best`` (e.g. ``Fig13Result.to_dataframe()`` of ``problems/rendezvous_fig13.py``).
+        ``best`` (e.g. ``esail_ocp.families.FamilyCurve.to_dataframe()``).
     x : str
         The column swept.
     ax : matplotlib Axes, optional
@@ -506,4 +506,36 @@ def plot_table(table, title: str = "", float_format: str = "{:.4f}"):
     tab.auto_set_font_size(False)
     tab.set_fontsize(8)
     ax.set_title(title, fontsize=10)
+    return fig
+
+
+def subplots(rows: int, cols: int, figsize: tuple, title: str = ""):
+    """A figure of ``rows`` x ``cols`` axes with a figure title: for the papers' multi-panel figures."""
+    fig, axes = plt.subplots(rows, cols, figsize=figsize, layout="constrained")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig, axes
+
+
+def plot_aphelion_curves(table, title: str = ""):
+    """Aphelion distance and the radial acceleration there against beta (Mengali et al. 2012, Fig. 4).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``beta``, ``aphelion_r0`` (r_a / r0) and ``aphelion_accel`` (r'' at r_a, mu_sun / r0^2).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, (ax_a, ax_b) = subplots(1, 2, figsize=(11, 4.2), title=title)
+    ax_a.plot(table["beta"], table["aphelion_r0"], "-k", label="aphelion distance r_a / r0")
+    ax_b.plot(table["beta"], table["aphelion_accel"], "-k", label="radial acceleration at r_a")
+    ax_a.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r_a / r0", title="(a) aphelion distance")
+    ax_b.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r'' at r_a [mu_sun / r0²]",
+             title="(b) radial component of acceleration")
+    for ax in (ax_a, ax_b):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
     return fig

@@ -158,6 +158,8 @@ def sweep(
         if unknown:  # a misspelt name is the caller's error, not a failed point
             raise ValueError(f"grid parameters {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
     points = snake_order(grid)
+    if retry_failed and out is None:
+        raise ValueError("retry_failed = True is out of range: it applies only when resuming from out")
     done: dict[tuple, dict] = {}
     if out is not None:
         out = check_table_path("out", out)
@@ -323,5 +325,5 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
     return row, solution
 
 
-__all__ = ["BACKENDS", "RENDEZVOUS_PARAMETERS", "chains", "rendezvous_problem", "snake_order", "sweep"]
+__all__ = ["BACKENDS", "RENDEZVOUS_PARAMETERS", "chains", "progress_bar", "rendezvous_problem", "snake_order", "sweep"]
 

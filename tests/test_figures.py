@@ -73,8 +73,9 @@ def test_quick_figures_reproduce_and_pass_their_checks(name, tmp_path):
         t = table["t_days"]
         assert t.iloc[-1] == pytest.approx(587.0, abs=1.0)  # MQJ 2008
         coasting = table["throttle"] < 0.5
-        coast = t[coasting].max() - t[coasting].min()
-        assert coast == pytest.approx(85.0, abs=5.0)  # "about 85 days"
+        runs = (coasting != coasting.shift()).cumsum()[coasting]  # one label per run of coast samples
+        arcs = [t[idx].max() - t[idx].min() for idx in runs.groupby(runs).groups.values()]
+        assert len(arcs) == 1 and arcs[0] == pytest.approx(85.0, abs=5.0)  # one coast arc, "about 85 days"
         assert table["sail_rate_deg_day"].abs().max() < 1.0  # "always less than 1 deg/day"
         assert table.loc[~coasting, "alpha_deg"].abs().max() == pytest.approx(20.0, abs=1e-6)  # alpha at the cone edge
     elif name == "js2007-fig1":
@@ -140,10 +141,49 @@ def test_reproduce_command_line(tmp_path, capsys):
     assert "same case everywhere: True" in out and (tmp_path / "mqa2012-table1.csv").exists()
 
 
-def test_reproduce_refuses_unknown_parameters(tmp_path):
-    with pytest.raises(ValueError, match="voltage"):
-        reproduce("fig8a", tmp_path, parameters={"voltage": 3})
+@pytest.mark.parametrize("name, parameters, match", [
+    ("fig8a", {"voltage": 3}, "voltage"),
+    ("fig8a", {"a0_mm_s2": "abc"}, "a0_mm_s2"),
+    ("fig8a", {"a0_mm_s2": 1.0}, "sequence"),
+    ("fig8a", {"a0_mm_s2": ()}, "non-empty"),
+    ("fig8a", {"a0_mm_s2": (0.5, 0.5)}, "distinct"),
+    ("fig8a", {"alpha_max_deg": (-5.0, 20.0)}, r"\[0, 90\)"),
+    ("fig9", {"alpha_max_deg": None}, "alpha_max_deg"),
+    ("fig9", {"a0_mm_s2": float("nan")}, "a0_mm_s2"),
+    ("fig13", {"rf_au": 1.5}, "rf_au"),
+    ("js2007-fig1", {"te_ev": (12.0, -6.0)}, "te_ev"),
+    ("mqa2012-fig4", {"kappa": 0.0}, "kappa"),
+    ("mqa2012-fig4", {"beta_fraction": (0.5, 1.5)}, "beta_fraction"),
+    ("mqa2012-fig7", {"e0": (1.0,)}, "e0"),
+    ("mqa2012-table1", {"ratio": ("3:x",)}, "ratio"),
+    ("mqa2012-table1", {"ratio": "10"}, "sequence"),
+])
+def test_reproduce_refuses_bad_parameters(tmp_path, name, parameters, match):
+    with pytest.raises(ValueError, match=match):
+        reproduce(name, tmp_path, parameters=parameters)
     assert not list(tmp_path.iterdir())  # refused before anything was written
+
+
+def test_reproduce_refuses_bad_options(tmp_path):
+    with pytest.raises(ValueError, match="backend"):
+        reproduce("mqa2012-fig4", tmp_path, backend="threads")
+    with pytest.raises(ValueError, match="workers"):
+        reproduce("mqa2012-fig4", tmp_path, workers=0)
+    with pytest.raises(ValueError, match="out_dir"):
+        reproduce("mqa2012-fig4", tmp_path / "missing")
+
+
+def test_a_sweep_figure_whose_points_all_fail_is_reported_not_raised(tmp_path):
+    """A sweep in which no point solved has no indirect columns; the summary must still be made."""
+    from esail_ocp import figures
+
+    failed = pd.DataFrame({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5], "status": ["maxiter"], "message": ["x"],
+                           "tf_days": [float("nan")]})
+    ok, summary = figures._sweep_summary(failed)
+    assert not ok and "0 of 1 points converged" in summary
+    # integer resonance ratios are the printed rows "3", "4", ... and are compared with them
+    result = reproduce("mqa2012-table1", tmp_path, parameters={"ratio": (3, "3:2")})
+    assert result.ok and list(result.table["paper case"]) == ["b", "a"]
 
 
 def test_follow_families_checks_its_input():

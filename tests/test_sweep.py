@@ -198,3 +198,5 @@ def test_retry_failed_solves_recorded_failures_again(tmp_path):
     retried = sweep(grid, out=out, backend="serial", retry_failed=True)
     assert list(retried["status"]) == ["optimal", "optimal"]
     assert len(pd.read_csv(out)) == 2
+    with pytest.raises(ValueError, match="retry_failed"):
+        sweep(grid, backend="serial", retry_failed=True)  # nothing to resume from
