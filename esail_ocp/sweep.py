@@ -263,13 +263,34 @@ def _chain_worker(chain: list, options: tuple, queue) -> None:
         queue.put((index, row))
 
 
+def _exit_with_parent(parent_pid: int) -> None:
+    """Initializer of the sweep's helper processes: end when the sweep's own process is gone.
+
+    A sweep killed midway (SIGKILL cannot be caught) would otherwise leave its workers idle
+    forever; a daemon thread checks the parent every half second.
+    """
+    import threading
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _run_processes(todo: list, points: list, options: tuple, workers: int, record) -> None:
     """Run the chains on a process pool; rows stream back through a queue as points finish."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing.managers import SyncManager
 
     context = mp.get_context("spawn")  # no fork of a process holding CasADi/IPOPT state
-    with context.Manager() as manager, ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=context) as pool:
+    guard = (_exit_with_parent, (os.getpid(),))
+    manager = SyncManager(ctx=context)
+    manager.start(*guard)
+    with manager, ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=context,
+                                      initializer=guard[0], initargs=guard[1]) as pool:
         queue = manager.Queue()
         futures = [pool.submit(_chain_worker, [(k, points[k]) for k in chain], options, queue) for chain in todo]
         remaining = sum(len(chain) for chain in todo)

@@ -59,6 +59,19 @@ def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
     assert table["relative_difference_tf"].dropna().abs().max() <= 1e-4
 
 
+def _children(pid: int) -> list[int]:
+    """Processes whose parent is ``pid`` (Linux /proc; empty elsewhere)."""
+    out = []
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            fields = dict(line.split(":\t", 1) for line in status.read_text().splitlines() if ":\t" in line)
+        except OSError:
+            continue
+        if fields.get("PPid", "").strip() == str(pid):
+            out.append(int(status.parent.name))
+    return out
+
+
 @pytest.mark.parametrize("backend", ["serial", "processes"])
 def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path, backend):
     """Kill a sweep midway (SIGKILL), run it again: every point once, the finished ones kept.
@@ -76,10 +89,17 @@ def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path, backend):
                 if seen >= 2:
                     break
             time.sleep(0.05)
+        helpers = _children(proc.pid)
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait()
     assert 2 <= seen < 6, "the sweep must be stopped midway for this test to mean anything"
+    # the killed sweep's helper processes (pool workers, queue manager) end with it
+    assert helpers or backend == "serial"
+    deadline = time.monotonic() + 15
+    while time.monotonic() < deadline and any(Path(f"/proc/{pid}").exists() for pid in helpers):
+        time.sleep(0.2)
+    assert not [pid for pid in helpers if Path(f"/proc/{pid}").exists()], "orphaned sweep workers"
     before = pd.read_csv(out)
     table = sweep(GRID, out=out, backend="serial")
     after = pd.read_csv(out)
