@@ -61,6 +61,16 @@ def polar_dynamics(x, u, acceleration: Callable):
     )
 
 
+def sail_dynamics(x, u, sail):
+    """Eqs. (14)-(17) for a propulsion system's control ``u``: the package's one dynamics.
+
+    ``sail.thrust_shape(u)`` maps the control to the acceleration over ``sail.acceleration(r)``:
+    the identity for an E-sail (:class:`esail_ocp.Sail`), the optical force model for a solar
+    sail (:class:`esail_ocp.solar_sail.SolarSail`). Same layouts as :func:`polar_dynamics`.
+    """
+    return polar_dynamics(x, sail.thrust_shape(u), sail.acceleration)
+
+
 def circular_state(r, theta=0.0):
     """State on a circular orbit of radius ``r`` (canonical): (r, theta, 0, sqrt(1/r))."""
     return np.array([r, theta, 0.0, np.sqrt(1.0 / r)])

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import _validate
 from .constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
-from .dynamics import circular_state, polar_dynamics
+from .dynamics import circular_state, sail_dynamics
 from .radial import V_INF_MAX_KM_S, ParkingOrbit, parse_ratio, ratio_label, tangency
 from .radial import distance as radial_distance
 from .radial import escape as radial_escape
@@ -188,7 +188,7 @@ class Rendezvous:
         result.
         """
         r0, rf, k = self.r0_au, self.rf_au, sail.kappa
-        a_theta = sail.a0 * max(math.sin(sail.alpha_max), math.sin(math.radians(2.0)))
+        a_theta = sail.a0 * max(sail.transverse_fraction(), math.sin(math.radians(2.0)))
         p = k - 0.5
         try:
             integral = math.log(rf / r0) if abs(p) < 1e-9 else (rf**p - r0**p) / p
@@ -199,10 +199,26 @@ class Rendezvous:
             return math.inf
 
     def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
-        """A spiral from r0 to rf, circular speed along the way, thrust on at the cone edge.
+        """The first guess of the direct solver: :meth:`spiral_guess`, or for a solar sail the
+        spiral flown at its angle of largest circumferential thrust until r = rf (when it gets
+        there within ten flight-time estimates)."""
+        guess = self.spiral_guess(sail, n)
+        if not sail.can_coast:
+            # A solar sail can feather (alpha = 90 deg, no thrust), so the smoothstep guess sits
+            # among local optima with feathered arcs and extra revolutions (Earth-Mars at
+            # 0.5 mm/s^2: 675 days on 101 nodes instead of 560). The spiral flown at the angle of
+            # largest circumferential thrust is dynamically consistent and closer to the optimum.
+            t_reach, path = _fly(self.initial_state(), guess.u[:, 0], sail, lambda x: x[0] - self.rf_au, 10.0 * guess.tf)
+            if t_reach is not None:
+                return Guess(tf=t_reach, s=guess.s, x=path(guess.s * t_reach), u=guess.u)
+        return guess
+
+    def spiral_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """A spiral from r0 to rf, circular speed along the way, thrust on at ``sail.guess_angle()``.
 
         The radius follows a smoothstep in normalised time, so v_r vanishes at both ends as the
-        boundary conditions require; theta integrates the local circular angular rate.
+        boundary conditions require; theta integrates the local circular angular rate; the
+        flight time is :meth:`flight_time_estimate`.
         """
         tf = self.flight_time_estimate(sail)
         if not math.isfinite(tf) or tf > 1e6:
@@ -219,7 +235,7 @@ class Rendezvous:
         rate = v_theta / r
         theta = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(s) * tf)])
         # Raising the orbit needs prograde circumferential thrust, lowering it retrograde.
-        alpha = math.copysign(sail.alpha_max, self.rf_au - self.r0_au)
+        alpha = math.copysign(sail.guess_angle(), self.rf_au - self.r0_au)
         u = np.vstack([np.full(n, math.cos(alpha)), np.full(n, math.sin(alpha))])
         return Guess(tf=tf, s=s, x=np.vstack([r, theta, v_r, v_theta]), u=u)
 
@@ -525,7 +541,7 @@ def _fly(x0, u, sail: Sail, event, t_max):
     from scipy.integrate import solve_ivp
 
     def rhs(_t, x):
-        return polar_dynamics(x, u, sail.acceleration)
+        return sail_dynamics(x, u, sail)
 
     def ev(_t, x):
         return event(x)

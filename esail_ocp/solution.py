@@ -129,6 +129,12 @@ class TrajectoryResult:
         }
 
 
+def _thrust_law_label(sail) -> str:
+    if not sail.can_coast:
+        return f"solar sail, {sail.propulsion[6:]} force model, a_c (1 AU / r)^2"
+    return "power law (1 AU / r)^kappa" if sail.law is None else repr(sail.law)
+
+
 @dataclass(frozen=True)
 class Solution(TrajectoryResult):
     """Outcome of one optimal-control solve.
@@ -238,10 +244,11 @@ class Solution(TrajectoryResult):
                 f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate"
             )
         accel = self.sail.acceleration(self.x[0])
+        shape = self.sail.thrust_shape(self.u)  # the control itself for an E-sail; a solar sail's force model
         data = {
             **self._trajectory_columns(),
-            "accel_r_mm_s2": canonical_to_mm_s2(accel * self.u[0]),
-            "accel_theta_mm_s2": canonical_to_mm_s2(accel * self.u[1]),
+            "accel_r_mm_s2": canonical_to_mm_s2(accel * shape[0]),
+            "accel_theta_mm_s2": canonical_to_mm_s2(accel * shape[1]),
             "sail_rate_deg_day": rate_canonical_to_deg_day(self._sail_rate()),
             "is_node": self.is_node,
         }
@@ -278,10 +285,11 @@ class Solution(TrajectoryResult):
             "method": self.method,
             "nodes": self.nodes,
             **self.mission.to_dict(),
+            "propulsion": self.sail.propulsion,
             "a0_mm_s2": self.sail.a0_mm_s2,
             "alpha_max_deg": self.sail.alpha_max_deg,
             "kappa": self.sail.kappa,
-            "thrust_law": "power law (1 AU / r)^kappa" if self.sail.law is None else repr(self.sail.law),
+            "thrust_law": _thrust_law_label(self.sail),
             "verification": None if self.verification is None else self.verification.to_dict(),
             "attempts": list(self.attempts),
             "dual_warm_start": self.dual_warm_start,

@@ -137,6 +137,27 @@ class Sail:
         object.__setattr__(self, "a0", mm_s2_to_canonical(a0_mm_s2))
         object.__setattr__(self, "alpha_max", math.radians(alpha_max_deg))
 
+    #: Whether the thrust can be switched off (coasting): an E-sail switches its electron gun off.
+    can_coast = True
+    #: The propulsion system's name (:data:`esail_ocp.solar_sail.PROPULSIONS`).
+    propulsion = "esail"
+
+    def thrust_shape(self, u):
+        """The acceleration over a(r) for control ``u``: u itself (the throttled thrust direction).
+
+        The thrust-law interface shared with :class:`esail_ocp.solar_sail.SolarSail`, whose
+        control (the sail normal) is not the thrust direction.
+        """
+        return u
+
+    def guess_angle(self) -> float:
+        """Thrust angle [rad] of a first guess: the cone edge, the largest circumferential thrust."""
+        return self.alpha_max
+
+    def transverse_fraction(self) -> float:
+        """The largest circumferential acceleration over a(r): sin(alpha_max) (for flight-time scales)."""
+        return math.sin(self.alpha_max)
+
     def acceleration(self, r):
         """Full-throttle acceleration magnitude at Sun distance ``r``.
 

@@ -15,7 +15,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from .constants import AU_M, TU_DAYS, VU_M_S
-from .dynamics import polar_dynamics
+from .dynamics import sail_dynamics
 from .solution import Solution
 
 
@@ -118,7 +118,7 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
     if not solution.success:
         raise ValueError(f"solution.status = {solution.status!r}: only an optimal solution can be re-simulated")
     t = solution.t
-    accel = solution.sail.acceleration
+    sail = solution.sail
     parts, x_start, taken = [], solution.x[:, 0], 0
     for t0, t1, control in solution.control_segments():
         # The samples not yet taken up to the segment's end. A sample at a boundary (the state is
@@ -127,7 +127,7 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
         taken = sel[-1] + 1 if sel.size else taken
 
         def rhs(time, x, control=control):
-            return polar_dynamics(x, control(time), accel)
+            return sail_dynamics(x, control(time), sail)
 
         if t1 <= t0:  # a phase of zero length (a collapsed arc kept by the refinement)
             parts.append(np.repeat(x_start[:, None], sel.size, axis=1))
