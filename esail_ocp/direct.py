@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _validate
 from .constants import TU_DAYS
-from .dynamics import polar_dynamics
+from .dynamics import sail_dynamics
 from .missions import Guess, Rendezvous, Unreachable
 from .solution import Solution, find_coast_arcs
 from .thrust import Sail, control_set_constraints
@@ -36,7 +36,7 @@ def _dynamics_function(sail: Sail) -> ca.Function:
     """CasADi Function (x, u) -> x' for one sample, from the package's single dynamics."""
     x = ca.SX.sym("x", 4)
     u = ca.SX.sym("u", 2)
-    return ca.Function("f", [x, u], [polar_dynamics(x, u, sail.acceleration)], ["x", "u"], ["xdot"])
+    return ca.Function("f", [x, u], [sail_dynamics(x, u, sail)], ["x", "u"], ["xdot"])
 
 
 def _revolutions(theta) -> float:
@@ -118,8 +118,9 @@ def solve(
     if tolerance is not None and not refine:
         raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")
     if refine:
-        from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE
+        from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, _require_esail
 
+        _require_esail(sail)
         tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
         plain = solve(mission, sail, nodes=nodes, method=method, guess=guess, ipopt_options=ipopt_options, verbose=verbose,
                       retries=retries, dual_warm_start=dual_warm_start)
@@ -171,13 +172,38 @@ RETRY_POLICY = (
 )
 
 
+#: A solar sail's relaxed optimum is taken as it is when every sample has |n| >= 1 - this.
+UNIT_NORMAL_TOL = 1e-6
+
+
 def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None) -> Solution:
+    """:func:`_solve_retrying_once`; for a solar sail, the relaxed problem first, then the exact one.
+
+    A solar sail's normal n must be a unit vector, a non-convex set (a circle arc): posed so,
+    IPOPT stops at local optima with feathered arcs (Earth-Mars, ideal sail, 0.5 mm/s^2: 637
+    days instead of 560). Relaxed to |n| <= 1 the attainable accelerations fill the sail's
+    convex "bubble" {cos^2(alpha) n} and its throttled copies, and the optimum of a
+    minimum-time problem lies on the bubble (maximising lambda_v . g over s n, g cubic in s,
+    takes s = 1 wherever some admissible n gives lambda_v . g > 0, which feathering guarantees
+    at alpha_max = 90 deg). Where the relaxed optimum still has |n| < 1 somewhere (a cone
+    bound, or a degenerate primer), it is polished with |n| = 1 from there.
+    """
+    if sail.can_coast:
+        return _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour)
+    relaxed = _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour, relaxed=True)
+    if not relaxed.success or float(np.min(np.hypot(relaxed.u[0], relaxed.u[1]))) >= 1.0 - UNIT_NORMAL_TOL:
+        return relaxed
+    return _solve_retrying_once(mission, sail, nodes, method, relaxed.as_guess(), ipopt_options, verbose, retries, relaxed=False)
+
+
+def _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None,
+                         relaxed: bool = False) -> Solution:
     """:func:`_solve_once`, then the retry policy while IPOPT keeps failing.
 
     Only the first attempt is warm-started from ``neighbour``'s multipliers: the retries are
     meant to start differently.
     """
-    first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour)
+    first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour, relaxed)
     if first.success or not retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted"):
         return first
     user = dict(ipopt_options or {})
@@ -197,7 +223,7 @@ def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose,
             start_guess = guess
         if all(merged.get(k) == (ipopt_options or {}).get(k, IPOPT_DEFAULTS.get(k)) for k in merged) and start == "guess":
             continue  # nothing would change
-        attempt = _solve_once(mission, sail, nodes, method, start_guess, merged, verbose)
+        attempt = _solve_once(mission, sail, nodes, method, start_guess, merged, verbose, relaxed=relaxed)
         note = f" (kept the caller's {', '.join(kept)})" if kept else ""
         attempts.append(f"{description}{note}: {attempt.message}")
         if attempt.success:
@@ -258,12 +284,13 @@ def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, ng: int
         and neighbour.nodes == nodes
         and neighbour.method == method
         and (neighbour.sail.alpha_max == 0.0) == (sail.alpha_max == 0.0)
+        and neighbour.sail.propulsion == sail.propulsion
         and neighbour.duals.size == ng
     )
     return neighbour.duals if same else None
 
 
-def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None) -> Solution:
+def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None, relaxed: bool = False) -> Solution:
     """One Opti build and IPOPT solve on a mesh of ``nodes`` points."""
     transcription_cls = get_transcription(method)
     options = dict(IPOPT_DEFAULTS)
@@ -294,7 +321,13 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
 
     opti.subject_to(x[:, 0] == mission.initial_state())
     opti.subject_to(ca.vertcat(*mission.terminal_constraints(x[:, -1])) == 0)
-    if sail.alpha_max == 0.0:
+    if not sail.can_coast:  # a solar sail: a unit normal within its cone
+        inequalities, equalities = sail.control_constraints(u[0, :], u[1, :], relaxed=relaxed)
+        for g in inequalities:
+            opti.subject_to(g <= 0)
+        for h in equalities:
+            opti.subject_to(h == 0)
+    elif sail.alpha_max == 0.0:
         # Radial thrust: u_theta = 0 as an equality. The two inequalities +-u_theta <= 0 would
         # leave IPOPT's interior-point method no interior, and it then wanders off the optimum.
         opti.subject_to(u[1, :] == 0)
