@@ -30,8 +30,8 @@ from scipy.integrate import solve_ivp
 
 from . import _validate
 from .constants import TU_DAYS
-from .dynamics import polar_dynamics
-from .pmp import COSTATE_NAMES, ArcMode, PMPSystem, arc_control, mode_of, optimal_control, saturation_margin
+from .dynamics import sail_dynamics
+from .pmp import COSTATE_NAMES, ArcMode, pmp_system
 from .solution import Solution, TrajectoryResult
 from .thrust import Sail
 
@@ -161,7 +161,7 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
         )
     t_mid = solution.t[mid]
     t_nodes = solution.t[[0, -1]]
-    f_mid = polar_dynamics(solution.x[:, mid], solution.u[:, mid], solution.sail.acceleration)
+    f_mid = sail_dynamics(solution.x[:, mid], solution.u[:, mid], solution.sail)
     h_raw = np.sum(raw * f_mid, axis=0)
     h_median = float(np.median(h_raw))
     if not math.isfinite(h_median) or h_median == 0.0:
@@ -215,7 +215,7 @@ class Shooting:
     def __init__(self, mission, sail: Sail) -> None:
         self.mission = mission
         self.sail = sail
-        self.system = PMPSystem(sail)
+        self.system = pmp_system(sail)
         self.x0 = np.asarray(mission.initial_state(), dtype=float)
         self._build_functions()
 
@@ -246,7 +246,7 @@ class Shooting:
         """Integrate the state-costate z0 (8,) over [0, duration] (the system is autonomous)."""
         tf = duration
         z = np.asarray(z0, dtype=float)
-        mode = mode_of(z[4:8], self.sail.alpha_max)
+        mode = self.system.mode_of(z[4:8])
         phi = np.eye(8) if stm else None
         t = 0.0
         events: list = []
@@ -744,7 +744,7 @@ def solve_indirect(
             # after the same check of the control law on every arc.
             P, fractions, norm_ms, iterations_ms = multiple
             prop_ms = _multiple_propagation(shooting, P, fractions)
-            violation = _law_violation(prop_ms, sail.alpha_max) if prop_ms.ok else prop_ms.message
+            violation = _law_violation(prop_ms, shooting.system) if prop_ms.ok else prop_ms.message
             if violation:
                 attempts.append(f"the multiple-shooting extremal itself: {violation}")
             else:
@@ -897,7 +897,7 @@ def _extremal_check(shooting: Shooting, p, norm: float, message: str, tol: float
     prop = shooting.propagate(p[:4], float(p[4]), stm=True, dense=True)
     if not prop.ok:
         return False, f"re-integration failed: {prop.message}", None
-    violation = _law_violation(prop, shooting.sail.alpha_max)
+    violation = _law_violation(prop, shooting.system)
     if violation:
         return False, f"the shooting equations are solved, but {violation}", None
     return True, message, prop
@@ -934,13 +934,13 @@ def _package(shooting: Shooting, p, norm, iterations, message, tol, attempts, el
         zs = dense(ts)[:8]
         t_parts.append(ts)
         z_parts.append(zs)
-        u_parts.append(arc_control(zs[4:8], mode, sail.alpha_max))
+        u_parts.append(system.arc_control(zs[4:8], mode))
     t = np.concatenate(t_parts)
     z = np.hstack(z_parts)
     u = np.hstack(u_parts)
     x, lam = z[:4], z[4:]
     _, _, switching = system.control(lam)
-    hamiltonian = np.sum(lam * polar_dynamics(x, u, sail.acceleration), axis=0)
+    hamiltonian = np.sum(lam * sail_dynamics(x, u, sail), axis=0)
     events = tuple((float(te * TU_DAYS), kind) for te, kind, _ in prop.events) if converged else ()
     return IndirectSolution(
         status="optimal" if converged else "failed",
@@ -972,7 +972,7 @@ def _package(shooting: Shooting, p, norm, iterations, message, tol, attempts, el
 LAW_CHECK_PER_DAY = 20.0
 
 
-def _law_violation(prop: _Propagation, alpha_max: float) -> str:
+def _law_violation(prop: _Propagation, system) -> str:
     """Check every arc against Eqs. (26)-(28) between its events; '' when consistent.
 
     Events are found from sign changes between integrator steps, so a switching function that
@@ -984,17 +984,7 @@ def _law_violation(prop: _Propagation, alpha_max: float) -> str:
         ts = np.linspace(t0, t1, n + 2)[1:-1]  # the ends are events, where g = 0
         if ts.size == 0:
             continue
-        lam = dense(ts)[4:8]
-        eps = 1e-9 * float(np.max(np.hypot(lam[2], lam[3])))
-        margin = saturation_margin(lam[2], lam[3], alpha_max)
-        edge = lam[2] * np.cos(alpha_max) + mode.sign * lam[3] * np.sin(alpha_max)
-        if mode.thrust:
-            bad = edge < -eps if mode.saturated else margin < -eps
-            if mode.saturated:
-                bad |= (margin > eps) | (mode.sign * lam[3] < -eps)  # re-entered the cone, or crossed it, unseen
-        else:
-            _, _, switching = optimal_control(lam[2], lam[3], alpha_max)
-            bad = switching > eps
+        bad = system.law_violation(dense(ts)[4:8], mode)
         if np.any(bad):
             t_bad = float(ts[np.argmax(bad)] * TU_DAYS)
             return (f"the control law (Eqs. 26-28) is violated at t = {t_bad:.3f} days on a "

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .dynamics import polar_dynamics
+from .dynamics import sail_dynamics
 from .thrust import Sail
 
 #: Names of the costate components, in the order of the state (r, theta, v_r, v_theta).
@@ -51,7 +51,7 @@ def hamiltonian(x, lam, u, sail: Sail):
     -------
     CasADi scalar or ndarray (n,): H = lambda . f(x, u), with f :func:`polar_dynamics`.
     """
-    f = polar_dynamics(x, u, sail.acceleration)
+    f = sail_dynamics(x, u, sail)
     if isinstance(f, (ca.SX, ca.MX, ca.DM)):
         return ca.dot(lam, f)
     return np.sum(np.asarray(lam) * f, axis=0)
@@ -179,13 +179,13 @@ class PMPSystem:
         u = ca.SX.sym("u", 2)
         mode = ca.SX.sym("mode", 3)
         H = hamiltonian(x, lam, u, sail)
-        f = polar_dynamics(x, u, sail.acceleration)
+        f = sail_dynamics(x, u, sail)
         costate = -ca.jacobian(H, x).T  # Euler-Lagrange equations, Eqs. (21)-(24); keeps sparsity
         self.hamiltonian_fn = ca.Function("H", [x, lam, u], [H], ["x", "lam", "u"], ["H"])
         self.costate_fn = ca.Function("lam_dot", [x, lam, u], [costate], ["x", "lam", "u"], ["lam_dot"])
 
         z = ca.vertcat(x, lam)
-        u_law = _mode_control(lam, mode, sail.alpha_max)
+        u_law = self._control_law(lam, mode)
         z_dot = ca.substitute(ca.vertcat(f, costate), u, u_law)
         self.rhs = ca.Function("z_dot", [z, mode], [z_dot], ["z", "mode"], ["z_dot"])
         phi = ca.SX.sym("phi", 8, 8)
@@ -193,6 +193,32 @@ class PMPSystem:
         self.rhs_stm = ca.Function("z_phi_dot", [z, phi, mode], [z_dot, phi_dot], ["z", "phi", "mode"], ["z_dot", "phi_dot"])
         H_law = ca.substitute(H, u, u_law)
         self.hamiltonian_mode = ca.Function("H_mode", [z, mode], [H_law, ca.gradient(H_law, z)], ["z", "mode"], ["H", "dH_dz"])
+
+    def _control_law(self, lam, mode):
+        """u(lambda) on arc ``mode`` (CasADi): Eqs. (26)-(28)."""
+        return _mode_control(lam, mode, self.sail.alpha_max)
+
+    def mode_of(self, lam: np.ndarray) -> ArcMode:
+        """The branch of the control law at costate ``lam`` (4,)."""
+        return mode_of(lam, self.sail.alpha_max)
+
+    def arc_control(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """u (2, n) on arc ``mode`` for costates ``lam`` (4, n)."""
+        return arc_control(lam, mode, self.sail.alpha_max)
+
+    def law_violation(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """Where the costates ``lam`` (4, n) inside an arc of ``mode`` ask for another branch (bool, n)."""
+        alpha_max = self.sail.alpha_max
+        eps = 1e-9 * float(np.max(np.hypot(lam[2], lam[3])))
+        margin = saturation_margin(lam[2], lam[3], alpha_max)
+        edge = lam[2] * np.cos(alpha_max) + mode.sign * lam[3] * np.sin(alpha_max)
+        if mode.thrust:
+            bad = edge < -eps if mode.saturated else margin < -eps
+            if mode.saturated:
+                bad |= (margin > eps) | (mode.sign * lam[3] < -eps)  # re-entered the cone, or crossed it, unseen
+            return bad
+        _, _, switching = optimal_control(lam[2], lam[3], alpha_max)
+        return switching > eps
 
     def control(self, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(alpha, tau, S) from Eqs. (26)-(28) for costates ``lam`` (4,) or (4, n)."""
@@ -230,3 +256,125 @@ class PMPSystem:
         else:
             grad[7] = 1.0
         return grad
+
+
+#: Newton steps that take the best grid angle to the optical sail's optimum.
+OPTICAL_NEWTON_STEPS = 6
+
+
+def solar_sail_angle(lam_vr, lam_vtheta, coefficients: tuple[float, float, float]):
+    """The sail cone angle that maximises lambda_v . g(alpha) over (-90, 90) deg (CasADi symbols).
+
+    For an ideal sail (b1 = b3 = 0) the closed form: with phi the primer's angle from the
+    Sun-spacecraft line, d/dalpha [cos^2(alpha) cos(alpha - phi)] = 0 gives
+    2 sin(phi) tan^2(alpha) + 3 cos(phi) tan(alpha) - sin(phi) = 0, whose root in (-90, 90) deg is
+    tan(alpha) = 2 sin(phi) / (3 cos(phi) + sqrt(9 cos^2(phi) + 8 sin^2(phi))) (the classical
+    locally optimal cone angle, McInnes 1999, ch. 4), regular at phi = 0 and tending to 90 deg
+    as the primer turns sunward. For the optical model
+    of :mod:`esail_ocp.solar_sail` Newton's method on dh/dalpha = 0, h = lambda_v . g(alpha),
+    :data:`OPTICAL_NEWTON_STEPS` steps from the best of that closed form and a 5-degree grid
+    (h is concave near its peak); where even that peak is negative the sail
+    feathers (alpha = +-90 deg, h = 0).
+    """
+    b1, b2, b3 = coefficients
+    alpha = ca.atan2(2.0 * lam_vtheta, 3.0 * lam_vr + ca.sqrt(9.0 * lam_vr**2 + 8.0 * lam_vtheta**2))
+    if b1 == 0.0 and b3 == 0.0:
+        return alpha
+    a = ca.SX.sym("a")
+    lr, lt = ca.SX.sym("lr"), ca.SX.sym("lt")
+    h = ca.cos(a) * (b1 * lr + (b2 * ca.cos(a) + b3) * (lr * ca.cos(a) + lt * ca.sin(a)))
+    dh = ca.gradient(h, a)
+    step = ca.Function("newton", [a, lr, lt], [ca.fmin(ca.fmax(a - dh / ca.gradient(dh, a), -np.pi / 2), np.pi / 2)])
+    value = ca.Function("h", [a, lr, lt], [h])
+    # Start from the best of a 5-degree grid: far from the Sun line the ideal closed form can sit
+    # nearer another stationary point of the optical sail's h.
+    best = value(alpha, lam_vr, lam_vtheta)
+    for a_k in np.radians(np.arange(-87.5, 88.0, 5.0)):
+        h_k = value(a_k, lam_vr, lam_vtheta)
+        alpha, best = ca.if_else(h_k > best, a_k, alpha), ca.fmax(h_k, best)
+    for _ in range(OPTICAL_NEWTON_STEPS):
+        alpha = step(alpha, lam_vr, lam_vtheta)
+    # With the primer turned far enough sunward every attitude but edge-on pushes against it
+    # (b1 > 0): the maximum is then feathered, alpha = +-90 deg, where h = 0.
+    feathered = ca.if_else(lam_vtheta >= 0, np.pi / 2, -np.pi / 2)
+    return ca.if_else(value(alpha, lam_vr, lam_vtheta) < 0, feathered, alpha)
+
+
+class SolarPMPSystem(PMPSystem):
+    """The state-costate system of a flat solar sail (:class:`esail_ocp.solar_sail.SolarSail`).
+
+    The control is the sail normal n = (cos alpha, sin alpha), always thrusting (a sail cannot
+    switch off). The optimal alpha maximises lambda_v . g(alpha) (:func:`solar_sail_angle`);
+    where that angle lies beyond alpha_max the sail sits on the cone edge on the side of
+    lambda_vtheta (h is unimodal in alpha). So the arc modes are those of the E-sail with
+    thrust always on: ``saturated`` and ``sign``, and the saturation margin is
+    alpha_max^2 - alpha*^2 (>= 0 iff the steering is free).
+    """
+
+    def __init__(self, sail) -> None:
+        lam_vr, lam_vt = ca.SX.sym("lam_vr"), ca.SX.sym("lam_vt")
+        alpha = solar_sail_angle(lam_vr, lam_vt, sail.normalised_coefficients)
+        margin = sail.alpha_max**2 - alpha**2
+        self._alpha_fn = ca.Function("alpha_star", [lam_vr, lam_vt], [alpha])
+        self._margin_fn = ca.Function("margin", [lam_vr, lam_vt], [margin, ca.gradient(margin, ca.vertcat(lam_vr, lam_vt))])
+        super().__init__(sail)
+
+    def _alpha_star(self, lam_vr, lam_vtheta) -> np.ndarray:
+        lam_vr, lam_vtheta = np.atleast_1d(np.asarray(lam_vr, dtype=float)), np.atleast_1d(np.asarray(lam_vtheta, dtype=float))
+        return np.asarray(self._alpha_fn(lam_vr[None, :], lam_vtheta[None, :]), dtype=float).ravel()
+
+    def _control_law(self, lam, mode):
+        saturated, sign = mode[1], mode[2]
+        alpha = solar_sail_angle(lam[2], lam[3], self.sail.normalised_coefficients)
+        free = ca.vertcat(ca.cos(alpha), ca.sin(alpha))
+        edge = ca.vertcat(np.cos(self.sail.alpha_max), sign * np.sin(self.sail.alpha_max))
+        return ca.if_else(saturated > 0.5, edge, free)
+
+    def _margin(self, lam_vr, lam_vtheta) -> np.ndarray:
+        return self.sail.alpha_max**2 - self._alpha_star(lam_vr, lam_vtheta) ** 2
+
+    def mode_of(self, lam: np.ndarray) -> ArcMode:
+        sign = 1 if lam[3] >= 0 else -1
+        return ArcMode(thrust=True, saturated=bool(self._margin(lam[2], lam[3])[0] < 0.0), sign=sign)
+
+    def arc_control(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+        n = lam.shape[1]
+        if mode.saturated:
+            a = mode.sign * self.sail.alpha_max
+            return np.vstack([np.full(n, np.cos(a)), np.full(n, np.sin(a))])
+        alpha = self._alpha_star(lam[2], lam[3])
+        return np.vstack([np.cos(alpha), np.sin(alpha)])
+
+    def law_violation(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+        margin = self._margin(lam[2], lam[3])
+        eps = 1e-9
+        if mode.saturated:
+            return (margin > eps) | (mode.sign * lam[3] < -eps * float(np.max(np.abs(lam[3]))))
+        return margin < -eps
+
+    def control(self, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(alpha, tau = 1, lambda_v . g(alpha)) for costates ``lam`` (4,) or (4, n)."""
+        lam = np.asarray(lam, dtype=float)
+        alpha = np.clip(self._alpha_star(lam[2], lam[3]), -self.sail.alpha_max, self.sail.alpha_max)
+        g = self.sail.thrust_shape([np.cos(alpha), np.sin(alpha)])
+        value = lam[2] * g[0] + lam[3] * g[1]
+        if lam.ndim == 1:
+            return float(alpha[0]), 1.0, float(np.ravel(value)[0])
+        return alpha, np.ones_like(alpha), value
+
+    def event_values(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """(1, saturation margin, lambda_vtheta): the first, the on/off switch, never fires."""
+        return np.array([1.0, float(self._margin(lam[2], lam[3])[0]), float(lam[3])])
+
+    def event_gradient(self, lam: np.ndarray, mode: ArcMode, which: int) -> np.ndarray:
+        grad = np.zeros(8)
+        if which == 1:
+            grad[6:8] = np.asarray(self._margin_fn(float(lam[2]), float(lam[3]))[1], dtype=float).ravel()
+        elif which == 2:
+            grad[7] = 1.0
+        return grad
+
+
+def pmp_system(sail) -> PMPSystem:
+    """The state-costate system of ``sail``'s propulsion: E-sail or solar sail."""
+    return PMPSystem(sail) if sail.can_coast else SolarPMPSystem(sail)

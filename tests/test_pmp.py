@@ -159,12 +159,13 @@ def test_control_law_check_catches_a_missed_switch():
 
     mode = ArcMode(thrust=True, saturated=True, sign=1)
     prop = _Propagation(True, "", np.zeros(8), mode, None, (), ((0.0, 1.0, mode, costates(True)),))
-    report = _law_violation(prop, alpha_max)
+    system = PMPSystem(Sail(0.5, 20.0))  # the check is the system's: E-sail, alpha_max = 20 deg
+    report = _law_violation(prop, system)
     assert "violated" in report and "thrust arc" in report
     t_days = float(report.split("t = ")[1].split()[0])
     assert abs(t_days / TU_DAYS - 0.5) < 0.01  # at the dip, not elsewhere
     clean = _Propagation(True, "", np.zeros(8), mode, None, (), ((0.0, 1.0, mode, costates(False)),))
-    assert _law_violation(clean, alpha_max) == ""
+    assert _law_violation(clean, system) == ""
 
 
 def test_nonfinite_right_hand_side_ends_the_shot(mars_solution):
