@@ -20,7 +20,9 @@ from .indirect import DEFAULT_MAX_ITER, solve_indirect
 from .io import check_output_path, check_table_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
 from ._validate import in_range
+from .propulsion import make_sail, min_time
 from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
+from .solar_sail import PROPULSIONS
 from .thrust import KAPPA_DEFAULT, Sail
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -49,9 +51,13 @@ def _build_parser() -> argparse.ArgumentParser:
     target.add_argument("--target", choices=sorted(TARGETS_AU), help="the paper's Mars or Venus orbit")
     target.add_argument("--rf-au", type=float, help="target orbit radius [AU]")
     ren.add_argument("--r0-au", type=float, default=1.0, help="departure orbit radius [AU] (1)")
-    ren.add_argument("--a0-mm-s2", type=float, default=0.5, help="acceleration at 1 AU [mm/s^2] (0.5)")
-    ren.add_argument("--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle [deg] (20)")
-    ren.add_argument("--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6)")
+    ren.add_argument("--propulsion", choices=list(PROPULSIONS), default="esail",
+                     help="E-sail, or a flat solar sail with the ideal or the optical (JPL square sail) force model (esail)")
+    ren.add_argument("--a0-mm-s2", type=float, default=0.5,
+                     help="acceleration at 1 AU [mm/s^2]; a solar sail's characteristic acceleration (0.5)")
+    ren.add_argument("--alpha-max-deg", type=float, default=20.0,
+                     help="thrust-cone half-angle [deg], up to 90 for a solar sail's normal (20)")
+    ren.add_argument("--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent, E-sail only (7/6)")
     ren.add_argument("--nodes", type=int, default=None, help="mesh points (default: automatic, >= 101)")
     ren.add_argument("--max-iter", type=_positive_int, default=None, help="IPOPT iteration limit")
     ren.add_argument("--indirect", action="store_true",
@@ -125,7 +131,12 @@ def add_refine_arguments(parser) -> None:
 
 
 def check_refine_arguments(args) -> None:
-    """Reject --tolerance without --refine, and a tolerance out of range, before any solve."""
+    """Reject --tolerance without --refine, a tolerance out of range, and --refine with a solar
+    sail (the refinement knows the E-sail's control law only), before any solve."""
+    propulsion = getattr(args, "propulsion", "esail")
+    if args.refine and propulsion != "esail":
+        raise ValueError(f"--refine is out of range for --propulsion {propulsion}: the switching-structure refinement "
+                         "knows the E-sail's control law only")
     if args.tolerance is None:
         return
     if not args.refine:
@@ -179,7 +190,10 @@ def _design(args) -> int:
 
 def _rendezvous(args) -> int:
     mission = Rendezvous.to_target(args.target, args.r0_au) if args.target else Rendezvous(args.rf_au, args.r0_au)
-    sail = Sail(args.a0_mm_s2, args.alpha_max_deg, args.kappa)
+    if args.propulsion != "esail" and args.kappa != KAPPA_DEFAULT:
+        raise ValueError(f"--kappa = {args.kappa!r} is out of range for --propulsion {args.propulsion}: "
+                         "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only")
+    sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, args.kappa)
     # Check the outputs before spending time on the solve.
     if args.csv:
         check_output_path("--csv", args.csv)
@@ -189,7 +203,8 @@ def _rendezvous(args) -> int:
         check_figure_path("--plot", args.plot)
     options = {"max_iter": args.max_iter} if args.max_iter else None
     check_refine_arguments(args)
-    solution = solve(mission, sail, nodes=args.nodes, ipopt_options=options)
+    # a solar sail's problem has local optima with feathered arcs: several first guesses
+    solution = min_time(mission, sail, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()
     refined = run_refinement(args, solution)
     if refined is not None:

@@ -440,6 +440,18 @@ def optimal_acceleration_fit_m_s2(rw_um, payload_fraction) -> np.ndarray | float
     return ACC_UNIT_M_S2 * (1.0 - eta) / (c2 * rw**2 + c1 * rw + c0)
 
 
+def payload_fraction_fit(rw_um, a0_mm_s2) -> float:
+    """MQJ Eq. (12) solved for eta: the payload mass fraction of an optimal-voltage E-sail.
+
+    eta = 1 - a_earth (c2 r_w^2 + c1 r_w + c0) / a_sun; MQJ quote 72.3 % for r_w = 10 um and
+    a_earth = 0.5 mm/s^2. Negative when the wires alone are too heavy for that acceleration.
+    """
+    rw = float(_positive_array("rw_um", rw_um))
+    a0 = _validate.positive("a0_mm_s2", a0_mm_s2) * 1e-3
+    c0, c1, c2 = A_STAR_FIT
+    return 1.0 - a0 * (c2 * rw**2 + c1 * rw + c0) / ACC_UNIT_M_S2
+
+
 def tether_length_m(payload_kg, payload_fraction, mass_per_length_kg_m) -> float:
     """Total tether length L = m_pay / (eta sigma_m) [m], MQJ Eq. (13)."""
     m_pay = _validate.positive("payload_kg", payload_kg)

@@ -273,6 +273,13 @@ def _branch_of_samples(u: np.ndarray, alpha_max: float) -> list:
     return out
 
 
+def _require_esail(sail) -> None:
+    """The arcs (coast, cone edge, free steering) are the E-sail's control law, Eqs. (26)-(28)."""
+    if not sail.can_coast:
+        raise ValueError(f"sail.propulsion = {sail.propulsion!r} is out of range for refine: the switching-structure "
+                         "refinement knows the E-sail's control law only (propulsion 'esail')")
+
+
 def detect_structure(solution: Solution) -> tuple:
     """The arcs of a direct solution, from its control samples.
 
@@ -716,6 +723,7 @@ def refine(
         raise ValueError(f"solution = {type(solution).__name__} is not supported: must be a direct Solution")
     if not solution.success:
         raise ValueError(f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine")
+    _require_esail(solution.sail)
     arcs = detect_structure(solution)
     density = (solution.nodes - 1) / solution.tf_days
     phases = [_Phase(a, _uniform_mesh(a, density)) for a in arcs]

@@ -1,0 +1,205 @@
+"""Flat solar sails on the E-sail's missions (issue 8).
+
+Reference values and tolerances:
+  * McInnes 1999, *Solar Sailing*, ch. 2: the optical force model
+    F_n = P A [(1 + r s) cos^2 a + B_f (1 - s) r cos a + (1 - r) (e_f B_f - e_b B_b) / (e_f + e_b) cos a],
+    F_t = P A (1 - r s) cos a sin a; an ideal sail F = 2 P A cos^2 a n; and the JPL square sail's
+    coefficients r = 0.88, s = 0.94, e_f = 0.05, e_b = 0.55, B_f = 0.79, B_b = 0.55 (from Wright
+    1992). Identities, checked to 1e-12.
+  * The ideal sail's largest circumferential force is at tan(a) = 1 / sqrt(2), 35.26 deg
+    (d/da [cos^2 a sin a] = 0; McInnes 1999, ch. 4): to 1e-9 rad.
+  * Mengali, Quarta & Janhunen 2008 (MQJ), text after Eq. (13): payload fractions 72.3 % (E-sail,
+    r_w = 10 um, 0.5 mm/s^2) and 45.2 % (solar sail, 10 g/m^2), decrease 37.5 %; three printed
+    digits, tolerance half a unit of the last one.
+  * MQJ, text on Fig. 12: crossovers a0 ~ 0.55 mm/s^2 (alpha_max = 20 deg) and ~1.6 mm/s^2
+    (30 deg), read off a plot against an optical sail whose coefficients the paper does not give:
+    tolerance 0.05 and 0.1 mm/s^2.
+  * Issue 8: ideal-sail Earth-Mars and Earth-Venus, direct and indirect to <= 1e-4 relative.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from esail_ocp import Rendezvous, Sail, solve, solve_indirect
+from esail_ocp.cli import main
+from esail_ocp.pmp import pmp_system
+from esail_ocp.propulsion import crossover_acceleration, make_sail, min_time, payload_comparison
+from esail_ocp.refine import refine
+from esail_ocp.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, SailOptics, SolarSail, solar_payload_fraction
+
+ALPHA = np.radians(np.linspace(-89.0, 89.0, 37))
+
+
+def _normal_transverse(sail: SolarSail, a):
+    """(F_n, F_t) / (P A) of thrust_shape at cone angle a, back in the sail's own frame."""
+    g_r, g_t = sail.thrust_shape([np.cos(a), np.sin(a)])
+    total = sum(sail.optics.coefficients)
+    # n = (cos a, sin a); t = the in-plane direction of the Sun line's projection, (sin a, -cos a)
+    return total * (g_r * np.cos(a) + g_t * np.sin(a)), total * (g_r * np.sin(a) - g_t * np.cos(a))
+
+
+def test_ideal_sail_is_two_p_a_cos_squared_along_the_normal():
+    sail = SolarSail(1.0)
+    assert IDEAL_OPTICS.coefficients == (0.0, 2.0, 0.0)
+    g_r, g_t = sail.thrust_shape([np.cos(ALPHA), np.sin(ALPHA)])
+    np.testing.assert_allclose(g_r, np.cos(ALPHA) ** 3, atol=1e-12)
+    np.testing.assert_allclose(g_t, np.cos(ALPHA) ** 2 * np.sin(ALPHA), atol=1e-12)
+
+
+def test_optical_model_is_mcinnes_with_the_jpl_coefficients():
+    o = JPL_SQUARE_SAIL
+    assert (o.reflectivity, o.specularity, o.emissivity_front, o.emissivity_back, o.nonlambertian_front,
+            o.nonlambertian_back) == (0.88, 0.94, 0.05, 0.55, 0.79, 0.55)
+    sail = SolarSail(1.0, optics=o)
+    r, s, e_f, e_b, B_f, B_b = 0.88, 0.94, 0.05, 0.55, 0.79, 0.55
+    c = np.cos(ALPHA)
+    f_n = (1 + r * s) * c**2 + B_f * (1 - s) * r * c + (1 - r) * (e_f * B_f - e_b * B_b) / (e_f + e_b) * c
+    f_t = (1 - r * s) * c * np.sin(ALPHA)
+    ours_n, ours_t = _normal_transverse(sail, ALPHA)
+    np.testing.assert_allclose(ours_n, f_n, atol=1e-12)
+    np.testing.assert_allclose(ours_t, f_t, atol=1e-12)
+    # the characteristic acceleration is the acceleration at alpha = 0 (MQJ, text on Fig. 12)
+    assert math.hypot(*sail.thrust_shape([1.0, 0.0])) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_largest_circumferential_thrust_of_an_ideal_sail():
+    assert SolarSail(1.0).guess_angle() == pytest.approx(math.atan(1 / math.sqrt(2)), abs=2e-3)  # a 2001-point grid
+    assert SolarSail(1.0, alpha_max_deg=20.0).guess_angle() == pytest.approx(math.radians(20.0), abs=1e-12)
+
+
+@pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
+def test_control_law_maximises_the_primer_projection(optics):
+    """The indirect solver's sail angle maximises h = lambda_v . g(alpha) over [-90, 90] deg: no
+    attitude on a fine grid, polished by a bounded search around its best point, does better
+    (to 1e-12 in h). With the primer turned far enough sunward the optical sail's best attitude
+    is edge-on (h = 0)."""
+    sail = SolarSail(1.0, optics=optics)
+    system = pmp_system(sail)
+    grid = np.linspace(-math.pi / 2, math.pi / 2, 20001)
+
+    def h(a, lam):
+        g = sail.thrust_shape([np.cos(a), np.sin(a)])
+        return lam[2] * g[0] + lam[3] * g[1]
+
+    rng = np.random.default_rng(7)
+    for phi in np.concatenate([rng.uniform(-math.pi, math.pi, 60), [0.0, math.pi / 2, -math.pi / 2, 2.9]]):
+        lam = np.array([0.0, 0.0, math.cos(phi), math.sin(phi)])
+        alpha, tau, value = system.control(lam)
+        k = int(np.argmax(h(grid, lam)))
+        lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+        best = minimize_scalar(lambda a: -h(a, lam), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+        assert tau == 1.0
+        assert h(alpha, lam) >= -best.fun - 1e-12, phi
+        assert value == pytest.approx(h(alpha, lam), abs=1e-12)
+    lam = np.array([0.0, 0.0, 0.0, 1.0])  # a transverse primer: 35.26 deg for the ideal sail
+    if optics is IDEAL_OPTICS:
+        assert system.control(lam)[0] == pytest.approx(math.atan(1 / math.sqrt(2)), abs=1e-9)
+    else:  # sunward primer, phi = 166 deg: every attitude but edge-on pushes against it
+        lam = np.array([0.0, 0.0, math.cos(2.9), math.sin(2.9)])
+        assert abs(system.control(lam)[0]) == pytest.approx(math.pi / 2, abs=1e-12)
+
+
+def test_payload_fractions_as_printed():
+    p = payload_comparison()  # MQJ: 0.5 mm/s^2, r_w = 10 um, 10 g/m^2
+    assert p.esail == pytest.approx(0.723, abs=5e-4)
+    assert p.solar == pytest.approx(0.452, abs=5e-4)
+    assert p.relative_decrease == pytest.approx(0.375, abs=5e-4)
+    assert solar_payload_fraction(1.0, 10.0) < p.solar  # a faster sail carries less
+    assert len(p.to_dataframe()) == 1
+
+
+@pytest.mark.parametrize("target", ["mars", "venus"])
+@pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
+def test_direct_and_indirect_agree(target, optics):
+    """Issue 8: ideal-sail minimum-time rendezvous, direct and indirect to <= 1e-4 (the optical
+    sail too), the sail normal a unit vector within its cone."""
+    mission, sail = Rendezvous.to_target(target), SolarSail(0.5, optics=optics)
+    direct = solve(mission, sail)
+    assert direct.success, direct.message
+    indirect = solve_indirect(mission, sail, direct)
+    assert indirect.success, indirect.message
+    assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
+    np.testing.assert_allclose(np.hypot(direct.u[0], direct.u[1]), 1.0, atol=1e-6)
+    assert direct.u[0].min() >= -1e-8  # never facing away from the Sun
+    assert not direct.coast_arcs_days and not indirect.coast_arcs_days  # a sail cannot switch off
+    assert direct.verification.final_state_error <= 1e-6
+    assert np.max(np.abs(indirect.hamiltonian - 1.0)) <= 1e-8
+
+
+def test_a_bounded_cone_is_respected():
+    mission, sail = Rendezvous.to_target("venus"), SolarSail(0.5, alpha_max_deg=20.0)
+    direct = solve(mission, sail)
+    assert direct.success
+    assert np.max(np.abs(np.degrees(direct.alpha))) <= 20.0 + 1e-6
+    indirect = solve_indirect(mission, sail, direct)
+    assert indirect.success and abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
+
+
+def test_crossover_at_20_deg(tmp_path):
+    """MQJ Fig. 12: beyond ~0.55 mm/s^2 the optical solar sail beats the E-sail at alpha_max = 20 deg."""
+    c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.45, 0.65), xtol_mm_s2=5e-3)
+    assert c.a0_mm_s2 == pytest.approx(0.55, abs=0.05), c.message
+    table = c.to_dataframe()
+    below, above = table[table["a0_mm_s2"] < c.a0_mm_s2], table[table["a0_mm_s2"] > c.a0_mm_s2]
+    assert (below["difference_days"] < 0).all() and (above["difference_days"] > 0).all()
+
+
+@pytest.mark.slow
+def test_crossover_at_30_deg():
+    c = crossover_acceleration(Rendezvous.to_target("mars"), 30.0, bracket=(1.2, 2.0), xtol_mm_s2=5e-3)
+    assert c.a0_mm_s2 == pytest.approx(1.6, abs=0.1), c.message
+
+
+def test_min_time_keeps_the_fastest_start():
+    """Ideal sail, Earth-Mars at 1.6 mm/s^2, where local optima with feathered arcs exist: the
+    minimum time cannot exceed that at 1.5 mm/s^2 (the relaxed control set, whose optimum is the
+    sail's, grows with a_c), checked to 1e-6."""
+    mission = Rendezvous.to_target("mars")
+    tf = [min_time(mission, SolarSail(a0)).tf_days for a0 in (1.5, 1.6)]
+    assert tf[1] <= tf[0] * (1 + 1e-6)
+
+
+def test_bad_input_is_refused():
+    with pytest.raises(ValueError, match="alpha_max_deg"):
+        SolarSail(0.5, 95.0)
+    with pytest.raises(ValueError, match="a0_mm_s2"):
+        SolarSail(-0.5)
+    with pytest.raises(ValueError, match="reflectivity"):
+        SailOptics(1.2, 1.0, 0.0, 0.0, 0.5, 0.5)
+    with pytest.raises(ValueError, match="emissivity"):
+        SailOptics(0.5, 1.0, 0.0, 0.0, 0.5, 0.5)
+    with pytest.raises(ValueError, match="optics"):
+        SolarSail(0.5, optics="aluminium")
+    with pytest.raises(ValueError, match="propulsion"):
+        make_sail("ion", 0.5, 20.0)
+    with pytest.raises(ValueError, match="bracket"):
+        crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))
+    with pytest.raises(ValueError, match="esail_alpha_max_deg"):
+        crossover_acceleration(Rendezvous.to_target("mars"), 90.0)
+    with pytest.raises(ValueError, match="sail_loading_g_m2"):
+        solar_payload_fraction(0.5, 0.0)
+    solution = solve(Rendezvous.to_target("venus"), SolarSail(0.5))
+    with pytest.raises(ValueError, match="refine"):
+        refine(solution)
+    with pytest.raises(ValueError, match="refine"):
+        solve(Rendezvous.to_target("venus"), SolarSail(0.5), refine=True)
+
+
+def test_command_line_propulsion(capsys):
+    argv = ["rendezvous", "--target", "venus", "--propulsion", "solar-ideal", "--alpha-max-deg", "90", "--indirect", "--json"]
+    assert main(argv) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["propulsion"] == "solar-ideal" and report["kappa"] == 2.0
+    assert abs(report["relative_difference_tf"]) <= 1e-4
+    assert main(["rendezvous", "--target", "venus", "--propulsion", "solar-optical", "--kappa", "1"]) == 2
+    assert main(["rendezvous", "--target", "venus", "--propulsion", "solar-ideal", "--refine"]) == 2
+    assert main(["rendezvous", "--target", "venus", "--propulsion", "solar-ideal", "--alpha-max-deg", "95"]) == 2
+    assert "kappa" in capsys.readouterr().err
+    esail = make_sail("esail", 0.5, 20.0)
+    assert isinstance(esail, Sail) and esail.can_coast
