@@ -39,6 +39,10 @@ FIG12_A0_MM_S2 = (0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5,
 FIG12_ALPHA_MAX_DEG = (20.0, 30.0)
 #: Target radii of Fig. 13 [AU]: the paper's range, r_f in [1.1, 4], in steps of 0.1.
 FIG13_RF_AU = tuple(round(1.1 + 0.1 * k, 1) for k in range(30))
+#: Target radii of Fig. 13's solar-sail curve [AU]: every 0.3 AU, and 4.
+FIG13_SOLAR_RF_AU = tuple(round(1.1 + 0.3 * k, 1) for k in range(10)) + (4.0,)
+#: Mengali et al. 2008, text on Fig. 12: the optical solar sail is faster beyond these a0 [mm/s^2].
+PAPER_CROSSOVER_MM_S2 = {20.0: 0.55, 30.0: 1.6}
 
 #: Mengali, Quarta & Aliasi 2012, Table 1, as printed: T_k/T_0 -> (r_p/r0, r_a/r0,
 #: beta_min r0/r_earth, r_j/r0, case). Drawn beside the package's values.
@@ -209,10 +213,53 @@ def _draw_fig11(table, p):
     return plot_sail_rate(table, title=_transfer_title(p, "Fig. 11"))
 
 
+# -- Fig. 12: E-sail against an optical solar sail for small a0 -------------------------------------------
+def _fig12_table(p, backend, workers, progress=False):
+    from .missions import Rendezvous
+    from .propulsion import crossover_acceleration
+    from .sweep import sweep
+
+    common = dict(indirect=True, backend=backend, workers=workers, progress=progress)
+    esail = sweep({"rf_au": [R_MARS_AU], "alpha_max_deg": list(p["alpha_max_deg"]), "a0_mm_s2": list(p["a0_mm_s2"])}, **common)
+    solar = sweep({"propulsion": ["solar-optical"], "rf_au": [R_MARS_AU], "alpha_max_deg": [p["solar_alpha_max_deg"]],
+                   "a0_mm_s2": list(p["a0_mm_s2"])}, **common)
+    esail.insert(0, "propulsion", "esail")
+    table = pd.concat([esail, solar], ignore_index=True)
+    ok, summary = _sweep_summary(table)
+    # Crossovers: Brent's method inside the grid interval where tf_esail - tf_solar changes sign.
+    solar_tf = solar.set_index("a0_mm_s2")["tf_days"]
+    table["crossover_a0_mm_s2"] = math.nan
+    parts = []
+    for alpha, curve in esail.groupby("alpha_max_deg"):
+        diff = (curve.set_index("a0_mm_s2")["tf_days"] - solar_tf).dropna().sort_index()
+        change = [(a, b) for a, b, fa, fb in zip(diff.index[:-1], diff.index[1:], diff.values[:-1], diff.values[1:]) if fa * fb <= 0]
+        paper = PAPER_CROSSOVER_MM_S2.get(float(alpha))
+        paper_text = f" (paper: about {paper:g})" if paper is not None else ""
+        if not change:
+            parts.append(f"alpha_max {alpha:g} deg: no crossover on the grid{paper_text}")
+            ok = ok and paper is None
+            continue
+        c = crossover_acceleration(Rendezvous(rf_au=R_MARS_AU), float(alpha), solar_alpha_max_deg=p["solar_alpha_max_deg"],
+                                   bracket=change[0], xtol_mm_s2=1e-3)
+        ok = ok and c.a0_mm_s2 is not None
+        table.loc[(table["propulsion"] == "esail") & (table["alpha_max_deg"] == alpha), "crossover_a0_mm_s2"] = c.a0_mm_s2
+        parts.append(f"alpha_max {alpha:g} deg: crossover {c.a0_mm_s2:.3f} mm/s^2{paper_text}" if c.a0_mm_s2 is not None
+                     else f"alpha_max {alpha:g} deg: {c.message}")
+    return table, ok, summary + "; " + "; ".join(parts)
+
+
+def _draw_fig12(table, p):
+    from .plotting import plot_propulsion_comparison
+
+    return plot_propulsion_comparison(table, x="a0_mm_s2", title=f"{_MQJ}, Fig. 12: Earth-Mars, E-sail and optical solar sail")
+
+
 # -- Fig. 13: every solution family along r_f ----------------------------------------------------------
 def _fig13_table(p, backend, workers, progress=False):
     from .families import follow_families
     from .thrust import Sail
+
+    from .sweep import sweep
 
     curve = follow_families(p["rf_au"], Sail(float(p["a0_mm_s2"]), float(p["alpha_max_deg"])), progress=progress)
     table = curve.to_dataframe()
@@ -220,15 +267,32 @@ def _fig13_table(p, backend, workers, progress=False):
         raise RuntimeError(f"no direct solve converged at any of r_f = {list(curve.rf_au)} AU")
     best = [c for c in curve.best().values() if c is not None]
     worst = max((abs(c.row()["rel_difference"]) for c in best), default=math.nan)
-    summary = (f"{len(best)} of {len(curve.rf_au)} radii confirmed by the indirect solver (largest |relative "
+    summary = (f"E-sail: {len(best)} of {len(curve.rf_au)} radii confirmed by the indirect solver (largest |relative "
                f"difference in tf| {worst:.1e}); minimum time increasing with r_f: {curve.monotone}")
-    return table, curve.success, summary
+    table.insert(0, "propulsion", "esail")
+    solar = sweep({"propulsion": ["solar-optical"], "alpha_max_deg": [p["solar_alpha_max_deg"]], "a0_mm_s2": [p["a0_mm_s2"]],
+                   "rf_au": list(p["solar_rf_au"])}, indirect=True, backend=backend, workers=workers, progress=progress)
+    solar_ok, solar_summary = _sweep_summary(solar)
+    solar = solar.assign(source="sweep", confirmed=solar["indirect_status"].eq("optimal")
+                         & (solar["relative_difference_tf"].abs() <= SWEEP_REL_TF), coast_arcs=0)
+    solar["best"] = solar["confirmed"]
+    tf = solar.sort_values("rf_au")["tf_days"].to_numpy()
+    rising = bool(np.all(np.diff(tf) > 0))
+    table = pd.concat([table, solar], ignore_index=True)
+    return table, curve.success and solar_ok and rising, (
+        f"{summary}. Optical solar sail: {solar_summary}; increasing with r_f: {rising}")
 
 
 def _draw_fig13(table, p):
     from .plotting import plot_flight_time_curve
 
-    fig = plot_flight_time_curve(table)
+    esail = table[table["propulsion"] == "esail"] if "propulsion" in table else table
+    fig = plot_flight_time_curve(esail)
+    if "propulsion" in table:
+        solar = table[(table["propulsion"] != "esail") & table["confirmed"].astype(bool)].sort_values("rf_au")
+        fig.axes[0].plot(solar["rf_au"], solar["tf_days"], "s--", color="C3", ms=4,
+                         label=f"optical solar sail, alpha_max = {float(p['solar_alpha_max_deg']):g} deg (indirect-confirmed)")
+        fig.axes[0].legend(fontsize=8)
     fig.axes[0].set_title(f"Mengali et al. 2008, Fig. 13: E-sail, a0 = {float(p['a0_mm_s2']):g} mm/s², "
                           f"alpha_max = {float(p['alpha_max_deg']):g} deg", fontsize=10)
     return fig
@@ -407,13 +471,15 @@ FIGURES: dict[str, FigureSpec] = {
                    {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig10),
         FigureSpec("fig11", f"{_MQJ}, Fig. 11: sail angular rate in the inertial frame, Earth-Mars",
                    {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig11),
-        FigureSpec("fig12", f"{_MQJ}, Fig. 12: Earth-Mars minimum time for small a0 (E-sail curves)",
-                   {"alpha_max_deg": FIG12_ALPHA_MAX_DEG, "a0_mm_s2": FIG12_A0_MM_S2}, _rendezvous_sweep(R_MARS_AU),
-                   _draw_sweep(f"{_MQJ}, Fig. 12: Earth-Mars, small a0 (E-sail)"),
-                   note="a0 range 0.1-2 mm/s^2 chosen (not in the text); the solar-sail curves are issue 8"),
-        FigureSpec("fig13", f"{_MQJ}, Fig. 13: minimum time against target radius r_f in [1.1, 4] AU (E-sail)",
-                   {"rf_au": FIG13_RF_AU, "a0_mm_s2": 0.5, "alpha_max_deg": 30.0}, _fig13_table, _draw_fig13,
-                   note="every local-optimum family followed (esail_ocp.families); runs in one process, about 3 minutes"),
+        FigureSpec("fig12", f"{_MQJ}, Fig. 12: Earth-Mars minimum time for small a0, E-sail and optical solar sail",
+                   {"alpha_max_deg": FIG12_ALPHA_MAX_DEG, "a0_mm_s2": FIG12_A0_MM_S2, "solar_alpha_max_deg": 90.0},
+                   _fig12_table, _draw_fig12,
+                   note="a0 range 0.1-2 mm/s^2 chosen (not in the text); solar sail: optical model, JPL coefficients"),
+        FigureSpec("fig13", f"{_MQJ}, Fig. 13: minimum time against target radius r_f in [1.1, 4] AU, E-sail and solar sail",
+                   {"rf_au": FIG13_RF_AU, "a0_mm_s2": 0.5, "alpha_max_deg": 30.0, "solar_rf_au": FIG13_SOLAR_RF_AU,
+                    "solar_alpha_max_deg": 90.0}, _fig13_table, _draw_fig13,
+                   note="E-sail: every local-optimum family followed (esail_ocp.families); optical solar sail every 0.3 AU; "
+                        "about 6 minutes"),
         FigureSpec("js2007-fig1", "Janhunen & Sandroos 2007, Fig. 1: tether force per unit length against voltage",
                    {"te_ev": (12.0, 6.0, 24.0), "v0_kv": tuple(np.round(np.linspace(0.5, 40.0, 80), 3)), "rw_um": 10.0},
                    _js_fig1_table, _draw_js_fig1, note="voltage axis 0.5-40 kV chosen (not in the text)"),
@@ -445,6 +511,8 @@ PARAMETER_RANGES = {
     "e0": (0.0, 1.0, False, True),
     "theta0_deg": (-math.inf, math.inf, False, False),
     "beta_fraction": (0.0, 1.0, True, True),
+    "solar_alpha_max_deg": (0.0, 90.0, True, False),
+    "solar_rf_au": (0.0, math.inf, True, False),
 }
 
 

@@ -287,7 +287,7 @@ class Shooting:
             segments.append((t, t_event, mode, sol.sol))
             if kind == "limit":
                 return self._failed(f"trajectory left {R_LIMITS[0]} < r < {R_LIMITS[1]} AU at t = {t_event:.6g}", y_event[:8], mode, events, segments)
-            new_mode = self._next_mode(mode, kind, y_event[4:8])
+            new_mode = self.system.next_mode(mode, kind, y_event[4:8])
             z = y_event[:8]
             if stm:
                 phi = self._saltation(z, mode, new_mode, kind, y_event[8:].reshape(8, 8, order="F"))
@@ -313,13 +313,8 @@ class Shooting:
             g.terminal, g.direction, g.kind = True, direction, kind
             return g
 
-        if mode.saturated:
-            fns.append(make(0, -1.0 if mode.thrust else 1.0, "switch"))
-            if mode.thrust:
-                fns.append(make(1, 1.0, "saturation"))  # primer re-enters the cone
-            fns.append(make(2, -float(mode.sign), "sign"))
-        else:
-            fns.append(make(1, -1.0, "saturation"))  # primer leaves the cone
+        for which, direction, kind in sys_.events(mode):
+            fns.append(make(which, direction, kind))
 
         def low(_t, y):
             return y[0] - R_LIMITS[0]
@@ -331,15 +326,6 @@ class Shooting:
             g.terminal, g.direction, g.kind = True, -1.0, "limit"
             fns.append(g)
         return fns
-
-    @staticmethod
-    def _next_mode(mode: ArcMode, kind: str, lam: np.ndarray) -> ArcMode:
-        # Flip the branch whose event fired instead of re-evaluating signs at g ~ 0.
-        if kind == "switch":
-            return replace(mode, thrust=not mode.thrust)
-        if kind == "saturation":
-            return replace(mode, saturated=not mode.saturated, sign=1 if lam[3] >= 0 else -1)
-        return replace(mode, sign=-mode.sign)
 
     def _saltation(self, z, mode, new_mode, kind, phi) -> np.ndarray:
         """Variational state across a switch: phi+ = phi- + (f+ - f-) (g_z phi-) / (g_z . f-).

@@ -539,3 +539,37 @@ def plot_aphelion_curves(table, title: str = ""):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     return fig
+
+
+def plot_propulsion_comparison(table, x: str = "a0_mm_s2", title: str = "", ax=None):
+    """Minimum flight time of each propulsion system against ``x`` (Mengali et al. 2008, Fig. 12).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Sweep rows with ``propulsion``, ``alpha_max_deg``, ``x``, ``status``, ``tf_days`` and,
+        optionally, ``crossover_a0_mm_s2`` (drawn as a dotted vertical line per E-sail curve).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    else:
+        fig = ax.figure
+    names = {"esail": "E-sail", "solar-ideal": "ideal solar sail", "solar-optical": "optical solar sail"}
+    ok = table[table["status"] == "optimal"]
+    for (propulsion, alpha), curve in ok.groupby(["propulsion", "alpha_max_deg"], sort=False):
+        curve = curve.sort_values(x)
+        style = "-o" if propulsion == "esail" else "--s"
+        (line,) = ax.plot(curve[x], curve["tf_days"], style, ms=3.5, label=f"{names.get(propulsion, propulsion)}, alpha_max = {alpha:g} deg")
+        crossover = curve.get("crossover_a0_mm_s2")
+        if crossover is not None and crossover.notna().any():
+            value = float(crossover.dropna().iloc[0])
+            ax.axvline(value, color=line.get_color(), ls=":", lw=1.0, label=f"crossover {value:.2f} mm/s²")
+    ax.set(xlabel="a0 (characteristic acceleration at 1 AU) [mm/s²]", ylabel="minimum flight time [days]", title=title)
+    ax.title.set_fontsize(10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig

@@ -23,7 +23,7 @@ This module builds CasADi Functions only; it never imports Opti.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
@@ -198,6 +198,26 @@ class PMPSystem:
         """u(lambda) on arc ``mode`` (CasADi): Eqs. (26)-(28)."""
         return _mode_control(lam, mode, self.sail.alpha_max)
 
+    @staticmethod
+    def events(mode: ArcMode) -> list:
+        """(which event value, direction that ends the arc, kind) watched on arc ``mode``."""
+        if not mode.saturated:
+            return [(1, -1.0, "saturation")]  # primer leaves the cone
+        out = [(0, -1.0 if mode.thrust else 1.0, "switch")]
+        if mode.thrust:
+            out.append((1, 1.0, "saturation"))  # primer re-enters the cone
+        return out + [(2, -float(mode.sign), "sign")]
+
+    @staticmethod
+    def next_mode(mode: ArcMode, kind: str, lam: np.ndarray) -> ArcMode:
+        """The arc mode after an event of ``kind``: the branch whose event fired is flipped
+        (instead of re-evaluating signs at g ~ 0)."""
+        if kind == "switch":
+            return replace(mode, thrust=not mode.thrust)
+        if kind == "saturation":
+            return replace(mode, saturated=not mode.saturated, sign=1 if lam[3] >= 0 else -1)
+        return replace(mode, sign=-mode.sign)
+
     def mode_of(self, lam: np.ndarray) -> ArcMode:
         """The branch of the control law at costate ``lam`` (4,)."""
         return mode_of(lam, self.sail.alpha_max)
@@ -263,18 +283,17 @@ OPTICAL_NEWTON_STEPS = 6
 
 
 def solar_sail_angle(lam_vr, lam_vtheta, coefficients: tuple[float, float, float]):
-    """The sail cone angle that maximises lambda_v . g(alpha) over (-90, 90) deg (CasADi symbols).
+    """The sail cone angle that maximises h = lambda_v . g(alpha) over (-90, 90) deg (CasADi symbols).
 
     For an ideal sail (b1 = b3 = 0) the closed form: with phi the primer's angle from the
     Sun-spacecraft line, d/dalpha [cos^2(alpha) cos(alpha - phi)] = 0 gives
     2 sin(phi) tan^2(alpha) + 3 cos(phi) tan(alpha) - sin(phi) = 0, whose root in (-90, 90) deg is
     tan(alpha) = 2 sin(phi) / (3 cos(phi) + sqrt(9 cos^2(phi) + 8 sin^2(phi))) (the classical
     locally optimal cone angle, McInnes 1999, ch. 4), regular at phi = 0 and tending to 90 deg
-    as the primer turns sunward. For the optical model
-    of :mod:`esail_ocp.solar_sail` Newton's method on dh/dalpha = 0, h = lambda_v . g(alpha),
-    :data:`OPTICAL_NEWTON_STEPS` steps from the best of that closed form and a 5-degree grid
-    (h is concave near its peak); where even that peak is negative the sail
-    feathers (alpha = +-90 deg, h = 0).
+    as the primer turns sunward. For the optical model of :mod:`esail_ocp.solar_sail` Newton's
+    method on dh/dalpha = 0, :data:`OPTICAL_NEWTON_STEPS` steps from the best of that closed
+    form and a 5-degree grid (h is concave near its peak). Where the peak value is negative the
+    sail does better edge-on (h = 0 at 90 deg): :class:`SolarPMPSystem` feathers there.
     """
     b1, b2, b3 = coefficients
     alpha = ca.atan2(2.0 * lam_vtheta, 3.0 * lam_vr + ca.sqrt(9.0 * lam_vr**2 + 8.0 * lam_vtheta**2))
@@ -294,83 +313,127 @@ def solar_sail_angle(lam_vr, lam_vtheta, coefficients: tuple[float, float, float
         alpha, best = ca.if_else(h_k > best, a_k, alpha), ca.fmax(h_k, best)
     for _ in range(OPTICAL_NEWTON_STEPS):
         alpha = step(alpha, lam_vr, lam_vtheta)
-    # With the primer turned far enough sunward every attitude but edge-on pushes against it
-    # (b1 > 0): the maximum is then feathered, alpha = +-90 deg, where h = 0.
-    feathered = ca.if_else(lam_vtheta >= 0, np.pi / 2, -np.pi / 2)
-    return ca.if_else(value(alpha, lam_vr, lam_vtheta) < 0, feathered, alpha)
+    return alpha
 
 
 class SolarPMPSystem(PMPSystem):
     """The state-costate system of a flat solar sail (:class:`esail_ocp.solar_sail.SolarSail`).
 
-    The control is the sail normal n = (cos alpha, sin alpha), always thrusting (a sail cannot
-    switch off). The optimal alpha maximises lambda_v . g(alpha) (:func:`solar_sail_angle`);
-    where that angle lies beyond alpha_max the sail sits on the cone edge on the side of
-    lambda_vtheta (h is unimodal in alpha). So the arc modes are those of the E-sail with
-    thrust always on: ``saturated`` and ``sign``, and the saturation margin is
-    alpha_max^2 - alpha*^2 (>= 0 iff the steering is free).
+    The control is the sail normal n = (cos alpha, sin alpha). The best attitude maximises
+    h = lambda_v . g(alpha) (:func:`solar_sail_angle`), clipped to the cone |alpha| <= alpha_max
+    (h is unimodal in alpha: beyond alpha_max the edge on the side of lambda_vtheta is best).
+    Where even that best h is negative (the primer turned far sunward, possible for a non-ideal
+    sail) the sail feathers, edge-on, with no thrust: the solar sail's counterpart of an E-sail's
+    coast arc. Feathering needs alpha_max = 90 deg; inside a narrower cone the sail thrusts
+    throughout, at the best admissible attitude even where h < 0. So the arc modes are the
+    E-sail's: ``thrust`` (False: feathered), ``saturated`` and ``sign``; the switching function
+    is the best admissible h, and the saturation margin is alpha_max^2 - alpha*^2 (>= 0 iff the
+    steering is free).
     """
 
     def __init__(self, sail) -> None:
         lam_vr, lam_vt = ca.SX.sym("lam_vr"), ca.SX.sym("lam_vt")
         alpha = solar_sail_angle(lam_vr, lam_vt, sail.normalised_coefficients)
-        margin = sail.alpha_max**2 - alpha**2
-        self._alpha_fn = ca.Function("alpha_star", [lam_vr, lam_vt], [alpha])
-        self._margin_fn = ca.Function("margin", [lam_vr, lam_vt], [margin, ca.gradient(margin, ca.vertcat(lam_vr, lam_vt))])
+        clipped = ca.fmin(ca.fmax(alpha, -sail.alpha_max), sail.alpha_max)
+        g = sail.thrust_shape([ca.cos(clipped), ca.sin(clipped)])
+        best = lam_vr * g[0] + lam_vt * g[1]
+        # (alpha*, alpha_max^2 - alpha*^2 and its gradient, the best admissible h and its
+        # gradient, g at that attitude by the envelope theorem)
+        self._fns = ca.Function("solar_law", [lam_vr, lam_vt], [
+            alpha, sail.alpha_max**2 - alpha**2, ca.gradient(sail.alpha_max**2 - alpha**2, ca.vertcat(lam_vr, lam_vt)),
+            best, ca.vertcat(g[0], g[1])])
+        self.can_feather = sail.alpha_max_deg == 90.0
         super().__init__(sail)
 
-    def _alpha_star(self, lam_vr, lam_vtheta) -> np.ndarray:
-        lam_vr, lam_vtheta = np.atleast_1d(np.asarray(lam_vr, dtype=float)), np.atleast_1d(np.asarray(lam_vtheta, dtype=float))
-        return np.asarray(self._alpha_fn(lam_vr[None, :], lam_vtheta[None, :]), dtype=float).ravel()
+    def _law(self, lam: np.ndarray):
+        """(alpha*, margin, d margin / d lambda_v, best h, g) at costates ``lam`` (4, n), numpy."""
+        lam = np.asarray(lam, dtype=float).reshape(4, -1)
+        out = self._fns(lam[2][None, :], lam[3][None, :])
+        return tuple(np.asarray(o, dtype=float) for o in out)
 
     def _control_law(self, lam, mode):
-        saturated, sign = mode[1], mode[2]
+        tau, saturated, sign = mode[0], mode[1], mode[2]
         alpha = solar_sail_angle(lam[2], lam[3], self.sail.normalised_coefficients)
         free = ca.vertcat(ca.cos(alpha), ca.sin(alpha))
         edge = ca.vertcat(np.cos(self.sail.alpha_max), sign * np.sin(self.sail.alpha_max))
-        return ca.if_else(saturated > 0.5, edge, free)
+        feathered = ca.vertcat(0.0, sign)  # edge-on: g = 0
+        return ca.if_else(tau > 0.5, ca.if_else(saturated > 0.5, edge, free), feathered)
 
-    def _margin(self, lam_vr, lam_vtheta) -> np.ndarray:
-        return self.sail.alpha_max**2 - self._alpha_star(lam_vr, lam_vtheta) ** 2
+    def events(self, mode: ArcMode) -> list:
+        if not mode.thrust:
+            return [(0, 1.0, "switch")]  # some attitude pushes along the primer again
+        out = [(0, -1.0, "switch")] if self.can_feather else []
+        if mode.saturated:
+            return out + [(1, 1.0, "saturation"), (2, -float(mode.sign), "sign")]
+        return out + [(1, -1.0, "saturation")]
+
+    def next_mode(self, mode: ArcMode, kind: str, lam: np.ndarray) -> ArcMode:
+        if kind == "switch" and not mode.thrust:  # unfeathering: the attitude the law asks for
+            return ArcMode(thrust=True, saturated=bool(self._law(lam)[1][0, 0] < 0.0), sign=1 if lam[3] >= 0 else -1)
+        return super().next_mode(mode, kind, lam)
 
     def mode_of(self, lam: np.ndarray) -> ArcMode:
+        _, margin, _, best, _ = self._law(lam)
         sign = 1 if lam[3] >= 0 else -1
-        return ArcMode(thrust=True, saturated=bool(self._margin(lam[2], lam[3])[0] < 0.0), sign=sign)
+        return ArcMode(thrust=bool(best[0, 0] > 0.0 or not self.can_feather), saturated=bool(margin[0, 0] < 0.0), sign=sign)
 
     def arc_control(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
         n = lam.shape[1]
+        if not mode.thrust:
+            return np.vstack([np.zeros(n), np.full(n, float(mode.sign))])
         if mode.saturated:
             a = mode.sign * self.sail.alpha_max
             return np.vstack([np.full(n, np.cos(a)), np.full(n, np.sin(a))])
-        alpha = self._alpha_star(lam[2], lam[3])
+        alpha = self._law(lam)[0].ravel()
         return np.vstack([np.cos(alpha), np.sin(alpha)])
 
+    def _switching(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """h on the arc's own attitude (thrust arcs), or the best admissible h (feathered arcs)."""
+        if mode.thrust:
+            g = self.sail.thrust_shape(self.arc_control(lam, mode))
+            return lam[2] * g[0] + lam[3] * g[1]
+        return self._law(lam)[3].ravel()
+
     def law_violation(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
-        margin = self._margin(lam[2], lam[3])
-        eps = 1e-9
+        _, margin, _, best, _ = self._law(lam)
+        margin, best = margin.ravel(), best.ravel()
+        eps = 1e-9 * max(1.0, float(np.max(np.hypot(lam[2], lam[3]))))
+        if not mode.thrust:
+            return best > eps
+        bad = (self._switching(lam, mode) < -eps) & self.can_feather
         if mode.saturated:
-            return (margin > eps) | (mode.sign * lam[3] < -eps * float(np.max(np.abs(lam[3]))))
-        return margin < -eps
+            return bad | (margin > 1e-9) | (mode.sign * lam[3] < -eps)
+        return bad | (margin < -1e-9)
 
     def control(self, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(alpha, tau = 1, lambda_v . g(alpha)) for costates ``lam`` (4,) or (4, n)."""
+        """(alpha, tau, best admissible h) for costates ``lam`` (4,) or (4, n); tau = 0 and
+        alpha = +-90 deg where the sail feathers."""
         lam = np.asarray(lam, dtype=float)
-        alpha = np.clip(self._alpha_star(lam[2], lam[3]), -self.sail.alpha_max, self.sail.alpha_max)
-        g = self.sail.thrust_shape([np.cos(alpha), np.sin(alpha)])
-        value = lam[2] * g[0] + lam[3] * g[1]
+        alpha, _, _, best, _ = self._law(lam)
+        alpha, best = alpha.ravel(), best.ravel()
+        lam_vt = np.atleast_1d(lam[3])
+        alpha = np.clip(alpha, -self.sail.alpha_max, self.sail.alpha_max)
+        tau = ((best > 0.0) | (not self.can_feather)).astype(float)
+        alpha = np.where(tau > 0, alpha, np.where(lam_vt >= 0, np.pi / 2, -np.pi / 2))
         if lam.ndim == 1:
-            return float(alpha[0]), 1.0, float(np.ravel(value)[0])
-        return alpha, np.ones_like(alpha), value
+            return float(alpha[0]), float(tau[0]), float(best[0])
+        return alpha, tau, best
 
     def event_values(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
-        """(1, saturation margin, lambda_vtheta): the first, the on/off switch, never fires."""
-        return np.array([1.0, float(self._margin(lam[2], lam[3])[0]), float(lam[3])])
+        """(switching function, saturation margin, lambda_vtheta) on arc ``mode``."""
+        lam = np.asarray(lam, dtype=float)
+        switching = float(self._switching(lam.reshape(4, 1), mode)[0])
+        return np.array([switching, float(self._law(lam)[1][0, 0]), float(lam[3])])
 
     def event_gradient(self, lam: np.ndarray, mode: ArcMode, which: int) -> np.ndarray:
         grad = np.zeros(8)
-        if which == 1:
-            grad[6:8] = np.asarray(self._margin_fn(float(lam[2]), float(lam[3]))[1], dtype=float).ravel()
-        elif which == 2:
+        lam = np.asarray(lam, dtype=float)
+        if which == 0:  # d h / d lambda_v = g at the attitude (the envelope theorem on free arcs)
+            n = self.arc_control(lam.reshape(4, 1), mode) if mode.thrust else None
+            grad[6:8] = self._law(lam)[4].ravel() if n is None else np.ravel(self.sail.thrust_shape(n))
+        elif which == 1:
+            grad[6:8] = self._law(lam)[2].ravel()
+        else:
             grad[7] = 1.0
         return grad
 

@@ -28,10 +28,11 @@ from . import _validate
 from .direct import solve
 from .io import check_table_path, read_table, write_table
 from .missions import Rendezvous
+from .propulsion import make_sail, min_time
 from .thrust import KAPPA_DEFAULT, Sail
 
 #: Parameters understood by :func:`rendezvous_problem`.
-RENDEZVOUS_PARAMETERS = ("a0_mm_s2", "alpha_max_deg", "kappa", "rf_au", "r0_au")
+RENDEZVOUS_PARAMETERS = ("propulsion", "a0_mm_s2", "alpha_max_deg", "kappa", "rf_au", "r0_au")
 
 
 def rendezvous_problem(point: Mapping) -> tuple[Rendezvous, Sail]:
@@ -40,7 +41,8 @@ def rendezvous_problem(point: Mapping) -> tuple[Rendezvous, Sail]:
     if unknown:
         raise ValueError(f"parameters = {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
     mission = Rendezvous(rf_au=point.get("rf_au", 1.52368), r0_au=point.get("r0_au", 1.0))
-    sail = Sail(point.get("a0_mm_s2", 0.5), point.get("alpha_max_deg", 20.0), kappa=point.get("kappa", KAPPA_DEFAULT))
+    sail = make_sail(point.get("propulsion", "esail"), point.get("a0_mm_s2", 0.5), point.get("alpha_max_deg", 20.0),
+                     kappa=point.get("kappa", KAPPA_DEFAULT))
     return mission, sail
 
 
@@ -64,7 +66,7 @@ def snake_order(grid: Mapping[str, Sequence]) -> list[dict]:
 
 
 def _key(point: Mapping, names: Sequence[str]) -> tuple:
-    return tuple(float(point[n]) for n in names)
+    return tuple(point[n] if isinstance(point[n], str) else float(point[n]) for n in names)
 
 
 #: Execution back-ends of :func:`sweep`.
@@ -313,6 +315,10 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
     try:
         mission, sail = problem(point)
         solution = solve(mission, sail, guess=neighbour) if neighbour is not None else solve(mission, sail)
+        if not sail.can_coast:  # a solar sail's local optima: the neighbour's family against fresh guesses
+            fresh = min_time(mission, sail)
+            if fresh.success and (not solution.success or fresh.tf_days < solution.tf_days):
+                solution = fresh
     except ValueError as exc:  # the point's input is out of range
         row.update(status="invalid", message=" ".join(str(exc).split()), tf_days=math.nan)
         return row, None

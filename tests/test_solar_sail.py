@@ -94,15 +94,18 @@ def test_control_law_maximises_the_primer_projection(optics):
         k = int(np.argmax(h(grid, lam)))
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
         best = minimize_scalar(lambda a: -h(a, lam), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
-        assert tau == 1.0
         assert h(alpha, lam) >= -best.fun - 1e-12, phi
-        assert value == pytest.approx(h(alpha, lam), abs=1e-12)
+        if tau == 1.0:
+            assert value == pytest.approx(h(alpha, lam), abs=1e-12)
+        else:  # feathered: no attitude pushes along the primer (the switching function is negative)
+            assert optics is JPL_SQUARE_SAIL and value <= 0.0 and abs(h(alpha, lam)) <= 1e-12
     lam = np.array([0.0, 0.0, 0.0, 1.0])  # a transverse primer: 35.26 deg for the ideal sail
     if optics is IDEAL_OPTICS:
         assert system.control(lam)[0] == pytest.approx(math.atan(1 / math.sqrt(2)), abs=1e-9)
     else:  # sunward primer, phi = 166 deg: every attitude but edge-on pushes against it
         lam = np.array([0.0, 0.0, math.cos(2.9), math.sin(2.9)])
-        assert abs(system.control(lam)[0]) == pytest.approx(math.pi / 2, abs=1e-12)
+        alpha, tau, value = system.control(lam)
+        assert abs(alpha) == pytest.approx(math.pi / 2, abs=1e-12) and tau == 0.0 and value < 0.0
 
 
 def test_payload_fractions_as_printed():
@@ -130,6 +133,21 @@ def test_direct_and_indirect_agree(target, optics):
     assert not direct.coast_arcs_days and not indirect.coast_arcs_days  # a sail cannot switch off
     assert direct.verification.final_state_error <= 1e-6
     assert np.max(np.abs(indirect.hamiltonian - 1.0)) <= 1e-8
+
+
+def test_feathered_arc_of_an_optical_sail():
+    """Earth-Mars at 1.5 mm/s^2: the optical sail turns edge-on (no thrust) for a while, where no
+    attitude pushes along the primer; the indirect solver treats it as a coast arc, and the
+    direct solution flies alpha = -90 deg there. Issue 8's 1e-4."""
+    mission, sail = Rendezvous.to_target("mars"), SolarSail(1.5, optics=JPL_SQUARE_SAIL)
+    direct = min_time(mission, sail)
+    indirect = solve_indirect(mission, sail, direct)
+    assert indirect.success, indirect.message
+    assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
+    assert len(indirect.coast_arcs_days) == 1
+    start, end = indirect.coast_arcs_days[0]
+    inside = (direct.t_days > start + 2.0) & (direct.t_days < end - 2.0)
+    assert np.all(np.abs(np.degrees(direct.alpha[inside])) > 89.0)
 
 
 def test_a_bounded_cone_is_respected():
