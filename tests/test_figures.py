@@ -31,8 +31,8 @@ QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7"
 #: The rest, with a coarse grid in the default run; full size under -m slow (fig8b runs full in test_sweep).
 COARSE = {
     "fig8a": {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)},
-    "fig12": {"alpha_max_deg": (20.0, 30.0), "a0_mm_s2": (0.2, 0.3, 0.5)},
-    "fig13": {"rf_au": (1.5, 1.6)},
+    "fig12": {"alpha_max_deg": (20.0,), "a0_mm_s2": (0.5, 0.6)},  # spans the 20-deg crossover
+    "fig13": {"rf_au": (1.5, 1.6), "solar_rf_au": (1.4, 1.7)},
 }
 
 
@@ -108,15 +108,22 @@ def test_sweep_figures_on_a_coarse_grid(name, tmp_path, capsys):
     _check_looks_like_a_paper_figure(name, result, tmp_path)
     table = result.table
     if name == "fig13":
-        best = table[table["best"]]
-        assert len(best) == 2 and best["confirmed"].all() and best["tf_days"].is_monotonic_increasing
+        for propulsion, rows in table.groupby("propulsion"):
+            best = rows[rows["best"].astype(bool)]
+            assert len(best) == 2 and best["confirmed"].astype(bool).all(), propulsion
+            assert best.sort_values("rf_au")["tf_days"].is_monotonic_increasing
     else:
         assert (table["status"] == "optimal").all() and (table["relative_difference_tf"].abs() <= 1e-4).all()
-        paper = table[(table["a0_mm_s2"] == 0.5) & (table["alpha_max_deg"] == 20.0)]["tf_days"].item()
+        esail = table[table.get("propulsion", pd.Series("esail", index=table.index)) == "esail"]
+        paper = esail[(esail["a0_mm_s2"] == 0.5) & (esail["alpha_max_deg"] == 20.0)]["tf_days"].item()
         assert paper == pytest.approx(587.0, abs=1.0)  # MQJ 2008, Mars
+        table = esail
         for _, curve in table.groupby("alpha_max_deg"):  # minimum time cannot grow with a0
             tf = curve.sort_values("a0_mm_s2")["tf_days"].to_numpy()
             assert all(b <= a * (1 + 1e-6) for a, b in zip(tf[:-1], tf[1:]))
+    if name == "fig12":  # MQJ, text on Fig. 12: the optical solar sail is faster beyond ~0.55 mm/s^2 at 20 deg
+        crossover = result.table["crossover_a0_mm_s2"].dropna().unique()
+        assert len(crossover) == 1 and crossover[0] == pytest.approx(0.55, abs=0.05)
 
 
 @pytest.mark.slow
