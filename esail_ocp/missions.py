@@ -307,8 +307,9 @@ class _ParkingOrbitMission:
         return self.initial_guess(sail).tf
 
     def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
-        """Fly full thrust at the cone edge (prograde, or retrograde to fall inwards) until
-        psi = 0, integrating the package's dynamics; with a radial-only sail and an inward
+        """Fly full thrust at the cone edge (a solar sail: at its angle of largest circumferential
+        thrust), prograde, or retrograde to fall inwards, until psi = 0, integrating the package's
+        dynamics; with a radial-only sail and an inward
         target, thrust until the energy of an orbit through the target, then coast.
 
         Raises
@@ -317,7 +318,7 @@ class _ParkingOrbitMission:
             If that flight never meets the target within ``MAX_GUESS_TU``.
         """
         x0 = self.initial_state()
-        alpha = self._steering_sign() * sail.alpha_max
+        alpha = self._steering_sign() * sail.guess_angle()  # the cone edge for an E-sail
         u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
         psi = lambda x: float(self.terminal_constraints(x)[0])  # noqa: E731
         two_phase = sail.alpha_max == 0.0 and self._steering_sign() < 0 and self._psi_is_radius
@@ -334,7 +335,8 @@ class _ParkingOrbitMission:
             first = lambda x: _energy(x) - e_jet  # noqa: E731
         else:
             first = psi
-        t1, sol1 = _fly(x0, u_thrust, sail, first, MAX_GUESS_TU)
+        steer = u_thrust if sail.can_coast else _energy_steering(sail, self._steering_sign())
+        t1, sol1 = _fly(x0, steer, sail, first, MAX_GUESS_TU)
         if t1 is None:
             raise Unreachable(self._unreachable_reason(sail))
         if two_phase:
@@ -350,13 +352,20 @@ class _ParkingOrbitMission:
         u = np.empty((2, n))
         first_arc = t <= t1
         x[:, first_arc] = sol1(t[first_arc])
-        u[:, first_arc] = u_thrust[:, None]
+        u[:, first_arc] = u_thrust[:, None] if sail.can_coast else np.stack([steer(xk) for xk in x[:, first_arc].T], axis=1)
         if sol2 is not None:
             x[:, ~first_arc] = sol2(t[~first_arc] - t1)
             u[:, ~first_arc] = 0.0
         return Guess(tf=tf, s=s, x=x, u=u)
 
     def _unreachable_reason(self, sail: Sail) -> str:
+        if not sail.can_coast:
+            return (
+                f"unreachable by the first guess: a {sail.propulsion} sail steered for the largest rate of change of "
+                f"energy does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years. "
+                "This is a limit of the first guess, not a proof that the target cannot be reached: a solar sail's "
+                "thrust falls as 1/r^2, and its spiral approaches the escape energy only slowly"
+            )
         text = (
             f"unreachable: full thrust at alpha = {self._steering_sign() * sail.alpha_max_deg:g} deg "
             f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
@@ -536,12 +545,30 @@ def _orbit_label(orbit: ParkingOrbit) -> str:
     return f"a = {orbit.a_au:g} AU, e0 = {orbit.e0:g}, theta0 = {orbit.theta0_deg:g} deg"
 
 
+def _energy_steering(sail, sign: float):
+    """The solar sail's attitude law of a first guess: the ideal sail's best attitude for the
+    primer along +-v (the largest rate of change of energy), clipped to the cone.
+
+    A constant attitude does not do: the constant-pitch logarithmic spiral of a 1/r^2 thrust
+    approaches the escape energy only as r grows without bound.
+    """
+
+    def steer(x):
+        v_r, v_t = sign * x[2], sign * x[3]
+        alpha = math.atan2(2.0 * v_t, 3.0 * v_r + math.sqrt(9.0 * v_r**2 + 8.0 * v_t**2))
+        alpha = max(-sail.alpha_max, min(sail.alpha_max, alpha))
+        return np.array([math.cos(alpha), math.sin(alpha)])
+
+    return steer
+
+
 def _fly(x0, u, sail: Sail, event, t_max):
-    """Integrate with the fixed control ``u`` until ``event(x)`` changes sign, or ``t_max``."""
+    """Integrate with the control ``u`` (fixed, or a function of the state) until ``event(x)``
+    changes sign, or ``t_max``."""
     from scipy.integrate import solve_ivp
 
     def rhs(_t, x):
-        return sail_dynamics(x, u, sail)
+        return sail_dynamics(x, u(x) if callable(u) else u, sail)
 
     def ev(_t, x):
         return event(x)

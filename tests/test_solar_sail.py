@@ -221,3 +221,21 @@ def test_command_line_propulsion(capsys):
     assert "kappa" in capsys.readouterr().err
     esail = make_sail("esail", 0.5, 20.0)
     assert isinstance(esail, Sail) and esail.can_coast
+
+
+@pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
+def test_parking_orbit_missions_with_a_solar_sail(optics):
+    """Issue 8: the minimum-time missions of the third paper flown by a solar sail, direct and
+    indirect to <= 1e-4: a given distance (1.524 AU) and the 3:2 resonance from 1 AU."""
+    from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
+
+    sail = SolarSail(1.0, optics=optics)
+    for mission in (DistanceMission(1.524), ResonanceMission(1.5)):
+        direct = solve(mission, sail)
+        assert direct.success, direct.message
+        indirect = solve_indirect(mission, sail, direct)
+        assert indirect.success, indirect.message
+        assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
+    # Escape: the first guess does not get there; said so, not claimed impossible.
+    escape = solve(EscapeMission(), sail)
+    assert escape.status == "unreachable" and "not a proof" in escape.hint + escape.message
