@@ -96,6 +96,8 @@ def _build_parser() -> argparse.ArgumentParser:
     swp_target = swp.add_mutually_exclusive_group()
     swp_target.add_argument("--target", choices=sorted(TARGETS_AU), default=None, help="the paper's Mars or Venus orbit (mars)")
     swp_target.add_argument("--rf-au", type=float, nargs="+", help="target orbit radii [AU]")
+    swp.add_argument("--propulsion", choices=list(PROPULSIONS), nargs="+", default=["esail"],
+                     help="propulsion systems, e.g. esail solar-optical (esail)")
     swp.add_argument("--a0-mm-s2", type=float, nargs="+", default=[0.5], help="accelerations at 1 AU [mm/s^2] (0.5)")
     swp.add_argument("--alpha-max-deg", type=float, nargs="+", default=[20.0], help="thrust-cone half-angles [deg] (20)")
     swp.add_argument("--kappa", type=float, nargs="+", default=[KAPPA_DEFAULT], help="thrust-law exponents (7/6)")
@@ -321,12 +323,16 @@ def _sweep(args) -> int:
     from .sweep import sweep
 
     rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
-    grid = {"rf_au": rf, "kappa": args.kappa, "alpha_max_deg": args.alpha_max_deg, "a0_mm_s2": args.a0_mm_s2}
+    grid = {"propulsion": args.propulsion, "rf_au": rf, "kappa": args.kappa, "alpha_max_deg": args.alpha_max_deg,
+            "a0_mm_s2": args.a0_mm_s2}
+    if args.propulsion != ["esail"] and args.kappa != [KAPPA_DEFAULT]:
+        raise ValueError(f"--kappa = {args.kappa!r} is out of range with --propulsion {' '.join(args.propulsion)}: "
+                         "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only")
     if args.out:
         check_table_path("--out", args.out)
     table = sweep(grid, indirect=args.indirect, refine=args.refine, out=args.out, backend=args.backend,
                   workers=args.workers, scheduler=args.scheduler, progress=args.progress, retry_failed=args.retry_failed)
-    columns = [c for c in ("rf_au", "kappa", "alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations",
+    columns = [c for c in ("propulsion", "rf_au", "kappa", "alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations",
                            "relative_difference_tf", "tf_refined_days") if c in table]
     with pd.option_context("display.width", 200, "display.max_rows", 10_000):
         print(table[columns].to_string(index=False, float_format=lambda v: f"{v:.6g}"))

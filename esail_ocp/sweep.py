@@ -36,7 +36,11 @@ RENDEZVOUS_PARAMETERS = ("propulsion", "a0_mm_s2", "alpha_max_deg", "kappa", "rf
 
 
 def rendezvous_problem(point: Mapping) -> tuple[Rendezvous, Sail]:
-    """(mission, sail) of a rendezvous sweep point; missing parameters take the paper's values."""
+    """(mission, sail) of a rendezvous sweep point; missing parameters take the paper's values.
+
+    ``propulsion`` is ``"esail"`` (default), ``"solar-ideal"`` or ``"solar-optical"``
+    (:func:`esail_ocp.propulsion.make_sail`); ``kappa`` is the E-sail's only.
+    """
     unknown = sorted(set(point) - set(RENDEZVOUS_PARAMETERS))
     if unknown:
         raise ValueError(f"parameters = {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
