@@ -18,6 +18,13 @@ from .io import check_output_path, write_atomic
 from .solution import Solution
 
 
+def _axes(ax, figsize: tuple):
+    """(figure, axes): a new figure of ``figsize`` when ``ax`` is None, else ``ax`` and its figure."""
+    if ax is None:
+        return plt.subplots(figsize=figsize, layout="constrained")
+    return ax.figure, ax
+
+
 def check_figure_path(name: str, path: str | os.PathLike) -> Path:
     """Raise ``ValueError`` unless ``path`` is writable and its suffix a format matplotlib writes."""
     path = check_output_path(name, path)
@@ -191,10 +198,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
     from . import radial
 
     orbit, kappa, tan = result.orbit, result.kappa, result.tangency
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 5), layout="constrained")
-    else:
-        fig = ax.figure
+    fig, ax = _axes(ax, (7, 5))
     beta = result.beta_min if beta is None else beta
     x_hi = max(2.0, 1.3 * (tan.x_t or 2.0))
     if result.jettison_au:
@@ -267,10 +271,7 @@ def plot_radial_trajectory(solution, ax=None, label: str | None = None):
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6, 6), layout="constrained")
-    else:
-        fig = ax.figure
+    fig, ax = _axes(ax, (6, 6))
     x = np.asarray(solution.x)
     if hasattr(solution, "phase"):
         thrusting = np.asarray(solution.phase) == 0
@@ -313,10 +314,7 @@ def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
     -------
     matplotlib Figure
     """
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
-    else:
-        fig = ax.figure
+    fig, ax = _axes(ax, (7, 4.5))
     confirmed = table[table["confirmed"]]
     for arcs, group in confirmed.groupby("coast_arcs"):
         ax.plot(group[x], group["tf_days"], "o", ms=4, mfc="none", label=f"local optimum, {int(arcs)} coast arc(s)")
@@ -340,10 +338,7 @@ def plot_sweep_curves(table, x: str = "a0_mm_s2", group: str = "alpha_max_deg", 
     """
     labels = {"a0_mm_s2": "a0 (acceleration at 1 AU) [mm/s²]", "alpha_max_deg": "alpha_max", "rf_au": "r_f [AU]"}
     units = {"alpha_max_deg": "deg", "rf_au": "AU", "a0_mm_s2": "mm/s²"}
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
-    else:
-        fig = ax.figure
+    fig, ax = _axes(ax, (7, 4.5))
     ok = table[table["status"] == "optimal"]
     for value, curve in ok.groupby(group):
         curve = curve.sort_values(x)
@@ -481,10 +476,7 @@ def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, 
     -------
     matplotlib Figure
     """
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.5, 4.5), layout="constrained")
-    else:
-        fig = ax.figure
+    fig, ax = _axes(ax, (6.5, 4.5))
     for k, (value, curve) in enumerate(table.groupby(group, sort=False)):
         curve = curve.sort_values(x)
         style = styles[k % len(styles)] if styles else "-"
@@ -554,10 +546,7 @@ def plot_propulsion_comparison(table, x: str = "a0_mm_s2", title: str = "", ax=N
     -------
     matplotlib Figure
     """
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
-    else:
-        fig = ax.figure
+    fig, ax = _axes(ax, (7, 4.5))
     names = {"esail": "E-sail", "solar-ideal": "ideal solar sail", "solar-optical": "optical solar sail"}
     ok = table[table["status"] == "optimal"]
     for (propulsion, alpha), curve in ok.groupby(["propulsion", "alpha_max_deg"], sort=False):
