@@ -113,7 +113,7 @@ def _build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="a figure of the papers: writes OUT/NAME.png and the table OUT/NAME.csv")
     rep.add_argument("name", nargs="?", help="figure name (see --list)")
     rep.add_argument("--list", action="store_true", help="list the figures available")
-    rep.add_argument("--all", action="store_true", help="every figure of the list, one after another (about 5 minutes)")
+    rep.add_argument("--all", action="store_true", help="every figure of the list, one after another (about 10 minutes)")
     rep.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and its table (.)")
     rep.add_argument("--serial", action="store_true", help="one process instead of every core")
     rep.add_argument("--progress", action="store_true", help="progress bar on stderr (sweeps and fig13)")

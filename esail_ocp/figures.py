@@ -478,8 +478,8 @@ FIGURES: dict[str, FigureSpec] = {
         FigureSpec("fig13", f"{_MQJ}, Fig. 13: minimum time against target radius r_f in [1.1, 4] AU, E-sail and solar sail",
                    {"rf_au": FIG13_RF_AU, "a0_mm_s2": 0.5, "alpha_max_deg": 30.0, "solar_rf_au": FIG13_SOLAR_RF_AU,
                     "solar_alpha_max_deg": 90.0}, _fig13_table, _draw_fig13,
-                   note="E-sail: every local-optimum family followed (esail_ocp.families); optical solar sail every 0.3 AU; "
-                        "about 6 minutes"),
+                   note="E-sail: every local-optimum family followed (esail_ocp.families); optical solar sail every 0.3 AU, "
+                        "best of several first guesses; about 6 minutes"),
         FigureSpec("js2007-fig1", "Janhunen & Sandroos 2007, Fig. 1: tether force per unit length against voltage",
                    {"te_ev": (12.0, 6.0, 24.0), "v0_kv": tuple(np.round(np.linspace(0.5, 40.0, 80), 3)), "rw_um": 10.0},
                    _js_fig1_table, _draw_js_fig1, note="voltage axis 0.5-40 kV chosen (not in the text)"),
