@@ -42,7 +42,8 @@ SOLAR_GUESS_STRETCHES = (1.0, 2.0, 3.0)
 def min_time(mission: Rendezvous, sail, **solve_options):
     """The fastest converged direct solution over several first guesses.
 
-    An E-sail is solved once (:func:`esail_ocp.solve`). A solar sail is solved from the
+    An E-sail, and any mission but a rendezvous, is solved once (:func:`esail_ocp.solve`). A
+    solar sail on a rendezvous is solved from the
     mission's own guess (the spiral at the angle of largest circumferential thrust) and from the
     smoothstep spiral with its flight time stretched by :data:`SOLAR_GUESS_STRETCHES`, flown at
     the same angle: it can feather, and its minimum-time problem then has local optima with
@@ -55,7 +56,7 @@ def min_time(mission: Rendezvous, sail, **solve_options):
         The fastest successful one, or the first failure if none succeeded.
     """
     first = solve(mission, sail, **solve_options)
-    if sail.can_coast:
+    if sail.can_coast or not isinstance(mission, Rendezvous):  # the extra guesses are rendezvous spirals
         return first
     base = mission.spiral_guess(sail)
     candidates = [first]
@@ -130,6 +131,8 @@ def crossover_acceleration(mission: Rendezvous, esail_alpha_max_deg: float, *, s
     """
     from scipy.optimize import brentq
 
+    if not isinstance(mission, Rendezvous):
+        raise ValueError(f"mission = {mission!r} is out of range: must be a Rendezvous")
     if solar not in ("solar-ideal", "solar-optical"):
         raise ValueError(f"solar = {solar!r} is not known: must be 'solar-ideal' or 'solar-optical'")
     esail_alpha_max_deg = _validate.in_range("esail_alpha_max_deg", esail_alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)

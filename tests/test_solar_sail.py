@@ -198,6 +198,8 @@ def test_bad_input_is_refused():
         make_sail("ion", 0.5, 20.0)
     with pytest.raises(ValueError, match="bracket"):
         crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))
+    with pytest.raises(ValueError, match="Rendezvous"):
+        crossover_acceleration("mars", 20.0)
     with pytest.raises(ValueError, match="esail_alpha_max_deg"):
         crossover_acceleration(Rendezvous.to_target("mars"), 90.0)
     with pytest.raises(ValueError, match="sail_loading_g_m2"):
