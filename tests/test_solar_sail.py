@@ -238,9 +238,20 @@ def test_parking_orbit_missions_with_a_solar_sail(optics):
         indirect = solve_indirect(mission, sail, direct)
         assert indirect.success, indirect.message
         assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
-    # Escape: the first guess does not get there; said so, not claimed impossible.
+    # Escape at 1 mm/s^2: the first guess does not get there; said so, not claimed impossible.
     escape = solve(EscapeMission(), sail)
     assert escape.status == "unreachable" and "not a proof" in escape.hint + escape.message
+
+
+def test_escape_with_an_ideal_sail():
+    """Escape from 1 AU at 2 mm/s^2 (beta = 0.34), direct and indirect to <= 1e-4 (issue 8)."""
+    from esail_ocp.missions import EscapeMission
+
+    sail = SolarSail(2.0)
+    direct = solve(EscapeMission(), sail)
+    assert direct.success, direct.message
+    indirect = solve_indirect(EscapeMission(), sail, direct)
+    assert indirect.success and abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
 
 
 def test_sweep_over_propulsion(tmp_path, capsys):
