@@ -35,6 +35,8 @@ def make_sail(propulsion: str, a0_mm_s2: float, alpha_max_deg: float, kappa: flo
     raise ValueError(f"propulsion = {propulsion!r} is not known: must be one of {list(PROPULSIONS)}")
 
 
+#: IPOPT iterations allowed to each extra start of :func:`min_time`.
+EXTRA_START_MAX_ITER = 300
 #: Flight-time stretches of the smoothstep guess tried by :func:`min_time` for a solar sail.
 SOLAR_GUESS_STRETCHES = (1.0, 2.0, 3.0)
 
@@ -60,8 +62,12 @@ def min_time(mission: Rendezvous, sail, **solve_options):
         return first
     base = mission.spiral_guess(sail)
     candidates = [first]
+    # An extra start that fails is dropped, not rescued, and it fails fast: from a poor start
+    # IPOPT can spend thousands of iterations in restoration before it reports infeasibility.
+    extra = {**solve_options, "retries": False,
+             "ipopt_options": {"max_iter": EXTRA_START_MAX_ITER, **(solve_options.get("ipopt_options") or {})}}
     for k in SOLAR_GUESS_STRETCHES:
-        candidates.append(solve(mission, sail, guess=Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u), **solve_options))
+        candidates.append(solve(mission, sail, guess=Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u), **extra))
     good = [c for c in candidates if c.success]
     return min(good, key=lambda c: c.tf_days) if good else first
 

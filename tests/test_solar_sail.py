@@ -255,13 +255,14 @@ def test_escape_with_an_ideal_sail():
 
 
 def test_sweep_over_propulsion(tmp_path, capsys):
-    """A sweep grid may name the propulsion; the rows say which (MQJ 2008: 587 days E-sail, Mars)."""
+    """A sweep grid may name the propulsion; the rows say which (MQJ 2008: 327 days E-sail, Venus)."""
     out = tmp_path / "sweep.csv"
-    argv = ["sweep", "--propulsion", "esail", "solar-ideal", "--a0-mm-s2", "0.5", "--backend", "serial", "--out", str(out)]
+    argv = ["sweep", "--target", "venus", "--propulsion", "esail", "solar-ideal", "--a0-mm-s2", "0.5", "--backend", "serial",
+            "--out", str(out)]
     assert main(argv) == 0
     import pandas as pd
 
     table = pd.read_csv(out)
     assert list(table["propulsion"]) == ["esail", "solar-ideal"]
-    assert table["tf_days"].iloc[0] == pytest.approx(587.0, abs=1.0)
+    assert table["tf_days"].iloc[0] == pytest.approx(327.0, abs=1.0)
     assert main(["sweep", "--propulsion", "solar-optical", "--kappa", "1"]) == 2
