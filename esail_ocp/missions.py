@@ -553,9 +553,10 @@ def _energy_steering(sail, sign: float):
     approaches the escape energy only as r grows without bound.
     """
 
+    from .solar_sail import ideal_cone_angle
+
     def steer(x):
-        v_r, v_t = sign * x[2], sign * x[3]
-        alpha = math.atan2(2.0 * v_t, 3.0 * v_r + math.sqrt(9.0 * v_r**2 + 8.0 * v_t**2))
+        alpha = ideal_cone_angle(sign * x[2], sign * x[3])
         alpha = max(-sail.alpha_max, min(sail.alpha_max, alpha))
         return np.array([math.cos(alpha), math.sin(alpha)])
 

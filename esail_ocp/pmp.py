@@ -29,6 +29,7 @@ import casadi as ca
 import numpy as np
 
 from .dynamics import sail_dynamics
+from .solar_sail import ideal_cone_angle
 from .thrust import Sail
 
 #: Names of the costate components, in the order of the state (r, theta, v_r, v_theta).
@@ -285,18 +286,14 @@ OPTICAL_NEWTON_STEPS = 6
 def solar_sail_angle(lam_vr, lam_vtheta, coefficients: tuple[float, float, float]):
     """The sail cone angle that maximises h = lambda_v . g(alpha) over (-90, 90) deg (CasADi symbols).
 
-    For an ideal sail (b1 = b3 = 0) the closed form: with phi the primer's angle from the
-    Sun-spacecraft line, d/dalpha [cos^2(alpha) cos(alpha - phi)] = 0 gives
-    2 sin(phi) tan^2(alpha) + 3 cos(phi) tan(alpha) - sin(phi) = 0, whose root in (-90, 90) deg is
-    tan(alpha) = 2 sin(phi) / (3 cos(phi) + sqrt(9 cos^2(phi) + 8 sin^2(phi))) (the classical
-    locally optimal cone angle, McInnes 1999, ch. 4), regular at phi = 0 and tending to 90 deg
-    as the primer turns sunward. For the optical model of :mod:`esail_ocp.solar_sail` Newton's
-    method on dh/dalpha = 0, :data:`OPTICAL_NEWTON_STEPS` steps from the best of that closed
-    form and a 5-degree grid (h is concave near its peak). Where the peak value is negative the
-    sail does better edge-on (h = 0 at 90 deg): :class:`SolarPMPSystem` feathers there.
+    For an ideal sail (b1 = b3 = 0) the closed form :func:`esail_ocp.solar_sail.ideal_cone_angle`.
+    For the optical model of :mod:`esail_ocp.solar_sail` Newton's method on dh/dalpha = 0,
+    :data:`OPTICAL_NEWTON_STEPS` steps from the best of that closed form and a 5-degree grid (h is
+    concave near its peak). Where the peak value is negative the sail does better edge-on (h = 0
+    at 90 deg): :class:`SolarPMPSystem` feathers there.
     """
     b1, b2, b3 = coefficients
-    alpha = ca.atan2(2.0 * lam_vtheta, 3.0 * lam_vr + ca.sqrt(9.0 * lam_vr**2 + 8.0 * lam_vtheta**2))
+    alpha = ideal_cone_angle(lam_vr, lam_vtheta, atan2=ca.atan2, sqrt=ca.sqrt)
     if b1 == 0.0 and b3 == 0.0:
         return alpha
     a = ca.SX.sym("a")

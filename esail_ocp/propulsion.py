@@ -175,7 +175,7 @@ def crossover_acceleration(mission: Rendezvous, esail_alpha_max_deg: float, *, s
         root = brentq(difference, lo, hi, xtol=xtol_mm_s2)
     except _Failed as exc:
         return Crossover(None, None, evaluations=tuple(evaluations), message=str(exc), **common)
-    tf = next(e for a, e, _ in reversed(evaluations) if a == root) if any(a == root for a, _, _ in evaluations) else None
+    tf = next((e for a, e, _ in evaluations if a == root), None)
     return Crossover(float(root), tf, evaluations=tuple(evaluations),
                      message=f"crossover at a0 = {root:.4f} mm/s^2 (Brent, xtol {xtol_mm_s2:g})", **common)
 

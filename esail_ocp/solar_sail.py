@@ -228,6 +228,19 @@ class SolarSail:
                                                  "nonlambertian_back": o.nonlambertian_back}}
 
 
+def ideal_cone_angle(lam_r, lam_theta, atan2=math.atan2, sqrt=math.sqrt):
+    """The ideal sail's cone angle [rad] that maximises lambda . a for a primer (lam_r, lam_theta).
+
+    With phi the primer's angle from the Sun-spacecraft line, d/dalpha [cos^2(alpha) cos(alpha -
+    phi)] = 0 gives 2 sin(phi) tan^2(alpha) + 3 cos(phi) tan(alpha) - sin(phi) = 0, whose root in
+    (-90, 90) deg is tan(alpha) = 2 sin(phi) / (3 cos(phi) + sqrt(9 cos^2(phi) + 8 sin^2(phi)))
+    (the classical locally optimal cone angle, McInnes 1999, ch. 4), regular at phi = 0 and
+    tending to 90 deg as the primer turns sunward. ``atan2`` and ``sqrt`` are the functions of the
+    argument type (``casadi.atan2``, ``casadi.sqrt`` for symbols).
+    """
+    return atan2(2.0 * lam_theta, 3.0 * lam_r + sqrt(9.0 * lam_r**2 + 8.0 * lam_theta**2))
+
+
 def solar_payload_fraction(a0_mm_s2: float, sail_loading_g_m2: float, optics: SailOptics = IDEAL_OPTICS) -> float:
     """Payload mass fraction of a flat solar sail: 1 - sigma_s / sigma.
 
