@@ -23,7 +23,8 @@ from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .compare import Comparison, compare
 from .direct import DEFAULT_NODES, solve
 from .indirect import IndirectSolution, ShootingGuess, solve_indirect
-from .missions import TARGETS_AU, DistanceMission, EscapeMission, Guess, Rendezvous, ResonanceMission, Unreachable
+from .missions import (TARGETS_AU, DistanceMission, EscapeMission, Guess, NodalFlybyMission, Rendezvous, ResonanceMission,
+                       Unreachable)
 from .radial import ParkingOrbit, RadialResult
 from .radial_direct import RadialDirectSolution
 from .solution import Solution
@@ -41,6 +42,7 @@ __all__ = [
     "Comparison",
     "DistanceMission",
     "EscapeMission",
+    "NodalFlybyMission",
     "ParkingOrbit",
     "RadialDirectSolution",
     "RadialResult",

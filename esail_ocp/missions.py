@@ -539,6 +539,145 @@ class ResonanceMission(_ParkingOrbitMission):
         return {"mission": "resonance", **self.orbit.to_dict(), "ratio": self.ratio}
 
 
+@dataclass(frozen=True)
+class NodalFlybyMission(_ParkingOrbitMission):
+    """Minimum-time flight to a nodal flyby: pass the Sun distance of an asteroid's node with the
+    energy of the orbit in period resonance with it.
+
+    The steered (alpha_max > 0) counterpart of the nodal-flyby analysis of Mengali, Quarta &
+    Aliasi 2012, section 6: arrive at r = ``node_au`` (Eq. (41)) with the energy -1 / (2 a_k) of
+    the orbit of period ratio T_k / T_0 = ``ratio`` (Eqs. (34), (37)). The angular momentum and the
+    polar angle at arrival are free: with steering the coast orbit's semilatus rectum need not be
+    the parking orbit's, and the ephemeris (where the asteroid is) is neglected, as in the paper.
+
+    Parameters
+    ----------
+    ratio : float or str
+        T_k / T_0 = q T_n / T_0, the period of the coast orbit over the parking orbit's, > 1.
+    node_au : float
+        Sun distance of the node to be passed, AU, finite and > 0.
+    orbit : ParkingOrbit
+        The parking orbit, circular (the paper's 1 AU circle by default).
+    """
+
+    ratio: float = 1.5
+    node_au: float = 1.2
+    orbit: ParkingOrbit = ParkingOrbit()
+    _psi_is_radius: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        q = parse_ratio(self.ratio)
+        if q <= 1.0 + 1e-9:
+            raise ValueError(
+                f"ratio = {self.ratio!r} is out of range: must be > 1 (a period ratio T_k / T_0 <= 1 is infeasible: "
+                "outward thrust only raises the energy, Mengali et al. 2012, section 6)"
+            )
+        object.__setattr__(self, "ratio", q)
+        object.__setattr__(self, "node_au", _validate.positive("node_au", self.node_au))
+        _require_circular_orbit(self.orbit, "nodal flyby")
+
+    @property
+    def a_k_au(self) -> float:
+        """Semimajor axis of the resonant orbit, ratio^(2/3) r0 (Eq. (37))."""
+        return self.ratio ** (2.0 / 3.0) * self.orbit.a_au
+
+    @property
+    def energy_k(self) -> float:
+        """Specific energy of the resonant orbit, canonical, -1 / (2 a_k) (Eq. (34))."""
+        return -0.5 / self.a_k_au
+
+    @property
+    def name(self) -> str:
+        return f"nodal flyby at {self.node_au:.6g} AU, resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
+
+    @property
+    def rf_au(self) -> float:
+        return self.node_au
+
+    def _target_radius(self) -> float:
+        return self.node_au
+
+    def _radial_analysis(self, kappa: float):
+        return radial_resonance(self.ratio, self.orbit, kappa)
+
+    def terminal_constraints(self, xf) -> list:
+        """[r(tf) - r_node, E(xf) + 1 / (2 a_k)]."""
+        return [xf[0] - self.node_au, _energy(xf) - self.energy_k]
+
+    def terminal_miss(self, xf) -> tuple[float, float]:
+        """(radius error [km], speed change [m/s] that would meet the energy) of ``xf``."""
+        xf = np.asarray(xf, dtype=float)
+        r_err, e_err = (abs(float(v)) for v in self.terminal_constraints(xf))
+        return r_err * AU_M * 1e-3, e_err / math.hypot(xf[2], xf[3]) * VU_M_S
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """Thrust until the energy of the resonant orbit, then coast to the node.
+
+        Two thrust arcs are tried, full thrust at the cone edge (prograde) and radial thrust
+        (which keeps the parking orbit's angular momentum, so the coast orbit is the paper's,
+        with perihelion r_p and aphelion r_a, Eqs. (35)-(36)); the faster one that meets the node
+        within one coast period is the guess.
+
+        Raises
+        ------
+        Unreachable
+            If neither reaches the node.
+        """
+        if not sail.can_coast:
+            raise ValueError(f"sail = {sail!r} is out of range: the nodal flyby is posed for an E-sail (a sail that can coast)")
+        x0 = self.initial_state()
+        energy = lambda x: _energy(x) - self.energy_k  # noqa: E731
+        radius = lambda x: x[0] - self.node_au  # noqa: E731
+        coast_max = 2.0 * math.pi * self.a_k_au**1.5
+        best = None
+        for alpha in dict.fromkeys((sail.guess_angle(), 0.0)):
+            u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
+            t1, sol1 = _fly(x0, u_thrust, sail, energy, MAX_GUESS_TU)
+            if t1 is None:
+                continue
+            t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, radius, coast_max)
+            if t2 is not None and (best is None or t1 + t2 < best[0] + best[2]):
+                best = (t1, sol1, t2, sol2, u_thrust)
+        if best is None:
+            raise Unreachable(
+                f"unreachable by the first guess: neither full thrust at the cone edge nor radial thrust, up to the energy of "
+                f"the {ratio_label(self.ratio)} resonant orbit and then a coast, passes {self.node_au:g} AU"
+                + self._radial_hint(sail)
+            )
+        t1, sol1, t2, sol2, u_thrust = best
+        tf = t1 + t2
+        s = np.linspace(0.0, 1.0, n)
+        t = s * tf
+        on = t <= t1
+        x = np.empty((4, n))
+        u = np.zeros((2, n))
+        x[:, on] = sol1(t[on])
+        x[:, ~on] = sol2(t[~on] - t1)
+        u[:, on] = u_thrust[:, None]
+        return Guess(tf=tf, s=s, x=x, u=u)
+
+    def _radial_hint(self, sail: Sail) -> str:
+        need = self._radial_analysis(sail.kappa)
+        if not need.reachable:
+            return f" ({need.reason})"
+        r_p, r_a = need.target_apsides_au
+        where = "inside" if r_p <= self.node_au <= r_a else "outside"
+        return (f"; with radial thrust it needs beta {'>=' if need.attained else '>'} {need.beta_min:.6g} "
+                f"({need.a0_min_mm_s2:.6g} mm/s^2; this sail has {sail.a0_mm_s2:g}), and the node is {where} the "
+                f"radial-thrust coast orbit's [r_p, r_a] = [{r_p:.4g}, {r_a:.4g}] AU (Mengali et al. 2012, Eqs. (35)-(39))")
+
+    def to_dict(self) -> dict:
+        return {"mission": "nodal_flyby", **self.orbit.to_dict(), "ratio": self.ratio, "node_au": self.node_au}
+
+
+def _require_circular_orbit(orbit: ParkingOrbit, mission: str) -> None:
+    if not orbit.is_circular:
+        raise ValueError(
+            f"e0 = {orbit.e0!r} is out of range for a {mission} mission: must be 0 (Mengali et al. 2012, section 6, "
+            "starts from a circular parking orbit)"
+        )
+
+
 def _orbit_label(orbit: ParkingOrbit) -> str:
     if orbit.is_circular:
         return f"{orbit.a_au:g} AU"
