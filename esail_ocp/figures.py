@@ -6,7 +6,8 @@ or the closed-form analysis) and draws it with the paper's axes and units
 
 The names: ``fig8a`` ... ``fig13`` are the first paper's (Mengali, Quarta & Janhunen 2008, the
 rendezvous); ``js2007-fig1`` is Janhunen & Sandroos 2007's; ``mqa2012-*`` are Mengali, Quarta &
-Aliasi 2012's (radial thrust, the 1/r law, kappa = 1, as in that paper). Every solved point is
+Aliasi 2012's (radial thrust, the 1/r law, kappa = 1, as in that paper; its section 6, the
+near-Earth asteroids, in :mod:`esail_ocp.figures_nea`). Every solved point is
 checked independently: by the indirect solver for the rendezvous figures, against the paper's
 printed numbers for the closed-form ones, and :attr:`Reproduction.ok` says whether every check
 passed.
@@ -26,6 +27,7 @@ from typing import Callable, Mapping
 import numpy as np
 import pandas as pd
 
+from . import figures_nea
 from .constants import R_MARS_AU, R_VENUS_AU
 
 #: a0 values of Fig. 8 [mm/s^2]: 12 points over the paper's axis, 0.5 to 6.
@@ -494,6 +496,17 @@ FIGURES: dict[str, FigureSpec] = {
                    _mqa_fig8_table, _draw_mqa_fig8, note="p0 values chosen (not in the text)"),
         FigureSpec("mqa2012-table1", f"{_MQA}, Table 1: reaching a resonant orbit, next to the printed values",
                    {"kappa": 1.0, "ratio": tuple(TABLE_1_PUBLISHED)}, _mqa_table1_table, _draw_mqa_table1),
+        FigureSpec("mqa2012-fig17", f"{_MQA}, Fig. 17: unreachable near-Earth asteroids against the resonance ratio q",
+                   {"kappa": 1.0, "catalogue": "gtoc5", "q": tuple(f"{q:g}" for q in np.round(np.arange(1.0, 10.0001, 0.05), 2))},
+                   figures_nea.fig17_table, figures_nea.draw_fig17,
+                   note="GTOC5 NEA list (7075 bodies) for the paper's NEODyS 2011 population; --catalogue mpc for today's; q in [1, 10]"),
+        FigureSpec("mqa2012-fig18", f"{_MQA}, Fig. 18: beta_min and jettison distance of the reachable NEAs, one curve per q",
+                   {"kappa": 1.0, "catalogue": "gtoc5", "q": ("1", "3:2", "2", "3", "4", "5")},
+                   figures_nea.fig18_table, figures_nea.draw_fig18, note="q values chosen (not in the text); --catalogue mpc"),
+        FigureSpec("mqa2012-table2", f"{_MQA}, Table 2: reachable NEAs against a0 and q, next to the printed values",
+                   {"kappa": 1.0, "catalogue": "gtoc5", "q": figures_nea.TABLE_2_Q,
+                    "a0_max_mm_s2": tuple(figures_nea.TABLE_2_PUBLISHED)},
+                   figures_nea.table2_table, figures_nea.draw_table2, note="rows read by their labels; --catalogue mpc"),
     )
 }
 
@@ -513,15 +526,26 @@ PARAMETER_RANGES = {
     "beta_fraction": (0.0, 1.0, True, True),
     "solar_alpha_max_deg": (0.0, 90.0, True, False),
     "solar_rf_au": (0.0, math.inf, True, False),
+    "a0_max_mm_s2": (0.0, math.inf, True, False),
 }
+
+
+def _check_catalogue(label: str, value) -> str:
+    """``"gtoc5"``, ``"mpc"`` (the shipped catalogues) or the path of an existing file."""
+    from .catalogues import SHIPPED
+
+    if isinstance(value, (str, Path)) and (str(value) in SHIPPED or Path(value).is_file()):
+        return str(value)
+    raise ValueError(f"{label} = {value!r} is out of range: must be one of {sorted(SHIPPED)} or the path of an existing catalogue file")
 
 
 def check_parameters(name: str, parameters: Mapping | None) -> dict:
     """The figure's parameters with ``parameters`` overriding them, each checked.
 
     A parameter whose default is a tuple takes a non-empty sequence of distinct values, any
-    other a single value; numbers must lie in :data:`PARAMETER_RANGES`, resonance ratios be what
-    :func:`esail_ocp.radial.parse_ratio` reads.
+    other a single value; numbers must lie in :data:`PARAMETER_RANGES`, resonance ratios (``ratio``,
+    ``q``) be what :func:`esail_ocp.radial.parse_ratio` reads, and a ``catalogue`` be ``"gtoc5"``,
+    ``"mpc"`` or an existing file.
 
     Raises
     ------
@@ -544,9 +568,11 @@ def check_parameters(name: str, parameters: Mapping | None) -> dict:
         label = f"parameters[{key!r}]"
 
         def check(v):
-            if key == "ratio":
+            if key in ("ratio", "q"):
                 parse_ratio(str(v))  # raises naming the ratio
                 return str(v)
+            if key == "catalogue":
+                return _check_catalogue(label, v)
             low, high, low_open, high_open = PARAMETER_RANGES[key]
             return _validate.in_range(label, v, low, high, low_open=low_open, high_open=high_open)
 

@@ -562,3 +562,53 @@ def plot_propulsion_comparison(table, x: str = "a0_mm_s2", title: str = "", ax=N
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return fig
+
+
+def plot_unreachable_curve(table, title: str = "", ax=None):
+    """Unreachable asteroids against the resonance ratio q (Mengali et al. 2012, Fig. 17).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``q``, ``unreachable``, ``infeasible`` and ``both_nodes_inside_half_au`` (the asymptote).
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, ax = _axes(ax, (6.5, 4.5))
+    ax.plot(table["q"], table["unreachable"], "-k", label="unreachable (infeasible + no node in range)")
+    ax.plot(table["q"], table["infeasible"], ":k", label="infeasible (q T_n <= T_0)")
+    ax.axhline(float(table["both_nodes_inside_half_au"].iloc[0]), color="C3", ls="--", lw=1,
+               label=f"both nodes inside 0.5 AU ({int(table['both_nodes_inside_half_au'].iloc[0])})")
+    ax.set_yscale("log")
+    ax.set(xlabel="resonance ratio q = T_k / T_n", ylabel="number of unreachable asteroids", title=title)
+    ax.title.set_fontsize(10)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_cumulative_curves(table, y: str, *, ylabel: str, title: str = "", ax=None):
+    """``y`` against the cumulative percent of reachable asteroids, one curve per q (Fig. 18).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``q``, ``cumulative_percent`` and ``y``.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    from .radial import ratio_label
+
+    fig, ax = _axes(ax, (6.5, 4.5))
+    styles = ("-k", "--k", "-.k", ":k", "-C0", "--C0", "-.C0", ":C0")
+    for k, (q, curve) in enumerate(table.groupby("q", sort=True)):
+        ax.plot(curve["cumulative_percent"], curve[y], styles[k % len(styles)], label=f"q = {ratio_label(float(q))}")
+    ax.set(xlabel="cumulative percent of reachable asteroids [%]", ylabel=ylabel, title=title)
+    ax.title.set_fontsize(10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig

@@ -37,7 +37,9 @@ COARSE = {
 
 
 def test_every_figure_is_tested():
-    assert set(QUICK) | set(COARSE) | {"fig8b"} == set(FIGURES)
+    from test_nea import NEA_FIGURES  # the near-Earth-asteroid figures are tested beside their study
+
+    assert set(QUICK) | set(COARSE) | {"fig8b"} | set(NEA_FIGURES) == set(FIGURES)
 
 
 def _check_looks_like_a_paper_figure(name, reproduction, tmp_path):
