@@ -1,4 +1,4 @@
-"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | sweep | reproduce | demo``.
+"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | nea | sweep | reproduce | demo``.
 
 Exit status: 0 on success, 1 when the solve fails (or, with ``--indirect``, when the shooting does
 not converge) or the target is unreachable, 2 on invalid input (one line on stderr).
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import cli_radial
+from . import cli_nea, cli_radial
 from .constants import R_MARS_AU, R_VENUS_AU
 from .direct import solve
 from .indirect import DEFAULT_MAX_ITER, solve_indirect
@@ -91,6 +91,7 @@ def _build_parser() -> argparse.ArgumentParser:
     des.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
     cli_radial.add_parsers(sub)
+    cli_nea.add_parser(sub)
 
     swp = sub.add_parser("sweep", help="rendezvous over a grid of a0, alpha_max, kappa and r_f: one table row per point")
     swp_target = swp.add_mutually_exclusive_group()
@@ -117,6 +118,8 @@ def _build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and its table (.)")
     rep.add_argument("--serial", action="store_true", help="one process instead of every core")
     rep.add_argument("--progress", action="store_true", help="progress bar on stderr (sweeps and fig13)")
+    rep.add_argument("--catalogue", default=None,
+                     help="for the near-Earth-asteroid figures (mqa2012-fig17, -fig18, -table2): gtoc5 (default), mpc or a file")
 
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
@@ -355,10 +358,17 @@ def _reproduce(args) -> int:
     if args.all and args.name:
         print("esail-ocp reproduce: give a NAME or --all, not both", file=sys.stderr)
         return EXIT_BAD_INPUT
+    names = list(FIGURES) if args.all else [args.name]
+    if args.catalogue is not None and not any("catalogue" in FIGURES[n].parameters for n in names if n in FIGURES):
+        print(f"esail-ocp reproduce: --catalogue applies to the near-Earth-asteroid figures only "
+              f"({', '.join(n for n, f in FIGURES.items() if 'catalogue' in f.parameters)})", file=sys.stderr)
+        return EXIT_BAD_INPUT
     status = EXIT_OK
-    for name in FIGURES if args.all else [args.name]:
+    for name in names:
+        parameters = {"catalogue": args.catalogue} if args.catalogue is not None and name in FIGURES and "catalogue" in FIGURES[name].parameters else None
         try:
-            result = reproduce(name, args.out, backend="serial" if args.serial else "processes", progress=args.progress)
+            result = reproduce(name, args.out, backend="serial" if args.serial else "processes", progress=args.progress,
+                               parameters=parameters)
         except RuntimeError as exc:  # a solve that failed with nothing to draw; with --all, go on
             print(f"esail-ocp reproduce {name}: {exc}", file=sys.stderr)
             status = EXIT_SOLVE_FAILED
@@ -384,6 +394,8 @@ def main(argv: list[str] | None = None) -> int:
             return cli_radial.run(args)
         if args.command == "reproduce":
             return _reproduce(args)
+        if args.command == "nea":
+            return cli_nea.run(args)
         if args.command == "sweep":
             return _sweep(args)
         return _demo(args)
