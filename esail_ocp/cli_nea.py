@@ -71,7 +71,7 @@ def run(args) -> int:
     status = EXIT_OK
     if args.name is not None:
         body = catalogue.get(args.name)
-        rows = study.for_body(catalogue.elements.index.get_loc(body.name))
+        rows = study.for_body(args.name)
         summary["body"] = {"designation": body["designation"], "a_au": float(body["a_au"]), "e": float(body["e"]),
                            "i_deg": float(body["i_deg"]), "argp_deg": float(body["argp_deg"]),
                            "rows": [{k: _finite(v) for k, v in r.items()} for r in rows[list(_BODY_COLUMNS)].to_dict("records")]}

@@ -134,7 +134,7 @@ def _check_q(q) -> tuple[float, ...]:
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class NodalStudy:
     """The nodal-flyby study over a catalogue: one row per asteroid and q.
 
@@ -159,6 +159,8 @@ class NodalStudy:
         NEAs studied, and the records the reader skipped or left out (0 for a DataFrame).
     notice : str
         The credit that goes with the catalogue's data.
+    catalogue : Catalogue or None
+        The catalogue studied (None for a DataFrame), for :meth:`for_body`.
     """
 
     table: pd.DataFrame = field(repr=False)
@@ -171,6 +173,7 @@ class NodalStudy:
     skipped_malformed: int = 0
     excluded_not_nea: int = 0
     notice: str = ""
+    catalogue: Catalogue | None = field(default=None, repr=False)
 
     def to_dataframe(self) -> pd.DataFrame:
         """The table, one row per asteroid and q."""
@@ -184,11 +187,23 @@ class NodalStudy:
             raise ValueError(f"q = {q!r} is not in this study: must be one of {[ratio_label(v) for v in self.q]}")
         return rows
 
-    def for_body(self, position: int) -> pd.DataFrame:
-        """The rows of the catalogue's ``position``-th body (0-based), one per q."""
-        position = _validate.integer_at_least("position", position, 0)
+    def for_body(self, body) -> pd.DataFrame:
+        """The rows of one body, one per q.
+
+        Parameters
+        ----------
+        body : str or int
+            A designation, by the rule of :mod:`esail_ocp.catalogues` (``"433 Eros"``, ``"433"``,
+            ``"Eros"``, ``"2002 AT15"``; needs a study of a Catalogue), or the body's 0-based
+            position in the catalogue.
+        """
+        if isinstance(body, str):
+            if self.catalogue is None:
+                raise ValueError(f"body = {body!r}: a designation needs a study of a Catalogue; give the 0-based position instead")
+            body = self.catalogue.elements.index.get_loc(self.catalogue.get(body).name)
+        position = _validate.integer_at_least("body", body, 0)
         if position >= self.n_bodies:
-            raise ValueError(f"position = {position!r} is out of range: must be below the {self.n_bodies} bodies")
+            raise ValueError(f"body = {position!r} is out of range: must be a position below the {self.n_bodies} bodies")
         return self.table.iloc[[position + k * self.n_bodies for k in range(len(self.q))]]
 
     def reachable_with(self, a0_max_mm_s2: float, q) -> int:
@@ -338,7 +353,7 @@ def nodal_study(catalogue="gtoc5", q=(1.0, 1.5, 2.0), kappa: float = KAPPA_DEFAU
         source=cat.source if cat is not None else "DataFrame", n_bodies=len(a),
         skipped_malformed=cat.skipped_malformed if cat is not None else 0,
         excluded_not_nea=cat.excluded_not_nea if cat is not None else 0,
-        notice=cat.notice if cat is not None else "",
+        notice=cat.notice if cat is not None else "", catalogue=cat,
     )
 
 

@@ -133,8 +133,12 @@ def test_one_body_by_hand(gtoc5):
     """433 Eros in the GTOC5 file (line 5: a 1.45815287, e 0.222828423, w 178.757943): Eq. (41)
     and the resonant orbit at q = 1, computed here from the paper's formulas."""
     study = nodal_study(gtoc5, q=1, kappa=1.0)
-    position = gtoc5.elements.index.get_loc(gtoc5.get("433 Eros").name)
-    row = study.for_body(position).iloc[0]
+    row = study.for_body("433 Eros").iloc[0]
+    assert study.for_body(1).equals(study.for_body("Eros"))  # Eros is the file's second row (line 5)
+    with pytest.raises(ValueError, match="body"):
+        study.for_body(7075)
+    with pytest.raises(ValueError, match="position"):
+        nodal_study(gtoc5.elements, q=1).for_body("Eros")
     a, e, w = 1.45815287, 0.222828423, math.radians(178.757943)
     p = a * (1 - e * e)
     assert row["r_asc_au"] == pytest.approx(p / (1 + e * math.cos(w)), rel=1e-14)
