@@ -153,9 +153,11 @@ _MPC_KEYS = ("Epoch", "a", "e", "i", "Node", "Peri", "M")
 _SBDB_KEYS = ("epoch", "a", "e", "i", "om", "w", "ma")
 _SBDB_REQUIRED = ("full_name", "a", "e", "i", "om", "w", "ma")
 
-# Provisional designations: modern "2002 AT15" / "1990 TR", the old form "A898 PA", and the
-# Palomar-Leiden and Trojan survey designations "5025 P-L", "2010 T-1". Matched on upper case.
-_PROVISIONAL_PATTERN = r"\d{4} [A-Z]{1,2}\d*|[A-Z]\d{3} [A-Z]{2}|\d+ (?:P-L|T-1|T-2|T-3)"
+# Provisional designations: modern "2002 AT15" / "1990 TR" (a year 1800-2099, a half-month letter
+# A-Y without I, an optional second letter without I, a cycle count), the old form "A898 PA", and
+# the Palomar-Leiden and Trojan survey designations "5025 P-L", "2010 T-1". Matched on upper case.
+# The year range keeps "3271 Ul" (number 3271, named Ul) a number and a name.
+_PROVISIONAL_PATTERN = r"(?:18|19|20)\d\d [A-HJ-Y][A-HJ-Z]?\d*|[A-Z]\d{3} [A-Z]{2}|\d+ (?:P-L|T-1|T-2|T-3)"
 _PROVISIONAL = re.compile(_PROVISIONAL_PATTERN, re.IGNORECASE)
 # The common shapes in one match, "[(]433[)] Name (2002 AT15)" with every part optional and a name
 # that starts with a letter (a fast path: 40874 MPC records are parsed on every read). Anything it
@@ -407,6 +409,10 @@ class Catalogue:
             mask = self._numbers == d.number
         elif d.provisional is not None:
             mask = self._with_provisional(d.provisional)
+            if name is not None and not mask.any():
+                # "Eros (A898 PA)" in a file that records no provisional designation for Eros:
+                # the name, with the designation agreeing where the body has one
+                return (self._names == name) & (~self._has_provisional | mask)
         else:
             return self._names == name
         # The other parts must agree where the body's value is known.
@@ -443,7 +449,14 @@ class Catalogue:
             d = parse_designation(q)
         except ValueError:
             d = Designation(None, q, None)  # "anything else matches the name"
-        return self.elements[self._match(d)].copy()
+        mask = self._match(d)
+        if not mask.any() and d.number is None and d.name is None and d.provisional is not None:
+            # a whole text of the provisional shape that no body carries may still be a 4-digit
+            # number and a short name ("2002 Eu" style): try that reading too
+            number, _, rest = _normalise(q).partition(" ")
+            if number.isdigit() and rest.isalpha():
+                mask = self._match(Designation(int(number), rest, None))
+        return self.elements[mask].copy()
 
     def get(self, query: str) -> pd.Series:
         """The one row whose designation matches ``query`` (the rule of :meth:`find`).
@@ -556,7 +569,16 @@ def _build(rec: _Records, fmt: str, source: str, label: str, names: Sequence[str
     # Designations: one parse per record, the same rule as queries.
     parsed: list[Designation | None] = [None] * n
     problems: dict[int, str] = {}
+    # A record its source already classes as no NEA (an MPC "Distant Object", an SBDB comet or
+    # neo = "N") is left out as such, whatever its designation's or elements' form.
+    flagged = np.array([flag is True for flag in rec.not_nea], dtype=bool)
     for k, text in enumerate(rec.designation):
+        if flagged[k]:
+            try:  # for the label in ``rejected`` only
+                parsed[k] = None if text is None else parse_designation(text)
+            except ValueError:
+                pass
+            continue
         if text is None:
             problems[k] = "no designation"
             continue
@@ -570,7 +592,7 @@ def _build(rec: _Records, fmt: str, source: str, label: str, names: Sequence[str
     with np.errstate(invalid="ignore"):
         bad = ~np.isfinite(np.vstack(arrays)).all(axis=0) if n else np.zeros(0, dtype=bool)
         bad |= ~(a > 0.0) | ~(e >= 0.0) | ~(e < 1.0) | ~(i >= 0.0) | ~(i <= 180.0)
-    for k in np.flatnonzero(bad):
+    for k in np.flatnonzero(bad & ~flagged):
         for j, element in enumerate(_ELEMENTS):
             why = _value_problem(names[j], rec.values[j][k], float(arrays[j][k]), element)
             if why is not None:
@@ -596,7 +618,6 @@ def _build(rec: _Records, fmt: str, source: str, label: str, names: Sequence[str
     with np.errstate(invalid="ignore"):
         q = a * (1.0 - e)
     undecided = np.array([flag is None for flag in rec.not_nea], dtype=bool)
-    flagged = np.array([flag is True for flag in rec.not_nea], dtype=bool)
     with np.errstate(invalid="ignore"):
         by_q = good & undecided & (q >= NEO_PERIHELION_AU)
     out = by_q | (good & flagged)
@@ -704,6 +725,13 @@ def _gtoc5(text: str, source: str, label: str, skip_malformed: bool) -> Catalogu
         raise ValueError(
             f"{label}: not a GTOC5 ephemeris: the first line must start with 'Epoch' "
             "(header of 3 lines, then Epoch(MJD) a(AU) e i(deg) w(deg) Node(deg) M(deg) Name)"
+        )
+    # the header is 3 lines: names, units "(MJD) (AU) ...", dashes; a shorter header would make
+    # data rows disappear into it, so it is checked rather than assumed
+    if len(lines) < 3 or not lines[1].lstrip().startswith("(MJD)") or set(lines[2].strip()) - set("-\t "):
+        raise ValueError(
+            f"{label}: not a GTOC5 ephemeris: lines 2 and 3 must be the header's units line, starting '(MJD)', "
+            "and its line of dashes"
         )
     rec = _Records(kind="line")
     for lineno, line in enumerate(lines[3:], start=4):  # 1-based, counting the 3 header lines
@@ -901,8 +929,12 @@ def _sbdb(fields: Sequence[str], rows: Iterable[tuple[int, Any]], kind: str, sou
         rec.orbit_class.append(cls.strip() or None if isinstance(cls, str) else None)
         neo = row[j_neo].strip().upper() if j_neo is not None and isinstance(row[j_neo], str) else ""
         # SBDB's own NEO flag where it is filled; otherwise the q < 1.3 AU rule (None).
-        rec.not_nea.append(True if neo == "N" else False if neo == "Y" else None)
-        rec.not_nea_reason.append("neo = 'N': not a near-Earth object" if neo == "N" else None)
+        comet = "/" in str(row[cols["full_name"]] or "")  # "2P/Encke", "P/2010 A2 (LINEAR)", "C/..."
+        # a comet is not an asteroid; then SBDB's own NEO flag where it is filled; otherwise the
+        # q < 1.3 AU rule (None)
+        rec.not_nea.append(True if comet or neo == "N" else False if neo == "Y" else None)
+        rec.not_nea_reason.append("a comet designation ('/'): not an asteroid" if comet
+                                  else "neo = 'N': not a near-Earth object" if neo == "N" else None)
         rec.other.append(())
     epoch_name = "epoch_mjd" if j_epoch is None else "epoch" if j_mjd is None else "epoch (or epoch_mjd)"
     names = [epoch_name, *_SBDB_KEYS[1:]]

@@ -4,7 +4,8 @@ The nodal-flyby study of Mengali, Quarta & Aliasi 2012, section 6 (:mod:`esail_o
 catalogue (:mod:`esail_ocp.catalogues`), for each resonance ratio ``--q`` and thrust exponent
 ``--kappa``: counts of infeasible, unreachable and reachable asteroids, and how many are reachable
 with each ``--a0-max-mm-s2``. ``--name`` shows one body; with ``--a0-mm-s2`` (and
-``--alpha-max-deg``) it also solves that body's steered minimum-time flyby, direct and indirect.
+``--alpha-max-deg``) it also solves that body's steered minimum-time flyby, direct and indirect
+(exit status 1 when no node converges or an indirect check fails).
 """
 
 from __future__ import annotations
@@ -78,12 +79,13 @@ def run(args) -> int:
         if args.a0_mm_s2 is not None:
             flights = []
             for q in study.q:
-                if float(rows[np.isclose(rows["q"], q)]["period_ratio"].iloc[0]) <= 1.0 + 1e-9:
-                    flights.append({"q": q, "status": "infeasible"})
+                if abs(float(rows[np.isclose(rows["q"], q)]["period_ratio"].iloc[0]) - 1.0) <= 1e-9:
+                    flights.append({"q": q, "status": "not posed: q T_n = T_0, the parking orbit's own period"})
                     continue
                 flight = steered_flyby(body, q, args.a0_mm_s2, args.alpha_max_deg, args.kappa)
                 flights.append(flight.to_dict())
-                if not flight.success:
+                # exit 1 when no node converged, or when an indirect check of a converged one failed
+                if not flight.success or any(a.tf_days is not None and a.indirect_status != "optimal" for a in flight.attempts):
                     status = EXIT_FAILED
             summary["steered"] = flights
     if out is not None:

@@ -553,7 +553,9 @@ class NodalFlybyMission(_ParkingOrbitMission):
     Parameters
     ----------
     ratio : float or str
-        T_k / T_0 = q T_n / T_0, the period of the coast orbit over the parking orbit's, > 1.
+        T_k / T_0 = q T_n / T_0, the period of the coast orbit over the parking orbit's, positive
+        and not 1. Below 1 the sail must lower its energy by retrograde thrust, which needs
+        alpha_max > 0 (with radial thrust the paper calls it infeasible).
     node_au : float
         Sun distance of the node to be passed, AU, finite and > 0.
     orbit : ParkingOrbit
@@ -567,11 +569,8 @@ class NodalFlybyMission(_ParkingOrbitMission):
 
     def __post_init__(self) -> None:
         q = parse_ratio(self.ratio)
-        if q <= 1.0 + 1e-9:
-            raise ValueError(
-                f"ratio = {self.ratio!r} is out of range: must be > 1 (a period ratio T_k / T_0 <= 1 is infeasible: "
-                "outward thrust only raises the energy, Mengali et al. 2012, section 6)"
-            )
+        if abs(q - 1.0) <= 1e-9:
+            raise ValueError(f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)")
         object.__setattr__(self, "ratio", q)
         object.__setattr__(self, "node_au", _validate.positive("node_au", self.node_au))
         _require_circular_orbit(self.orbit, "nodal flyby")
@@ -610,13 +609,17 @@ class NodalFlybyMission(_ParkingOrbitMission):
         r_err, e_err = (abs(float(v)) for v in self.terminal_constraints(xf))
         return r_err * AU_M * 1e-3, e_err / math.hypot(xf[2], xf[3]) * VU_M_S
 
+    def _steering_sign(self) -> float:
+        # a shorter period needs a lower energy: retrograde thrust (a radial-only sail cannot)
+        return 1.0 if self.ratio > 1.0 else -1.0
+
     def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
         """Thrust until the energy of the resonant orbit, then coast to the node.
 
-        Two thrust arcs are tried, full thrust at the cone edge (prograde) and radial thrust
-        (which keeps the parking orbit's angular momentum, so the coast orbit is the paper's,
-        with perihelion r_p and aphelion r_a, Eqs. (35)-(36)); the faster one that meets the node
-        within one coast period is the guess.
+        Two thrust arcs are tried, full thrust at the cone edge (prograde, or retrograde for a
+        ratio below 1) and, for a ratio above 1, radial thrust (which keeps the parking orbit's
+        angular momentum, so the coast orbit is the paper's, with perihelion r_p and aphelion r_a,
+        Eqs. (35)-(36)); the faster one that meets the node within one coast period is the guess.
 
         Raises
         ------
@@ -625,12 +628,18 @@ class NodalFlybyMission(_ParkingOrbitMission):
         """
         if not sail.can_coast:
             raise ValueError(f"sail = {sail!r} is out of range: the nodal flyby is posed for an E-sail (a sail that can coast)")
+        if self.ratio < 1.0 and sail.alpha_max == 0.0:
+            raise Unreachable(
+                f"unreachable: ratio = {self.ratio:g} < 1 needs a lower orbital energy, and outward radial thrust "
+                "(alpha_max = 0) only raises it: infeasible (Mengali et al. 2012, section 6)"
+            )
         x0 = self.initial_state()
         energy = lambda x: _energy(x) - self.energy_k  # noqa: E731
         radius = lambda x: x[0] - self.node_au  # noqa: E731
         coast_max = 2.0 * math.pi * self.a_k_au**1.5
         best = None
-        for alpha in dict.fromkeys((sail.guess_angle(), 0.0)):
+        angles = (sail.guess_angle(), 0.0) if self.ratio > 1.0 else (-sail.guess_angle(),)
+        for alpha in dict.fromkeys(angles):
             u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
             t1, sol1 = _fly(x0, u_thrust, sail, energy, MAX_GUESS_TU)
             if t1 is None:
@@ -641,7 +650,8 @@ class NodalFlybyMission(_ParkingOrbitMission):
         if best is None:
             raise Unreachable(
                 f"unreachable by the first guess: neither full thrust at the cone edge nor radial thrust, up to the energy of "
-                f"the {ratio_label(self.ratio)} resonant orbit and then a coast, passes {self.node_au:g} AU"
+                f"the {ratio_label(self.ratio)} resonant orbit and then a coast, passes {self.node_au:g} AU (a limit of "
+                "the first guess, not a proof)"
                 + self._radial_hint(sail)
             )
         t1, sol1, t2, sol2, u_thrust = best

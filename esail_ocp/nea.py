@@ -36,7 +36,8 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Sequence
+from numbers import Real
+from typing import Iterable, Sequence
 
 import numpy as np
 import pandas as pd
@@ -44,13 +45,15 @@ import pandas as pd
 from . import _validate
 from .catalogues import Catalogue, read_catalogue
 from .constants import TU_DAYS, canonical_to_mm_s2
-from .radial import ParkingOrbit, parse_ratio, ratio_label, resonance, tangency, work
+from .radial import RATIO_MAX, ParkingOrbit, parse_ratio, ratio_label, resonance, tangency, work
 from .thrust import KAPPA_DEFAULT
 
 #: Period ratios q T_n / T_0 at or below this are infeasible (as in :func:`esail_ocp.radial.resonance`).
 FEASIBLE_RATIO_MIN = 1.0 + 1e-9
-#: Largest resonance ratio q accepted (the resonant orbit's aphelion stays within the analysis' range).
-Q_MAX = 1e3
+#: Range of the resonance ratio q accepted. With the largest NEA semimajor axes (~320 AU in the
+#: MPC file) q T_n / T_0 then stays below radial.RATIO_MAX, where the analysis' range ends; a body
+#: that still exceeds it is refused by name (:func:`_evaluate`).
+Q_RANGE = (0.01, 100.0)
 #: The paper's characteristic accelerations of Table 2 [mm/s^2] (Mengali et al. 2012, Table 2).
 TABLE_2_A0_MM_S2 = (0.07, 0.1, 0.2, 0.3, 0.4, 0.5)
 
@@ -98,10 +101,31 @@ def resonant_orbits(period_ratio) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
 
 
 def parse_q(q) -> float:
-    """A resonance ratio q = T_k / T_n as a number (1.5) or ``"p:q"`` (``"3:2"``), in (0, Q_MAX]."""
-    value = parse_ratio(q)
-    if value > Q_MAX:
-        raise ValueError(f"q = {q!r} is out of range: must be in (0, {Q_MAX:g}]")
+    """A resonance ratio q = T_k / T_n, as a number (1.5) or ``"p:q"`` (``"3:2"``).
+
+    Parameters
+    ----------
+    q : float, int or str
+        In [0.01, 100] (:data:`Q_RANGE`).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        Naming q, if it is not a finite number or ``"p:q"`` pair in range.
+    """
+    low, high = Q_RANGE
+    if isinstance(q, Real) and not isinstance(q, bool):
+        q = float(q)
+    try:
+        value = parse_ratio(q)
+    except ValueError:
+        value = None
+    if value is None or not low <= value <= high:
+        raise ValueError(f"q = {q!r} is out of range: must be a number or 'p:q' in [{low:g}, {high:g}]")
     return value
 
 
@@ -115,23 +139,51 @@ def _elements(catalogue) -> tuple[pd.DataFrame, Catalogue | None]:
         missing = [c for c in ("a_au", "e", "argp_deg") if c not in catalogue]
         if missing:
             raise ValueError(f"catalogue is missing columns {missing}: must have a_au, e and argp_deg (and designation)")
-        a, e = catalogue["a_au"].to_numpy(float), catalogue["e"].to_numpy(float)
-        bad = ~(np.isfinite(a) & np.isfinite(e) & (a > 0) & (e >= 0) & (e < 1) & np.isfinite(catalogue["argp_deg"].to_numpy(float)))
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise ValueError(f"catalogue row {i} has a_au = {a[i]!r}, e = {e[i]!r}: must be finite with a_au > 0 and 0 <= e < 1")
-        return catalogue, None
+        if catalogue.empty:
+            raise ValueError("catalogue has no rows: must hold at least one asteroid")
+        columns = {}
+        for name in ("a_au", "e", "argp_deg"):
+            values = pd.to_numeric(catalogue[name], errors="coerce").to_numpy(float)
+            bad = ~np.isfinite(values)
+            bad |= {"a_au": ~(values > 0), "e": ~((values >= 0) & (values < 1)), "argp_deg": np.zeros_like(bad)}[name]
+            if bad.any():
+                i = int(np.flatnonzero(bad)[0])
+                valid = {"a_au": "a finite number > 0", "e": "a number in [0, 1)", "argp_deg": "a finite number of degrees"}[name]
+                raw = catalogue[name].iloc[i]
+                raw = raw.item() if isinstance(raw, np.generic) else raw
+                raise ValueError(f"catalogue row {i}: {name} = {raw!r} is out of range: must be {valid}")
+            columns[name] = values
+        return catalogue.assign(**columns), None
     raise ValueError(f"catalogue = {catalogue!r} is out of range: must be a Catalogue, a DataFrame, 'gtoc5', 'mpc' or a path")
 
 
 def _check_q(q) -> tuple[float, ...]:
-    values = (q,) if isinstance(q, (str, int, float)) else tuple(q)
+    if isinstance(q, (str, Real)):
+        values = (q,)
+    elif isinstance(q, Iterable):
+        values = tuple(q)
+    else:
+        raise ValueError(f"q = {q!r} is out of range: must be a resonance ratio or a sequence of them")
     if not values:
         raise ValueError(f"q = {q!r} is out of range: must be one or more resonance ratios")
     out = tuple(parse_q(v) for v in values)
     if len(set(out)) != len(out):
         raise ValueError(f"q = {q!r} is out of range: the ratios must be distinct")
     return out
+
+
+def _check_period_ratios(elements: pd.DataFrame, qs: tuple) -> None:
+    """Refuse, by name, a body whose q T_n / T_0 lies beyond the resonance analysis' range."""
+    a = elements["a_au"].to_numpy(float)
+    k = int(np.argmax(a))
+    with np.errstate(over="ignore"):  # an absurd a gives inf, refused just below
+        ratio = max(qs) * a[k] ** 1.5
+    if not ratio <= RATIO_MAX:
+        name = elements["designation"].iloc[k] if "designation" in elements else f"row {k}"
+        raise ValueError(
+            f"q = {max(qs):g} with {name} (a_au = {a[k]!r}) gives q T_n / T_0 = {ratio:.3g}: out of range, must be at most "
+            f"{RATIO_MAX:g} (the resonant orbit's aphelion would leave the analysis' range)"
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -317,6 +369,7 @@ def nodal_study(catalogue="gtoc5", q=(1.0, 1.5, 2.0), kappa: float = KAPPA_DEFAU
     kappa = _kappa(kappa)
     qs = _check_q(q)
     elements, cat = _elements(catalogue)
+    _check_period_ratios(elements, qs)
     tan = tangency(ParkingOrbit(), kappa)
     a = elements["a_au"].to_numpy(float)
     e = elements["e"].to_numpy(float)
@@ -373,6 +426,7 @@ def unreachable_counts(catalogue="gtoc5", q=tuple(np.round(np.arange(1.0, 10.000
     kappa = _kappa(kappa)
     qs = _check_q(q)
     elements, _ = _elements(catalogue)
+    _check_period_ratios(elements, qs)
     tan = tangency(ParkingOrbit(), kappa)
     a = elements["a_au"].to_numpy(float)
     r_asc, r_desc = node_distances(a, elements["e"], elements["argp_deg"])
@@ -403,6 +457,7 @@ def nodal_study_per_body(catalogue, q=1.0, kappa: float = KAPPA_DEFAULT) -> pd.D
     """
     qs = _check_q(q)
     elements, _ = _elements(catalogue)
+    _check_period_ratios(elements, qs)
     r_asc, r_desc = node_distances(elements["a_au"], elements["e"], elements["argp_deg"])
     designations = elements["designation"] if "designation" in elements else pd.Series(np.arange(len(elements)).astype(str))
     rows = []
@@ -426,7 +481,27 @@ def nodal_study_per_body(catalogue, q=1.0, kappa: float = KAPPA_DEFAULT) -> pd.D
 # -- beyond the paper: the steered minimum-time flyby -----------------------------------------------
 @dataclass(frozen=True)
 class NodeAttempt:
-    """One node tried by :func:`steered_flyby`."""
+    """One node tried by :func:`steered_flyby`.
+
+    Attributes
+    ----------
+    node : str
+        ``"ascending"`` or ``"descending"``.
+    node_au : float
+        Its Sun distance, Eq. (41).
+    status : str
+        The direct solve's status (``"optimal"``, ``"failed"``, ``"unreachable"``).
+    tf_days : float or None
+        The direct flight time.
+    indirect_status : str or None
+        ``"optimal"`` or ``"failed"``; None when the indirect check was not run.
+    relative_difference_tf : float or None
+        (direct - indirect) / indirect flight time.
+    final_state_error : float or None
+        Largest terminal-constraint residual of the re-simulated direct control (canonical).
+    hint : str
+        Why the attempt failed, where it did.
+    """
 
     node: str
     node_au: float
@@ -520,7 +595,8 @@ def steered_flyby(body, q, a0_mm_s2: float, alpha_max_deg: float, kappa: float =
         ``"Eros"``, ``"2002 AT15"``) looked up in ``catalogue``, or a row with ``a_au``, ``e``,
         ``argp_deg`` (and ``designation``).
     q : float or str
-        Resonance ratio T_k / T_n; q T_n must exceed T_0 (one year).
+        Resonance ratio T_k / T_n; q T_n may be below T_0 (one year): the steered sail then lowers
+        its energy by retrograde thrust (with radial thrust alone the paper calls it infeasible).
     a0_mm_s2, alpha_max_deg : float
         The sail; alpha_max_deg in (0, 90) (with 0, the paper's radial analysis applies).
     kappa : float
@@ -552,13 +628,13 @@ def steered_flyby(body, q, a0_mm_s2: float, alpha_max_deg: float, kappa: float =
         row = body
     else:
         raise ValueError(f"body = {body!r} is out of range: must be a designation or a catalogue row")
-    a, e, argp = float(row["a_au"]), float(row["e"]), float(row["argp_deg"])
+    checked, _ = _elements(pd.DataFrame([row]).reset_index(drop=True))  # a_au, e, argp_deg present and in range
+    a, e, argp = (float(checked[c].iloc[0]) for c in ("a_au", "e", "argp_deg"))
     name = str(row.get("designation", body if isinstance(body, str) else "asteroid"))
     ratio = qv * a**1.5
-    if ratio <= FEASIBLE_RATIO_MIN:
+    if abs(ratio - 1.0) <= 1e-9:
         raise ValueError(
-            f"q = {q!r} is out of range for {name}: q T_n / T_0 = {ratio:.6g} must exceed 1 (infeasible: outward thrust only "
-            "raises the energy, Mengali et al. 2012, section 6)"
+            f"q = {q!r} is out of range for {name}: q T_n / T_0 = {ratio:.9g} must differ from 1 (the parking orbit's own period)"
         )
     started = time.perf_counter()
     radial_answer = resonance(ratio, kappa=kappa)

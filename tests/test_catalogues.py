@@ -469,3 +469,36 @@ def test_gtoc5_detected_and_gzipped(tmp_path):
     path.write_bytes(gzip.compress((GTOC5_HEADER + _gtoc5_row()).encode()))
     cat = read_catalogue(path)
     assert cat.format == "gtoc5" and cat.source == str(path) and cat.get("Eros")["argp_deg"] == 178.757943
+
+
+# -- found in review ------------------------------------------------------------------------------
+def test_four_digit_number_with_a_short_name(gtoc5, mpc):
+    """gtoc5_ast_ephem.txt line 46 writes "3271 Ul" (number 3271, named Ul; MPC: Number "(3271)",
+    Name "Ul", Principal_desig "1982 RB"): a number and a name, not a provisional designation, since
+    provisional designations begin with a year 1800-2099."""
+    assert parse_designation("3271 Ul") == Designation(3271, "Ul", None)
+    for query in ("3271", "(3271)", "Ul", "3271 Ul", "3271 ul"):
+        assert gtoc5.get(query)["designation"] == "3271 Ul" and mpc.get(query)["designation"] == "3271 Ul"
+    assert mpc.get("1982 RB")["designation"] == "3271 Ul"
+
+
+def test_name_with_a_designation_the_file_does_not_record(gtoc5):
+    # GTOC5 records no provisional designation for Eros (line 5: "433 Eros"): the name decides
+    assert gtoc5.get("Eros (A898 PA)")["designation"] == "433 Eros"
+
+
+def test_gtoc5_header_must_be_three_lines(tmp_path):
+    path = tmp_path / "one_header.txt"
+    path.write_text("Epoch\ta\te\ti\tw\tNode\tM\tName\n" + _gtoc5_row() + _gtoc5_row(name="(2002 AT15)"))
+    with pytest.raises(ValueError, match="lines 2 and 3 must be the header"):
+        read_gtoc5(path)
+
+
+def test_sbdb_comets_are_left_out(tmp_path):
+    path = tmp_path / "sbdb.csv"
+    comet = ["2P/Encke", "2.2", "0.85", "11.4", "334.5", "186.5", "1.0", "2461000.5", "JFc", "Y"]
+    odd = ["P/2010 A2 (LINEAR)", "2.29", "0.12", "5.2", "320.0", "133.0", "2.0", "2461000.5", "MBA", "N"]
+    path.write_text(_csv([SBDB_EROS, comet, odd]))
+    cat = read_sbdb(path)
+    assert cat.n_bodies == 1 and cat.excluded_not_nea == 2 and cat.skipped_malformed == 0
+    assert all("comet" in r for r in cat.rejected["reason"])

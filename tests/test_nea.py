@@ -214,8 +214,9 @@ def test_unreachable_counts_fall_to_the_asymptote(gtoc5):
     assert (np.diff(table["unreachable"]) <= 0).all()  # Fig. 17 falls with q
     assert (table["unreachable"] >= table["both_nodes_inside_half_au"]).all()
     # as q grows r_p -> r0 / 2 and r_a -> infinity: only the bodies whose nodes are both inside
-    # 0.5 AU stay (the paper's horizontal asymptote), within a few bodies at q = 20
-    assert table["unreachable"].iloc[-1] - table["both_nodes_inside_half_au"].iloc[-1] <= 5
+    # 0.5 AU stay, the paper's horizontal asymptote ("impossible for a set of 16 NEAs"); at q = 20,
+    # r_p = 0.5004 AU and r_a is 30 AU, beyond every node of the list
+    assert table["unreachable"].iloc[-1] == table["both_nodes_inside_half_au"].iloc[-1]
     same = nodal_study(gtoc5, q=(1.0, 2.0), kappa=1.0)
     assert int(table.loc[table["q"] == 1.0, "unreachable"].iloc[0]) == same.counts(1.0)["unreachable"]
 
@@ -225,7 +226,11 @@ def test_kappa_changes_beta_not_geometry(gtoc5):
     involves only the coast orbit (p = r0, period q T_n)."""
     one, seven = nodal_study(gtoc5, q=(1, 2), kappa=1.0), nodal_study(gtoc5, q=(1, 2))
     assert (one.table["status"] == seven.table["status"]).all()
-    assert seven.kappa == pytest.approx(7 / 6) and seven.beta_star == pytest.approx(0.227426, abs=1e-6)  # README, Eq. (20) at 7/6
+    # beta* at kappa = 7/6 by brute force: Eq. (17)-(20) generalised, beta* = sup over x > 0 of
+    # (1 - e^-x)^2 / (2 g(x)), g(x) = (e^((1 - kappa) x) - 1) / (1 - kappa), on a fine grid
+    x = np.linspace(1e-4, 15.0, 2_000_001)
+    g = np.expm1(-x / 6.0) / (-1.0 / 6.0)
+    assert seven.kappa == pytest.approx(7 / 6) and seven.beta_star == pytest.approx(np.max((-np.expm1(-x)) ** 2 / (2 * g)), rel=1e-9)
     assert not (one.table["beta_min"].dropna() == seven.table["beta_min"].dropna()).all()
 
 
@@ -251,6 +256,17 @@ def test_study_input_is_checked(gtoc5):
         nodal_study(gtoc5, q=(1, "1"))
     with pytest.raises(ValueError, match="q = 5000"):
         nodal_study(gtoc5, q=5000)
+    with pytest.raises(ValueError, match="q = None"):
+        nodal_study(gtoc5, q=None)
+    assert nodal_study(gtoc5, q=np.int64(2)).q == (2.0,)
+    with pytest.raises(ValueError, match="no rows"):
+        nodal_study(pd.DataFrame({"a_au": [], "e": [], "argp_deg": []}))
+    with pytest.raises(ValueError, match="argp_deg = nan"):
+        nodal_study(pd.DataFrame({"a_au": [1.5], "e": [0.1], "argp_deg": [math.nan]}))
+    with pytest.raises(ValueError, match="a_au = 'x'"):
+        nodal_study(pd.DataFrame({"a_au": ["x"], "e": [0.1], "argp_deg": [0.0]}))
+    with pytest.raises(ValueError, match="q T_n / T_0"):  # beyond the resonance analysis' range
+        nodal_study(pd.DataFrame({"designation": ["far"], "a_au": [1e300], "e": [0.1], "argp_deg": [0.0]}), q=1)
     with pytest.raises(ValueError, match="kappa"):
         nodal_study(gtoc5, kappa=0.0)
     with pytest.raises(ValueError, match="missing columns"):
@@ -289,7 +305,7 @@ def test_steered_flyby_of_eros_direct_and_indirect(gtoc5):
 
 def test_nodal_flyby_mission_checks_and_guess():
     with pytest.raises(ValueError, match="ratio"):
-        NodalFlybyMission(ratio=0.9, node_au=1.2)
+        NodalFlybyMission(ratio=1.0, node_au=1.2)
     with pytest.raises(ValueError, match="node_au"):
         NodalFlybyMission(ratio=1.5, node_au=-1.0)
     with pytest.raises(ValueError, match="e0"):
@@ -304,8 +320,28 @@ def test_nodal_flyby_mission_checks_and_guess():
     assert weak.status == "unreachable" and "mm/s^2" in weak.hint
     with pytest.raises(ValueError, match="alpha_max_deg"):
         steered_flyby("433 Eros", 1, 1.0, 0.0)
-    with pytest.raises(ValueError, match="infeasible"):
-        steered_flyby("433 Eros", 0.5, 1.0, 20.0)
+    with pytest.raises(ValueError, match="e = 1.5"):
+        steered_flyby(pd.Series({"a_au": 1.5, "e": 1.5, "argp_deg": 0.0}), 1, 1.0, 20.0)
+    with pytest.raises(ValueError, match="missing columns"):
+        steered_flyby(pd.Series({"a_au": 1.5}), 1, 1.0, 20.0)
+    # below T_0 a radial-only sail cannot lower the energy: infeasible, as the paper says
+    with pytest.raises(Unreachable, match="infeasible"):
+        NodalFlybyMission(ratio=0.9, node_au=0.9).initial_guess(Sail(a0_mm_s2=1.0, alpha_max_deg=0.0))
+
+
+def test_steered_flyby_below_one_year_lowers_the_energy(gtoc5):
+    """99942 Apophis (GTOC5 line 409: a = 0.9223399 AU) at q = 1: q T_n < T_0, which the paper
+    calls infeasible for radial thrust; a steered sail lowers its energy by retrograde thrust.
+    Direct and indirect agree to <= 1e-4, re-simulated final-state error <= 1e-6."""
+    flight = steered_flyby("Apophis", 1, a0_mm_s2=1.0, alpha_max_deg=20.0, catalogue=gtoc5)
+    assert flight.period_ratio == pytest.approx(0.9223399**1.5, rel=1e-12) and flight.period_ratio < 1.0
+    assert not flight.radial.reachable  # the paper's radial analysis: infeasible
+    assert flight.success
+    for attempt in flight.attempts:
+        assert attempt.status == "optimal" and attempt.indirect_status == "optimal"
+        assert abs(attempt.relative_difference_tf) <= 1e-4 and attempt.final_state_error <= 1e-6
+    xf = flight.indirect.x[:, -1]
+    assert 0.5 * (xf[2] ** 2 + xf[3] ** 2) - 1 / xf[0] == pytest.approx(-0.5 / 0.9223399, abs=1e-9)  # Eq. (34), a_k = a_n
 
 
 def test_radial_thrust_flyby_time_is_the_quadrature():
@@ -369,8 +405,12 @@ def test_cli_nea_json(capsys, tmp_path):
     assert s["n_bodies"] == 7075
     entry = s["studies"][0]
     assert {"q", "infeasible", "unreachable", "both_nodes_inside_half_au", "reachable", "reachable_with_a0"} <= set(entry)
-    assert entry["reachable_with_a0"] == [{"a0_max_mm_s2": 0.3, "count": entry["reachable_with_a0"][0]["count"]},
-                                          {"a0_max_mm_s2": 0.5, "count": entry["reachable_with_a0"][1]["count"]}]
+    # the counts are the study's (Table 2 at kappa = 1: 16 and 82 at q = 1 on this list, checked
+    # against the paper in test_table_2_every_cell)
+    study = nodal_study("gtoc5", q=(1, "3:2", 2), kappa=1.0)
+    for got, q in zip(s["studies"], study.q):
+        assert got["reachable_with_a0"] == [{"a0_max_mm_s2": x, "count": study.reachable_with(x, q)} for x in (0.3, 0.5)]
+        assert got["unreachable"] == study.counts(q)["unreachable"]
     assert [e["q"] for e in s["studies"]] == [1.0, 1.5, 2.0]
     table = pd.read_csv(out)
     assert len(table) == 3 * 7075 and set(table["status"]) <= {"reachable", "infeasible", "no node in range"}
@@ -386,7 +426,9 @@ def test_cli_nea_one_body_and_parquet(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("args, needle", [
-    (["--q", "3:0"], "ratio"),
+    (["--q", "3:0"], "q = '3:0'"),
+    (["--q", "0"], "q = '0'"),
+    (["--q", "nan"], "q = 'nan'"),
     (["--kappa", "-1"], "kappa"),
     (["--catalogue", "/nowhere/x.json"], "nowhere"),
     (["--name", "No Such Asteroid"], "No Such Asteroid"),
