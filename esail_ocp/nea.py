@@ -313,6 +313,18 @@ def _case_b_fraction(rows: pd.DataFrame) -> float | None:
     return None if reachable.empty else float((reachable["case"] == "b").mean())
 
 
+def _prepare(catalogue, q, kappa):
+    """The checked inputs of a study: kappa, the q values, the elements, the Catalogue (or None)
+    and the tangency of the 1 AU circle for this kappa (computed once per study)."""
+    from .radial import _kappa
+
+    kappa = _kappa(kappa)
+    qs = _check_q(q)
+    elements, cat = _elements(catalogue)
+    _check_period_ratios(elements, qs)
+    return kappa, qs, elements, cat, tangency(ParkingOrbit(), kappa)
+
+
 def _evaluate(a: np.ndarray, r_asc: np.ndarray, r_desc: np.ndarray, q: float, kappa: float, tan) -> dict:
     """The study's arrays for one q: the resonant orbit, the node test, status, beta_min and r_j."""
     b_star = tan.beta_star  # the slope b = beta r0^(2 - kappa) is beta itself for r0 = 1 AU
@@ -364,13 +376,7 @@ def nodal_study(catalogue="gtoc5", q=(1.0, 1.5, 2.0), kappa: float = KAPPA_DEFAU
     -------
     NodalStudy
     """
-    from .radial import _kappa
-
-    kappa = _kappa(kappa)
-    qs = _check_q(q)
-    elements, cat = _elements(catalogue)
-    _check_period_ratios(elements, qs)
-    tan = tangency(ParkingOrbit(), kappa)
+    kappa, qs, elements, cat, tan = _prepare(catalogue, q, kappa)
     a = elements["a_au"].to_numpy(float)
     e = elements["e"].to_numpy(float)
     argp = elements["argp_deg"].to_numpy(float)
@@ -421,13 +427,7 @@ def unreachable_counts(catalogue="gtoc5", q=tuple(np.round(np.arange(1.0, 10.000
         ``both_nodes_inside_half_au`` (the asymptote as q grows: r_p > r0 / 2 for every q),
         ``reachable`` and ``case_b_fraction`` (reachable bodies that need beta*).
     """
-    from .radial import _kappa
-
-    kappa = _kappa(kappa)
-    qs = _check_q(q)
-    elements, _ = _elements(catalogue)
-    _check_period_ratios(elements, qs)
-    tan = tangency(ParkingOrbit(), kappa)
+    kappa, qs, elements, _, tan = _prepare(catalogue, q, kappa)
     a = elements["a_au"].to_numpy(float)
     r_asc, r_desc = node_distances(a, elements["e"], elements["argp_deg"])
     half = int(np.sum((r_asc < 0.5) & (r_desc < 0.5)))
