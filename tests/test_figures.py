@@ -28,7 +28,7 @@ from esail_ocp.figures import FIGURES, reproduce
 
 #: Figures cheap enough to reproduce at full size in the default run (a few seconds each).
 QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7", "mqa2012-fig8", "mqa2012-table1")
-#: The rest, with a coarse grid in the default run; full size under -m slow (fig8b runs full in test_sweep).
+#: The rest, with a coarse grid in the default run; full size under -m slow (fig8b: in test_sweep, the same way).
 COARSE = {
     "fig8a": {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)},
     "fig12": {"alpha_max_deg": (20.0,), "a0_mm_s2": (0.5, 0.6)},  # spans the 20-deg crossover

@@ -161,7 +161,9 @@ def test_a_bounded_cone_is_respected():
 
 def test_crossover_at_20_deg(tmp_path):
     """MQJ Fig. 12: beyond ~0.55 mm/s^2 the optical solar sail beats the E-sail at alpha_max = 20 deg."""
-    c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.45, 0.65), xtol_mm_s2=5e-3)
+    # Brent to 1e-2 mm/s^2, five times inside the 0.05 read off the plot: one evaluation (an E-sail
+    # and four solar-sail solves) fewer than 5e-3
+    c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.45, 0.65), xtol_mm_s2=1e-2)
     assert c.a0_mm_s2 == pytest.approx(0.55, abs=0.05), c.message
     table = c.to_dataframe()
     below, above = table[table["a0_mm_s2"] < c.a0_mm_s2], table[table["a0_mm_s2"] > c.a0_mm_s2]

@@ -134,17 +134,22 @@ def test_process_backend_gives_the_serial_table():
         sweep(GRID, backend="processes", workers=0)
 
 
-def test_reproduce_fig8b(tmp_path, capsys):
-    """Mengali et al. 2008, Fig. 8b: 48 Earth-Venus points, every one converged and confirmed by the
-    indirect solver (issue 3's 1e-4); the paper's 327 days at a0 = 0.5 mm/s^2, 20 deg (tolerance
-    1 day); the minimum time cannot grow with a0 or alpha_max (a larger control set contains the
-    smaller one), checked to 1e-6 relative."""
+#: Fig. 8b on the coarse grid of fig8a's coarse test (test_figures.py): 6 of the 48 points, the
+#: paper's 0.5 mm/s^2, 20 deg among them. The full 48 points run under -m slow.
+FIG8B_COARSE = {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)}
+
+
+def _check_reproduce_fig8b(tmp_path, capsys, points: int) -> None:
+    """Mengali et al. 2008, Fig. 8b through the command line: every Earth-Venus point converged and
+    confirmed by the indirect solver (issue 3's 1e-4); the paper's 327 days at a0 = 0.5 mm/s^2,
+    20 deg (tolerance 1 day); the minimum time cannot grow with a0 or alpha_max (a larger control
+    set contains the smaller one), checked to 1e-6 relative."""
     from esail_ocp.cli import main
 
     assert main(["reproduce", "fig8b", "--out", str(tmp_path)]) == 0
-    assert "48 of 48 points converged, 48 confirmed by the indirect solver" in capsys.readouterr().out
+    assert f"{points} of {points} points converged, {points} confirmed by the indirect solver" in capsys.readouterr().out
     table = pd.read_csv(tmp_path / "fig8b.csv")
-    assert len(table) == 48 and (table["status"] == "optimal").all() and (table["indirect_status"] == "optimal").all()
+    assert len(table) == points and (table["status"] == "optimal").all() and (table["indirect_status"] == "optimal").all()
     assert table["relative_difference_tf"].abs().max() <= 1e-4
     paper = table[(table["a0_mm_s2"] == 0.5) & (table["alpha_max_deg"] == 20.0)]["tf_days"].item()
     assert paper == pytest.approx(327.0, abs=1.0)
@@ -154,6 +159,22 @@ def test_reproduce_fig8b(tmp_path, capsys):
     assert (tmp_path / "fig8b.png").stat().st_size > 10_000
     assert main(["reproduce", "--list"]) == 0 and "fig8a" in capsys.readouterr().out
     assert main(["reproduce", "fig99", "--out", str(tmp_path)]) == 2
+
+
+def test_reproduce_fig8b(tmp_path, capsys, monkeypatch):
+    """Fig. 8b on a coarse grid (the figure's defaults swapped for FIG8B_COARSE), all checks."""
+    from dataclasses import replace
+
+    from esail_ocp.figures import FIGURES
+
+    monkeypatch.setitem(FIGURES, "fig8b", replace(FIGURES["fig8b"], parameters={**FIGURES["fig8b"].parameters, **FIG8B_COARSE}))
+    _check_reproduce_fig8b(tmp_path, capsys, points=6)
+
+
+@pytest.mark.slow
+def test_reproduce_fig8b_full(tmp_path, capsys):
+    """Fig. 8b at full size: 48 Earth-Venus points, the same checks."""
+    _check_reproduce_fig8b(tmp_path, capsys, points=48)
 
 
 def test_dask_local_cluster_gives_the_serial_table(tmp_path):
