@@ -391,7 +391,8 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     )
     if not converged:
         return solution
-    # Every answer verifies itself: the control history flown by DOP853 (issue 6, item 1).
+    # Every answer verifies itself: the control history flown by DOP853, so the user sees the
+    # miss, not just a number.
     from .verify import resimulate
 
     return replace(solution, verification=resimulate(solution))

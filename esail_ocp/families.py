@@ -33,7 +33,7 @@ from .refine import RefinedSolution, continue_refined, refine
 from .missions import Guess, Rendezvous
 from .thrust import Sail
 
-#: Refined direct and indirect flight times must agree to this for a candidate to count (issue 6).
+#: Refined direct and indirect flight times must agree to this for a candidate to count (docs/refinement.md).
 CONFIRM_REL_TF = 1e-7
 #: Families followed at most (the slowest are dropped).
 MAX_FAMILIES = 3

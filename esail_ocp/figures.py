@@ -63,10 +63,10 @@ TABLE_1_PUBLISHED = {
 TABLE_1_TOLERANCE = 5.1e-5
 #: The sail of the paper's Figs. 9-11: (a0 [mm/s^2], alpha_max [deg]).
 PAPER_TRANSFER = (0.5, 20.0)
-#: Refined direct and indirect flight times must agree to this for a rendezvous to be confirmed (issue 6).
+#: Refined direct and indirect flight times must agree to this for a rendezvous to be confirmed (docs/refinement.md).
 CONFIRM_REL_TF = 1e-7
 #: A plain direct solve and its indirect check must agree to this (the direct method's accuracy
-#: on 201 nodes, issue 3).
+#: on 201 nodes, measured by benchmarks/bench_indirect.py: within 7e-5 over its 14 cases).
 SWEEP_REL_TF = 1e-4
 
 

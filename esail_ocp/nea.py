@@ -4,7 +4,7 @@ Mengali, Quarta & Aliasi 2012, section 6. A spacecraft in the ecliptic, switched
 1 AU circle with purely radial thrust, jettisons its E-sail on a Keplerian orbit in period
 resonance q = T_k / T_n with the asteroid, and meets the asteroid where its orbit crosses the
 ecliptic: at the ascending node, r_asc = a (1 - e^2) / (1 + e cos w), or the descending node,
-r_desc = a (1 - e^2) / (1 - e cos w) (Eq. (41)). Per asteroid and q (DESIGN.md point 10):
+r_desc = a (1 - e^2) / (1 - e cos w) (Eq. (41)). Per asteroid and q:
 
 * radial thrust keeps the angular momentum, so the coast orbit has the semilatus rectum of the
   parking orbit, p = r0 = 1 AU; its period q T_n fixes a_k = (q T_n / T_0)^(2/3) r0 (Eq. (37)),
