@@ -1,49 +1,127 @@
-"""Benchmark: cold build + solve of the Earth-Mars rendezvous, esail_ocp against rockit.
+"""Benchmark: the Earth-Mars rendezvous solved cold, against rockit and against the previous main.
 
-Times the paper's case (a0 = 0.5 mm/s^2, alpha_max = 20 deg) at esail_ocp's default mesh and,
-in the same run, the same problem posed in rockit (rockit-meco) with DirectCollocation and
-MultipleShooting at the same number of intervals, the same dynamics function, IPOPT with the same
-tolerance and the same initial guess. Each figure is the median of ``--repeats`` cold runs (a
-fresh problem built and solved each time). The last line is one JSON object.
+Times the paper's case (a0 = 0.5 mm/s^2, alpha_max = 20 deg) at esail_ocp's default mesh, and in
+the same run:
 
-Targets (issue 2): >= 10x faster than rockit at equal accuracy in tf, and <= 0.3 s per cold
-solve on the project's 2-core machine. Accuracy is measured against the same Hermite-Simpson
-problem on a mesh four times as fine; rockit's piecewise-constant controls at the same N land
-further from it than esail_ocp does, so the speed-up is at equal or better accuracy.
+* the same problem posed in rockit (rockit-meco) with DirectCollocation and MultipleShooting at the
+  same number of intervals, the same dynamics function, IPOPT with the same tolerance and the same
+  initial guess. esail_ocp's runs start from an empty solver cache with nothing built in the
+  process; accuracy is measured against the same Hermite-Simpson problem on a mesh four times as
+  fine, and the speed-up counts only at equal or better accuracy in tf;
+* ``solve`` in a new process with the solver cache filled by an earlier process, against IPOPT's
+  own time (``t_wall_total``): the overhead of everything else (loading the solver, packing,
+  re-simulation), with its breakdown;
+* the previous main (``PREVIOUS_MAIN``, checked out in a git worktree, its hash printed) and this
+  tree, each solving cold in new processes, alternately.
+
+Each figure is a median of ``--repeats`` runs. The last line is one JSON object.
 
     python benchmarks/bench_rendezvous.py              # full run (needs the bench extra)
-    python benchmarks/bench_rendezvous.py --quick      # one repeat each, for the test suite
-    python benchmarks/bench_rendezvous.py --no-rockit  # esail_ocp only
+    python benchmarks/bench_rendezvous.py --quick      # one repeat each, no worktree, for the tests
+    python benchmarks/bench_rendezvous.py --no-rockit  # without the rockit peer
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, solve
+from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, cache, core, solve
 from esail_ocp.constants import TU_DAYS
-from esail_ocp.direct import IPOPT_DEFAULTS
+from esail_ocp.core import IPOPT_DEFAULTS
 from esail_ocp.dynamics import polar_dynamics
 from esail_ocp.thrust import control_set_constraints
 
-TARGET_SPEEDUP = 10.0
-TARGET_SOLVE_S = 0.3
+#: Targets: speed-up over the faster rockit method at equal or better accuracy; a new process's
+#: whole solve over IPOPT's own time (cache filled by an earlier process); IPOPT iterations.
+TARGET_SPEEDUP = 30.0
+TARGET_COLD_OVERHEAD = 1.5
+TARGET_ITERATIONS = 30
+#: The main branch before the phase-core redesign, compared against in a git worktree.
+PREVIOUS_MAIN = "e5f0261"
 
 
 def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float]:
-    """One cold build + solve; returns (seconds, tf_days)."""
-    t0 = time.perf_counter()
-    solution = solve(mission, sail, nodes=DEFAULT_NODES)
-    elapsed = time.perf_counter() - t0
+    """One cold solve (an empty solver cache, nothing built in this process); (seconds, tf_days)."""
+    with tempfile.TemporaryDirectory() as empty:
+        os.environ[cache.ENV_VAR] = empty
+        core.clear_memory()
+        t0 = time.perf_counter()
+        solution = solve(mission, sail, nodes=DEFAULT_NODES)
+        elapsed = time.perf_counter() - t0
     if not solution.success:
         raise RuntimeError(f"esail_ocp failed: {solution.message}")
     return elapsed, solution.tf_days
+
+
+#: Run in a new process: import, then one solve of Earth-Mars; prints its timings as JSON.
+NEW_PROCESS_SOLVE = """
+import json, time
+from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, solve
+t0 = time.perf_counter()
+solution = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), nodes=DEFAULT_NODES)
+total = time.perf_counter() - t0
+print(json.dumps({"total_s": total, "iterations": solution.iterations, "tf_days": solution.tf_days,
+                  "timings": getattr(solution, "timings", {})}))
+"""
+
+
+def new_process_solve(env: dict, pythonpath: str | None = None) -> dict:
+    """:data:`NEW_PROCESS_SOLVE` in a fresh interpreter (``pythonpath`` first on its path)."""
+    env = {**os.environ, **env}
+    if pythonpath is not None:
+        env["PYTHONPATH"] = pythonpath
+    out = subprocess.run([sys.executable, "-c", NEW_PROCESS_SOLVE], capture_output=True, text=True, env=env, check=True,
+                         cwd=pythonpath or None)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def cold_overhead(repeats: int) -> dict:
+    """``solve`` in a new process with the cache filled by an earlier one, against IPOPT's own time."""
+    with tempfile.TemporaryDirectory() as folder:
+        env = {cache.ENV_VAR: folder}
+        new_process_solve(env)  # fills the cache
+        runs = [new_process_solve(env) for _ in range(repeats)]
+    ratios = [r["total_s"] / r["timings"]["ipopt_s"] for r in runs]
+    median = statistics.median(ratios)
+    run = runs[ratios.index(median)] if median in ratios else runs[0]
+    return {"ratio": median, "run": run}
+
+
+def previous_main(revision: str, repeats: int) -> dict | None:
+    """Median cold solve of ``revision`` (checked out in a git worktree) and of this tree, each in
+    a new process per run, the first solve of a process (plugin loading) not counted."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        commit = subprocess.run(["git", "-C", str(root), "rev-parse", revision], capture_output=True, text=True,
+                                check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        print(f"  previous main {revision!r} not found (not a git checkout?): comparison skipped")
+        return None
+    with tempfile.TemporaryDirectory() as folder:
+        tree = Path(folder) / "previous"
+        subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", str(tree), commit], capture_output=True,
+                       check=True)
+        try:
+            times = {"previous": [], "current": []}
+            for _ in range(repeats):
+                for name, path in (("previous", str(tree)), ("current", str(root))):
+                    with tempfile.TemporaryDirectory() as empty:  # an empty cache for every run
+                        times[name].append(new_process_solve({cache.ENV_VAR: empty}, path)["total_s"])
+        finally:
+            subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(tree)], capture_output=True)
+    previous, current = statistics.median(times["previous"]), statistics.median(times["current"])
+    return {"commit": commit, "previous_s": previous, "current_s": current, "speedup": previous / current}
 
 
 def rockit_run(mission: Rendezvous, sail: Sail, method: str, intervals: int) -> tuple[float, float]:
@@ -87,26 +165,34 @@ def median_run(run, repeats: int) -> tuple[float, float]:
 def main() -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
-    parser.add_argument("--quick", action="store_true", help="one repeat, for the test suite")
+    parser.add_argument("--quick", action="store_true", help="one repeat, no previous-main worktree, for the test suite")
     parser.add_argument("--no-rockit", action="store_true", help="skip the rockit peer")
+    parser.add_argument("--previous", default=PREVIOUS_MAIN, help="the commit to compare with (default %(default)s)")
     args = parser.parse_args()
     repeats = 1 if args.quick else args.repeats
+    saved_cache = os.environ.get(cache.ENV_VAR)
 
     mission, sail = Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
     intervals = DEFAULT_NODES - 1
-    print(f"Earth-Mars, a0 = 0.5 mm/s^2, alpha_max = 20 deg, {intervals} intervals, median of {repeats} cold runs")
+    print(f"Earth-Mars, a0 = 0.5 mm/s^2, alpha_max = 20 deg, {intervals} intervals, medians of {repeats} runs")
     esail_run = lambda: esail_ocp_run(mission, sail)  # noqa: E731
     # The first solve in a process also loads CasADi's IPOPT plugin; it is reported, not counted.
     first_s, _ = esail_run()
     esail_s, esail_tf = median_run(esail_run, repeats)
     print(f"  (first solve in this process, including loading the IPOPT plugin: {first_s:.3f} s)")
-    print(f"  esail_ocp Hermite-Simpson : {esail_s:7.3f} s   tf = {esail_tf:.4f} days")
+    print(f"  esail_ocp Hermite-Simpson, cold (empty cache): {esail_s:7.3f} s   tf = {esail_tf:.4f} days")
+    if saved_cache is None:
+        os.environ.pop(cache.ENV_VAR, None)
+    else:
+        os.environ[cache.ENV_VAR] = saved_cache
+    plain = solve(mission, sail, nodes=DEFAULT_NODES)
     # Accuracy yardstick: the same transcription on a mesh four times as fine.
     reference = solve(mission, sail, nodes=4 * intervals + 1)
     ref_tf = reference.tf_days
     error = lambda tf: abs(tf - ref_tf) / ref_tf  # noqa: E731
     print(f"  reference tf ({4 * intervals} Hermite-Simpson intervals) = {ref_tf:.4f} days; "
           f"esail_ocp error {error(esail_tf):.1e}")
+    print(f"  IPOPT iterations: {plain.iterations} (target <= {TARGET_ITERATIONS})")
     result = {
         "esail_ocp_s": esail_s,
         "esail_ocp_tf_days": esail_tf,
@@ -115,9 +201,30 @@ def main() -> dict:
         "esail_ocp_tf_rel_error": error(esail_tf),
         "intervals": intervals,
         "repeats": repeats,
-        "target_solve_s": TARGET_SOLVE_S,
-        "meets_solve_time_target": esail_s <= TARGET_SOLVE_S,
+        "ipopt_iterations": plain.iterations,
+        "meets_iteration_target": plain.iterations <= TARGET_ITERATIONS,
     }
+
+    overhead = cold_overhead(max(repeats, 3))
+    timings = overhead["run"]["timings"]
+    print(f"  new process, cache filled by an earlier one: solve {overhead['run']['total_s']:.3f} s over IPOPT's own "
+          f"{timings['ipopt_s']:.3f} s = {overhead['ratio']:.2f} (median; target <= {TARGET_COLD_OVERHEAD})")
+    print("    breakdown: " + ", ".join(f"{k} {v:.4f} s" if isinstance(v, float) else f"{k} {v}" for k, v in timings.items()))
+    result.update(cold_overhead_ratio=overhead["ratio"], cold_overhead_breakdown=timings,
+                  meets_cold_overhead_target=overhead["ratio"] <= TARGET_COLD_OVERHEAD)
+
+    if args.quick:
+        result.update(speedup_vs_previous_main=None, previous_main=None)
+    else:
+        previous = previous_main(args.previous, repeats)
+        if previous is None:
+            result.update(speedup_vs_previous_main=None, previous_main=None)
+        else:
+            print(f"  previous main {previous['commit']}: {previous['previous_s']:.3f} s cold in a new process; "
+                  f"this tree {previous['current_s']:.3f} s: {previous['speedup']:.2f}x")
+            result.update(speedup_vs_previous_main=previous["speedup"], previous_main=previous["commit"],
+                          previous_main_s=previous["previous_s"], current_new_process_s=previous["current_s"])
+
     rockit_available = not args.no_rockit
     if rockit_available:
         try:
@@ -147,7 +254,6 @@ def main() -> dict:
         )
     else:
         result.update(rockit_dc_s=None, rockit_ms_s=None, speedup_vs_rockit=None)
-    print(f"  esail_ocp cold build + solve {esail_s:.3f} s (target <= {TARGET_SOLVE_S} s)")
     print(json.dumps(result))
     return result
 

@@ -19,6 +19,9 @@ Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, 
 0.1402915593...
 """
 
+# Defined before the imports below: the solver cache keys its entries by it.
+__version__ = "0.1.0"
+
 from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .compare import Comparison, compare
 from .direct import DEFAULT_NODES, solve
@@ -29,8 +32,6 @@ from .radial import ParkingOrbit, RadialResult
 from .radial_direct import RadialDirectSolution
 from .solution import Solution
 from .thrust import KAPPA_DEFAULT, Sail
-
-__version__ = "0.1.0"
 
 __all__ = [
     "AU_M",

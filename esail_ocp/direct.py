@@ -3,19 +3,20 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Mapping
 
 import casadi as ca
 import numpy as np
 
-from . import _validate
+from . import _validate, core
 from .constants import TU_DAYS
-from .dynamics import sail_dynamics
+from .core import IPOPT_DEFAULTS
+from .dynamics import sail_dynamics_function
 from .missions import Guess, Rendezvous, Unreachable
 from .solution import Solution, find_coast_arcs
-from .thrust import Sail, control_set_constraints
-from .transcriptions import get_transcription
+from .thrust import Sail
+from .transcriptions import get_transcription, uniform_mesh
 
 #: Fewest mesh points chosen automatically (intervals + 1); Earth-Mars and Earth-Venus use it.
 DEFAULT_NODES = 101
@@ -25,18 +26,14 @@ MIN_NODES = 11
 AUTO_INTERVALS_PER_REV = 40
 #: Below this many intervals per revolution a converged NLP is not trusted (reported as failed).
 MIN_INTERVALS_PER_REV = 20
+#: The objective is OBJECTIVE_SCALE * tf / t_scale (the same minimiser for any scale). Measured with
+#: IPOPT's default settings at tol 1e-10 (docs/method.md, section 4), scale 1 / 3 / 10: Earth-Mars
+#: 41 / 35 / 30 iterations, Earth-Venus 42 / 38 / 36, a solar-sail escape 23 / 14 / 14, the 1.524 AU
+#: distance mission 18 / 15 / 14. It stays 1: at 10 a warm and a cold solve of one problem agree
+#: only to 2.7e-9 in tf instead of 1e-9, i.e. the same tol no longer fixes the answer as tightly.
+OBJECTIVE_SCALE = 1.0
 #: Largest mesh chosen automatically; longer spirals need an explicit ``nodes``.
 MAX_AUTO_NODES = 2001
-#: IPOPT settings used unless overridden. acceptable_iter = 0 switches off IPOPT's "acceptable"
-#: exit, so a solve is either converged to ``tol`` or reported as failed.
-IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 3000, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
-
-
-def _dynamics_function(sail: Sail) -> ca.Function:
-    """CasADi Function (x, u) -> x' for one sample, from the package's single dynamics."""
-    x = ca.SX.sym("x", 4)
-    u = ca.SX.sym("u", 2)
-    return ca.Function("f", [x, u], [sail_dynamics(x, u, sail)], ["x", "u"], ["xdot"])
 
 
 def _revolutions(theta) -> float:
@@ -269,30 +266,62 @@ def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: s
 
 #: IPOPT options of a primal-dual warm start (the caller's options win). The pushes keep the
 #: neighbour's point and multipliers almost where they are, and a small initial barrier
-#: parameter does not throw them back to the centre of the feasible region. Measured on
-#: Earth-Mars, a0 0.5 -> 0.51 / 0.55 / 0.7 mm/s^2: 23-24 iterations instead of 32-40
+#: parameter (small against the objective's scale, OBJECTIVE_SCALE) does not throw them back to
+#: the centre of the feasible region. Measured on
+#: Earth-Mars, a0 0.5 -> 0.51 / 0.55 / 0.7 mm/s^2: 23 / 23 / 24 iterations, against 40 / 40 / 32
+#: from the neighbour's trajectory alone and 43 / 54 / 33 from the mission's own guess
 #: (benchmarks/bench_refine.py prints the comparison).
 WARM_START_OPTIONS = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-6, "warm_start_mult_bound_push": 1e-6, "mu_init": 1e-4}
 
 
-def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, ng: int):
+def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, relaxed: bool):
     """The neighbour's multipliers if its NLP has exactly this one's shape, else None."""
     if neighbour is None or neighbour.duals is None:
         return None
-    same = (
-        type(neighbour.mission) is type(mission)
-        and neighbour.nodes == nodes
-        and neighbour.method == method
-        and (neighbour.sail.alpha_max == 0.0) == (sail.alpha_max == 0.0)
-        and neighbour.sail.propulsion == sail.propulsion
-        and neighbour.duals.size == ng
-    )
+    same = _shape_key(neighbour.mission, neighbour.sail, neighbour.nodes, neighbour.method, relaxed) == _shape_key(
+        mission, sail, nodes, method, relaxed)
     return neighbour.duals if same else None
 
 
+def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
+    """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
+    return (f"plain | mission={type(mission).__name__} | {sail.direct_shape()} | method={method} | "
+            f"nodes={nodes} | relaxed={relaxed}")
+
+
+def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str, relaxed: bool) -> None:
+    """The minimum-time problem on one phase, every number a parameter."""
+    b = builder
+    t_scale = b.parameter("t_scale")
+    x0 = b.parameter("x0", 4)
+    target = b.parameter("target", mission.target_vector().size)
+    floor = b.parameter("radius_floor")
+    model = b.parameter("model", sail.direct_parameters().size)
+    # Canonical scaling: the flight time is tf = t_scale * tf_ratio with tf_ratio ~ 1.
+    tf_ratio = b.variable("tf_ratio")
+    tf = t_scale * tf_ratio
+    flight = b.phase("flight", sail_dynamics_function(sail), nodes - 1, tf, method=method, parameters=model)
+    x, u = flight.x_nodes, flight.u_all
+    b.subject_to("initial", x[:, 0] == x0)
+    b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(x[:, -1], target)) == 0)
+    for k, constraint in enumerate(sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed)):
+        b.subject_to(f"control.{k}", constraint)
+    # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
+    b.subject_to("radius_floor", x[0, :] >= floor)
+    b.subject_to("tf_ratio_floor", tf_ratio >= 1e-3)
+    b.minimize(OBJECTIVE_SCALE * tf_ratio)
+    b.output("tf", tf)
+
+
+def plain_problem(mission, sail, nodes: int, method: str = "hermite-simpson", relaxed: bool = False) -> core.Problem:
+    """The built plain minimum-time problem of this shape (built once per process, cached on disk)."""
+    name = get_transcription(method).name
+    return core.problem(_shape_key(mission, sail, nodes, name, relaxed),
+                        lambda b: _define_plain(b, mission, sail, nodes, name, relaxed))
+
+
 def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None, relaxed: bool = False) -> Solution:
-    """One Opti build and IPOPT solve on a mesh of ``nodes`` points."""
-    transcription_cls = get_transcription(method)
+    """One IPOPT solve on a mesh of ``nodes`` points (the problem built once per shape)."""
     options = dict(IPOPT_DEFAULTS)
     options.update(getattr(mission, "ipopt_options", {}))  # a mission's own settings, below the user's
     if verbose:
@@ -300,55 +329,30 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     options.update(ipopt_options or {})
 
     t_start = time.perf_counter()
-    # Canonical scaling: the flight time is tf = t_scale * tf_ratio with tf_ratio ~ 1.
+    method = get_transcription(method).name
+    problem = plain_problem(mission, sail, nodes, method, relaxed)
+    mesh = uniform_mesh(nodes - 1)
     t_scale = float(guess.tf)
-
-    opti = ca.Opti()
-    tf_ratio = opti.variable()
-    opti.set_initial(tf_ratio, 1.0)
-    tf = t_scale * tf_ratio
-
-    transcription = transcription_cls(nodes - 1)
-    transcription.build(
-        opti,
-        _dynamics_function(sail),
-        tf,
-        x_guess=lambda s: guess.at(s)[0],
-        u_guess=lambda s: guess.at(s)[1],
-    )
-    x = transcription.x_nodes
-    u = transcription.u_all
-
-    opti.subject_to(x[:, 0] == mission.initial_state())
-    opti.subject_to(ca.vertcat(*mission.terminal_constraints(x[:, -1])) == 0)
-    if not sail.can_coast:  # a solar sail: a unit normal within its cone
-        inequalities, equalities = sail.control_constraints(u[0, :], u[1, :], relaxed=relaxed)
-        for g in inequalities:
-            opti.subject_to(g <= 0)
-        for h in equalities:
-            opti.subject_to(h == 0)
-    elif sail.alpha_max == 0.0:
-        # Radial thrust: u_theta = 0 as an equality. The two inequalities +-u_theta <= 0 would
-        # leave IPOPT's interior-point method no interior, and it then wanders off the optimum.
-        opti.subject_to(u[1, :] == 0)
-        opti.subject_to(opti.bounded(0.0, u[0, :], 1.0))
-    else:
-        for g in control_set_constraints(u[0, :], u[1, :], np.tan(sail.alpha_max)):
-            opti.subject_to(g <= 0)
-    # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
-    opti.subject_to(x[0, :] >= mission.radius_floor_au)
-    opti.subject_to(tf_ratio >= 1e-3)
-    opti.minimize(tf_ratio)
-
-    duals = _compatible_duals(neighbour, mission, sail, nodes, transcription.name, opti.ng)
+    parameters = {
+        "t_scale": t_scale,
+        "x0": mission.initial_state(),
+        "target": mission.target_vector(),
+        "radius_floor": mission.radius_floor_au,
+        "model": sail.direct_parameters(),
+        "flight.mesh": mesh,
+    }
+    duals = _compatible_duals(neighbour, mission, sail, nodes, method, relaxed)
     if duals is not None:
-        opti.set_initial(opti.lam_g, duals)
         options = {**options, **{k: v for k, v in WARM_START_OPTIONS.items() if k not in (ipopt_options or {})}}
-    build_time = time.perf_counter() - t_start
-    run = run_ipopt(opti, options, ipopt_options)
-    value, message, converged, stats, solve_time = run.value, run.message, run.converged, run.stats, run.solve_time_s
-    samples = transcription.samples(value)
-    tf_value = float(value(tf))
+    def initial(problem):
+        return {**problem.phase_initial("flight", mesh, lambda s: guess.at(s)[0], lambda s: guess.at(s)[1]), "tf_ratio": 1.0}
+
+    run = problem.solve(parameters, initial, options, lam_g0=duals)
+    solver_s = run.solver_time_s
+    t_pack = time.perf_counter()
+    message, converged, stats = run.message, run.converged, run.stats
+    samples = run.phase_samples("flight", mesh)
+    tf_value = run.output("tf")
     t = samples.s * tf_value
     throttle = np.hypot(samples.u[0], samples.u[1])
     hint = ""
@@ -364,76 +368,47 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
         )
     elif not converged:
         hint = (
-            f"IPOPT stopped with {message} after {int(stats.get('iter_count', 0))} iterations; "
+            f"IPOPT stopped with {message} after {run.iterations} iterations; "
             f"try more nodes (nodes={nodes} now), a larger ipopt max_iter, or a guess from a solved "
             "neighbouring problem (guess=solution)"
         )
+    timings = {
+        "solver_s": solver_s,
+        "solver_origin": run.solver_origin,
+        "ipopt_s": run.ipopt_time_s,
+        "solve_call_s": run.solve_time_s,
+    }
     solution = Solution(
         status="optimal" if converged else "failed",
         message=message,
         hint=hint,
         mission=mission,
         sail=sail,
-        method=transcription.name,
+        method=method,
         nodes=nodes,
         tf_days=tf_value * TU_DAYS if converged else None,
-        iterations=int(stats.get("iter_count", 0)),
-        build_time_s=build_time,
-        solve_time_s=solve_time,
+        iterations=run.iterations,
+        build_time_s=solver_s,
+        solve_time_s=run.solve_time_s,
         t=t,
         x=samples.x,
         u=samples.u,
         is_node=samples.is_node,
-        defect_multipliers=transcription.defect_multipliers(value),
+        defect_multipliers=run.phase_defect_multipliers("flight"),
         coast_arcs_days=find_coast_arcs(t * TU_DAYS, throttle) if converged else (),
-        duals=np.asarray(value(opti.lam_g), dtype=float).ravel() if converged else None,
+        duals=run.lam_g.copy() if converged else None,
         dual_warm_start=duals is not None,
     )
+    timings["pack_s"] = time.perf_counter() - t_pack
     if not converged:
-        return solution
-    # Every answer verifies itself: the control history flown by DOP853, so the user sees the
-    # miss, not just a number.
+        timings["total_s"] = time.perf_counter() - t_start
+        return replace(solution, timings=timings)
+    # Every answer verifies itself: the control history flown again by an independent
+    # integrator, so the user sees the miss, not just a number.
     from .verify import resimulate
 
-    return replace(solution, verification=resimulate(solution))
-
-
-@dataclass(frozen=True)
-class IpoptRun:
-    """What one IPOPT solve of an Opti problem returned."""
-
-    value: object  # sol.value, or opti.debug.value after a failure
-    message: str  # IPOPT's return status
-    converged: bool  # Solve_Succeeded (acceptable points are not accepted)
-    stats: dict
-    solve_time_s: float
-
-
-def run_ipopt(opti: ca.Opti, options: Mapping, user_options: Mapping | None = None) -> IpoptRun:
-    """Solve ``opti`` with IPOPT and the given options; never raises on a failed solve.
-
-    Raises
-    ------
-    ValueError
-        If CasADi/IPOPT rejects the options before IPOPT starts (``user_options`` is named).
-    """
-    # show_eval_warnings off: a NaN at an IPOPT trial point (r < 0 on a wild step) is handled by
-    # IPOPT's own backtracking; CasADi's console warning for each one only buries the outcome,
-    # which is reported in full either way.
-    opti.solver("ipopt", {"expand": True, "print_time": False, "show_eval_warnings": False,
-                          **{f"ipopt.{k}": v for k, v in options.items()}})
-    t_solve = time.perf_counter()
-    try:
-        value = opti.solve().value
-    except RuntimeError as exc:
-        try:
-            opti.stats()  # available whenever IPOPT ran, whatever its outcome
-        except RuntimeError:
-            # IPOPT never started: CasADi rejected the solver set-up, i.e. the options.
-            raise ValueError(f"ipopt_options = {dict(user_options or {})!r} were rejected by CasADi/IPOPT: {exc}") from None
-        value = opti.debug.value
-    solve_time = time.perf_counter() - t_solve
-    stats = opti.stats()
-    message = str(stats.get("return_status", "unknown"))
-    converged = bool(stats.get("success", False)) and message == "Solve_Succeeded"
-    return IpoptRun(value, message, converged, stats, solve_time)
+    t_resim = time.perf_counter()
+    verification = resimulate(solution)
+    timings["resimulation_s"] = time.perf_counter() - t_resim
+    timings["total_s"] = time.perf_counter() - t_start
+    return replace(solution, verification=verification, timings=timings)

@@ -74,3 +74,14 @@ def sail_dynamics(x, u, sail):
 def circular_state(r, theta=0.0):
     """State on a circular orbit of radius ``r`` (canonical): (r, theta, 0, sqrt(1/r))."""
     return np.array([r, theta, 0.0, np.sqrt(1.0 / r)])
+
+
+def sail_dynamics_function(sail) -> ca.Function:
+    """:func:`sail_dynamics` as a CasADi Function (x, u, p) -> x' for one sample, the sail's
+    numbers p = ``sail.direct_parameters()`` an input: what the direct core transcribes and
+    re-simulation integrates, so one built function serves every a0, kappa and cone angle."""
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u", 2)
+    p = ca.SX.sym("p", sail.direct_parameters().size)
+    xdot = polar_dynamics(x, sail.thrust_shape(u), lambda r: sail.parametric_acceleration(r, p))
+    return ca.Function("f", [x, u, p], [xdot], ["x", "u", "p"], ["xdot"])

@@ -151,20 +151,28 @@ class Rendezvous:
         """Eq. (19): circular orbit at r0 with theta = 0, as (r, theta, v_r, v_theta), canonical."""
         return circular_state(self.r0_au)
 
-    def terminal_constraints(self, xf) -> list:
+    def target_vector(self) -> np.ndarray:
+        """The numbers of the terminal conditions: (rf, sqrt(1/rf)), canonical."""
+        return np.array([self.rf_au, math.sqrt(1.0 / self.rf_au)])
+
+    def terminal_constraints(self, xf, target=None) -> list:
         """Terminal conditions psi(x(tf)) = 0 of Eq. (25); theta(tf) is free.
 
         Parameters
         ----------
         xf : sequence, ndarray or CasADi column
             Final state (r, theta, v_r, v_theta), canonical.
+        target : sequence or CasADi column, optional
+            :meth:`target_vector`, or symbols in its place (a built direct problem takes the
+            target as a parameter).
 
         Returns
         -------
         list
             [r - rf, v_r, v_theta - sqrt(1/rf)], same element type as ``xf``.
         """
-        return [xf[0] - self.rf_au, xf[2], xf[3] - math.sqrt(1.0 / self.rf_au)]
+        rf, v_circ = self.target_vector() if target is None else (target[0], target[1])
+        return [xf[0] - rf, xf[2], xf[3] - v_circ]
 
     def terminal_miss(self, xf) -> tuple[float, float]:
         """How far the state ``xf`` (canonical) is from the target orbit.
@@ -428,10 +436,16 @@ class EscapeMission(_ParkingOrbitMission):
     def _radial_analysis(self, kappa: float):
         return radial_escape(self.orbit, kappa, self.v_inf_km_s)
 
-    def terminal_constraints(self, xf) -> list:
-        """[E(xf) - V_inf^2 / 2] with E the specific orbital energy (canonical)."""
+    def target_vector(self) -> np.ndarray:
+        """The number of the terminal condition: (V_inf^2 / 2,), canonical."""
         v = self.v_inf_km_s * 1e3 / VU_M_S
-        return [_energy(xf) - 0.5 * v * v]
+        return np.array([0.5 * v * v])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[E(xf) - V_inf^2 / 2] with E the specific orbital energy (canonical); ``target`` as
+        :meth:`Rendezvous.terminal_constraints`."""
+        energy = self.target_vector()[0] if target is None else target[0]
+        return [_energy(xf) - energy]
 
     def to_dict(self) -> dict:
         return {"mission": "escape", **self.orbit.to_dict(), "v_inf_km_s": self.v_inf_km_s}
@@ -475,9 +489,13 @@ class DistanceMission(_ParkingOrbitMission):
     def _radial_analysis(self, kappa: float):
         return radial_distance(self.distance_au, self.orbit, kappa)
 
-    def terminal_constraints(self, xf) -> list:
-        """[r(tf) - R]."""
-        return [xf[0] - self.distance_au]
+    def target_vector(self) -> np.ndarray:
+        """The number of the terminal condition: (R,) [AU]."""
+        return np.array([self.distance_au])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[r(tf) - R]; ``target`` as :meth:`Rendezvous.terminal_constraints`."""
+        return [xf[0] - (self.distance_au if target is None else target[0])]
 
     def to_dict(self) -> dict:
         return {"mission": "distance", **self.orbit.to_dict(), "distance_au": self.distance_au}
@@ -531,9 +549,13 @@ class ResonanceMission(_ParkingOrbitMission):
     def _radial_analysis(self, kappa: float):
         return radial_resonance(self.ratio, self.orbit, kappa)
 
-    def terminal_constraints(self, xf) -> list:
-        """[E(xf) + 1 / (2 a_k)]."""
-        return [_energy(xf) + 0.5 / self.a_k_au]
+    def target_vector(self) -> np.ndarray:
+        """The number of the terminal condition: (E_k,) = (-1 / (2 a_k),), canonical."""
+        return np.array([-0.5 / self.a_k_au])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[E(xf) + 1 / (2 a_k)]; ``target`` as :meth:`Rendezvous.terminal_constraints`."""
+        return [_energy(xf) - (self.target_vector()[0] if target is None else target[0])]
 
     def to_dict(self) -> dict:
         return {"mission": "resonance", **self.orbit.to_dict(), "ratio": self.ratio}
@@ -599,9 +621,14 @@ class NodalFlybyMission(_ParkingOrbitMission):
     def _radial_analysis(self, kappa: float):
         return radial_resonance(self.ratio, self.orbit, kappa)
 
-    def terminal_constraints(self, xf) -> list:
-        """[r(tf) - r_node, E(xf) + 1 / (2 a_k)]."""
-        return [xf[0] - self.node_au, _energy(xf) - self.energy_k]
+    def target_vector(self) -> np.ndarray:
+        """The numbers of the terminal conditions: (r_node [AU], E_k canonical)."""
+        return np.array([self.node_au, self.energy_k])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[r(tf) - r_node, E(xf) + 1 / (2 a_k)]; ``target`` as :meth:`Rendezvous.terminal_constraints`."""
+        node, energy = (self.node_au, self.energy_k) if target is None else (target[0], target[1])
+        return [xf[0] - node, _energy(xf) - energy]
 
     def terminal_miss(self, xf) -> tuple[float, float]:
         """(radius error [km], speed change [m/s] that would meet the energy) of ``xf``."""

@@ -33,14 +33,13 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from . import _validate
+from . import _validate, core
 from .constants import AU_M, TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm_s2, days_to_tu
-from .direct import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
-from .direct import run_ipopt
+from .core import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
 from .dynamics import polar_dynamics
 from .radial import KAPPA_MAX, V_INF_MAX_KM_S, ParkingOrbit, parse_ratio
 from .thrust import KAPPA_DEFAULT, power_law_acceleration
-from .transcriptions import get_transcription
+from .transcriptions import uniform_mesh
 
 #: Mesh points per phase.
 DEFAULT_NODES = 101
@@ -57,13 +56,15 @@ GUESS_BETA = 0.3
 DEFAULT_MAX_POWERED_DAYS = 3652.5
 
 
-def _phase_function(kappa: float, powered: bool) -> ca.Function:
-    """(x, p) -> x' with p = [beta]; the thrust is radial and on (powered) or off (coast)."""
+def _phase_function(powered: bool) -> ca.Function:
+    """(x, u, p) -> x' with u = [beta] and p = [kappa]; the thrust is radial and on (powered) or
+    off (coast)."""
     x = ca.SX.sym("x", 4)
-    p = ca.SX.sym("p", 1)
+    u = ca.SX.sym("beta", 1)
+    p = ca.SX.sym("kappa", 1)
     throttle = 1.0 if powered else 0.0
-    xdot = polar_dynamics(x, [throttle, 0.0], lambda r: power_law_acceleration(r, p[0], kappa))
-    return ca.Function("f", [x, p], [xdot], ["x", "u"], ["xdot"])
+    xdot = polar_dynamics(x, [throttle, 0.0], lambda r: power_law_acceleration(r, u[0], p[0]))
+    return ca.Function("f", [x, u, p], [xdot], ["x", "u", "p"], ["xdot"])
 
 
 def _energy(x):
@@ -206,6 +207,45 @@ def _guess(x0, kappa, e_jettison, max_tu, apsis_direction):
     return beta, t1, sol1, t2, sol2
 
 
+def _define(b: core.Builder, nodes: int, two_phase: bool) -> None:
+    """The radial problem: a powered phase of one beta, then (two_phase) a coast to an apsis;
+    every number (kappa, the start, the target, the guess's scales) a parameter."""
+    kappa = b.parameter("kappa")
+    x0 = b.parameter("x0", 4)
+    beta_scale, t1_scale = b.parameter("beta_scale"), b.parameter("t1_scale")
+    t1_max_ratio, floor = b.parameter("t1_max_ratio"), b.parameter("radius_floor")
+    beta_ratio = b.variable("beta_ratio")
+    beta = beta_scale * beta_ratio
+    t1_ratio = b.variable("t1_ratio")
+    T1 = t1_scale * t1_ratio
+    powered = b.phase("powered", _phase_function(True), nodes - 1, T1, parameters=kappa)
+    b.subject_to("powered.beta", powered.u_all == beta)  # one characteristic acceleration for the whole phase
+    b.subject_to("initial", powered.x_nodes[:, 0] == x0)
+    b.subject_to("t1_bounds", ca.Opti.bounded(1e-3, t1_ratio, t1_max_ratio))
+    b.subject_to("beta_floor", beta_ratio >= 1e-4)
+    b.subject_to("powered.radius_floor", powered.x_nodes[0, :] >= floor)
+    x_jet = powered.x_nodes[:, -1]
+    b.output("beta", beta)
+    b.output("T1", T1)
+    if two_phase:
+        t2_scale, t2_max_ratio, R = b.parameter("t2_scale"), b.parameter("t2_max_ratio"), b.parameter("apsis")
+        t2_ratio = b.variable("t2_ratio")
+        b.subject_to("t2_bounds", ca.Opti.bounded(0.0, t2_ratio, t2_max_ratio))
+        T2 = t2_scale * t2_ratio
+        coast = b.phase("coast", _phase_function(False), nodes - 1, T2, parameters=kappa)
+        b.subject_to("coast.off", coast.u_all == 0)
+        b.subject_to("linkage", coast.x_nodes[:, 0] == x_jet)
+        b.subject_to("coast.radius_floor", coast.x_nodes[0, :] >= floor)
+        # arrive at R as an apsis of the coast (v_r = 0): the paper's optimal strategies all do,
+        # and it keeps the constraint Jacobian regular where r(t) peaks at R
+        b.subject_to("apsis_radius", coast.x_nodes[0, -1] == R)
+        b.subject_to("apsis", coast.x_nodes[2, -1] == 0)
+        b.output("T2", T2)
+    else:
+        b.subject_to("escape", _energy(x_jet) >= b.parameter("escape_energy"))
+    b.minimize(beta_ratio)
+
+
 def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_au, e_escape,
            max_powered_days: float, nodes: int, ipopt_options) -> RadialDirectSolution:
     """Two-phase problem ending at the apsis ``apsis_au`` of the coast, or (escape) one phase
@@ -222,65 +262,49 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
         beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_apsis, max_tu, +1 if inward else -1)
     else:
         beta_g, t1g, sol1, t2g, sol2 = _guess(x0, kappa, e_escape, max_tu, 0)
-    n = nodes - 1
-    hs = get_transcription("hermite-simpson")
-
-    opti = ca.Opti()
-    beta_ratio = opti.variable()
-    opti.set_initial(beta_ratio, 1.0)
-    beta = beta_g * beta_ratio
-    t1_ratio = opti.variable()
-    opti.set_initial(t1_ratio, 1.0)
-    T1 = t1g * t1_ratio
-    powered = hs(n)
-    powered.build(
-        opti, _phase_function(kappa, True), T1,
-        x_guess=lambda s: sol1(s * t1g), u_guess=lambda s: np.full((1, np.size(s)), beta_g),
-    )
-    opti.subject_to(powered.u_all == beta)  # one characteristic acceleration for the whole phase
-    opti.subject_to(powered.x_nodes[:, 0] == x0)
-    opti.subject_to(opti.bounded(1e-3, t1_ratio, max_tu / t1g))
-    opti.subject_to(beta_ratio >= 1e-4)
-    opti.subject_to(powered.x_nodes[0, :] >= 0.1 * orbit.r0_au)
-    x_jet = powered.x_nodes[:, -1]
-    coast, T2 = None, None
-    if apsis_au is not None:
+    two_phase = apsis_au is not None
+    key = f"radial | two_phase={two_phase} | nodes={nodes}"
+    problem = core.problem(key, lambda b: _define(b, nodes, two_phase))
+    t2_scale = 1.0
+    parameters = {
+        "kappa": kappa, "x0": x0, "beta_scale": beta_g, "t1_scale": t1g, "t1_max_ratio": max_tu / t1g,
+        "radius_floor": 0.1 * orbit.r0_au, "powered.mesh": uniform_mesh(nodes - 1),
+    }
+    if two_phase:
         t2_scale = t2g if t2g > 1e-6 else 1.0
-        t2_ratio = opti.variable()
-        opti.set_initial(t2_ratio, t2g / t2_scale)
-        opti.subject_to(opti.bounded(0.0, t2_ratio, 1e3 / t2_scale))
-        T2 = t2_scale * t2_ratio
-        x1g = sol1(t1g)
-        x2_guess = (lambda s: sol2(s * t2g)) if sol2 is not None else (lambda s: np.tile(x1g[:, None], (1, np.size(s))))
-        coast = hs(n)
-        coast.build(opti, _phase_function(kappa, False), T2, x_guess=x2_guess, u_guess=lambda s: np.zeros((1, np.size(s))))
-        opti.subject_to(coast.u_all == 0)
-        opti.subject_to(coast.x_nodes[:, 0] == x_jet)
-        opti.subject_to(coast.x_nodes[0, :] >= 0.1 * orbit.r0_au)
-        # arrive at R as an apsis of the coast (v_r = 0): the paper's optimal strategies all do,
-        # and it keeps the constraint Jacobian regular where r(t) peaks at R
-        opti.subject_to(coast.x_nodes[0, -1] == R)
-        opti.subject_to(coast.x_nodes[2, -1] == 0)
+        parameters.update({"t2_scale": t2_scale, "t2_max_ratio": 1e3 / t2_scale, "apsis": R,
+                           "coast.mesh": uniform_mesh(nodes - 1)})
     else:
-        opti.subject_to(_energy(x_jet) >= e_escape)
-    opti.minimize(beta_ratio)
+        parameters["escape_energy"] = e_escape
+
+    def initial(problem):
+        mesh = uniform_mesh(nodes - 1)
+        values = {"beta_ratio": 1.0, "t1_ratio": 1.0,
+                  **problem.phase_initial("powered", mesh, lambda s: sol1(s * t1g), lambda s: np.full((1, np.size(s)), beta_g))}
+        if two_phase:
+            x1g = sol1(t1g)
+            x2_guess = (lambda s: sol2(s * t2g)) if sol2 is not None else (lambda s: np.tile(x1g[:, None], (1, np.size(s))))
+            values["t2_ratio"] = t2g / t2_scale
+            values.update(problem.phase_initial("coast", mesh, x2_guess, lambda s: np.zeros((1, np.size(s)))))
+        return values
+
     options = dict(IPOPT_DEFAULTS)
     options.update(ipopt_options or {})
-    run = run_ipopt(opti, options, ipopt_options)
-    value, message, ok, stats, elapsed = run.value, run.message, run.converged, run.stats, run.solve_time_s
-
-    s1 = powered.samples(value)
-    T1v = float(value(T1))
+    run = problem.solve(parameters, initial, options)
+    message, ok, stats, elapsed = run.message, run.converged, run.stats, run.solve_time_s
+    mesh = uniform_mesh(nodes - 1)
+    s1 = run.phase_samples("powered", mesh)
+    T1v = run.output("T1")
     t_all, x_all, ph, node = [s1.s * T1v], [s1.x], [np.zeros(s1.s.size, dtype=int)], [s1.is_node]
     T2v = 0.0
-    if coast is not None:
-        s2 = coast.samples(value)
-        T2v = float(value(T2))
+    if two_phase:
+        s2 = run.phase_samples("coast", mesh)
+        T2v = run.output("T2")
         t_all.append(T1v + s2.s * T2v)
         x_all.append(s2.x)
         ph.append(np.ones(s2.s.size, dtype=int))
         node.append(s2.is_node)
-    beta_v = float(value(beta))
+    beta_v = run.output("beta")
     t = np.concatenate(t_all)
     x = np.hstack(x_all)
     phase = np.concatenate(ph)

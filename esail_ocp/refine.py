@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from . import _validate
+from . import _validate, core
 from .constants import TU_DAYS
 from .dynamics import polar_dynamics
 from .pmp import mode_of
@@ -362,16 +362,21 @@ class _Phase:
     mesh: np.ndarray  # normalised node times on the phase, 0 ... 1
 
 
-def _phase_dynamics(sail: Sail, arc: Arc) -> ca.Function:
-    """x' = f(x, w) on one phase: w = (alpha,) on a free arc, empty on a coast or edge arc."""
+def _phase_dynamics(sail: Sail, kind: str, sign: float) -> ca.Function:
+    """x' = f(x, w, p) on one phase: w = (alpha,) on a free arc, empty on a coast or edge arc;
+    p = (sail.direct_parameters(), alpha_max), so one built problem serves every sail."""
     x = ca.SX.sym("x", 4)
-    if arc.kind == "free":
+    n_sail = sail.direct_parameters().size
+    p = ca.SX.sym("p", n_sail + 1)
+    if kind == "free":
         w = ca.SX.sym("alpha", 1)
         u = ca.vertcat(ca.cos(w), ca.sin(w))
     else:
         w = ca.SX.sym("w", 0)
-        u = ca.DM.zeros(2) if arc.kind == "coast" else ca.DM([math.cos(sail.alpha_max), arc.sign * math.sin(sail.alpha_max)])
-    return ca.Function("f", [x, w], [polar_dynamics(x, u, sail.acceleration)], ["x", "w"], ["xdot"])
+        alpha_max = p[n_sail]
+        u = ca.DM.zeros(2) if kind == "coast" else ca.vertcat(ca.cos(alpha_max), sign * ca.sin(alpha_max))
+    xdot = polar_dynamics(x, u, lambda r: sail.parametric_acceleration(r, p[:n_sail]))
+    return ca.Function("f", [x, w, p], [xdot], ["x", "w", "p"], ["xdot"])
 
 
 def _fixed_control(arc: Arc, alpha_max: float) -> np.ndarray:
@@ -424,56 +429,81 @@ class _PhaseResult:
     arcs: tuple
 
 
-def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options: Mapping) -> _PhaseResult:
-    """One multi-phase Opti problem: durations free, the control of each phase its arc's law."""
-    from .direct import run_ipopt
+def _phases_key(mission, sail: Sail, phases: list) -> str:
+    """Everything a multi-phase problem bakes in: the arcs' kinds and signs and mesh sizes."""
+    arcs = ", ".join(f"{p.arc.kind}{p.arc.sign:+g}:{p.mesh.size - 1}" for p in phases)
+    return f"refine | mission={type(mission).__name__} | {sail.direct_shape()} | arcs=[{arcs}]"
 
-    starts = np.array([p.arc.start_days for p in phases]) / TU_DAYS
-    durations = np.array([p.arc.end_days - p.arc.start_days for p in phases]) / TU_DAYS
-    t_scale = float(durations.sum())
-    opti = ca.Opti()
-    d = opti.variable(len(phases))
-    opti.set_initial(d, np.maximum(durations / t_scale, 1e-6))
-    opti.subject_to(d >= 0)
-    transcriptions = []
-    previous_end = None
+
+def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
+    """One multi-phase problem: durations free, the control of each phase its arc's law."""
+    t_scale = b.parameter("t_scale")
+    x0 = b.parameter("x0", 4)
+    target = b.parameter("target", mission.target_vector().size)
+    floor = b.parameter("radius_floor")
+    model = b.parameter("model", sail.direct_parameters().size + 1)  # the sail's numbers, then alpha_max
+    alpha_max = model[-1]
+    d = b.variable("durations", len(phases))
+    b.subject_to("durations_nonnegative", d >= 0)
+    previous_end, handles = None, []
     for k, phase in enumerate(phases):
-        tr = HermiteSimpson(phase.mesh.size - 1, mesh=phase.mesh)
-        t0, dur = starts[k], durations[k]
-
-        def x_guess(s, t0=t0, dur=dur):
-            return guess.at(t0 + s * dur)[0]
-
-        def w_guess(s, t0=t0, dur=dur):
-            u = guess.at(t0 + s * dur)[1]
-            bound = 0.999 * sail.alpha_max
-            return np.clip(np.arctan2(u[1], u[0]), -bound, bound)[None, :]
-
-        tr.build(opti, _phase_dynamics(sail, phase.arc), t_scale * d[k], x_guess=x_guess, u_guess=w_guess)
-        if phase.arc.kind == "free":
-            opti.subject_to(opti.bounded(-sail.alpha_max, tr.u_all, sail.alpha_max))
+        arc = phase.arc
+        h = b.phase(f"phase{k}", _phase_dynamics(sail, arc.kind, arc.sign), phase.mesh.size - 1, t_scale * d[k],
+                    parameters=model)
+        if arc.kind == "free":
+            b.subject_to(f"phase{k}.cone", ca.Opti.bounded(-alpha_max, h.u_all, alpha_max))
             # At a junction with a cone-edge arc the steering angle is continuous (the costates
             # are, and Eq. (26) is continuous in them): without this the junction time is fixed
             # only at third order in its error.
-            for neighbour, column in ((k - 1, 0), (k + 1, tr.intervals)):
+            for neighbour, column in ((k - 1, 0), (k + 1, h.transcription.intervals)):
                 if 0 <= neighbour < len(phases) and phases[neighbour].arc.kind == "edge":
-                    opti.subject_to(tr.u_nodes[0, column] == phases[neighbour].arc.sign * sail.alpha_max)
-        opti.subject_to(tr.x_nodes[0, :] >= mission.radius_floor_au)
-        if previous_end is None:
-            opti.subject_to(tr.x_nodes[:, 0] == mission.initial_state())
-        else:
-            opti.subject_to(tr.x_nodes[:, 0] == previous_end)
-        previous_end = tr.x_nodes[:, -1]
-        transcriptions.append(tr)
-    opti.subject_to(ca.vertcat(*mission.terminal_constraints(previous_end)) == 0)
-    opti.minimize(ca.sum1(d))
-    run = run_ipopt(opti, options)
+                    b.subject_to(f"phase{k}.junction{neighbour}", h.u_nodes[0, column] == phases[neighbour].arc.sign * alpha_max)
+        b.subject_to(f"phase{k}.radius_floor", h.x_nodes[0, :] >= floor)
+        b.subject_to(f"phase{k}.start", h.x_nodes[:, 0] == (x0 if previous_end is None else previous_end))
+        previous_end = h.x_nodes[:, -1]
+        handles.append(h)
+    b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(previous_end, target)) == 0)
+    b.minimize(ca.sum1(d))
+    b.output("durations", t_scale * d)
 
-    d_val = np.atleast_1d(np.asarray(run.value(d), dtype=float)) * t_scale
+
+def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options: Mapping) -> _PhaseResult:
+    """One multi-phase solve: durations free, the control of each phase its arc's law."""
+    starts = np.array([p.arc.start_days for p in phases]) / TU_DAYS
+    durations = np.array([p.arc.end_days - p.arc.start_days for p in phases]) / TU_DAYS
+    t_scale = float(durations.sum())
+    problem = core.problem(_phases_key(mission, sail, phases), lambda b: _define_phases(b, mission, sail, phases))
+    parameters = {
+        "t_scale": t_scale,
+        "x0": mission.initial_state(),
+        "target": mission.target_vector(),
+        "radius_floor": mission.radius_floor_au,
+        "model": np.append(sail.direct_parameters(), sail.alpha_max),
+        **{f"phase{k}.mesh": p.mesh for k, p in enumerate(phases)},
+    }
+
+    def initial(problem):
+        values = {"durations": np.maximum(durations / t_scale, 1e-6)}
+        for k, phase in enumerate(phases):
+            t0, dur = starts[k], durations[k]
+
+            def x_guess(s, t0=t0, dur=dur):
+                return guess.at(t0 + s * dur)[0]
+
+            def w_guess(s, t0=t0, dur=dur):
+                u = guess.at(t0 + s * dur)[1]
+                bound = 0.999 * sail.alpha_max
+                return np.clip(np.arctan2(u[1], u[0]), -bound, bound)[None, :]
+
+            values.update(problem.phase_initial(f"phase{k}", phase.mesh, x_guess, w_guess))
+        return values
+
+    run = problem.solve(parameters, initial, options)
+    d_val = np.atleast_1d(run.output("durations"))
     t_parts, x_parts, u_parts, node_parts, phase_parts, multipliers = [], [], [], [], [], []
     t0 = 0.0
-    for k, (phase, tr) in enumerate(zip(phases, transcriptions)):
-        samples = tr.samples(run.value)
+    for k, phase in enumerate(phases):
+        samples = run.phase_samples(f"phase{k}", phase.mesh)
         t_parts.append(t0 + samples.s * d_val[k])
         x_parts.append(samples.x)
         if phase.arc.kind == "free":
@@ -483,14 +513,14 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
             u_parts.append(np.multiply.outer(_fixed_control(phase.arc, sail.alpha_max), np.ones(samples.s.size)))
         node_parts.append(samples.is_node)
         phase_parts.append(np.full(samples.s.size, k))
-        multipliers.append(tr.defect_multipliers(run.value))
+        multipliers.append(run.phase_defect_multipliers(f"phase{k}"))
         t0 += d_val[k]
     ends = np.cumsum(d_val) * TU_DAYS
     arcs = tuple(Arc(p.arc.kind, p.arc.sign, float(e - dd * TU_DAYS), float(e)) for p, e, dd in zip(phases, ends, d_val))
     return _PhaseResult(
         ok=run.converged,
         message=run.message,
-        iterations=int(run.stats.get("iter_count", 0)),
+        iterations=run.iterations,
         solve_time_s=run.solve_time_s,
         t=np.concatenate(t_parts),
         x=np.hstack(x_parts),
@@ -788,7 +818,7 @@ def continue_refined(
 
 def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipopt_options, method=None) -> RefinedSolution:
     """The refinement loop: solve the phases, check the structure, refine the mesh, repeat."""
-    from .direct import IPOPT_DEFAULTS
+    from .core import IPOPT_DEFAULTS
     from .verify import resimulate
 
     tolerance = _validate.in_range("tolerance", tolerance, *TOLERANCE_RANGE)

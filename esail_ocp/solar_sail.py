@@ -203,6 +203,25 @@ class SolarSail:
         tan_max = math.tan(self.alpha_max)
         return [u_theta - u_r * tan_max, -u_theta - u_r * tan_max], equalities
 
+    # -- what a built direct problem needs (esail_ocp.core)
+
+    def direct_parameters(self) -> np.ndarray:
+        """The numbers that enter a built direct problem as parameters: (a_c,)."""
+        return np.array([self.a0])
+
+    def direct_shape(self) -> str:
+        """Everything a built direct problem bakes in: the optics and the cone bound."""
+        return f"solar optics={self.optics!r} alpha_max_deg={self.alpha_max_deg!r}"
+
+    def parametric_acceleration(self, r, p):
+        """:meth:`acceleration` with a_c taken from ``p`` (:meth:`direct_parameters`)."""
+        return power_law_acceleration(r, p[0], KAPPA_SOLAR)
+
+    def direct_control_set(self, u_r, u_theta, p, relaxed: bool = False) -> list:
+        """:meth:`control_constraints` as Opti constraints on CasADi rows ``u_r``, ``u_theta``."""
+        inequalities, equalities = self.control_constraints(u_r, u_theta, relaxed=relaxed)
+        return [g <= 0 for g in inequalities] + [h == 0 for h in equalities]
+
     def guess_angle(self) -> float:
         """Cone angle [rad] of the largest circumferential acceleration, within the bound.
 

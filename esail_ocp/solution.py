@@ -180,6 +180,11 @@ class Solution(TrajectoryResult):
     duals : ndarray or None
         Every constraint multiplier of the converged NLP (``opti.lam_g``): what a neighbouring
         solve on the same mesh warm-starts from.
+    timings : dict
+        Where the time of the solve went, in seconds: ``solver_s`` (getting the built solver:
+        0 from memory, a load from the disk cache, or the symbolic build; ``solver_origin`` says
+        which), ``ipopt_s`` (IPOPT's own time), ``solve_call_s``, ``pack_s``,
+        ``resimulation_s`` and ``total_s``.
     dual_warm_start : bool
         True when the solve started from a neighbouring Solution's multipliers as well as its
         trajectory (:func:`esail_ocp.solve`, ``guess``).
@@ -206,6 +211,7 @@ class Solution(TrajectoryResult):
     attempts: tuple = ()
     duals: np.ndarray | None = field(default=None, repr=False)
     dual_warm_start: bool = False
+    timings: dict = field(default_factory=dict, repr=False, compare=False)
 
     def as_guess(self) -> Guess:
         """This trajectory as an initial guess for a neighbouring problem (continuation).

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
 from . import _validate
@@ -177,3 +178,37 @@ class Sail:
     def acceleration_mm_s2(self, r_au):
         """Full-throttle acceleration magnitude in mm/s^2 at Sun distance ``r_au`` (AU, array-like)."""
         return canonical_to_mm_s2(self.acceleration(np.asarray(r_au, dtype=float)))
+
+    # -- what a built direct problem needs (esail_ocp.core): numbers as parameters, the rest as shape
+
+    def direct_parameters(self) -> np.ndarray:
+        """The numbers that enter a built direct problem as parameters: (a0, kappa, tan alpha_max).
+
+        A sweep over any of them reuses one built problem (:mod:`esail_ocp.core`).
+        """
+        return np.array([self.a0, self.kappa, math.tan(self.alpha_max)])
+
+    def direct_shape(self) -> str:
+        """Everything a built direct problem bakes in: the thrust law, and whether the cone is
+        degenerate (alpha_max = 0 changes the constraints, not only their numbers)."""
+        law = "power" if self.law is None else repr(self.law)
+        return f"esail law={law} radial={self.alpha_max == 0.0}"
+
+    def parametric_acceleration(self, r, p):
+        """:meth:`acceleration` with (a0, kappa) taken from ``p`` (:meth:`direct_parameters`)."""
+        if self.law is not None:
+            return p[0] * self.law.ratio(r)
+        return power_law_acceleration(r, p[0], p[1])
+
+    def direct_control_set(self, u_r, u_theta, p, relaxed: bool = False) -> list:
+        """The direct control set as Opti constraints on CasADi rows ``u_r``, ``u_theta``.
+
+        The cone of :func:`control_set_constraints` with tan(alpha_max) = p[2]. For alpha_max = 0,
+        u_theta = 0 is posed as an equality with 0 <= u_r <= 1: the two inequalities
+        +-u_theta <= 0 would leave IPOPT's interior-point method no interior, and it then wanders
+        off the optimum. ``relaxed`` has no meaning for an E-sail (its control set is convex).
+        """
+        if self.alpha_max == 0.0:
+            return [u_theta == 0, ca.Opti.bounded(0.0, u_r, 1.0)]
+        tan_max = p[2]
+        return [u_r**2 + u_theta**2 - 1.0 <= 0, u_theta - u_r * tan_max <= 0, -u_theta - u_r * tan_max <= 0]

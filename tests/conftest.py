@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import os
 
+import tempfile
+
 os.environ.setdefault("MPLBACKEND", "Agg")  # end-to-end tests draw figures; no screen here
+# The tests never read or fill the user's solver cache: each worker starts from an empty one of its
+# own (inherited by the notebooks and command-line runs it starts). The cache's own tests use
+# temporary directories of their own.
+os.environ["ESAIL_OCP_CACHE_DIR"] = tempfile.mkdtemp(prefix="esail_ocp-test-cache-")
 
 import pytest
 

@@ -32,7 +32,8 @@ from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
 from esail_ocp.cli import main
 from esail_ocp.missions import DistanceMission
 from esail_ocp.refine import Arc, RefinedSolution, detect_structure, refine
-from esail_ocp.transcriptions import HermiteSimpson
+from esail_ocp import core
+from esail_ocp.transcriptions import check_mesh
 
 REL_TF_MAX = 1e-7
 SWITCH_DAYS_MAX = 1e-3
@@ -187,15 +188,22 @@ def _oscillator_error(mesh: np.ndarray) -> float:
     """Final-node error of Hermite-Simpson on x'' = -x over [0, 1] with no control (nu = 0)."""
     x = ca.SX.sym("x", 2)
     w = ca.SX.sym("w", 0)
-    f = ca.Function("f", [x, w], [ca.vertcat(x[1], -x[0])])
-    opti = ca.Opti()
-    tr = HermiteSimpson(mesh.size - 1, mesh=mesh)
-    tr.build(opti, f, 1.0, x_guess=lambda s: np.vstack([np.ones_like(s), np.zeros_like(s)]), u_guess=None)
-    opti.subject_to(tr.x_nodes[:, 0] == [1.0, 0.0])
-    opti.minimize(0)
-    opti.solver("ipopt", {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-14})
-    sol = opti.solve()
-    samples = tr.samples(sol.value)
+    p = ca.SX.sym("p", 0)
+    f = ca.Function("f", [x, w, p], [ca.vertcat(x[1], -x[0])])
+
+    def define(b: core.Builder) -> None:
+        phase = b.phase("oscillator", f, mesh.size - 1, 1.0)
+        b.subject_to("initial", phase.x_nodes[:, 0] == [1.0, 0.0])
+        b.minimize(0)
+
+    problem = core.problem(f"test: harmonic oscillator on {mesh.size - 1} intervals", define)
+    run = problem.solve(
+        {"oscillator.mesh": mesh},
+        lambda pr: pr.phase_initial("oscillator", mesh, lambda s: np.vstack([np.ones_like(s), np.zeros_like(s)]), None),
+        {"print_level": 0, "sb": "yes", "tol": 1e-14},
+    )
+    assert run.converged
+    samples = run.phase_samples("oscillator", mesh)
     assert np.array_equal(samples.s[samples.is_node], mesh)
     return float(np.max(np.abs(samples.x[:, -1] - [math.cos(1.0), -math.sin(1.0)])))
 
@@ -209,7 +217,7 @@ def test_hermite_simpson_on_a_nonuniform_mesh_is_fourth_order():
     assert coarse < 1e-6
     assert 16.0 / 1.5 <= coarse / fine <= 16.0 * 1.5
     with pytest.raises(ValueError, match="mesh"):
-        HermiteSimpson(3, mesh=[0.0, 0.5, 0.4, 1.0])
+        check_mesh([0.0, 0.5, 0.4, 1.0], 3)
 
 
 def test_warm_start_from_a_neighbour_uses_its_multipliers(mars_solution):

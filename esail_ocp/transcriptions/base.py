@@ -1,8 +1,10 @@
 """The contract every direct transcription meets.
 
-A transcription turns x' = f(x, u) on t in [0, tf] into decision variables and equality
-constraints of a CasADi Opti problem. The direct solver only talks to this interface, so adding a
-method means adding one module and one registry entry (the layout of scipy's ``integrate._ivp``).
+A transcription turns x' = f(x, u, p) on t in [0, tf] into decision variables and equality
+constraints (defects) of a CasADi Opti problem, and says how its control samples are joined
+between them. Everything else (the Opti problem, the initial values, the IPOPT run, reading the
+numbers back) belongs to the phase core, :mod:`esail_ocp.core`, so adding a method means adding
+one module and one registry entry (the layout of scipy's ``integrate._ivp``).
 """
 
 from __future__ import annotations
@@ -36,57 +38,74 @@ class Samples:
     is_node: np.ndarray
 
 
+def uniform_mesh(intervals: int) -> np.ndarray:
+    """Normalised node times of a uniform mesh of ``intervals`` intervals."""
+    return np.linspace(0.0, 1.0, int(intervals) + 1)
+
+
+def check_mesh(mesh, intervals: int) -> np.ndarray:
+    """``mesh`` as a float array, or ``ValueError`` unless it holds ``intervals + 1`` normalised
+    node times increasing strictly from 0 to 1."""
+    mesh = np.asarray(mesh, dtype=float)
+    if mesh.shape != (intervals + 1,) or abs(mesh[0]) > 1e-12 or abs(mesh[-1] - 1.0) > 1e-12 or np.any(np.diff(mesh) <= 0):
+        raise ValueError(
+            f"mesh has {mesh.size} points: must be {intervals + 1} normalised node times increasing strictly from 0 to 1"
+        )
+    return mesh
+
+
 class Transcription(ABC):
     """Base class of direct transcriptions on a mesh of ``intervals`` intervals.
 
-    The mesh is uniform unless ``mesh`` gives the normalised node times (increasing from 0 to
-    1, ``intervals + 1`` of them), as mesh refinement does (:mod:`esail_ocp.refine`).
-
     Contract
     --------
-    ``build(opti, f, tf, x_guess, u_guess)`` must
+    ``define(opti, f, tf, p, mesh)`` must
 
-    * create the state and control decision variables with ``opti.variable`` and set their
-      initial values from the guess callables (normalised time -> (x, u));
-    * add the defect (collocation) constraints to ``opti`` using ``f``, a CasADi Function
-      (x, u) -> x' for a single sample, evaluated with ``f.map`` over all points at once -- no
-      per-node Python loop building symbolic expressions;
-    * keep the defect constraint expressions so that their multipliers can be read back.
+    * create the state and control decision variables with ``opti.variable`` and list them, in
+      creation order, in ``variables`` (name, MX) -- the core reads the numbers back by that list;
+    * return its defect (collocation) constraints as a dict name -> expression (each must vanish),
+      written with ``f``, a CasADi Function (x, u, p) -> x' for a single sample, evaluated with
+      ``f.map`` over all points at once -- no per-node Python loop building symbolic expressions;
+      ``p`` is the phase's parameter column (possibly empty) and ``mesh`` the column of
+      normalised node times, an Opti parameter so that one built problem serves every mesh of
+      the same size. The core adds them to ``opti``; the entry named by ``costate_defect``
+      carries the multipliers that estimate the costates.
 
-    After ``build``, ``x_nodes`` is the (nx, intervals + 1) state matrix at the mesh nodes,
+    After ``define``, ``x_nodes`` is the (nx, intervals + 1) state matrix at the mesh nodes,
     ``u_all`` the (nu, m) matrix of every control sample on which path constraints are imposed
-    (nu may be 0: a control fixed in the dynamics function, as on the phases of a refinement),
-    ``u_nodes`` the (nu, intervals + 1) controls at the mesh nodes,
-    and ``samples(value)`` returns the numbers at every collocation point, where ``value`` is
-    ``sol.value`` or ``opti.debug.value``.
+    (nu may be 0: a control fixed in the dynamics function), ``u_nodes`` the (nu, intervals + 1)
+    controls at the mesh nodes.
+
+    The numeric side works on plain arrays: :meth:`initial_values` gives one array per
+    variable from a guess, :meth:`samples` turns the solved variables back into sorted samples,
+    :meth:`defect_multipliers` shapes the multipliers of ``costate_defect``.
     """
 
     #: Registry name of the method.
     name: str = ""
 
-    def __init__(self, intervals: int, mesh: np.ndarray | None = None) -> None:
+    #: Name of the defect whose multipliers estimate the costates.
+    costate_defect: str = ""
+
+    def __init__(self, intervals: int, nx: int, nu: int) -> None:
         self.intervals = int(intervals)
-        if mesh is None:
-            mesh = np.linspace(0.0, 1.0, self.intervals + 1)
-        mesh = np.asarray(mesh, dtype=float)
-        if mesh.shape != (self.intervals + 1,) or abs(mesh[0]) > 1e-12 or abs(mesh[-1] - 1.0) > 1e-12 or np.any(np.diff(mesh) <= 0):
-            raise ValueError(
-                f"mesh has {mesh.size} points: must be {self.intervals + 1} normalised node times increasing strictly from 0 to 1"
-            )
-        #: Normalised node times t / tf, shape (intervals + 1,).
-        self.mesh = mesh
+        self.nx, self.nu = int(nx), int(nu)
+        self.variables: list[tuple[str, ca.MX]] = []
         self.x_nodes: ca.MX | None = None
         self.u_all: ca.MX | None = None
         self.u_nodes: ca.MX | None = None
-        self.defects: list[ca.MX] = []
 
     @abstractmethod
-    def build(self, opti: ca.Opti, f: ca.Function, tf, x_guess, u_guess) -> None:
-        """Add variables and defect constraints to ``opti`` (see the class contract)."""
+    def define(self, opti: ca.Opti, f: ca.Function, tf, p, mesh) -> dict:
+        """Create the variables and return the defects (see the class contract)."""
 
     @abstractmethod
-    def samples(self, value) -> Samples:
-        """Numbers at every collocation point, sorted by time."""
+    def initial_values(self, mesh: np.ndarray, x_guess, u_guess) -> list[np.ndarray]:
+        """One array per entry of ``variables``, from guess callables (normalised time -> x or u)."""
+
+    @abstractmethod
+    def samples(self, values: list[np.ndarray], mesh: np.ndarray) -> Samples:
+        """Numbers at every collocation point, sorted by time, from the solved ``variables``."""
 
     @staticmethod
     @abstractmethod
@@ -99,8 +118,8 @@ class Transcription(ABC):
         """
 
     @abstractmethod
-    def defect_multipliers(self, value) -> np.ndarray:
-        """Multipliers of the state-defect constraints, shape (nx, intervals).
+    def defect_multipliers(self, lam: np.ndarray) -> np.ndarray:
+        """Multipliers of the ``costate_defect`` constraint (as IPOPT returns them), shaped (nx, intervals).
 
         Column k belongs to interval k. Their sign and scale follow CasADi's Lagrangian
         convention; the indirect solver turns them into costate estimates.

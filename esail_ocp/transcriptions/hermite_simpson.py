@@ -20,52 +20,40 @@ from .base import Samples, Transcription
 
 
 class HermiteSimpson(Transcription):
-    """Separated Hermite-Simpson collocation on a uniform or given mesh."""
+    """Separated Hermite-Simpson collocation on a mesh given as a parameter."""
 
     name = "hermite-simpson"
+    costate_defect = "simpson"
 
-    def build(self, opti: ca.Opti, f: ca.Function, tf, x_guess, u_guess) -> None:
-        n = self.intervals
-        nx, nu = f.size1_in(0), f.size1_in(1)
-        s_nodes = self.mesh
-        s_mid = 0.5 * (s_nodes[:-1] + s_nodes[1:])
-
+    def define(self, opti: ca.Opti, f: ca.Function, tf, p, mesh) -> dict:
+        n, nx, nu = self.intervals, self.nx, self.nu
         X = opti.variable(nx, n + 1)
         Xm = opti.variable(nx, n)
         U = opti.variable(nu, n + 1)
         Um = opti.variable(nu, n)
-        for var, s in ((X, s_nodes), (Xm, s_mid)):
-            opti.set_initial(var, x_guess(s))
-        if nu > 0:
-            for var, s in ((U, s_nodes), (Um, s_mid)):
-                opti.set_initial(var, u_guess(s))
-
-        F = f.map(n + 1)(X, U)
-        Fm = f.map(n)(Xm, Um)
-        # Interval lengths h_k = tf * (s_k+1 - s_k), applied column by column.
-        h = ca.diag(ca.DM(np.diff(s_nodes))) * tf  # sparse diagonal
-        hermite = Xm - 0.5 * (X[:, :-1] + X[:, 1:]) - ca.mtimes(F[:, :-1] - F[:, 1:], h) / 8
-        simpson = X[:, 1:] - X[:, :-1] - ca.mtimes(F[:, :-1] + 4 * Fm + F[:, 1:], h) / 6
-        opti.subject_to(ca.vec(hermite) == 0)
-        simpson_constraint = ca.vec(simpson) == 0
-        opti.subject_to(simpson_constraint)
-
-        self._vars = (X, Xm, U, Um)
-        self._s = (s_nodes, s_mid)
+        self.variables = [("x_nodes", X), ("x_mid", Xm), ("u_nodes", U), ("u_mid", Um)]
+        F = f.map(n + 1)(X, U, p)
+        Fm = f.map(n)(Xm, Um, p)
+        # Interval lengths h_k = tf (s_k+1 - s_k), one per column.
+        h = ca.repmat(tf * (mesh[1:] - mesh[:-1]).T, nx, 1)
+        hermite = Xm - 0.5 * (X[:, :-1] + X[:, 1:]) - (F[:, :-1] - F[:, 1:]) * h / 8
+        simpson = X[:, 1:] - X[:, :-1] - (F[:, :-1] + 4 * Fm + F[:, 1:]) * h / 6
         self.x_nodes = X
         self.u_all = ca.horzcat(U, Um)
         self.u_nodes = U
-        self.defects = [hermite, simpson]
-        self._simpson_dual = opti.dual(simpson_constraint)
-        self._nx = nx
+        return {"hermite": ca.vec(hermite), "simpson": ca.vec(simpson)}
 
-    def samples(self, value) -> Samples:
-        X, Xm, U, Um = (np.atleast_2d(np.asarray(value(v), dtype=float)) for v in self._vars)
-        s_nodes, s_mid = self._s
+    def initial_values(self, mesh: np.ndarray, x_guess, u_guess) -> list[np.ndarray]:
+        s_mid = 0.5 * (mesh[:-1] + mesh[1:])
+        u_at = (lambda s: np.zeros((0, s.size))) if self.nu == 0 else u_guess
+        return [x_guess(mesh), x_guess(s_mid), u_at(mesh), u_at(s_mid)]
+
+    def samples(self, values: list[np.ndarray], mesh: np.ndarray) -> Samples:
+        X, Xm, U, Um = values
         n = self.intervals
         m = 2 * n + 1
         s = np.empty(m)
-        s[0::2], s[1::2] = s_nodes, s_mid
+        s[0::2], s[1::2] = mesh, 0.5 * (mesh[:-1] + mesh[1:])
         x = np.empty((X.shape[0], m))
         x[:, 0::2], x[:, 1::2] = X, Xm
         u = np.empty((U.shape[0], m))
@@ -85,8 +73,7 @@ class HermiteSimpson(Transcription):
         # Lagrange basis on xi = 0, 1/2, 1
         return u0 * (2 * xi - 1) * (xi - 1) + um * 4 * xi * (1 - xi) + u1 * xi * (2 * xi - 1)
 
-    def defect_multipliers(self, value) -> np.ndarray:
-        # The Simpson (quadrature) defect x_k+1 - x_k - ... = 0 carries the costate estimate.
-        # ca.vec stacks the (nx, intervals) matrix column by column.
-        lam = np.asarray(value(self._simpson_dual), dtype=float).ravel()
-        return lam.reshape(self.intervals, self._nx).T
+    def defect_multipliers(self, lam: np.ndarray) -> np.ndarray:
+        # The Simpson (quadrature) defect x_k+1 - x_k - ... = 0 carries the costate estimate;
+        # ca.vec stacked the (nx, intervals) matrix column by column.
+        return np.asarray(lam, dtype=float).reshape(self.intervals, self.nx).T

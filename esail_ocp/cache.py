@@ -1,0 +1,159 @@
+"""On-disk cache of built IPOPT solvers, so a new process does not redo a symbolic build.
+
+A built direct problem is a few CasADi Functions (the IPOPT solver with its derivative functions,
+the constraint bounds, the named outputs) plus a small description of where each variable and
+constraint sits. :func:`store` writes them as one file named by a hash of the problem's
+structural key, the esail_ocp version and the CasADi version, so another version never reads
+an entry written by this one; :func:`load` returns them or ``None``.
+
+Where: ``$ESAIL_OCP_CACHE_DIR`` if set, else the platform's user cache directory
+(``$XDG_CACHE_HOME/esail_ocp`` or ``~/.cache/esail_ocp`` on Linux, ``~/Library/Caches/esail_ocp``
+on macOS, ``%LOCALAPPDATA%\\esail_ocp\\Cache`` on Windows). ``ESAIL_OCP_CACHE_DIR=off`` (or
+``0``, ``none``, ``false``, or empty) switches the cache off.
+
+Safety: an entry is written to a temporary file in the same directory and renamed into place
+(``os.replace`` is atomic), so a reader sees a whole entry or none, and two processes writing
+the same entry at once both write whole files. An entry that cannot be read (truncated,
+corrupt, written by another format) or whose recorded key differs from the one asked for is
+ignored and replaced by the next :func:`store`; a cache directory that cannot be written is
+ignored too: the cache only ever saves time, it never changes an answer or fails a solve.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+from . import __version__
+
+#: Environment variable naming the cache directory, or switching the cache off.
+ENV_VAR = "ESAIL_OCP_CACHE_DIR"
+#: Values of :data:`ENV_VAR` that switch the cache off.
+OFF_VALUES = ("", "0", "off", "none", "false", "no")
+#: Bumped whenever the entry layout changes.
+FORMAT = 1
+_MAGIC = b"esail_ocp-solver-cache\n"
+
+
+def directory() -> Path | None:
+    """The cache directory in use, or ``None`` when the cache is switched off."""
+    value = os.environ.get(ENV_VAR)
+    if value is not None:
+        return None if value.strip().lower() in OFF_VALUES else Path(value).expanduser()
+    if sys.platform == "win32":
+        base = Path(os.environ.get("LOCALAPPDATA", Path.home() / "AppData" / "Local"))
+        return base / "esail_ocp" / "Cache"
+    if sys.platform == "darwin":
+        return Path.home() / "Library" / "Caches" / "esail_ocp"
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "esail_ocp"
+
+
+def full_key(key: str) -> str:
+    """The key an entry is stored under: the problem's key with both versions."""
+    return f"esail_ocp {__version__} | casadi {ca.__version__} | format {FORMAT} | {key}"
+
+
+def path_for(key: str) -> Path | None:
+    """The file an entry for ``key`` lives in (``None`` when the cache is off)."""
+    folder = directory()
+    if folder is None:
+        return None
+    return folder / (hashlib.sha256(full_key(key).encode()).hexdigest()[:32] + ".casadi")
+
+
+def store(key: str, functions: dict[str, ca.Function], meta: dict) -> bool:
+    """Write an entry whole, or not at all; True when it was written."""
+    target = path_for(key)
+    if target is None:
+        return False
+    blobs = {name: f.serialize().encode("latin-1") for name, f in functions.items()}
+    header = json.dumps({"key": full_key(key), "meta": meta, "sizes": {name: len(b) for name, b in blobs.items()}}).encode()
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=".tmp-", suffix=".casadi")
+        try:
+            with os.fdopen(fd, "wb") as out:
+                out.write(_MAGIC + len(header).to_bytes(8, "little") + header)
+                for blob in blobs.values():
+                    out.write(blob)
+            os.replace(tmp, target)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError:
+        return False  # a read-only or full cache directory costs time, not the solve
+    return True
+
+
+def load(key: str) -> tuple[dict[str, ca.Function], dict] | None:
+    """The functions and description stored for ``key``, or ``None`` (absent, unreadable, stale)."""
+    target = path_for(key)
+    if target is None:
+        return None
+    try:
+        data = target.read_bytes()
+    except OSError:
+        return None
+    try:
+        header = _header(data)
+        if header is None:
+            return None
+        start = len(_MAGIC)
+        size = int.from_bytes(data[start : start + 8], "little")
+        if header.get("key") != full_key(key):
+            return None  # a hash collision or a hand-copied file: never trust it
+        offset = start + 8 + size
+        functions = {}
+        for name, length in header["sizes"].items():
+            blob = data[offset : offset + length]
+            if len(blob) != length:
+                return None
+            functions[name] = ca.Function.deserialize(blob.decode("latin-1"))
+            offset += length
+        if offset != len(data):
+            return None
+        return functions, header["meta"]
+    except Exception:  # noqa: BLE001 -- any unreadable entry is a cache miss, whatever CasADi raises
+        return None
+
+
+def _header(data: bytes) -> dict | None:
+    if not data.startswith(_MAGIC):
+        return None
+    start = len(_MAGIC)
+    size = int.from_bytes(data[start : start + 8], "little")
+    return json.loads(data[start + 8 : start + 8 + size])
+
+
+def entries() -> list[tuple[Path, str]]:
+    """The readable entries of the cache directory: (file, the key it was stored under)."""
+    folder = directory()
+    if folder is None or not folder.is_dir():
+        return []
+    found = []
+    for entry in sorted(folder.glob("*.casadi")):
+        try:
+            header = _header(entry.read_bytes())
+        except (OSError, ValueError):
+            continue
+        if header is not None and isinstance(header.get("key"), str):
+            found.append((entry, header["key"].split(" | ", 3)[-1]))
+    return found
+
+
+def clear() -> int:
+    """Delete every entry in the cache directory; returns how many were deleted."""
+    folder = directory()
+    if folder is None or not folder.is_dir():
+        return 0
+    count = 0
+    for entry in folder.glob("*.casadi"):
+        entry.unlink(missing_ok=True)
+        count += 1
+    return count

@@ -1,0 +1,141 @@
+"""The phase core: problems built once and solved many times, and the on-disk solver cache.
+
+Reference values here are the package's own answers computed a second way (a fresh build against
+a reused one, a re-simulation by DOP853 against the compiled one): the point is that reuse and
+caching never change an answer, so the expected value is the uncached computation, compared
+bit for bit where the arithmetic is the same.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from esail_ocp import Rendezvous, Sail, cache, core, solve
+from esail_ocp.verify import _dop853_flight
+
+ROOT = Path(__file__).resolve().parents[1]
+MARS = Rendezvous.to_target("mars")
+PAPER = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
+
+
+@pytest.fixture
+def cache_dir(tmp_path, monkeypatch):
+    """An empty cache directory of its own, and nothing built in memory."""
+    folder = tmp_path / "cache"
+    monkeypatch.setenv(cache.ENV_VAR, str(folder))
+    core.clear_memory()
+    yield folder
+    core.clear_memory()
+
+
+def test_a_sweep_reuses_the_built_problem_and_gets_the_fresh_answer(cache_dir, monkeypatch):
+    first = solve(MARS, PAPER)
+    assert first.timings["solver_origin"] == "built"
+    # a0, alpha_max and the target are parameters: the same built problem serves them all
+    for sail, mission in ((Sail(0.6, 25.0), MARS), (PAPER, Rendezvous(1.6))):
+        reused = solve(mission, sail)
+        assert reused.success and reused.timings["solver_origin"] == "memory"
+        assert reused.timings["solver_s"] == 0.0
+        monkeypatch.setenv(cache.ENV_VAR, "off")
+        core.clear_memory()
+        fresh = solve(mission, sail)
+        monkeypatch.setenv(cache.ENV_VAR, str(cache_dir))
+        assert fresh.timings["solver_origin"] == "built"
+        # the same NLP with the same numbers: the same iterates, bit for bit
+        assert reused.tf_days == fresh.tf_days and reused.iterations == fresh.iterations
+
+
+def test_a_new_process_loads_the_solver_from_disk(cache_dir):
+    built = solve(MARS, PAPER)
+    entries = list(cache_dir.glob("*.casadi"))
+    assert len(entries) == 1
+    core.clear_memory()  # as a new process: nothing in memory
+    loaded = solve(MARS, PAPER)
+    assert loaded.timings["solver_origin"] == "disk"
+    assert loaded.tf_days == built.tf_days and loaded.iterations == built.iterations
+
+
+def test_a_corrupt_or_truncated_entry_is_rebuilt(cache_dir):
+    built = solve(MARS, PAPER)
+    ((entry, key),) = cache.entries()
+    whole = entry.read_bytes()
+    for damaged in (whole[: len(whole) // 2], b"not a cache entry", whole[:40] + b"\x00" * 100 + whole[140:]):
+        entry.write_bytes(damaged)
+        assert cache.load(key) is None
+        core.clear_memory()
+        again = solve(MARS, PAPER)
+        assert again.success and again.timings["solver_origin"] == "built"
+        assert again.tf_days == built.tf_days
+        assert cache.load(key) is not None  # written whole again
+
+
+def test_an_entry_of_another_version_is_never_read(cache_dir, monkeypatch):
+    solve(MARS, PAPER)
+    ((entry, key),) = cache.entries()
+    assert cache.path_for(key) == entry
+    monkeypatch.setattr(cache, "__version__", "0.0.0-other")
+    assert cache.path_for(key) != entry  # another version: another file name ...
+    # ... and a file renamed into this version's place is refused by the key recorded inside it
+    core.clear_memory()
+    entry.rename(cache.path_for(key))
+    assert cache.load(key) is None
+    again = solve(MARS, PAPER)
+    assert again.success and again.timings["solver_origin"] == "built"
+
+
+def test_the_cache_can_be_switched_off_or_be_unwritable(tmp_path, monkeypatch):
+    for value in ("off", "0", ""):
+        monkeypatch.setenv(cache.ENV_VAR, value)
+        assert cache.directory() is None
+    core.clear_memory()
+    assert solve(MARS, PAPER).success
+    blocked = tmp_path / "a file, not a directory"
+    blocked.write_text("")
+    monkeypatch.setenv(cache.ENV_VAR, str(blocked))
+    core.clear_memory()
+    solution = solve(MARS, PAPER)  # the cache cannot be written: the solve does not care
+    assert solution.success and solution.timings["solver_origin"] == "built"
+    core.clear_memory()
+
+
+WRITER = """
+import sys
+import casadi as ca
+from esail_ocp import cache
+x = ca.SX.sym("x")
+f = ca.Function("f", [x], [ca.sin(x) * {k}])
+for _ in range(30):
+    cache.store("concurrent", {{"solver": f}}, {{"writer": {k}}})
+"""
+
+
+def test_concurrent_writers_leave_a_whole_entry(tmp_path):
+    env = {**os.environ, cache.ENV_VAR: str(tmp_path)}
+    procs = [subprocess.Popen([sys.executable, "-c", WRITER.format(k=k)], env=env) for k in (1, 2, 3)]
+    assert all(p.wait(timeout=120) == 0 for p in procs)
+    os.environ[cache.ENV_VAR], saved = str(tmp_path), os.environ.get(cache.ENV_VAR)
+    try:
+        functions, meta = cache.load("concurrent")
+    finally:
+        os.environ[cache.ENV_VAR] = saved
+    k = meta["writer"]
+    assert k in (1, 2, 3)
+    assert float(functions["solver"](0.5)) == pytest.approx(np.sin(0.5) * k, rel=1e-15)  # one writer's whole entry
+    assert not list(tmp_path.glob(".tmp-*"))  # no temporary file left behind
+
+
+def test_compiled_resimulation_matches_dop853():
+    """The compiled RK4 flight and DOP853 (rtol 1e-11) fly the same control: their states agree to
+    1e-8 canonical (1.5 km), far inside the paper's 100 km tolerance; the Richardson estimate is
+    reported and small."""
+    solution = solve(Rendezvous.to_target("venus"), PAPER)
+    check = solution.verification
+    assert check.integrator == "rk4" and 0.0 < check.integration_error < 1e-9
+    reference = _dop853_flight(solution, 1e-11, 1e-12)
+    assert np.max(np.abs(reference - check.x_integrated)) < 1e-8
