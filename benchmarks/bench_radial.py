@@ -23,7 +23,17 @@ import time
 
 import pandas as pd
 
-from esail_ocp import DistanceMission, EscapeMission, ParkingOrbit, ResonanceMission, Sail, radial, radial_direct, solve, solve_indirect
+from esail_ocp import (
+    DistanceMission,
+    EscapeMission,
+    ParkingOrbit,
+    ResonanceMission,
+    Sail,
+    radial,
+    radial_direct,
+    solve,
+    solve_indirect,
+)
 
 MINIMA = [("distance", 1.524), ("distance", 0.723), ("distance", 3.0), ("resonance", "4:3"), ("resonance", "3:2"),
           ("resonance", "2"), ("resonance", "5:2")]

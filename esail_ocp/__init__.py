@@ -22,12 +22,20 @@ Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, 
 # Defined before the imports below: the solver cache keys its entries by it.
 __version__ = "0.1.0"
 
-from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .compare import Comparison, compare
+from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .direct import DEFAULT_NODES, solve
 from .indirect import IndirectSolution, ShootingGuess, solve_indirect
-from .missions import (TARGETS_AU, DistanceMission, EscapeMission, Guess, NodalFlybyMission, Rendezvous, ResonanceMission,
-                       Unreachable)
+from .missions import (
+                       TARGETS_AU,
+                       DistanceMission,
+                       EscapeMission,
+                       Guess,
+                       NodalFlybyMission,
+                       Rendezvous,
+                       ResonanceMission,
+                       Unreachable,
+)
 from .radial import ParkingOrbit, RadialResult
 from .radial_direct import RadialDirectSolution
 from .solution import Solution

@@ -14,12 +14,12 @@ from pathlib import Path
 import pandas as pd
 
 from . import cli_nea, cli_radial
+from ._validate import in_range
 from .constants import R_MARS_AU, R_VENUS_AU
 from .direct import solve
 from .indirect import DEFAULT_MAX_ITER, solve_indirect
 from .io import check_output_path, check_table_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
-from ._validate import in_range
 from .propulsion import make_sail, min_time
 from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
 from .solar_sail import PROPULSIONS

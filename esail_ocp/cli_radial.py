@@ -177,8 +177,9 @@ def run(args) -> int:
 
 
 def _plot(path: Path, result, direct) -> None:
-    from .plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure
     import matplotlib.pyplot as plt
+
+    from .plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure
 
     path = check_figure_path("--plot", path)
     fig, axes = plt.subplots(1, 2 if direct is not None and direct.success else 1, figsize=(13, 5.5), layout="constrained", squeeze=False)

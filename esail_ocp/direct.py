@@ -350,7 +350,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     run = problem.solve(parameters, initial, options, lam_g0=duals)
     solver_s = run.solver_time_s
     t_pack = time.perf_counter()
-    message, converged, stats = run.message, run.converged, run.stats
+    message, converged = run.message, run.converged
     samples = run.phase_samples("flight", mesh)
     tf_value = run.output("tf")
     t = samples.s * tf_value

@@ -28,9 +28,8 @@ import pandas as pd
 from . import _validate
 from .direct import solve
 from .indirect import IndirectSolution, solve_indirect
-
-from .refine import RefinedSolution, continue_refined, refine
 from .missions import Guess, Rendezvous
+from .refine import RefinedSolution, continue_refined, refine
 from .thrust import Sail
 
 #: Refined direct and indirect flight times must agree to this for a candidate to count (docs/refinement.md).

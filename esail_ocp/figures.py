@@ -259,9 +259,8 @@ def _draw_fig12(table, p):
 # -- Fig. 13: every solution family along r_f ----------------------------------------------------------
 def _fig13_table(p, backend, workers, progress=False):
     from .families import follow_families
-    from .thrust import Sail
-
     from .sweep import sweep
+    from .thrust import Sail
 
     curve = follow_families(p["rf_au"], Sail(float(p["a0_mm_s2"]), float(p["alpha_max_deg"])), progress=progress)
     table = curve.to_dataframe()

@@ -40,9 +40,9 @@ from scipy.integrate import solve_ivp
 from . import _validate, core
 from .constants import TU_DAYS
 from .dynamics import polar_dynamics
+from .missions import Guess
 from .pmp import mode_of
 from .solution import COAST_THRESHOLD, Solution, sail_inertial_rate
-from .missions import Guess
 from .thrust import Sail, angles_from_control
 from .transcriptions import HermiteSimpson
 

@@ -21,11 +21,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
-
-import casadi as ca
 
 from .constants import AU_M, TU_DAYS, VU_M_S
 from .dynamics import sail_dynamics, sail_dynamics_function

@@ -36,10 +36,9 @@ from esail_ocp.figures_nea import (
 from esail_ocp.missions import NodalFlybyMission, Unreachable
 from esail_ocp.nea import (
     STUDY_COLUMNS,
-    TABLE_2_A0_MM_S2,
-    node_distances,
     nodal_study,
     nodal_study_per_body,
+    node_distances,
     resonant_orbits,
     steered_flyby,
     unreachable_counts,

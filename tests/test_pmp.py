@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from esail_ocp import Rendezvous, Sail, ShootingGuess, solve, solve_indirect
-from esail_ocp.indirect import Shooting, _law_violation, _Propagation, costates_from_direct
 from esail_ocp.constants import TU_DAYS
+from esail_ocp.indirect import Shooting, _law_violation, _Propagation, costates_from_direct
 from esail_ocp.pmp import ArcMode, PMPSystem, hamiltonian, optimal_control
 
 RNG = np.random.default_rng(20081)

@@ -14,7 +14,7 @@ import math
 import pytest
 
 from esail_ocp import Sail, compare, radial, solve, solve_indirect
-from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission, Unreachable
+from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
 from esail_ocp.radial import ParkingOrbit
 
 MISSIONS = {

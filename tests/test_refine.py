@@ -28,11 +28,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
+from esail_ocp import Rendezvous, Sail, compare, core, solve, solve_indirect
 from esail_ocp.cli import main
 from esail_ocp.missions import DistanceMission
 from esail_ocp.refine import Arc, RefinedSolution, detect_structure, refine
-from esail_ocp import core
 from esail_ocp.transcriptions import check_mesh
 
 REL_TF_MAX = 1e-7
