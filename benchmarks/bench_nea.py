@@ -64,27 +64,48 @@ def main(argv=None) -> dict:
     same_status = bool((fast["status"].astype(str).to_numpy() == reference["status"].to_numpy()).all())
     same_case = bool((fast["case"].fillna("-").to_numpy() == reference["case"].fillna("-").to_numpy()).all())
     reach = reference["reachable"].to_numpy()
-    rel = lambda col: float(np.max(np.abs(fast[col].to_numpy()[reach] - reference[col].to_numpy()[reach])  # noqa: E731
-                                   / reference[col].to_numpy()[reach])) if reach.any() else 0.0
+
+    def rel(col: str) -> float:
+        if not reach.any():
+            return 0.0
+        a, b = fast[col].to_numpy()[reach], reference[col].to_numpy()[reach]
+        return float(np.max(np.abs(a - b) / b))
+
     rel_beta, rel_rj = rel("beta_min"), rel("jettison_au")
 
     whole_s = _best_of(lambda: nodal_study(mpc, q=Q, kappa=KAPPA), 3)
     speedup = loop_s / vector_s
     result = {
-        "bodies_in_loop": n_loop, "q": list(Q), "kappa": KAPPA,
-        "loop_s": loop_s, "vectorised_s": vector_s, "speedup": speedup, "speedup_target": SPEEDUP_TARGET,
+        "bodies_in_loop": n_loop,
+        "q": list(Q),
+        "kappa": KAPPA,
+        "loop_s": loop_s,
+        "vectorised_s": vector_s,
+        "speedup": speedup,
+        "speedup_target": SPEEDUP_TARGET,
         "loop_ms_per_body_and_q": 1e3 * loop_s / (n_loop * len(Q)),
-        "same_status": same_status, "same_case": same_case, "max_rel_beta_min": rel_beta, "max_rel_jettison": rel_rj,
-        "mpc_bodies": mpc.n_bodies, "mpc_whole_s": whole_s, "mpc_whole_s_per_q": whole_s / len(Q),
+        "same_status": same_status,
+        "same_case": same_case,
+        "max_rel_beta_min": rel_beta,
+        "max_rel_jettison": rel_rj,
+        "mpc_bodies": mpc.n_bodies,
+        "mpc_whole_s": whole_s,
+        "mpc_whole_s_per_q": whole_s / len(Q),
         "mpc_read_s": read_s,
         "ok": speedup >= SPEEDUP_TARGET and same_status and same_case and rel_beta <= 1e-12 and rel_rj <= 1e-12,
     }
-    print(f"loop over {n_loop} bodies x {len(Q)} q (radial.resonance per body): {loop_s:.2f} s "
-          f"({result['loop_ms_per_body_and_q']:.2f} ms per body and q)")
-    print(f"vectorised, same bodies: {vector_s * 1e3:.2f} ms (best of 5) -> {speedup:.0f}x faster (target >= {SPEEDUP_TARGET:g}x)")
+    print(
+        f"loop over {n_loop} bodies x {len(Q)} q (radial.resonance per body): {loop_s:.2f} s "
+        f"({result['loop_ms_per_body_and_q']:.2f} ms per body and q)"
+    )
+    print(
+        f"vectorised, same bodies: {vector_s * 1e3:.2f} ms (best of 5) -> {speedup:.0f}x faster (target >= {SPEEDUP_TARGET:g}x)"
+    )
     print(f"tables agree: statuses {same_status}, cases {same_case}, beta_min to {rel_beta:.1e}, r_j to {rel_rj:.1e}")
-    print(f"whole MPC population, {mpc.n_bodies} NEAs x {len(Q)} q: {whole_s:.3f} s ({whole_s / len(Q):.3f} s per q; "
-          f"reading the catalogue {read_s:.2f} s, not counted)")
+    print(
+        f"whole MPC population, {mpc.n_bodies} NEAs x {len(Q)} q: {whole_s:.3f} s ({whole_s / len(Q):.3f} s per q; "
+        f"reading the catalogue {read_s:.2f} s, not counted)"
+    )
     print(json.dumps(result))
     return result
 

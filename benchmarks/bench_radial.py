@@ -35,15 +35,32 @@ from esail_ocp import (
     solve_indirect,
 )
 
-MINIMA = [("distance", 1.524), ("distance", 0.723), ("distance", 3.0), ("resonance", "4:3"), ("resonance", "3:2"),
-          ("resonance", "2"), ("resonance", "5:2")]
+MINIMA = [
+    ("distance", 1.524),
+    ("distance", 0.723),
+    ("distance", 3.0),
+    ("resonance", "4:3"),
+    ("resonance", "3:2"),
+    ("resonance", "2"),
+    ("resonance", "5:2"),
+]
 STEERED = [
-    (EscapeMission(), 1.5, 20.0), (EscapeMission(v_inf_km_s=5.0), 1.5, 20.0), (DistanceMission(1.524), 1.5, 20.0),
-    (DistanceMission(5.2), 1.5, 20.0), (DistanceMission(0.723), 1.5, 20.0), (ResonanceMission("3:2"), 1.5, 20.0),
-    (ResonanceMission(3), 1.5, 20.0), (ResonanceMission("2:3"), 1.5, 20.0),
-    (EscapeMission(ParkingOrbit(1.0, 0.3, 270.0)), 2.0, 0.0), (EscapeMission(ParkingOrbit(1.0, 0.3, 270.0)), 2.0, 20.0),
-    (EscapeMission(), 2.0, 0.0), (DistanceMission(1.524), 2.0, 0.0), (DistanceMission(5.2), 2.0, 0.0),
-    (ResonanceMission(3), 2.0, 0.0), (DistanceMission(0.723), 2.0, 0.0), (EscapeMission(), 1.5, 0.0),
+    (EscapeMission(), 1.5, 20.0),
+    (EscapeMission(v_inf_km_s=5.0), 1.5, 20.0),
+    (DistanceMission(1.524), 1.5, 20.0),
+    (DistanceMission(5.2), 1.5, 20.0),
+    (DistanceMission(0.723), 1.5, 20.0),
+    (ResonanceMission("3:2"), 1.5, 20.0),
+    (ResonanceMission(3), 1.5, 20.0),
+    (ResonanceMission("2:3"), 1.5, 20.0),
+    (EscapeMission(ParkingOrbit(1.0, 0.3, 270.0)), 2.0, 0.0),
+    (EscapeMission(ParkingOrbit(1.0, 0.3, 270.0)), 2.0, 20.0),
+    (EscapeMission(), 2.0, 0.0),
+    (DistanceMission(1.524), 2.0, 0.0),
+    (DistanceMission(5.2), 2.0, 0.0),
+    (ResonanceMission(3), 2.0, 0.0),
+    (DistanceMission(0.723), 2.0, 0.0),
+    (EscapeMission(), 1.5, 0.0),
 ]
 
 
@@ -53,8 +70,15 @@ def minimum_row(kind: str, target, kappa: float) -> dict:
     direct = (radial_direct.solve_distance if kind == "distance" else radial_direct.solve_resonance)(target, kappa=kappa)
     elapsed = time.perf_counter() - t0
     rel = (direct.beta - analytic.beta_min) / analytic.beta_min if direct.success else None
-    return {"mission": f"{kind} {target}", "kappa": round(kappa, 4), "case": analytic.case, "beta_closed_form": analytic.beta_min,
-            "beta_direct": direct.beta, "relative_difference": rel, "direct_s": elapsed}
+    return {
+        "mission": f"{kind} {target}",
+        "kappa": round(kappa, 4),
+        "case": analytic.case,
+        "beta_closed_form": analytic.beta_min,
+        "beta_direct": direct.beta,
+        "relative_difference": rel,
+        "direct_s": elapsed,
+    }
 
 
 def steered_row(mission, a0: float, alpha_max: float) -> dict:
@@ -65,10 +89,17 @@ def steered_row(mission, a0: float, alpha_max: float) -> dict:
     indirect = solve_indirect(mission, sail, direct) if direct.success else None
     t2 = time.perf_counter()
     ok = indirect is not None and indirect.success
-    return {"mission": mission.name, "a0_mm_s2": a0, "alpha_max_deg": alpha_max, "nodes": direct.nodes,
-            "tf_direct_days": direct.tf_days, "tf_indirect_days": indirect.tf_days if ok else None,
-            "relative_difference": (direct.tf_days - indirect.tf_days) / indirect.tf_days if ok else None,
-            "direct_s": t1 - t0, "indirect_s": t2 - t1}
+    return {
+        "mission": mission.name,
+        "a0_mm_s2": a0,
+        "alpha_max_deg": alpha_max,
+        "nodes": direct.nodes,
+        "tf_direct_days": direct.tf_days,
+        "tf_indirect_days": indirect.tf_days if ok else None,
+        "relative_difference": (direct.tf_days - indirect.tf_days) / indirect.tf_days if ok else None,
+        "direct_s": t1 - t0,
+        "indirect_s": t2 - t1,
+    }
 
 
 def main() -> dict:

@@ -103,18 +103,50 @@ def warm_start_case(target: str, a0: float, alpha_max: float) -> dict:
 
 
 def markdown(table: pd.DataFrame) -> str:
-    cols = ["case", "structure", "tf_indirect_days", "rel_tf_plain", "rel_tf_refined", "max_switch_diff_days",
-            "max_junction_diff_days", "final_state_error", "nodes_plain", "nodes_refined", "plain_s", "refine_s"]
-    head = ["case", "refined arcs", "tf indirect [d]", "plain - indirect (rel.)", "refined - indirect (rel.)",
-            "max switch diff [d]", "max saturation-junction diff [d]", "re-sim final-state error", "nodes plain",
-            "nodes refined", "plain [s]", "refine [s]"]
+    cols = [
+        "case",
+        "structure",
+        "tf_indirect_days",
+        "rel_tf_plain",
+        "rel_tf_refined",
+        "max_switch_diff_days",
+        "max_junction_diff_days",
+        "final_state_error",
+        "nodes_plain",
+        "nodes_refined",
+        "plain_s",
+        "refine_s",
+    ]
+    head = [
+        "case",
+        "refined arcs",
+        "tf indirect [d]",
+        "plain - indirect (rel.)",
+        "refined - indirect (rel.)",
+        "max switch diff [d]",
+        "max saturation-junction diff [d]",
+        "re-sim final-state error",
+        "nodes plain",
+        "nodes refined",
+        "plain [s]",
+        "refine [s]",
+    ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table[cols].iterrows():
-        cells = [r["case"], r["structure"].replace(" | ", ", "), f"{r['tf_indirect_days']:.6f}", f"{r['rel_tf_plain']:+.2e}",
-                 f"{r['rel_tf_refined']:+.2e}", f"{r['max_switch_diff_days']:.1e}",
-                 "-" if r["max_junction_diff_days"] == 0.0 else f"{r['max_junction_diff_days']:.1e}",
-                 f"{r['final_state_error']:.1e}", f"{int(r['nodes_plain'])}", f"{int(r['nodes_refined'])}",
-                 f"{r['plain_s']:.2f}", f"{r['refine_s']:.2f}"]
+        cells = [
+            r["case"],
+            r["structure"].replace(" | ", ", "),
+            f"{r['tf_indirect_days']:.6f}",
+            f"{r['rel_tf_plain']:+.2e}",
+            f"{r['rel_tf_refined']:+.2e}",
+            f"{r['max_switch_diff_days']:.1e}",
+            "-" if r["max_junction_diff_days"] == 0.0 else f"{r['max_junction_diff_days']:.1e}",
+            f"{r['final_state_error']:.1e}",
+            f"{int(r['nodes_plain'])}",
+            f"{int(r['nodes_refined'])}",
+            f"{r['plain_s']:.2f}",
+            f"{r['refine_s']:.2f}",
+        ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -128,7 +160,9 @@ def main() -> dict:
     table = pd.DataFrame(rows)
     with pd.option_context("display.width", 250, "display.max_columns", 40):
         print(table.drop(columns=["structure"], errors="ignore").to_string(index=False, float_format=lambda v: f"{v:.3g}"))
-    warm = pd.DataFrame([warm_start_case(*case) for case in (PAPER if args.quick else PAPER + [("mars", 1.0, 35.0), ("venus", 6.0, 20.0)])])
+    warm = pd.DataFrame(
+        [warm_start_case(*case) for case in (PAPER if args.quick else PAPER + [("mars", 1.0, 35.0), ("venus", 6.0, 20.0)])]
+    )
     print()
     print(warm.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     ok = [r for r in rows if r.get("refined_status") == "optimal" and r.get("indirect_status") == "optimal"]

@@ -81,8 +81,9 @@ def new_process_solve(env: dict, pythonpath: str | None = None) -> dict:
     env = {**os.environ, **env}
     if pythonpath is not None:
         env["PYTHONPATH"] = pythonpath
-    out = subprocess.run([sys.executable, "-c", NEW_PROCESS_SOLVE], capture_output=True, text=True, env=env, check=True,
-                         cwd=pythonpath or None)
+    out = subprocess.run(
+        [sys.executable, "-c", NEW_PROCESS_SOLVE], capture_output=True, text=True, env=env, check=True, cwd=pythonpath or None
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -103,15 +104,17 @@ def previous_main(revision: str, repeats: int) -> dict | None:
     a new process per run, the first solve of a process (plugin loading) not counted."""
     root = Path(__file__).resolve().parents[1]
     try:
-        commit = subprocess.run(["git", "-C", str(root), "rev-parse", revision], capture_output=True, text=True,
-                                check=True).stdout.strip()
+        commit = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", revision], capture_output=True, text=True, check=True
+        ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         print(f"  previous main {revision!r} not found (not a git checkout?): comparison skipped")
         return None
     with tempfile.TemporaryDirectory() as folder:
         tree = Path(folder) / "previous"
-        subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", str(tree), commit], capture_output=True,
-                       check=True)
+        subprocess.run(
+            ["git", "-C", str(root), "worktree", "add", "--detach", str(tree), commit], capture_output=True, check=True
+        )
         try:
             times = {"previous": [], "current": []}
             for _ in range(repeats):
@@ -190,8 +193,9 @@ def main() -> dict:
     reference = solve(mission, sail, nodes=4 * intervals + 1)
     ref_tf = reference.tf_days
     error = lambda tf: abs(tf - ref_tf) / ref_tf  # noqa: E731
-    print(f"  reference tf ({4 * intervals} Hermite-Simpson intervals) = {ref_tf:.4f} days; "
-          f"esail_ocp error {error(esail_tf):.1e}")
+    print(
+        f"  reference tf ({4 * intervals} Hermite-Simpson intervals) = {ref_tf:.4f} days; esail_ocp error {error(esail_tf):.1e}"
+    )
     print(f"  IPOPT iterations: {plain.iterations} (target <= {TARGET_ITERATIONS})")
     result = {
         "esail_ocp_s": esail_s,
@@ -207,11 +211,16 @@ def main() -> dict:
 
     overhead = cold_overhead(max(repeats, 3))
     timings = overhead["run"]["timings"]
-    print(f"  new process, cache filled by an earlier one: solve {overhead['run']['total_s']:.3f} s over IPOPT's own "
-          f"{timings['ipopt_s']:.3f} s = {overhead['ratio']:.2f} (median; target <= {TARGET_COLD_OVERHEAD})")
+    print(
+        f"  new process, cache filled by an earlier one: solve {overhead['run']['total_s']:.3f} s over IPOPT's own "
+        f"{timings['ipopt_s']:.3f} s = {overhead['ratio']:.2f} (median; target <= {TARGET_COLD_OVERHEAD})"
+    )
     print("    breakdown: " + ", ".join(f"{k} {v:.4f} s" if isinstance(v, float) else f"{k} {v}" for k, v in timings.items()))
-    result.update(cold_overhead_ratio=overhead["ratio"], cold_overhead_breakdown=timings,
-                  meets_cold_overhead_target=overhead["ratio"] <= TARGET_COLD_OVERHEAD)
+    result.update(
+        cold_overhead_ratio=overhead["ratio"],
+        cold_overhead_breakdown=timings,
+        meets_cold_overhead_target=overhead["ratio"] <= TARGET_COLD_OVERHEAD,
+    )
 
     if args.quick:
         result.update(speedup_vs_previous_main=None, previous_main=None)
@@ -220,10 +229,16 @@ def main() -> dict:
         if previous is None:
             result.update(speedup_vs_previous_main=None, previous_main=None)
         else:
-            print(f"  previous main {previous['commit']}: {previous['previous_s']:.3f} s cold in a new process; "
-                  f"this tree {previous['current_s']:.3f} s: {previous['speedup']:.2f}x")
-            result.update(speedup_vs_previous_main=previous["speedup"], previous_main=previous["commit"],
-                          previous_main_s=previous["previous_s"], current_new_process_s=previous["current_s"])
+            print(
+                f"  previous main {previous['commit']}: {previous['previous_s']:.3f} s cold in a new process; "
+                f"this tree {previous['current_s']:.3f} s: {previous['speedup']:.2f}x"
+            )
+            result.update(
+                speedup_vs_previous_main=previous["speedup"],
+                previous_main=previous["commit"],
+                previous_main_s=previous["previous_s"],
+                current_new_process_s=previous["current_s"],
+            )
 
     rockit_available = not args.no_rockit
     if rockit_available:
@@ -239,8 +254,10 @@ def main() -> dict:
         print(f"  rockit MultipleShooting   : {ms_s:7.3f} s   tf = {ms_tf:.4f} days")
         speedup = min(dc_s, ms_s) / esail_s
         print(f"  speed-up vs the faster rockit method: {speedup:.1f}x (target >= {TARGET_SPEEDUP:g}x)")
-        print(f"  tf relative error vs reference: esail_ocp {error(esail_tf):.1e}, "
-              f"rockit DC {error(dc_tf):.1e}, rockit MS {error(ms_tf):.1e}")
+        print(
+            f"  tf relative error vs reference: esail_ocp {error(esail_tf):.1e}, "
+            f"rockit DC {error(dc_tf):.1e}, rockit MS {error(ms_tf):.1e}"
+        )
         result.update(
             rockit_dc_s=dc_s,
             rockit_ms_s=ms_s,

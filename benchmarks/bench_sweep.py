@@ -56,8 +56,10 @@ def main() -> dict:
         run(grid, "dask, warm", continuation=True, backend="dask", workers=os.cpu_count()),
     ]
     for r in rows:
-        print(f"{r['mode']:16s} {r['points']:4d} points, {r['failed']} failed, {r['not_confirmed']} not confirmed, "
-              f"{r['ipopt_iterations']:6d} IPOPT iterations, {r['wall_s']:6.1f} s")
+        print(
+            f"{r['mode']:16s} {r['points']:4d} points, {r['failed']} failed, {r['not_confirmed']} not confirmed, "
+            f"{r['ipopt_iterations']:6d} IPOPT iterations, {r['wall_s']:6.1f} s"
+        )
     cold, warm, parallel, dask = rows
     same = max(abs(a - b) / b for a, b in zip(warm["tf_days"], parallel["tf_days"]))
     same_dask = max(abs(a - b) / b for a, b in zip(warm["tf_days"], dask["tf_days"]))

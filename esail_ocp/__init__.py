@@ -27,14 +27,14 @@ from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .direct import DEFAULT_NODES, solve
 from .indirect import IndirectSolution, ShootingGuess, solve_indirect
 from .missions import (
-                       TARGETS_AU,
-                       DistanceMission,
-                       EscapeMission,
-                       Guess,
-                       NodalFlybyMission,
-                       Rendezvous,
-                       ResonanceMission,
-                       Unreachable,
+    TARGETS_AU,
+    DistanceMission,
+    EscapeMission,
+    Guess,
+    NodalFlybyMission,
+    Rendezvous,
+    ResonanceMission,
+    Unreachable,
 )
 from .radial import ParkingOrbit, RadialResult
 from .radial_direct import RadialDirectSolution

@@ -99,8 +99,7 @@ SHIPPED = {"gtoc5": "gtoc5_ast_ephem.txt", "mpc": "mpc_nea_extended.json.gz"}
 """The catalogues shipped in ``esail_ocp/data/``, by the name :func:`read_catalogue` takes."""
 
 MPC_ACKNOWLEDGEMENT = (
-    "This research has made use of data and/or services provided by the International "
-    "Astronomical Union's Minor Planet Center."
+    "This research has made use of data and/or services provided by the International Astronomical Union's Minor Planet Center."
 )
 """The acknowledgement the MPC asks for wherever its data is shipped or shown (verbatim)."""
 
@@ -276,7 +275,7 @@ def _parse_step_by_step(s: str, text: str) -> Designation:
         number = int(m.group(1) or m.group(2))
         if number == 0:
             raise ValueError(f"cannot parse designation {text!r}: minor-planet numbers start at 1")
-        rest = s[m.end():].lstrip()
+        rest = s[m.end() :].lstrip()
     provisional = None
     m = _TRAILING_PARENTHESES.fullmatch(rest)
     if m:
@@ -563,7 +562,9 @@ def _value_problem(name: str, raw, value: float, element: str) -> str | None:
     return None
 
 
-def _build(rec: _Records, fmt: str, source: str, label: str, names: Sequence[str], notice: str, skip_malformed: bool) -> Catalogue:
+def _build(
+    rec: _Records, fmt: str, source: str, label: str, names: Sequence[str], notice: str, skip_malformed: bool
+) -> Catalogue:
     """Validate the extracted records, apply the NEA rule and assemble the Catalogue."""
     n = len(rec.location)
     # Designations: one parse per record, the same rule as queries.
@@ -606,10 +607,11 @@ def _build(rec: _Records, fmt: str, source: str, label: str, names: Sequence[str
     malformed.sort(key=lambda r: r[0])
     if malformed and not skip_malformed:
         loc, desig, why = malformed[0]
-        where = (f"line {loc}" if rec.kind == "line" else f"record {loc} (0-based)") + (f" ({desig})" if desig and str(desig) not in why else "")
+        where = (f"line {loc}" if rec.kind == "line" else f"record {loc} (0-based)") + (
+            f" ({desig})" if desig and str(desig) not in why else ""
+        )
         raise ValueError(
-            f"{label}: {where}: {why}; {len(malformed)} malformed record(s) in all "
-            "(pass skip_malformed=True to skip them)"
+            f"{label}: {where}: {why}; {len(malformed)} malformed record(s) in all (pass skip_malformed=True to skip them)"
         )
 
     good = np.ones(n, dtype=bool)
@@ -652,12 +654,16 @@ def _build(rec: _Records, fmt: str, source: str, label: str, names: Sequence[str
     elements = pd.DataFrame(columns, columns=list(COLUMNS))
 
     rejected = sorted(malformed + excluded, key=lambda r: r[0])
-    rejected_df = _empty_rejected() if not rejected else pd.DataFrame(
-        {
-            "location": pd.Series([r[0] for r in rejected], dtype="int64"),
-            "designation": pd.Series([r[1] for r in rejected], dtype=object),
-            "reason": pd.Series([r[2] for r in rejected], dtype=object),
-        }
+    rejected_df = (
+        _empty_rejected()
+        if not rejected
+        else pd.DataFrame(
+            {
+                "location": pd.Series([r[0] for r in rejected], dtype="int64"),
+                "designation": pd.Series([r[1] for r in rejected], dtype=object),
+                "reason": pd.Series([r[2] for r in rejected], dtype=object),
+            }
+        )
     )
     other = tuple(rec.other[k] for k in keep) if any(rec.other) else ()
     return Catalogue(
@@ -741,8 +747,12 @@ def _gtoc5(text: str, source: str, label: str, skip_malformed: bool) -> Catalogu
         f = line.split("\t")
         if len(f) != _GTOC5_COLUMNS:
             rec.malformed.append(
-                (lineno, None, f"{len(f)} tab-separated columns, expected {_GTOC5_COLUMNS} "
-                 "(Epoch(MJD) a(AU) e i(deg) w(deg) Node(deg) M(deg) Name)")
+                (
+                    lineno,
+                    None,
+                    f"{len(f)} tab-separated columns, expected {_GTOC5_COLUMNS} "
+                    "(Epoch(MJD) a(AU) e i(deg) w(deg) Node(deg) M(deg) Name)",
+                )
             )
             continue
         rec.location.append(lineno)
@@ -892,7 +902,9 @@ def read_mpc(path, *, skip_malformed: bool = False) -> Catalogue:
 # SBDB -------------------------------------------------------------------------------------
 
 
-def _sbdb(fields: Sequence[str], rows: Iterable[tuple[int, Any]], kind: str, source: str, label: str, skip_malformed: bool) -> Catalogue:
+def _sbdb(
+    fields: Sequence[str], rows: Iterable[tuple[int, Any]], kind: str, source: str, label: str, skip_malformed: bool
+) -> Catalogue:
     cols = {str(f).strip(): j for j, f in enumerate(fields)}
     missing = [c for c in _SBDB_REQUIRED if c not in cols]
     if "epoch" not in cols and "epoch_mjd" not in cols:
@@ -933,8 +945,13 @@ def _sbdb(fields: Sequence[str], rows: Iterable[tuple[int, Any]], kind: str, sou
         # a comet is not an asteroid; then SBDB's own NEO flag where it is filled; otherwise the
         # q < 1.3 AU rule (None)
         rec.not_nea.append(True if comet or neo == "N" else False if neo == "Y" else None)
-        rec.not_nea_reason.append("a comet designation ('/'): not an asteroid" if comet
-                                  else "neo = 'N': not a near-Earth object" if neo == "N" else None)
+        rec.not_nea_reason.append(
+            "a comet designation ('/'): not an asteroid"
+            if comet
+            else "neo = 'N': not a near-Earth object"
+            if neo == "N"
+            else None
+        )
         rec.other.append(())
     epoch_name = "epoch_mjd" if j_epoch is None else "epoch" if j_mjd is None else "epoch (or epoch_mjd)"
     names = [epoch_name, *_SBDB_KEYS[1:]]

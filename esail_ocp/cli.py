@@ -51,19 +51,33 @@ def _build_parser() -> argparse.ArgumentParser:
     target.add_argument("--target", choices=sorted(TARGETS_AU), help="the paper's Mars or Venus orbit")
     target.add_argument("--rf-au", type=float, help="target orbit radius [AU]")
     ren.add_argument("--r0-au", type=float, default=1.0, help="departure orbit radius [AU] (1)")
-    ren.add_argument("--propulsion", choices=list(PROPULSIONS), default="esail",
-                     help="E-sail, or a flat solar sail with the ideal or the optical (JPL square sail) force model (esail)")
-    ren.add_argument("--a0-mm-s2", type=float, default=0.5,
-                     help="acceleration at 1 AU [mm/s^2]; a solar sail's characteristic acceleration (0.5)")
-    ren.add_argument("--alpha-max-deg", type=float, default=20.0,
-                     help="thrust-cone half-angle [deg], up to 90 for a solar sail's normal (20)")
+    ren.add_argument(
+        "--propulsion",
+        choices=list(PROPULSIONS),
+        default="esail",
+        help="E-sail, or a flat solar sail with the ideal or the optical (JPL square sail) force model (esail)",
+    )
+    ren.add_argument(
+        "--a0-mm-s2",
+        type=float,
+        default=0.5,
+        help="acceleration at 1 AU [mm/s^2]; a solar sail's characteristic acceleration (0.5)",
+    )
+    ren.add_argument(
+        "--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle [deg], up to 90 for a solar sail's normal (20)"
+    )
     ren.add_argument("--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent, E-sail only (7/6)")
     ren.add_argument("--nodes", type=int, default=None, help="mesh points (default: automatic, >= 101)")
     ren.add_argument("--max-iter", type=_positive_int, default=None, help="IPOPT iteration limit")
-    ren.add_argument("--indirect", action="store_true",
-                     help="also solve by shooting on Pontryagin's conditions, seeded by the direct costates")
-    ren.add_argument("--indirect-max-iter", type=_positive_int, default=DEFAULT_MAX_ITER,
-                     help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITER})")
+    ren.add_argument(
+        "--indirect", action="store_true", help="also solve by shooting on Pontryagin's conditions, seeded by the direct costates"
+    )
+    ren.add_argument(
+        "--indirect-max-iter",
+        type=_positive_int,
+        default=DEFAULT_MAX_ITER,
+        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITER})",
+    )
     add_refine_arguments(ren)
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     ren.add_argument("--csv", type=Path, help="write the time histories to this CSV file (the refined ones with --refine)")
@@ -72,12 +86,21 @@ def _build_parser() -> argparse.ArgumentParser:
     des = sub.add_parser("design", help="a0, voltage, tether length and power of a sail design (Mengali et al. 2008)")
     des.add_argument("--wire-radius-um", type=float, required=True, help="radius of each tether wire [um]")
     des.add_argument("--voltage-kv", type=_voltage, default="optimal", help="tether potential [kV] or 'optimal' (V*)")
-    des.add_argument("--payload-fraction", type=float, default=None,
-                     help="payload mass / total mass, in [0, 1); with --payload-kg it sizes the tethers (Eq. 13)")
-    des.add_argument("--payload-kg", type=float, default=None,
-                     help="payload mass [kg]; without --payload-fraction give --tether-length-km")
-    des.add_argument("--tether-length-km", type=float, default=None,
-                     help="total tether length [km], with --payload-kg and no --payload-fraction")
+    des.add_argument(
+        "--payload-fraction",
+        type=float,
+        default=None,
+        help="payload mass / total mass, in [0, 1); with --payload-kg it sizes the tethers (Eq. 13)",
+    )
+    des.add_argument(
+        "--payload-kg", type=float, default=None, help="payload mass [kg]; without --payload-fraction give --tether-length-km"
+    )
+    des.add_argument(
+        "--tether-length-km",
+        type=float,
+        default=None,
+        help="total tether length [km], with --payload-kg and no --payload-fraction",
+    )
     des.add_argument("--tethers", type=_positive_int, default=100, help="number of tethers (100)")
     des.add_argument("--k-t", type=float, default=4.3, help="multi-wire tether coefficient (4.3)")
     des.add_argument("--beta-kg-w", type=float, default=0.25, help="mass-to-power ratio [kg/W] (0.25)")
@@ -97,14 +120,21 @@ def _build_parser() -> argparse.ArgumentParser:
     swp_target = swp.add_mutually_exclusive_group()
     swp_target.add_argument("--target", choices=sorted(TARGETS_AU), default=None, help="the paper's Mars or Venus orbit (mars)")
     swp_target.add_argument("--rf-au", type=float, nargs="+", help="target orbit radii [AU]")
-    swp.add_argument("--propulsion", choices=list(PROPULSIONS), nargs="+", default=["esail"],
-                     help="propulsion systems, e.g. esail solar-optical (esail)")
+    swp.add_argument(
+        "--propulsion",
+        choices=list(PROPULSIONS),
+        nargs="+",
+        default=["esail"],
+        help="propulsion systems, e.g. esail solar-optical (esail)",
+    )
     swp.add_argument("--a0-mm-s2", type=float, nargs="+", default=[0.5], help="accelerations at 1 AU [mm/s^2] (0.5)")
     swp.add_argument("--alpha-max-deg", type=float, nargs="+", default=[20.0], help="thrust-cone half-angles [deg] (20)")
     swp.add_argument("--kappa", type=float, nargs="+", default=[KAPPA_DEFAULT], help="thrust-law exponents (7/6)")
     swp.add_argument("--indirect", action="store_true", help="check every point by the indirect solver")
     swp.add_argument("--refine", action="store_true", help="refine every point (esail_ocp.refine)")
-    swp.add_argument("--out", type=Path, help="table (.csv, or .parquet with pyarrow), written after every point; a rerun resumes it")
+    swp.add_argument(
+        "--out", type=Path, help="table (.csv, or .parquet with pyarrow), written after every point; a rerun resumes it"
+    )
     swp.add_argument("--retry-failed", action="store_true", help="on resuming --out, solve its failed points again")
     swp.add_argument("--backend", choices=["serial", "processes", "dask"], default="processes", help="where to run (processes)")
     swp.add_argument("--workers", type=_positive_int, default=None, help="processes or Dask workers (every core)")
@@ -118,8 +148,11 @@ def _build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and its table (.)")
     rep.add_argument("--serial", action="store_true", help="one process instead of every core")
     rep.add_argument("--progress", action="store_true", help="progress bar on stderr (sweeps and fig13)")
-    rep.add_argument("--catalogue", default=None,
-                     help="for the near-Earth-asteroid figures (mqa2012-fig17, -fig18, -table2): gtoc5 (default), mpc or a file")
+    rep.add_argument(
+        "--catalogue",
+        default=None,
+        help="for the near-Earth-asteroid figures (mqa2012-fig17, -fig18, -table2): gtoc5 (default), mpc or a file",
+    )
 
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
@@ -128,11 +161,18 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def add_refine_arguments(parser) -> None:
     """``--refine`` and ``--tolerance``, shared by every command with a minimum-time direct solve."""
-    parser.add_argument("--refine", action="store_true",
-                        help="refine the direct solution: switching structure as phases with free durations, "
-                             "mesh refined to --tolerance (JSON: 'refinement')")
-    parser.add_argument("--tolerance", type=float, default=None,
-                        help=f"with --refine: local-error tolerance, canonical units ({DEFAULT_TOLERANCE:g})")
+    parser.add_argument(
+        "--refine",
+        action="store_true",
+        help="refine the direct solution: switching structure as phases with free durations, "
+        "mesh refined to --tolerance (JSON: 'refinement')",
+    )
+    parser.add_argument(
+        "--tolerance",
+        type=float,
+        default=None,
+        help=f"with --refine: local-error tolerance, canonical units ({DEFAULT_TOLERANCE:g})",
+    )
 
 
 def check_refine_arguments(args) -> None:
@@ -140,8 +180,10 @@ def check_refine_arguments(args) -> None:
     sail (the refinement knows the E-sail's control law only), before any solve."""
     propulsion = getattr(args, "propulsion", "esail")
     if args.refine and propulsion != "esail":
-        raise ValueError(f"--refine is out of range for --propulsion {propulsion}: the switching-structure refinement "
-                         "knows the E-sail's control law only")
+        raise ValueError(
+            f"--refine is out of range for --propulsion {propulsion}: the switching-structure refinement "
+            "knows the E-sail's control law only"
+        )
     if args.tolerance is None:
         return
     if not args.refine:
@@ -171,9 +213,18 @@ def _design(args) -> int:
     if not args.target and (args.full_physics or args.alpha_max_deg is not None):
         raise ValueError("--full-physics and --alpha-max-deg describe the rendezvous: they need --target mars|venus")
     wind = SolarWind(args.n_cm3, args.te_ev, args.v_sw_km_s)
-    design = SailDesign(args.wire_radius_um, args.voltage_kv, payload_fraction=args.payload_fraction,
-                        payload_kg=args.payload_kg, tether_length_km=args.tether_length_km, tethers=args.tethers,
-                        k_t=args.k_t, beta_kg_w=args.beta_kg_w, rho_w_kg_m3=args.rho_w, wind=wind)
+    design = SailDesign(
+        args.wire_radius_um,
+        args.voltage_kv,
+        payload_fraction=args.payload_fraction,
+        payload_kg=args.payload_kg,
+        tether_length_km=args.tether_length_km,
+        tethers=args.tethers,
+        k_t=args.k_t,
+        beta_kg_w=args.beta_kg_w,
+        rho_w_kg_m3=args.rho_w,
+        wind=wind,
+    )
     report = design.summary()
     status = EXIT_OK
     if args.target:
@@ -196,8 +247,10 @@ def _design(args) -> int:
 def _rendezvous(args) -> int:
     mission = Rendezvous.to_target(args.target, args.r0_au) if args.target else Rendezvous(args.rf_au, args.r0_au)
     if args.propulsion != "esail" and args.kappa != KAPPA_DEFAULT:
-        raise ValueError(f"--kappa = {args.kappa!r} is out of range for --propulsion {args.propulsion}: "
-                         "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only")
+        raise ValueError(
+            f"--kappa = {args.kappa!r} is out of range for --propulsion {args.propulsion}: "
+            "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only"
+        )
     sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, args.kappa)
     # Check the outputs before spending time on the solve.
     if args.csv:
@@ -226,10 +279,16 @@ def _rendezvous(args) -> int:
     indirect = None
     if args.indirect:
         indirect = _indirect(best, args.indirect_max_iter)
-        report["indirect"] = indirect.to_dict() if indirect else {
-            "status": "not_attempted", "message": "the direct solve failed, so there are no costates to start from",
-            "tf_days": None, "residual": None,
-        }
+        report["indirect"] = (
+            indirect.to_dict()
+            if indirect
+            else {
+                "status": "not_attempted",
+                "message": "the direct solve failed, so there are no costates to start from",
+                "tf_days": None,
+                "residual": None,
+            }
+        )
         ok = indirect is not None and indirect.success
         report["relative_difference_tf"] = (indirect.tf_days - solution.tf_days) / solution.tf_days if ok else None
         if refined is not None:
@@ -239,20 +298,33 @@ def _rendezvous(args) -> int:
     if args.json:
         print(json.dumps(report))
     elif solution.success:
-        print(f"{mission.name}: tf = {solution.tf_days:.2f} days ({solution.iterations} IPOPT iterations), "
-              f"coast arcs [days]: {_arcs(solution)}")
-        print(f"  re-simulated with DOP853: misses the target orbit by {check.terminal_radius_error_km:.2f} km "
-              f"and {check.terminal_velocity_error_m_s * 1e3:.2f} mm/s")
+        print(
+            f"{mission.name}: tf = {solution.tf_days:.2f} days ({solution.iterations} IPOPT iterations), "
+            f"coast arcs [days]: {_arcs(solution)}"
+        )
+        print(
+            f"  re-simulated with DOP853: misses the target orbit by {check.terminal_radius_error_km:.2f} km "
+            f"and {check.terminal_velocity_error_m_s * 1e3:.2f} mm/s"
+        )
         if refined is not None and refined.success:
-            print(f"  refined: tf = {refined.tf_days:.6f} days, arcs {' | '.join(a.label for a in refined.arcs)}, "
-                  f"switches [days]: {', '.join(f'{t:.4f}' for t in refined.switch_times_days) or 'none'}; "
-                  f"local error {refined.max_local_error:.1e} <= {refined.tolerance:g}, re-simulated final-state "
-                  f"error {refined.verification.final_state_error:.1e}")
+            print(
+                f"  refined: tf = {refined.tf_days:.6f} days, arcs {' | '.join(a.label for a in refined.arcs)}, "
+                f"switches [days]: {', '.join(f'{t:.4f}' for t in refined.switch_times_days) or 'none'}; "
+                f"local error {refined.max_local_error:.1e} <= {refined.tolerance:g}, re-simulated final-state "
+                f"error {refined.verification.final_state_error:.1e}"
+            )
         if indirect is not None and indirect.success:
-            print(f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "
-                  f"relative difference {report['relative_difference_tf']:.2e}"
-                  + (f" (refined: {report['refinement']['relative_difference_tf']:.2e})" if refined is not None and refined.success else "")
-                  + "; switches [days]: " + ", ".join(f"{t:.4f}" for t in indirect.switch_times_days))
+            print(
+                f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "
+                f"relative difference {report['relative_difference_tf']:.2e}"
+                + (
+                    f" (refined: {report['refinement']['relative_difference_tf']:.2e})"
+                    if refined is not None and refined.success
+                    else ""
+                )
+                + "; switches [days]: "
+                + ", ".join(f"{t:.4f}" for t in indirect.switch_times_days)
+            )
     if not solution.success:
         print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
         return EXIT_SOLVE_FAILED
@@ -260,8 +332,10 @@ def _rendezvous(args) -> int:
         print(f"esail-ocp: refinement failed: {refined.message}: {refined.hint}", file=sys.stderr)
         return EXIT_SOLVE_FAILED
     if indirect is not None and not indirect.success:
-        print(f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e}): {indirect.hint}",
-              file=sys.stderr)
+        print(
+            f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e}): {indirect.hint}",
+            file=sys.stderr,
+        )
         return EXIT_SOLVE_FAILED
     return EXIT_OK
 
@@ -295,22 +369,28 @@ def _demo(args) -> int:
             status = EXIT_SOLVE_FAILED
             continue
         check = solution.verification
-        print(f"  Earth-{target.title():5s}: tf = {solution.tf_days:8.3f} days; coast arcs [days]: {_arcs(solution)}; "
-              f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s; re-simulation misses the "
-              f"target orbit by {check.terminal_radius_error_km:.1f} km, {check.terminal_velocity_error_m_s * 1e3:.1f} mm/s")
+        print(
+            f"  Earth-{target.title():5s}: tf = {solution.tf_days:8.3f} days; coast arcs [days]: {_arcs(solution)}; "
+            f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s; re-simulation misses the "
+            f"target orbit by {check.terminal_radius_error_km:.1f} km, {check.terminal_velocity_error_m_s * 1e3:.1f} mm/s"
+        )
         indirect = _indirect(solution, DEFAULT_MAX_ITER)
         if indirect.success:
-            print(f"               indirect check (Pontryagin shooting): tf = {indirect.tf_days:8.3f} days, relative "
-                  f"difference {(indirect.tf_days - solution.tf_days) / solution.tf_days:+.1e}, shooting residual "
-                  f"{indirect.residual:.0e}, |H - 1| <= {indirect.max_hamiltonian_error:.0e}")
+            print(
+                f"               indirect check (Pontryagin shooting): tf = {indirect.tf_days:8.3f} days, relative "
+                f"difference {(indirect.tf_days - solution.tf_days) / solution.tf_days:+.1e}, shooting residual "
+                f"{indirect.residual:.0e}, |H - 1| <= {indirect.max_hamiltonian_error:.0e}"
+            )
         else:
             print(f"               indirect check FAILED: {indirect.message} (residual {indirect.residual:.3e})")
             status = EXIT_SOLVE_FAILED
         refined = refine(solution)
         if refined.success and indirect.success:
-            print(f"               refined (switches as phase boundaries, local error <= {refined.tolerance:g}): "
-                  f"tf = {refined.tf_days:.6f} days, relative difference to the indirect "
-                  f"{(indirect.tf_days - refined.tf_days) / refined.tf_days:+.1e}")
+            print(
+                f"               refined (switches as phase boundaries, local error <= {refined.tolerance:g}): "
+                f"tf = {refined.tf_days:.6f} days, relative difference to the indirect "
+                f"{(indirect.tf_days - refined.tf_days) / refined.tf_days:+.1e}"
+            )
         elif not refined.success:
             print(f"               refinement FAILED: {refined.message}: {refined.hint}")
             status = EXIT_SOLVE_FAILED
@@ -326,17 +406,47 @@ def _sweep(args) -> int:
     from .sweep import sweep
 
     rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
-    grid = {"propulsion": args.propulsion, "rf_au": rf, "kappa": args.kappa, "alpha_max_deg": args.alpha_max_deg,
-            "a0_mm_s2": args.a0_mm_s2}
+    grid = {
+        "propulsion": args.propulsion,
+        "rf_au": rf,
+        "kappa": args.kappa,
+        "alpha_max_deg": args.alpha_max_deg,
+        "a0_mm_s2": args.a0_mm_s2,
+    }
     if args.propulsion != ["esail"] and args.kappa != [KAPPA_DEFAULT]:
-        raise ValueError(f"--kappa = {args.kappa!r} is out of range with --propulsion {' '.join(args.propulsion)}: "
-                         "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only")
+        raise ValueError(
+            f"--kappa = {args.kappa!r} is out of range with --propulsion {' '.join(args.propulsion)}: "
+            "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only"
+        )
     if args.out:
         check_table_path("--out", args.out)
-    table = sweep(grid, indirect=args.indirect, refine=args.refine, out=args.out, backend=args.backend,
-                  workers=args.workers, scheduler=args.scheduler, progress=args.progress, retry_failed=args.retry_failed)
-    columns = [c for c in ("propulsion", "rf_au", "kappa", "alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations",
-                           "relative_difference_tf", "tf_refined_days") if c in table]
+    table = sweep(
+        grid,
+        indirect=args.indirect,
+        refine=args.refine,
+        out=args.out,
+        backend=args.backend,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=args.progress,
+        retry_failed=args.retry_failed,
+    )
+    columns = [
+        c
+        for c in (
+            "propulsion",
+            "rf_au",
+            "kappa",
+            "alpha_max_deg",
+            "a0_mm_s2",
+            "status",
+            "tf_days",
+            "iterations",
+            "relative_difference_tf",
+            "tf_refined_days",
+        )
+        if c in table
+    ]
     with pd.option_context("display.width", 200, "display.max_rows", 10_000):
         print(table[columns].to_string(index=False, float_format=lambda v: f"{v:.6g}"))
     failed = int((table["status"] != "optimal").sum())
@@ -360,15 +470,23 @@ def _reproduce(args) -> int:
         return EXIT_BAD_INPUT
     names = list(FIGURES) if args.all else [args.name]
     if args.catalogue is not None and not any("catalogue" in FIGURES[n].parameters for n in names if n in FIGURES):
-        print(f"esail-ocp reproduce: --catalogue applies to the near-Earth-asteroid figures only "
-              f"({', '.join(n for n, f in FIGURES.items() if 'catalogue' in f.parameters)})", file=sys.stderr)
+        print(
+            f"esail-ocp reproduce: --catalogue applies to the near-Earth-asteroid figures only "
+            f"({', '.join(n for n, f in FIGURES.items() if 'catalogue' in f.parameters)})",
+            file=sys.stderr,
+        )
         return EXIT_BAD_INPUT
     status = EXIT_OK
     for name in names:
-        parameters = {"catalogue": args.catalogue} if args.catalogue is not None and name in FIGURES and "catalogue" in FIGURES[name].parameters else None
+        parameters = (
+            {"catalogue": args.catalogue}
+            if args.catalogue is not None and name in FIGURES and "catalogue" in FIGURES[name].parameters
+            else None
+        )
         try:
-            result = reproduce(name, args.out, backend="serial" if args.serial else "processes", progress=args.progress,
-                               parameters=parameters)
+            result = reproduce(
+                name, args.out, backend="serial" if args.serial else "processes", progress=args.progress, parameters=parameters
+            )
         except RuntimeError as exc:  # a solve that failed with nothing to draw; with --all, go on
             print(f"esail-ocp reproduce {name}: {exc}", file=sys.stderr)
             status = EXIT_SOLVE_FAILED

@@ -37,7 +37,9 @@ def add_parsers(sub) -> None:
     }
     for name, text in helps.items():
         p = sub.add_parser(name, help=text)
-        p.add_argument("--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6; 1 reproduces Mengali et al. 2012)")
+        p.add_argument(
+            "--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6; 1 reproduces Mengali et al. 2012)"
+        )
         p.add_argument("--a-au", type=float, default=1.0, help="parking-orbit semimajor axis [AU] (1)")
         p.add_argument("--e0", type=float, default=0.0, help="parking-orbit eccentricity (0; escape only)")
         p.add_argument("--theta0-deg", type=float, default=0.0, help="switch-on polar angle from perihelion [deg] (0)")
@@ -48,10 +50,18 @@ def add_parsers(sub) -> None:
         else:
             p.add_argument("--ratio", type=str, required=True, help="period ratio T/T0, e.g. 3:2 or 1.5")
         p.add_argument("--direct", action="store_true", help="also solve the minimum-acceleration problem by collocation")
-        p.add_argument("--max-powered-days", type=float, default=radial_direct.DEFAULT_MAX_POWERED_DAYS,
-                       help="bound on the thrust-on time of --direct [days] (3652.5)")
-        p.add_argument("--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version")
-        p.add_argument("--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle of the minimum-time version [deg] (20)")
+        p.add_argument(
+            "--max-powered-days",
+            type=float,
+            default=radial_direct.DEFAULT_MAX_POWERED_DAYS,
+            help="bound on the thrust-on time of --direct [days] (3652.5)",
+        )
+        p.add_argument(
+            "--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version"
+        )
+        p.add_argument(
+            "--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle of the minimum-time version [deg] (20)"
+        )
         add_refine_arguments(p)
         p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
         p.add_argument("--plot", type=Path, help="write the energy plane (and the trajectory) to this figure")
@@ -106,11 +116,20 @@ def _min_time(args, orbit) -> tuple[dict, int]:
     except Unreachable as exc:
         return {"status": "unreachable", "reason": str(exc)}, EXIT_FAILED
     direct = solve(mission, sail)
-    out = {"a0_mm_s2": sail.a0_mm_s2, "alpha_max_deg": sail.alpha_max_deg, "direct": {
-        "status": direct.status, "message": direct.message, "hint": direct.hint, "tf_days": direct.tf_days,
-        "coast_arcs_days": [list(a) for a in direct.coast_arcs_days], "nodes": direct.nodes, "iterations": direct.iterations,
-        "verification": None if direct.verification is None else direct.verification.to_dict(),
-    }}
+    out = {
+        "a0_mm_s2": sail.a0_mm_s2,
+        "alpha_max_deg": sail.alpha_max_deg,
+        "direct": {
+            "status": direct.status,
+            "message": direct.message,
+            "hint": direct.hint,
+            "tf_days": direct.tf_days,
+            "coast_arcs_days": [list(a) for a in direct.coast_arcs_days],
+            "nodes": direct.nodes,
+            "iterations": direct.iterations,
+            "verification": None if direct.verification is None else direct.verification.to_dict(),
+        },
+    }
     if direct.status == "unreachable":
         out["status"] = "unreachable"
         out["reason"] = direct.hint
@@ -121,8 +140,11 @@ def _min_time(args, orbit) -> tuple[dict, int]:
         return out, EXIT_FAILED
     indirect = solve_indirect(mission, sail, direct)
     out["indirect"] = {
-        "status": indirect.status, "message": indirect.message, "tf_days": indirect.tf_days,
-        "residual": _finite(indirect.residual), "switch_times_days": list(indirect.switch_times_days),
+        "status": indirect.status,
+        "message": indirect.message,
+        "tf_days": indirect.tf_days,
+        "residual": _finite(indirect.residual),
+        "switch_times_days": list(indirect.switch_times_days),
     }
     if not indirect.success:
         out["status"] = "failed"
@@ -182,7 +204,9 @@ def _plot(path: Path, result, direct) -> None:
     from .plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure
 
     path = check_figure_path("--plot", path)
-    fig, axes = plt.subplots(1, 2 if direct is not None and direct.success else 1, figsize=(13, 5.5), layout="constrained", squeeze=False)
+    fig, axes = plt.subplots(
+        1, 2 if direct is not None and direct.success else 1, figsize=(13, 5.5), layout="constrained", squeeze=False
+    )
     plot_energy_plane(result, ax=axes[0, 0])
     if direct is not None and direct.success:
         plot_radial_trajectory(direct, ax=axes[0, 1], label=f"direct, beta = {direct.beta:.6f}")
@@ -198,10 +222,16 @@ def _print_text(out: dict, result, direct) -> None:
         kind = "minimum (attained)" if result.attained else "infimum (approached, never attained)"
         print(f"  case {result.case}: beta_min = {result.beta_min:.6g} ({result.a0_min_mm_s2:.6g} mm/s^2), {kind}")
         if result.jettison_au is not None:
-            r_t = "none (the supremum is reached as r -> infinity)" if result.tangency.r_t_au is None else f"{result.tangency.r_t_au:.6g} AU"
+            r_t = (
+                "none (the supremum is reached as r -> infinity)"
+                if result.tangency.r_t_au is None
+                else f"{result.tangency.r_t_au:.6g} AU"
+            )
             print(f"  jettison at r = {result.jettison_au:.6g} AU; beta* = {result.tangency.beta_star:.6g}, r_t = {r_t}")
         if result.flight_days is not None:
-            print(f"  flight time {result.flight_days:.2f} days (thrust {result.powered_days:.2f}, coast {result.coast_days or 0.0:.2f})")
+            print(
+                f"  flight time {result.flight_days:.2f} days (thrust {result.powered_days:.2f}, coast {result.coast_days or 0.0:.2f})"
+            )
     if "direct" in out:
         d = out["direct"]
         if d.get("status") == "optimal":
@@ -212,16 +242,22 @@ def _print_text(out: dict, result, direct) -> None:
     if "min_time" in out:
         m = out["min_time"]
         if m.get("status") == "optimal":
-            print(f"  minimum time at a0 = {m['a0_mm_s2']:g} mm/s^2, alpha_max = {m['alpha_max_deg']:g} deg: direct "
-                  f"{m['direct']['tf_days']:.4f} days, indirect {m['indirect']['tf_days']:.4f} days "
-                  f"(relative difference {m['relative_difference_tf']:+.1e})")
+            print(
+                f"  minimum time at a0 = {m['a0_mm_s2']:g} mm/s^2, alpha_max = {m['alpha_max_deg']:g} deg: direct "
+                f"{m['direct']['tf_days']:.4f} days, indirect {m['indirect']['tf_days']:.4f} days "
+                f"(relative difference {m['relative_difference_tf']:+.1e})"
+            )
             if "refinement" in m:
                 r = m["refinement"]
-                print(f"  refined: tf = {r['tf_days']:.6f} days, relative difference to the indirect "
-                      f"{r['relative_difference_tf']:+.1e}, switches [days]: "
-                      f"{', '.join(f'{t:.4f}' for t in r['switch_times_days']) or 'none'}")
+                print(
+                    f"  refined: tf = {r['tf_days']:.6f} days, relative difference to the indirect "
+                    f"{r['relative_difference_tf']:+.1e}, switches [days]: "
+                    f"{', '.join(f'{t:.4f}' for t in r['switch_times_days']) or 'none'}"
+                )
         else:
-            print(f"  minimum time: {m.get('status')}: {m.get('reason') or m.get('direct', {}).get('hint') or m.get('indirect', {}).get('message')}")
+            print(
+                f"  minimum time: {m.get('status')}: {m.get('reason') or m.get('direct', {}).get('hint') or m.get('indirect', {}).get('message')}"
+            )
     if "figure" in out:
         print(f"  figure: {out['figure']}")
 
@@ -230,21 +266,29 @@ def demo() -> int:
     """The radial part of ``esail-ocp demo``: closed form against collocation, kappa = 1 and 7/6."""
     print("Radial thrust, minimum a0 with one jettison (Mengali, Quarta & Aliasi 2012, kappa = 1; 7/6 is new)")
     status = EXIT_OK
-    cases = (("distance 1.524 AU", radial.distance, radial_direct.solve_distance, 1.524, "0.140291"),
-             ("resonance 3:2", radial.resonance, radial_direct.solve_resonance, "3:2", "0.1776"))
+    cases = (
+        ("distance 1.524 AU", radial.distance, radial_direct.solve_distance, 1.524, "0.140291"),
+        ("resonance 3:2", radial.resonance, radial_direct.solve_resonance, "3:2", "0.1776"),
+    )
     for label, analytic_fn, direct_fn, target, paper in cases:
         for kappa in (1.0, 7.0 / 6.0):
             analytic = analytic_fn(target, kappa=kappa)
             direct = direct_fn(target, kappa=kappa)
             published = f" (paper {paper})" if kappa == 1.0 else ""
             if not direct.success:
-                print(f"  {label}, kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.6f}{published}; direct FAILED ({direct.message})")
+                print(
+                    f"  {label}, kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.6f}{published}; direct FAILED ({direct.message})"
+                )
                 status = EXIT_FAILED
                 continue
-            print(f"  {label + ',':18s} kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.7f}{published}, "
-                  f"direct {direct.beta:.7f} (relative difference {(direct.beta - analytic.beta_min) / analytic.beta_min:+.1e}), "
-                  f"jettison at {direct.jettison_au:.4f} AU")
+            print(
+                f"  {label + ',':18s} kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.7f}{published}, "
+                f"direct {direct.beta:.7f} (relative difference {(direct.beta - analytic.beta_min) / analytic.beta_min:+.1e}), "
+                f"jettison at {direct.jettison_au:.4f} AU"
+            )
     tan = radial.tangency(radial.ParkingOrbit(), 1.0)
-    print(f"  escape from 1 AU: beta* = {tan.beta_star:.6f} (paper 0.203632), an infimum: never attained, approached "
-          "as the flight time grows")
+    print(
+        f"  escape from 1 AU: beta* = {tan.beta_star:.6f} (paper 0.203632), an infimum: never attained, approached "
+        "as the flight time grows"
+    )
     return status

@@ -153,7 +153,9 @@ def compare(direct: Solution, indirect: IndirectSolution) -> Comparison:
     if not direct.success:
         raise ValueError(f"direct.status = {direct.status!r} ({direct.message}) is out of range: must be 'optimal' to compare")
     if not indirect.success:
-        raise ValueError(f"indirect.status = {indirect.status!r} ({indirect.message}) is out of range: must be 'optimal' to compare")
+        raise ValueError(
+            f"indirect.status = {indirect.status!r} ({indirect.message}) is out of range: must be 'optimal' to compare"
+        )
     if direct.mission != indirect.mission or direct.sail != indirect.sail:
         raise ValueError(
             f"direct and indirect solve different problems: direct.mission = {direct.mission!r}, "

@@ -118,8 +118,9 @@ class Builder:
         self._objective = expression
         self.opti.minimize(expression)
 
-    def phase(self, name: str, dynamics: ca.Function, intervals: int, duration, *, method="hermite-simpson",
-              parameters=None) -> PhaseHandle:
+    def phase(
+        self, name: str, dynamics: ca.Function, intervals: int, duration, *, method="hermite-simpson", parameters=None
+    ) -> PhaseHandle:
         """Add a phase: x' = dynamics(x, u, p) transcribed by ``method`` over ``duration``.
 
         ``dynamics`` takes (x, u, p) with p a column (possibly 0 x 1); ``parameters`` is the MX
@@ -170,16 +171,23 @@ class Builder:
         opti = self.opti
         nlp = {"x": opti.x, "p": opti.p, "f": opti.f, "g": opti.g}
         bounds = ca.Function("bounds", [opti.p], [opti.lbg, opti.ubg])
-        outputs = ca.Function("outputs", [opti.x, opti.p], [ca.vertcat(*[ca.vec(e) for e in self._outputs.values()])]
-                              if self._outputs else [ca.MX(0, 1)])
+        outputs = ca.Function(
+            "outputs",
+            [opti.x, opti.p],
+            [ca.vertcat(*[ca.vec(e) for e in self._outputs.values()])] if self._outputs else [ca.MX(0, 1)],
+        )
         return nlp, {"bounds": bounds, "outputs": outputs}
 
 
 def _solver_options(options: Mapping) -> dict:
     # show_eval_warnings off: a NaN at an IPOPT trial point (r < 0 on a wild step) is handled by
     # IPOPT's own backtracking; CasADi's console warning for each one only buries the outcome.
-    return {"print_time": False, "record_time": True, "show_eval_warnings": False,
-            **{f"ipopt.{k}": v for k, v in options.items()}}
+    return {
+        "print_time": False,
+        "record_time": True,
+        "show_eval_warnings": False,
+        **{f"ipopt.{k}": v for k, v in options.items()},
+    }
 
 
 def _options_key(options: Mapping) -> str:
@@ -272,8 +280,12 @@ class Problem:
         w = np.zeros(n)
         for name, value in values.items():
             offset, rows, cols = self.layout["variables"][name]
-            v = np.broadcast_to(np.asarray(value, dtype=float).reshape(rows, cols) if np.size(value) == rows * cols
-                                else np.asarray(value, dtype=float), (rows, cols))
+            v = np.broadcast_to(
+                np.asarray(value, dtype=float).reshape(rows, cols)
+                if np.size(value) == rows * cols
+                else np.asarray(value, dtype=float),
+                (rows, cols),
+            )
             w[offset : offset + rows * cols] = v.ravel(order="F")
         return w
 
@@ -296,8 +308,7 @@ class Problem:
 
     # -- the run -----------------------------------------------------------------------------
 
-    def solve(self, parameters: Mapping[str, object], initial, options: Mapping,
-              lam_g0: np.ndarray | None = None) -> "Run":
+    def solve(self, parameters: Mapping[str, object], initial, options: Mapping, lam_g0: np.ndarray | None = None) -> "Run":
         """Run IPOPT from ``initial`` with the given parameter values; never raises on a failed solve.
 
         ``initial`` maps variable names to starting values, or is a callable taking this problem

@@ -119,8 +119,17 @@ def solve(
 
         _require_esail(sail)
         tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
-        plain = solve(mission, sail, nodes=nodes, method=method, guess=guess, ipopt_options=ipopt_options, verbose=verbose,
-                      retries=retries, dual_warm_start=dual_warm_start)
+        plain = solve(
+            mission,
+            sail,
+            nodes=nodes,
+            method=method,
+            guess=guess,
+            ipopt_options=ipopt_options,
+            verbose=verbose,
+            retries=retries,
+            dual_warm_start=dual_warm_start,
+        )
         if not plain.success:
             return plain
         from .refine import refine as refine_solution
@@ -193,8 +202,9 @@ def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose,
     return _solve_retrying_once(mission, sail, nodes, method, relaxed.as_guess(), ipopt_options, verbose, retries, relaxed=False)
 
 
-def _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None,
-                         relaxed: bool = False) -> Solution:
+def _solve_retrying_once(
+    mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None, relaxed: bool = False
+) -> Solution:
     """:func:`_solve_once`, then the retry policy while IPOPT keeps failing.
 
     Only the first attempt is warm-started from ``neighbour``'s multipliers: the retries are
@@ -271,7 +281,12 @@ def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: s
 #: Earth-Mars, a0 0.5 -> 0.51 / 0.55 / 0.7 mm/s^2: 23 / 23 / 24 iterations, against 40 / 40 / 32
 #: from the neighbour's trajectory alone and 43 / 54 / 33 from the mission's own guess
 #: (benchmarks/bench_refine.py prints the comparison).
-WARM_START_OPTIONS = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-6, "warm_start_mult_bound_push": 1e-6, "mu_init": 1e-4}
+WARM_START_OPTIONS = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-6,
+    "warm_start_mult_bound_push": 1e-6,
+    "mu_init": 1e-4,
+}
 
 
 def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, relaxed: bool):
@@ -279,14 +294,16 @@ def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, relaxed
     if neighbour is None or neighbour.duals is None:
         return None
     same = _shape_key(neighbour.mission, neighbour.sail, neighbour.nodes, neighbour.method, relaxed) == _shape_key(
-        mission, sail, nodes, method, relaxed)
+        mission, sail, nodes, method, relaxed
+    )
     return neighbour.duals if same else None
 
 
 def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
-    return (f"plain | mission={type(mission).__name__} | {sail.direct_shape()} | method={method} | "
-            f"nodes={nodes} | relaxed={relaxed}")
+    return (
+        f"plain | mission={type(mission).__name__} | {sail.direct_shape()} | method={method} | nodes={nodes} | relaxed={relaxed}"
+    )
 
 
 def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str, relaxed: bool) -> None:
@@ -316,8 +333,9 @@ def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str,
 def plain_problem(mission, sail, nodes: int, method: str = "hermite-simpson", relaxed: bool = False) -> core.Problem:
     """The built plain minimum-time problem of this shape (built once per process, cached on disk)."""
     name = get_transcription(method).name
-    return core.problem(_shape_key(mission, sail, nodes, name, relaxed),
-                        lambda b: _define_plain(b, mission, sail, nodes, name, relaxed))
+    return core.problem(
+        _shape_key(mission, sail, nodes, name, relaxed), lambda b: _define_plain(b, mission, sail, nodes, name, relaxed)
+    )
 
 
 def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None, relaxed: bool = False) -> Solution:
@@ -344,6 +362,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     duals = _compatible_duals(neighbour, mission, sail, nodes, method, relaxed)
     if duals is not None:
         options = {**options, **{k: v for k, v in WARM_START_OPTIONS.items() if k not in (ipopt_options or {})}}
+
     def initial(problem):
         return {**problem.phase_initial("flight", mesh, lambda s: guess.at(s)[0], lambda s: guess.at(s)[1]), "tf_ratio": 1.0}
 

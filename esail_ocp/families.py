@@ -200,19 +200,30 @@ def solve_point(rf_au: float, sail: Sail, families: Sequence[RefinedSolution], r
         candidates.append(Candidate(rf_au, "plain", refined, _confirm(mission, sail, refined), time.perf_counter() - t0))
     for k, family in enumerate(families):
         t0 = time.perf_counter()
-        refined = continue_refined(family, mission, guess=scaled_guess(family, rf_au),
-                                   ipopt_options={"max_iter": CONTINUATION_MAX_ITER})
+        refined = continue_refined(
+            family, mission, guess=scaled_guess(family, rf_au), ipopt_options={"max_iter": CONTINUATION_MAX_ITER}
+        )
         # a family that merged into one already found needs no second indirect check
-        if refined.success and any(c.refined.success and abs(c.refined.tf_days - refined.tf_days) <= SAME_OPTIMUM_REL_TF * refined.tf_days
-                                   for c in candidates):
+        if refined.success and any(
+            c.refined.success and abs(c.refined.tf_days - refined.tf_days) <= SAME_OPTIMUM_REL_TF * refined.tf_days
+            for c in candidates
+        ):
             continue
-        candidates.append(Candidate(rf_au, f"continuation of family {k}", refined, _confirm(mission, sail, refined),
-                                    time.perf_counter() - t0))
+        candidates.append(
+            Candidate(rf_au, f"continuation of family {k}", refined, _confirm(mission, sail, refined), time.perf_counter() - t0)
+        )
     return candidates
 
 
-def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.0, max_families: int = MAX_FAMILIES,
-                    verbose: bool = False, progress: bool = False) -> FamilyCurve:
+def follow_families(
+    rf_values: Sequence[float],
+    sail: Sail,
+    *,
+    r0_au: float = 1.0,
+    max_families: int = MAX_FAMILIES,
+    verbose: bool = False,
+    progress: bool = False,
+) -> FamilyCurve:
     """Minimum-time rendezvous 1 AU -> each of ``rf_values``, every local-optimum family carried along.
 
     Parameters
@@ -259,8 +270,11 @@ def follow_families(rf_values: Sequence[float], sail: Sail, *, r0_au: float = 1.
         if verbose:
             for c in found:
                 r = c.row()
-                print(f"      {c.source}: refinement {r['refined_status']}, tf {r['tf_days']}, indirect {r['indirect_status']}, "
-                      f"{c.seconds:.1f} s", flush=True)
+                print(
+                    f"      {c.source}: refinement {r['refined_status']}, tf {r['tf_days']}, indirect {r['indirect_status']}, "
+                    f"{c.seconds:.1f} s",
+                    flush=True,
+                )
             best = f"{good[0].refined.tf_days:9.3f} days ({good[0].source})" if good else "NO CONFIRMED CANDIDATE"
             others = ", ".join(f"{c.refined.tf_days:.1f}" for c in good[1:])
             print(f"  r_f = {rf:.2f} AU: {best}" + (f"; other families {others}" if others else ""), flush=True)

@@ -49,14 +49,22 @@ PAPER_CROSSOVER_MM_S2 = {20.0: 0.55, 30.0: 1.6}
 #: Mengali, Quarta & Aliasi 2012, Table 1, as printed: T_k/T_0 -> (r_p/r0, r_a/r0,
 #: beta_min r0/r_earth, r_j/r0, case). Drawn beside the package's values.
 TABLE_1_PUBLISHED = {
-    "2": (0.6218, 2.5530, 0.1974, 2.5530, "a"), "3": (0.5812, 3.5790, 0.2036, 3.5786, "b"),
-    "4": (0.5629, 4.4768, 0.2036, 4.3972, "b"), "5": (0.5521, 5.2959, 0.2036, 5.0313, "b"),
-    "6": (0.5450, 6.0589, 0.2036, 5.5388, "b"), "7": (0.5398, 6.7788, 0.2036, 5.9560, "b"),
-    "8": (0.5359, 7.4641, 0.2036, 6.3063, "b"), "9": (0.5328, 8.1207, 0.2036, 6.6056, "b"),
-    "10": (0.5303, 8.7529, 0.2036, 6.8648, "b"), "3:2": (0.6726, 1.9481, 0.1776, 1.9481, "a"),
-    "5:2": (0.5966, 3.0874, 0.2027, 3.0874, "a"), "7:2": (0.5706, 4.0398, 0.2036, 4.0159, "b"),
-    "9:2": (0.5569, 4.8945, 0.2036, 4.7330, "b"), "4:3": (0.7053, 1.7175, 0.1613, 1.7175, "a"),
-    "5:3": (0.6505, 2.1609, 0.1873, 2.1609, "a"), "7:3": (0.6035, 2.9149, 0.2017, 2.9149, "a"),
+    "2": (0.6218, 2.5530, 0.1974, 2.5530, "a"),
+    "3": (0.5812, 3.5790, 0.2036, 3.5786, "b"),
+    "4": (0.5629, 4.4768, 0.2036, 4.3972, "b"),
+    "5": (0.5521, 5.2959, 0.2036, 5.0313, "b"),
+    "6": (0.5450, 6.0589, 0.2036, 5.5388, "b"),
+    "7": (0.5398, 6.7788, 0.2036, 5.9560, "b"),
+    "8": (0.5359, 7.4641, 0.2036, 6.3063, "b"),
+    "9": (0.5328, 8.1207, 0.2036, 6.6056, "b"),
+    "10": (0.5303, 8.7529, 0.2036, 6.8648, "b"),
+    "3:2": (0.6726, 1.9481, 0.1776, 1.9481, "a"),
+    "5:2": (0.5966, 3.0874, 0.2027, 3.0874, "a"),
+    "7:2": (0.5706, 4.0398, 0.2036, 4.0159, "b"),
+    "9:2": (0.5569, 4.8945, 0.2036, 4.7330, "b"),
+    "4:3": (0.7053, 1.7175, 0.1613, 1.7175, "a"),
+    "5:3": (0.6505, 2.1609, 0.1873, 2.1609, "a"),
+    "7:3": (0.6035, 2.9149, 0.2017, 2.9149, "a"),
     "10:3": (0.5738, 3.8891, 0.2036, 3.8769, "b"),
 }
 #: Table 1 prints four decimals: half a unit of the last digit, and a little for rounding.
@@ -124,8 +132,10 @@ def _sweep_summary(table: pd.DataFrame) -> tuple[bool, str]:
     confirmed = table.get("indirect_status", missing).eq("optimal") & (rel.abs() <= SWEEP_REL_TF)
     worst = float(rel.abs().max()) if converged else math.nan
     ok = converged == n and bool(confirmed.all())
-    return ok, (f"{converged} of {n} points converged, {int(confirmed.sum())} confirmed by the indirect solver "
-                f"(largest |relative difference in tf| {worst:.1e}, bound {SWEEP_REL_TF:g})")
+    return ok, (
+        f"{converged} of {n} points converged, {int(confirmed.sum())} confirmed by the indirect solver "
+        f"(largest |relative difference in tf| {worst:.1e}, bound {SWEEP_REL_TF:g})"
+    )
 
 
 def _rendezvous_sweep(rf_au: float):
@@ -177,24 +187,35 @@ def _transfer_table(p, backend, workers, progress=False):
     table["y_au"] = table["r_au"] * np.sin(np.radians(table["theta_deg"]))
     coasts = [end - start for start, end in refined.coast_arcs_days]
     rate = float(np.nanmax(np.abs(table["sail_rate_deg_day"])))
-    confirmed = indirect is not None and indirect.success and abs(refined.tf_days - indirect.tf_days) <= CONFIRM_REL_TF * indirect.tf_days
-    ind = f"indirect {indirect.tf_days:.4f} days" if indirect is not None and indirect.success else \
-        f"indirect check failed ({None if indirect is None else indirect.status})"
-    summary = (f"tf {refined.tf_days:.4f} days (refined direct), {ind}; coast arcs "
-               f"{', '.join(f'{c:.1f}' for c in coasts) or 'none'} days; largest |sail rate| {rate:.3f} deg/day")
+    confirmed = (
+        indirect is not None and indirect.success and abs(refined.tf_days - indirect.tf_days) <= CONFIRM_REL_TF * indirect.tf_days
+    )
+    ind = (
+        f"indirect {indirect.tf_days:.4f} days"
+        if indirect is not None and indirect.success
+        else f"indirect check failed ({None if indirect is None else indirect.status})"
+    )
+    summary = (
+        f"tf {refined.tf_days:.4f} days (refined direct), {ind}; coast arcs "
+        f"{', '.join(f'{c:.1f}' for c in coasts) or 'none'} days; largest |sail rate| {rate:.3f} deg/day"
+    )
     ok = bool(confirmed)
     if (float(p["a0_mm_s2"]), float(p["alpha_max_deg"])) == PAPER_TRANSFER:
         # Mengali et al. 2008, text on Figs. 9-11: one coast arc of "about 85 days" (read as
         # +-5 days) and a sail rate "always less than 1 deg/day"
         as_paper = len(coasts) == 1 and abs(coasts[0] - 85.0) <= 5.0 and rate < 1.0
         ok = ok and as_paper
-        summary += f" (paper: one coast arc of about 85 days, rate below 1 deg/day: {'as printed' if as_paper else 'NOT as printed'})"
+        summary += (
+            f" (paper: one coast arc of about 85 days, rate below 1 deg/day: {'as printed' if as_paper else 'NOT as printed'})"
+        )
     return table, ok, summary
 
 
 def _transfer_title(p, what: str) -> str:
-    return (f"Mengali et al. 2008, {what}: Earth-Mars, a0 = {float(p['a0_mm_s2']):g} mm/s², "
-            f"alpha_max = {float(p['alpha_max_deg']):g} deg")
+    return (
+        f"Mengali et al. 2008, {what}: Earth-Mars, a0 = {float(p['a0_mm_s2']):g} mm/s², "
+        f"alpha_max = {float(p['alpha_max_deg']):g} deg"
+    )
 
 
 def _draw_fig9(table, p):
@@ -223,8 +244,15 @@ def _fig12_table(p, backend, workers, progress=False):
 
     common = dict(indirect=True, backend=backend, workers=workers, progress=progress)
     esail = sweep({"rf_au": [R_MARS_AU], "alpha_max_deg": list(p["alpha_max_deg"]), "a0_mm_s2": list(p["a0_mm_s2"])}, **common)
-    solar = sweep({"propulsion": ["solar-optical"], "rf_au": [R_MARS_AU], "alpha_max_deg": [p["solar_alpha_max_deg"]],
-                   "a0_mm_s2": list(p["a0_mm_s2"])}, **common)
+    solar = sweep(
+        {
+            "propulsion": ["solar-optical"],
+            "rf_au": [R_MARS_AU],
+            "alpha_max_deg": [p["solar_alpha_max_deg"]],
+            "a0_mm_s2": list(p["a0_mm_s2"]),
+        },
+        **common,
+    )
     esail.insert(0, "propulsion", "esail")
     table = pd.concat([esail, solar], ignore_index=True)
     ok, summary = _sweep_summary(table)
@@ -234,19 +262,29 @@ def _fig12_table(p, backend, workers, progress=False):
     parts = []
     for alpha, curve in esail.groupby("alpha_max_deg"):
         diff = (curve.set_index("a0_mm_s2")["tf_days"] - solar_tf).dropna().sort_index()
-        change = [(a, b) for a, b, fa, fb in zip(diff.index[:-1], diff.index[1:], diff.values[:-1], diff.values[1:]) if fa * fb <= 0]
+        change = [
+            (a, b) for a, b, fa, fb in zip(diff.index[:-1], diff.index[1:], diff.values[:-1], diff.values[1:]) if fa * fb <= 0
+        ]
         paper = PAPER_CROSSOVER_MM_S2.get(float(alpha))
         paper_text = f" (paper: about {paper:g})" if paper is not None else ""
         if not change:
             parts.append(f"alpha_max {alpha:g} deg: no crossover on the grid{paper_text}")
             ok = ok and paper is None
             continue
-        c = crossover_acceleration(Rendezvous(rf_au=R_MARS_AU), float(alpha), solar_alpha_max_deg=p["solar_alpha_max_deg"],
-                                   bracket=change[0], xtol_mm_s2=1e-3)
+        c = crossover_acceleration(
+            Rendezvous(rf_au=R_MARS_AU),
+            float(alpha),
+            solar_alpha_max_deg=p["solar_alpha_max_deg"],
+            bracket=change[0],
+            xtol_mm_s2=1e-3,
+        )
         ok = ok and c.a0_mm_s2 is not None
         table.loc[(table["propulsion"] == "esail") & (table["alpha_max_deg"] == alpha), "crossover_a0_mm_s2"] = c.a0_mm_s2
-        parts.append(f"alpha_max {alpha:g} deg: crossover {c.a0_mm_s2:.3f} mm/s^2{paper_text}" if c.a0_mm_s2 is not None
-                     else f"alpha_max {alpha:g} deg: {c.message}")
+        parts.append(
+            f"alpha_max {alpha:g} deg: crossover {c.a0_mm_s2:.3f} mm/s^2{paper_text}"
+            if c.a0_mm_s2 is not None
+            else f"alpha_max {alpha:g} deg: {c.message}"
+        )
     return table, ok, summary + "; " + "; ".join(parts)
 
 
@@ -268,20 +306,38 @@ def _fig13_table(p, backend, workers, progress=False):
         raise RuntimeError(f"no direct solve converged at any of r_f = {list(curve.rf_au)} AU")
     best = [c for c in curve.best().values() if c is not None]
     worst = max((abs(c.row()["rel_difference"]) for c in best), default=math.nan)
-    summary = (f"E-sail: {len(best)} of {len(curve.rf_au)} radii confirmed by the indirect solver (largest |relative "
-               f"difference in tf| {worst:.1e}); minimum time increasing with r_f: {curve.monotone}")
+    summary = (
+        f"E-sail: {len(best)} of {len(curve.rf_au)} radii confirmed by the indirect solver (largest |relative "
+        f"difference in tf| {worst:.1e}); minimum time increasing with r_f: {curve.monotone}"
+    )
     table.insert(0, "propulsion", "esail")
-    solar = sweep({"propulsion": ["solar-optical"], "alpha_max_deg": [p["solar_alpha_max_deg"]], "a0_mm_s2": [p["a0_mm_s2"]],
-                   "rf_au": list(p["solar_rf_au"])}, indirect=True, backend=backend, workers=workers, progress=progress)
+    solar = sweep(
+        {
+            "propulsion": ["solar-optical"],
+            "alpha_max_deg": [p["solar_alpha_max_deg"]],
+            "a0_mm_s2": [p["a0_mm_s2"]],
+            "rf_au": list(p["solar_rf_au"]),
+        },
+        indirect=True,
+        backend=backend,
+        workers=workers,
+        progress=progress,
+    )
     solar_ok, solar_summary = _sweep_summary(solar)
-    solar = solar.assign(source="sweep", confirmed=solar["indirect_status"].eq("optimal")
-                         & (solar["relative_difference_tf"].abs() <= SWEEP_REL_TF), coast_arcs=0)
+    solar = solar.assign(
+        source="sweep",
+        confirmed=solar["indirect_status"].eq("optimal") & (solar["relative_difference_tf"].abs() <= SWEEP_REL_TF),
+        coast_arcs=0,
+    )
     solar["best"] = solar["confirmed"]
     tf = solar.sort_values("rf_au")["tf_days"].to_numpy()
     rising = bool(np.all(np.diff(tf) > 0))
     table = pd.concat([table, solar], ignore_index=True)
-    return table, curve.success and solar_ok and rising, (
-        f"{summary}. Optical solar sail: {solar_summary}; increasing with r_f: {rising}")
+    return (
+        table,
+        curve.success and solar_ok and rising,
+        (f"{summary}. Optical solar sail: {solar_summary}; increasing with r_f: {rising}"),
+    )
 
 
 def _draw_fig13(table, p):
@@ -291,11 +347,20 @@ def _draw_fig13(table, p):
     fig = plot_flight_time_curve(esail)
     if "propulsion" in table:
         solar = table[(table["propulsion"] != "esail") & table["confirmed"].astype(bool)].sort_values("rf_au")
-        fig.axes[0].plot(solar["rf_au"], solar["tf_days"], "s--", color="C3", ms=4,
-                         label=f"optical solar sail, alpha_max = {float(p['solar_alpha_max_deg']):g} deg (indirect-confirmed)")
+        fig.axes[0].plot(
+            solar["rf_au"],
+            solar["tf_days"],
+            "s--",
+            color="C3",
+            ms=4,
+            label=f"optical solar sail, alpha_max = {float(p['solar_alpha_max_deg']):g} deg (indirect-confirmed)",
+        )
         fig.axes[0].legend(fontsize=8)
-    fig.axes[0].set_title(f"Mengali et al. 2008, Fig. 13: E-sail, a0 = {float(p['a0_mm_s2']):g} mm/s², "
-                          f"alpha_max = {float(p['alpha_max_deg']):g} deg", fontsize=10)
+    fig.axes[0].set_title(
+        f"Mengali et al. 2008, Fig. 13: E-sail, a0 = {float(p['a0_mm_s2']):g} mm/s², "
+        f"alpha_max = {float(p['alpha_max_deg']):g} deg",
+        fontsize=10,
+    )
     return fig
 
 
@@ -323,10 +388,20 @@ def _js_fig1_table(p, backend, workers, progress=False):
 def _draw_js_fig1(table, p):
     from .plotting import plot_curves
 
-    return plot_curves(table, "v0_kv", "force_nN_m", "te_ev", xlabel="V0 [kV]", ylabel="dF/dz [nN/m]",
-                       group_label="T_e = {:g} eV", styles=("-k", ":k", "--k"),
-                       title=(f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
-                              f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"))
+    return plot_curves(
+        table,
+        "v0_kv",
+        "force_nN_m",
+        "te_ev",
+        xlabel="V0 [kV]",
+        ylabel="dF/dz [nN/m]",
+        group_label="T_e = {:g} eV",
+        styles=("-k", ":k", "--k"),
+        title=(
+            f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
+            f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"
+        ),
+    )
 
 
 # -- Mengali, Quarta & Aliasi 2012: Figs. 4, 7, 8 and Table 1 (kappa = 1) -------------------------------
@@ -338,20 +413,34 @@ def _mqa_fig4_table(p, backend, workers, progress=False):
     rows = []
     for f in p["beta_fraction"]:
         m = radial.motion(float(f) * b_star, orbit, kappa)
-        rows.append({"kappa": kappa, "beta": float(f) * b_star, "beta_over_beta_star": float(f),
-                     "aphelion_r0": m["aphelion_au"], "aphelion_accel": m["aphelion_accel"]})
+        rows.append(
+            {
+                "kappa": kappa,
+                "beta": float(f) * b_star,
+                "beta_over_beta_star": float(f),
+                "aphelion_r0": m["aphelion_au"],
+                "aphelion_accel": m["aphelion_accel"],
+            }
+        )
     table = pd.DataFrame(rows)
     r_a = radial.aphelion(0.9 * b_star, orbit, kappa)
     ok = bool(table["aphelion_r0"].notna().all() and (table["aphelion_accel"] < 0).all())
-    return table, ok, (f"beta* = {b_star:.6f} (paper, kappa = 1: 0.203632); r_a at 0.9 beta* = {r_a:.4f} r0 "
-                       f"(paper: about 2.06); r'' at r_a negative throughout: {ok}")
+    return (
+        table,
+        ok,
+        (
+            f"beta* = {b_star:.6f} (paper, kappa = 1: 0.203632); r_a at 0.9 beta* = {r_a:.4f} r0 "
+            f"(paper: about 2.06); r'' at r_a negative throughout: {ok}"
+        ),
+    )
 
 
 def _draw_mqa_fig4(table, p):
     from .plotting import plot_aphelion_curves
 
-    return plot_aphelion_curves(table, title=f"Mengali et al. 2012, Fig. 4: circular parking orbit, beta < beta*, "
-                                             f"kappa = {float(p['kappa']):g}")
+    return plot_aphelion_curves(
+        table, title=f"Mengali et al. 2012, Fig. 4: circular parking orbit, beta < beta*, kappa = {float(p['kappa']):g}"
+    )
 
 
 def _mqa_fig7_table(p, backend, workers, progress=False):
@@ -362,25 +451,52 @@ def _mqa_fig7_table(p, backend, workers, progress=False):
     for e0 in p["e0"]:
         for th in p["theta0_deg"]:
             tan = radial.tangency(radial.ParkingOrbit(p0 / (1.0 - float(e0) ** 2), float(e0), float(th)), kappa)
-            rows.append({"p0_au": p0, "e0": float(e0), "theta0_deg": float(th), "beta_star": tan.beta_star,
-                         "r_t_tilde": tan.x_t})
+            rows.append({"p0_au": p0, "e0": float(e0), "theta0_deg": float(th), "beta_star": tan.beta_star, "r_t_tilde": tan.x_t})
     table = pd.DataFrame(rows)
-    rising = all(bool(np.all(np.diff(g.sort_values("theta0_deg")["beta_star"]) >= -1e-12))
-                 for e0, g in table.groupby("e0") if e0 > 0)
-    return table, bool(rising and table["beta_star"].notna().all()), \
-        f"beta* rises with theta0 for every e0 > 0 (paper, text after Fig. 7): {rising}"
+    rising = all(
+        bool(np.all(np.diff(g.sort_values("theta0_deg")["beta_star"]) >= -1e-12)) for e0, g in table.groupby("e0") if e0 > 0
+    )
+    return (
+        table,
+        bool(rising and table["beta_star"].notna().all()),
+        f"beta* rises with theta0 for every e0 > 0 (paper, text after Fig. 7): {rising}",
+    )
 
 
 def _draw_mqa_fig7(table, p):
     from .plotting import plot_curves, subplots
 
-    fig, (ax_b, ax_x) = subplots(1, 2, figsize=(11, 4.2), title=(
-        f"Mengali et al. 2012, Fig. 7: escape from an elliptic orbit, p0 = {float(p['p0_au']):g} AU, kappa = {float(p['kappa']):g}"))
+    fig, (ax_b, ax_x) = subplots(
+        1,
+        2,
+        figsize=(11, 4.2),
+        title=(
+            f"Mengali et al. 2012, Fig. 7: escape from an elliptic orbit, p0 = {float(p['p0_au']):g} AU, kappa = {float(p['kappa']):g}"
+        ),
+    )
     common = dict(group_label="e0 = {:g}", styles=("-k", "--k", "-.k", ":k"))
-    plot_curves(table, "theta0_deg", "beta_star", "e0", xlabel="initial polar angle theta0 [deg]",
-                ylabel="beta*", title="(a) dimensionless characteristic acceleration", ax=ax_b, **common)
-    plot_curves(table, "theta0_deg", "r_t_tilde", "e0", xlabel="initial polar angle theta0 [deg]",
-                ylabel="r~_t = ln(r_t / r0)", title="(b) non-Keplerian orbit dimensionless radius", ax=ax_x, **common)
+    plot_curves(
+        table,
+        "theta0_deg",
+        "beta_star",
+        "e0",
+        xlabel="initial polar angle theta0 [deg]",
+        ylabel="beta*",
+        title="(a) dimensionless characteristic acceleration",
+        ax=ax_b,
+        **common,
+    )
+    plot_curves(
+        table,
+        "theta0_deg",
+        "r_t_tilde",
+        "e0",
+        xlabel="initial polar angle theta0 [deg]",
+        ylabel="r~_t = ln(r_t / r0)",
+        title="(b) non-Keplerian orbit dimensionless radius",
+        ax=ax_x,
+        **common,
+    )
     return fig
 
 
@@ -392,25 +508,46 @@ def _mqa_fig8_table(p, backend, workers, progress=False):
     for p0 in p["p0_au"]:
         for e0 in p["e0"]:
             beta, theta0 = radial.beta_star_min(float(p0) / (1.0 - float(e0) ** 2), float(e0), kappa)
-            rows.append({"p0_au": float(p0), "e0": float(e0), "beta_star_min": beta, "theta0_min_deg": theta0,
-                         "beta_p0": beta * float(p0), "eq26": -0.2036 * float(e0) + 0.2036})  # Eq. (26)
+            rows.append(
+                {
+                    "p0_au": float(p0),
+                    "e0": float(e0),
+                    "beta_star_min": beta,
+                    "theta0_min_deg": theta0,
+                    "beta_p0": beta * float(p0),
+                    "eq26": -0.2036 * float(e0) + 0.2036,
+                }
+            )  # Eq. (26)
     table = pd.DataFrame(rows)
     table["eq26_rel_error"] = (table["eq26"] - table["beta_p0"]) / table["beta_p0"]
     within = table[table["e0"] <= 0.5]
     worst = float(within["eq26_rel_error"].abs().max()) if len(within) else math.nan
     at_perihelion = bool((table["theta0_min_deg"] == 0.0).all())
-    return table, bool(table["beta_star_min"].notna().all()) and at_perihelion, (
-        f"minimum at theta0 = 0 (the perihelion) everywhere: {at_perihelion} (paper: yes); largest |Eq. (26) - exact| "
-        f"/ exact for e0 <= 0.5: {worst:.2%} (paper: below 0.6 %; its own Mercury value, 0.449, also disagrees "
-        f"with Eq. (26), see the README)")
+    return (
+        table,
+        bool(table["beta_star_min"].notna().all()) and at_perihelion,
+        (
+            f"minimum at theta0 = 0 (the perihelion) everywhere: {at_perihelion} (paper: yes); largest |Eq. (26) - exact| "
+            f"/ exact for e0 <= 0.5: {worst:.2%} (paper: below 0.6 %; its own Mercury value, 0.449, also disagrees "
+            f"with Eq. (26), see the README)"
+        ),
+    )
 
 
 def _draw_mqa_fig8(table, p):
     from .plotting import plot_curves
 
-    fig = plot_curves(table, "e0", "beta_star_min", "p0_au", xlabel="parking orbit eccentricity e0",
-                      ylabel="beta*_min", group_label="p0 = {:g} AU", styles=("-k", "--k", "-.k", ":k"),
-                      title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}")
+    fig = plot_curves(
+        table,
+        "e0",
+        "beta_star_min",
+        "p0_au",
+        xlabel="parking orbit eccentricity e0",
+        ylabel="beta*_min",
+        group_label="p0 = {:g} AU",
+        styles=("-k", "--k", "-.k", ":k"),
+        title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}",
+    )
     ax = fig.axes[0]
     for p0, g in table.groupby("p0_au"):
         ax.plot(g["e0"], g["eq26"] / p0, "o", ms=2.5, color="C3", label="Eq. (26) / p0" if p0 == table["p0_au"].iloc[0] else None)
@@ -425,12 +562,25 @@ def _mqa_table1_table(p, backend, workers, progress=False):
     for ratio in (str(r) for r in p["ratio"]):
         res = radial.resonance(ratio, kappa=float(p["kappa"]))
         r_p, r_a = res.target_apsides_au
-        row = {"T_k/T_0": ratio, "r_p/r0": r_p, "r_a/r0": r_a, "beta_min": res.beta_min, "r_j/r0": res.jettison_au,
-               "case": res.case}
+        row = {
+            "T_k/T_0": ratio,
+            "r_p/r0": r_p,
+            "r_a/r0": r_a,
+            "beta_min": res.beta_min,
+            "r_j/r0": res.jettison_au,
+            "case": res.case,
+        }
         if ratio in TABLE_1_PUBLISHED and float(p["kappa"]) == 1.0:
             printed = TABLE_1_PUBLISHED[ratio]
-            row.update({"paper r_p/r0": printed[0], "paper r_a/r0": printed[1], "paper beta_min": printed[2],
-                        "paper r_j/r0": printed[3], "paper case": printed[4]})
+            row.update(
+                {
+                    "paper r_p/r0": printed[0],
+                    "paper r_a/r0": printed[1],
+                    "paper beta_min": printed[2],
+                    "paper r_j/r0": printed[3],
+                    "paper case": printed[4],
+                }
+            )
             row["max |diff|"] = max(abs(a - b) for a, b in zip((r_p, r_a, res.beta_min, res.jettison_au), printed[:4]))
         rows.append(row)
     table = pd.DataFrame(rows)
@@ -439,8 +589,14 @@ def _mqa_table1_table(p, backend, workers, progress=False):
     worst = float(table["max |diff|"].max())
     same_case = bool((table["case"] == table["paper case"]).all())
     ok = worst <= TABLE_1_TOLERANCE and same_case
-    return table, ok, (f"largest |ours - Table 1| over {len(table)} rows: {worst:.1e} (Table 1 prints 4 decimals, "
-                       f"bound {TABLE_1_TOLERANCE:g}); same case everywhere: {same_case}")
+    return (
+        table,
+        ok,
+        (
+            f"largest |ours - Table 1| over {len(table)} rows: {worst:.1e} (Table 1 prints 4 decimals, "
+            f"bound {TABLE_1_TOLERANCE:g}); same case everywhere: {same_case}"
+        ),
+    )
 
 
 def _draw_mqa_table1(table, p):
@@ -459,53 +615,132 @@ _MQA = "Mengali, Quarta & Aliasi 2012"
 FIGURES: dict[str, FigureSpec] = {
     spec.name: spec
     for spec in (
-        FigureSpec("fig8a", f"{_MQJ}, Fig. 8a: minimum-time Earth-Mars rendezvous against a0",
-                   {"alpha_max_deg": FIG8_ALPHA_MAX_DEG, "a0_mm_s2": FIG8_A0_MM_S2}, _rendezvous_sweep(R_MARS_AU),
-                   _draw_sweep(f"{_MQJ}, Fig. 8a: Earth-Mars rendezvous")),
-        FigureSpec("fig8b", f"{_MQJ}, Fig. 8b: minimum-time Earth-Venus rendezvous against a0",
-                   {"alpha_max_deg": FIG8_ALPHA_MAX_DEG, "a0_mm_s2": FIG8_A0_MM_S2}, _rendezvous_sweep(R_VENUS_AU),
-                   _draw_sweep(f"{_MQJ}, Fig. 8b: Earth-Venus rendezvous")),
-        FigureSpec("fig9", f"{_MQJ}, Fig. 9: Earth-Mars transfer, thrust angle, switching parameter and radius",
-                   {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig9,
-                   note="panels chosen from the text (alpha, tau; r added)"),
-        FigureSpec("fig10", f"{_MQJ}, Fig. 10: the Earth-Mars transfer trajectory",
-                   {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig10),
-        FigureSpec("fig11", f"{_MQJ}, Fig. 11: sail angular rate in the inertial frame, Earth-Mars",
-                   {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0}, _transfer_table, _draw_fig11),
-        FigureSpec("fig12", f"{_MQJ}, Fig. 12: Earth-Mars minimum time for small a0, E-sail and optical solar sail",
-                   {"alpha_max_deg": FIG12_ALPHA_MAX_DEG, "a0_mm_s2": FIG12_A0_MM_S2, "solar_alpha_max_deg": 90.0},
-                   _fig12_table, _draw_fig12,
-                   note="a0 range 0.1-2 mm/s^2 chosen (not in the text); solar sail: optical model, JPL coefficients"),
-        FigureSpec("fig13", f"{_MQJ}, Fig. 13: minimum time against target radius r_f in [1.1, 4] AU, E-sail and solar sail",
-                   {"rf_au": FIG13_RF_AU, "a0_mm_s2": 0.5, "alpha_max_deg": 30.0, "solar_rf_au": FIG13_SOLAR_RF_AU,
-                    "solar_alpha_max_deg": 90.0}, _fig13_table, _draw_fig13,
-                   note="E-sail: every local-optimum family followed (esail_ocp.families); optical solar sail every 0.3 AU, "
-                        "best of several first guesses; about 6 minutes"),
-        FigureSpec("js2007-fig1", "Janhunen & Sandroos 2007, Fig. 1: tether force per unit length against voltage",
-                   {"te_ev": (12.0, 6.0, 24.0), "v0_kv": tuple(np.round(np.linspace(0.5, 40.0, 80), 3)), "rw_um": 10.0},
-                   _js_fig1_table, _draw_js_fig1, note="voltage axis 0.5-40 kV chosen (not in the text)"),
-        FigureSpec("mqa2012-fig4", f"{_MQA}, Fig. 4: aphelion distance and radial acceleration there, beta < beta*",
-                   {"kappa": 1.0, "beta_fraction": tuple(np.round(np.linspace(0.01, 0.99, 99), 4))},
-                   _mqa_fig4_table, _draw_mqa_fig4),
-        FigureSpec("mqa2012-fig7", f"{_MQA}, Fig. 7: beta* and r_t against theta0, elliptic parking orbits",
-                   {"kappa": 1.0, "p0_au": 1.0, "e0": (0.0, 0.1, 0.3, 0.5), "theta0_deg": tuple(range(0, 181, 5))},
-                   _mqa_fig7_table, _draw_mqa_fig7, note="p0 = 1 AU and e0 in {0, 0.1, 0.3, 0.5} chosen (not in the text)"),
-        FigureSpec("mqa2012-fig8", f"{_MQA}, Fig. 8: minimum beta* to escape against p0 and e0, with Eq. (26)",
-                   {"kappa": 1.0, "p0_au": (0.5, 1.0, 1.5), "e0": tuple(np.round(np.linspace(0.0, 0.9, 19), 3))},
-                   _mqa_fig8_table, _draw_mqa_fig8, note="p0 values chosen (not in the text)"),
-        FigureSpec("mqa2012-table1", f"{_MQA}, Table 1: reaching a resonant orbit, next to the printed values",
-                   {"kappa": 1.0, "ratio": tuple(TABLE_1_PUBLISHED)}, _mqa_table1_table, _draw_mqa_table1),
-        FigureSpec("mqa2012-fig17", f"{_MQA}, Fig. 17: unreachable near-Earth asteroids against the resonance ratio q",
-                   {"kappa": 1.0, "catalogue": "gtoc5", "q": tuple(f"{q:g}" for q in np.round(np.arange(1.0, 10.0001, 0.05), 2))},
-                   figures_nea.fig17_table, figures_nea.draw_fig17,
-                   note="GTOC5 NEA list (7075 bodies) for the paper's NEODyS 2011 population; --catalogue mpc for today's; q in [1, 10]"),
-        FigureSpec("mqa2012-fig18", f"{_MQA}, Fig. 18: beta_min and jettison distance of the reachable NEAs, one curve per q",
-                   {"kappa": 1.0, "catalogue": "gtoc5", "q": ("1", "3:2", "2", "3", "4", "5")},
-                   figures_nea.fig18_table, figures_nea.draw_fig18, note="q values chosen (not in the text); --catalogue mpc"),
-        FigureSpec("mqa2012-table2", f"{_MQA}, Table 2: reachable NEAs against a0 and q, next to the printed values",
-                   {"kappa": 1.0, "catalogue": "gtoc5", "q": figures_nea.TABLE_2_Q,
-                    "a0_max_mm_s2": tuple(figures_nea.TABLE_2_PUBLISHED)},
-                   figures_nea.table2_table, figures_nea.draw_table2, note="rows read by their labels; --catalogue mpc"),
+        FigureSpec(
+            "fig8a",
+            f"{_MQJ}, Fig. 8a: minimum-time Earth-Mars rendezvous against a0",
+            {"alpha_max_deg": FIG8_ALPHA_MAX_DEG, "a0_mm_s2": FIG8_A0_MM_S2},
+            _rendezvous_sweep(R_MARS_AU),
+            _draw_sweep(f"{_MQJ}, Fig. 8a: Earth-Mars rendezvous"),
+        ),
+        FigureSpec(
+            "fig8b",
+            f"{_MQJ}, Fig. 8b: minimum-time Earth-Venus rendezvous against a0",
+            {"alpha_max_deg": FIG8_ALPHA_MAX_DEG, "a0_mm_s2": FIG8_A0_MM_S2},
+            _rendezvous_sweep(R_VENUS_AU),
+            _draw_sweep(f"{_MQJ}, Fig. 8b: Earth-Venus rendezvous"),
+        ),
+        FigureSpec(
+            "fig9",
+            f"{_MQJ}, Fig. 9: Earth-Mars transfer, thrust angle, switching parameter and radius",
+            {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0},
+            _transfer_table,
+            _draw_fig9,
+            note="panels chosen from the text (alpha, tau; r added)",
+        ),
+        FigureSpec(
+            "fig10",
+            f"{_MQJ}, Fig. 10: the Earth-Mars transfer trajectory",
+            {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0},
+            _transfer_table,
+            _draw_fig10,
+        ),
+        FigureSpec(
+            "fig11",
+            f"{_MQJ}, Fig. 11: sail angular rate in the inertial frame, Earth-Mars",
+            {"a0_mm_s2": 0.5, "alpha_max_deg": 20.0},
+            _transfer_table,
+            _draw_fig11,
+        ),
+        FigureSpec(
+            "fig12",
+            f"{_MQJ}, Fig. 12: Earth-Mars minimum time for small a0, E-sail and optical solar sail",
+            {"alpha_max_deg": FIG12_ALPHA_MAX_DEG, "a0_mm_s2": FIG12_A0_MM_S2, "solar_alpha_max_deg": 90.0},
+            _fig12_table,
+            _draw_fig12,
+            note="a0 range 0.1-2 mm/s^2 chosen (not in the text); solar sail: optical model, JPL coefficients",
+        ),
+        FigureSpec(
+            "fig13",
+            f"{_MQJ}, Fig. 13: minimum time against target radius r_f in [1.1, 4] AU, E-sail and solar sail",
+            {
+                "rf_au": FIG13_RF_AU,
+                "a0_mm_s2": 0.5,
+                "alpha_max_deg": 30.0,
+                "solar_rf_au": FIG13_SOLAR_RF_AU,
+                "solar_alpha_max_deg": 90.0,
+            },
+            _fig13_table,
+            _draw_fig13,
+            note="E-sail: every local-optimum family followed (esail_ocp.families); optical solar sail every 0.3 AU, "
+            "best of several first guesses; about 6 minutes",
+        ),
+        FigureSpec(
+            "js2007-fig1",
+            "Janhunen & Sandroos 2007, Fig. 1: tether force per unit length against voltage",
+            {"te_ev": (12.0, 6.0, 24.0), "v0_kv": tuple(np.round(np.linspace(0.5, 40.0, 80), 3)), "rw_um": 10.0},
+            _js_fig1_table,
+            _draw_js_fig1,
+            note="voltage axis 0.5-40 kV chosen (not in the text)",
+        ),
+        FigureSpec(
+            "mqa2012-fig4",
+            f"{_MQA}, Fig. 4: aphelion distance and radial acceleration there, beta < beta*",
+            {"kappa": 1.0, "beta_fraction": tuple(np.round(np.linspace(0.01, 0.99, 99), 4))},
+            _mqa_fig4_table,
+            _draw_mqa_fig4,
+        ),
+        FigureSpec(
+            "mqa2012-fig7",
+            f"{_MQA}, Fig. 7: beta* and r_t against theta0, elliptic parking orbits",
+            {"kappa": 1.0, "p0_au": 1.0, "e0": (0.0, 0.1, 0.3, 0.5), "theta0_deg": tuple(range(0, 181, 5))},
+            _mqa_fig7_table,
+            _draw_mqa_fig7,
+            note="p0 = 1 AU and e0 in {0, 0.1, 0.3, 0.5} chosen (not in the text)",
+        ),
+        FigureSpec(
+            "mqa2012-fig8",
+            f"{_MQA}, Fig. 8: minimum beta* to escape against p0 and e0, with Eq. (26)",
+            {"kappa": 1.0, "p0_au": (0.5, 1.0, 1.5), "e0": tuple(np.round(np.linspace(0.0, 0.9, 19), 3))},
+            _mqa_fig8_table,
+            _draw_mqa_fig8,
+            note="p0 values chosen (not in the text)",
+        ),
+        FigureSpec(
+            "mqa2012-table1",
+            f"{_MQA}, Table 1: reaching a resonant orbit, next to the printed values",
+            {"kappa": 1.0, "ratio": tuple(TABLE_1_PUBLISHED)},
+            _mqa_table1_table,
+            _draw_mqa_table1,
+        ),
+        FigureSpec(
+            "mqa2012-fig17",
+            f"{_MQA}, Fig. 17: unreachable near-Earth asteroids against the resonance ratio q",
+            {"kappa": 1.0, "catalogue": "gtoc5", "q": tuple(f"{q:g}" for q in np.round(np.arange(1.0, 10.0001, 0.05), 2))},
+            figures_nea.fig17_table,
+            figures_nea.draw_fig17,
+            note="GTOC5 NEA list (7075 bodies) for the paper's NEODyS 2011 population; --catalogue mpc for today's; q in [1, 10]",
+        ),
+        FigureSpec(
+            "mqa2012-fig18",
+            f"{_MQA}, Fig. 18: beta_min and jettison distance of the reachable NEAs, one curve per q",
+            {"kappa": 1.0, "catalogue": "gtoc5", "q": ("1", "3:2", "2", "3", "4", "5")},
+            figures_nea.fig18_table,
+            figures_nea.draw_fig18,
+            note="q values chosen (not in the text); --catalogue mpc",
+        ),
+        FigureSpec(
+            "mqa2012-table2",
+            f"{_MQA}, Table 2: reachable NEAs against a0 and q, next to the printed values",
+            {
+                "kappa": 1.0,
+                "catalogue": "gtoc5",
+                "q": figures_nea.TABLE_2_Q,
+                "a0_max_mm_s2": tuple(figures_nea.TABLE_2_PUBLISHED),
+            },
+            figures_nea.table2_table,
+            figures_nea.draw_table2,
+            note="rows read by their labels; --catalogue mpc",
+        ),
     )
 }
 
@@ -535,7 +770,9 @@ def _check_catalogue(label: str, value) -> str:
 
     if isinstance(value, (str, Path)) and (str(value) in SHIPPED or Path(value).is_file()):
         return str(value)
-    raise ValueError(f"{label} = {value!r} is out of range: must be one of {sorted(SHIPPED)} or the path of an existing catalogue file")
+    raise ValueError(
+        f"{label} = {value!r} is out of range: must be one of {sorted(SHIPPED)} or the path of an existing catalogue file"
+    )
 
 
 def check_parameters(name: str, parameters: Mapping | None) -> dict:
@@ -587,8 +824,14 @@ def check_parameters(name: str, parameters: Mapping | None) -> dict:
     return out
 
 
-def reproduce(name: str, out_dir: str | Path, backend: str = "processes", workers: int | None = None,
-              parameters: Mapping | None = None, progress: bool = False) -> Reproduction:
+def reproduce(
+    name: str,
+    out_dir: str | Path,
+    backend: str = "processes",
+    workers: int | None = None,
+    parameters: Mapping | None = None,
+    progress: bool = False,
+) -> Reproduction:
     """Write ``out_dir/NAME.png`` and the table behind it, ``out_dir/NAME.csv``.
 
     Parameters

@@ -89,8 +89,10 @@ def fig17_table(p, backend=None, workers=None, progress=False):
     falling = bool(np.all(np.diff(table["unreachable"]) <= 0))
     floor = bool((table["unreachable"] >= table["both_nodes_inside_half_au"]).all())
     half = int(table["both_nodes_inside_half_au"].iloc[0])
-    parts = [f"{_catalogue_label(catalogue)}: unreachable falls with q: {falling}; never below the "
-             f"{half} bodies with both nodes inside 0.5 AU: {floor}; at q = {table['q'].iloc[-1]:g}: {int(table['unreachable'].iloc[-1])}"]
+    parts = [
+        f"{_catalogue_label(catalogue)}: unreachable falls with q: {falling}; never below the "
+        f"{half} bodies with both nodes inside 0.5 AU: {floor}; at q = {table['q'].iloc[-1]:g}: {int(table['unreachable'].iloc[-1])}"
+    ]
     ok = falling and floor
     if _is_paper_setting(p, catalogue):
         good, text = population_check(half, PAPER_BOTH_NODES_INSIDE_HALF_AU, n)
@@ -110,8 +112,13 @@ def draw_fig17(table, p):
     """Fig. 17 from :func:`fig17_table`'s table."""
     from .plotting import plot_unreachable_curve
 
-    return plot_unreachable_curve(table, title=(f"Mengali et al. 2012, Fig. 17: unreachable NEAs against q, "
-                                                f"{table['catalogue'].iloc[0]}, kappa = {float(p['kappa']):g}"))
+    return plot_unreachable_curve(
+        table,
+        title=(
+            f"Mengali et al. 2012, Fig. 17: unreachable NEAs against q, "
+            f"{table['catalogue'].iloc[0]}, kappa = {float(p['kappa']):g}"
+        ),
+    )
 
 
 #: Cumulative percentages at which Fig. 18's curves are tabulated.
@@ -134,13 +141,20 @@ def fig18_table(p, backend=None, workers=None, progress=False):
         r_j = np.sort(reach["jettison_au"].to_numpy())
         pct = np.asarray(FIG18_PERCENT)
         empty = len(reach) == 0  # e.g. q = 1 on a list of Atens only: a curve of nothing, drawn as such
-        rows.append(pd.DataFrame({
-            "catalogue": study.source, "kappa": study.kappa, "q": q, "reachable": len(reach),
-            "cumulative_percent": pct,
-            "beta_min": np.nan if empty else np.quantile(beta, pct / 100.0, method="inverted_cdf"),
-            "jettison_au": np.nan if empty else np.quantile(r_j, pct / 100.0, method="inverted_cdf"),
-            "case_b_fraction": np.nan if empty else float((reach["case"] == "b").mean()),
-        }))
+        rows.append(
+            pd.DataFrame(
+                {
+                    "catalogue": study.source,
+                    "kappa": study.kappa,
+                    "q": q,
+                    "reachable": len(reach),
+                    "cumulative_percent": pct,
+                    "beta_min": np.nan if empty else np.quantile(beta, pct / 100.0, method="inverted_cdf"),
+                    "jettison_au": np.nan if empty else np.quantile(r_j, pct / 100.0, method="inverted_cdf"),
+                    "case_b_fraction": np.nan if empty else float((reach["case"] == "b").mean()),
+                }
+            )
+        )
     table = pd.concat(rows, ignore_index=True)
     # every body reachable at consecutive q: its beta_min and r_j must not fall as q grows (the
     # rows of each q hold the catalogue in the same order)
@@ -161,19 +175,25 @@ def fig18_table(p, backend=None, workers=None, progress=False):
     a_k = np.cbrt(T_k**2 / (4.0 * math.pi**2))
     r_a_eq36 = a_k * (1.0 + np.sqrt(1.0 - 1.0 / a_k))
     at_aphelion = float(np.max(np.abs(case_a["jettison_au"] - r_a_eq36) / r_a_eq36)) if len(case_a) else 0.0
-    energy_gap = float(np.max(np.abs(-0.5 + reach["beta_min"] * work(np.log(reach["jettison_au"]), study.kappa)
-                                     + 0.5 / reach["a_k_au"]))) if len(reach) else 0.0
+    energy_gap = (
+        float(np.max(np.abs(-0.5 + reach["beta_min"] * work(np.log(reach["jettison_au"]), study.kappa) + 0.5 / reach["a_k_au"])))
+        if len(reach)
+        else 0.0
+    )
     fractions = {q: float((per_q[q][per_q[q]["reachable"]]["case"] == "b").mean()) for q in qs if per_q[q]["reachable"].any()}
     nobody = [q for q in qs if not per_q[q]["reachable"].any()]
     high = {q: f for q, f in fractions.items() if q >= 3.0}
     nearly_all = bool(high) and all(f >= NEARLY_ALL for f in high.values())
     ok = rising_beta and rising_rj and at_aphelion <= 1e-12 and energy_gap <= 1e-12 and (nearly_all or not high)
-    summary = (f"{_catalogue_label(study)}: every body's beta_min and r_j rise with q: {rising_beta}, {rising_rj}; "
-               f"r_j = r_a (Eq. (36)) for every case-a body (largest relative difference {at_aphelion:.1e}); the energy line of "
-               f"beta_min reaches the orbit's energy at r_j (largest gap {energy_gap:.1e}); share of the reachable bodies that "
-               f"need beta* ({study.beta_star:.6f}): " + ", ".join(f"q = {q:g}: {f:.1%}" for q, f in fractions.items())
-               + (f"; no reachable body at q = {', '.join(f'{q:g}' for q in nobody)}" if nobody else "")
-               + (f" (paper: nearly all for q > 3; read as >= {NEARLY_ALL:.0%}: {nearly_all})" if high else ""))
+    summary = (
+        f"{_catalogue_label(study)}: every body's beta_min and r_j rise with q: {rising_beta}, {rising_rj}; "
+        f"r_j = r_a (Eq. (36)) for every case-a body (largest relative difference {at_aphelion:.1e}); the energy line of "
+        f"beta_min reaches the orbit's energy at r_j (largest gap {energy_gap:.1e}); share of the reachable bodies that "
+        f"need beta* ({study.beta_star:.6f}): "
+        + ", ".join(f"q = {q:g}: {f:.1%}" for q, f in fractions.items())
+        + (f"; no reachable body at q = {', '.join(f'{q:g}' for q in nobody)}" if nobody else "")
+        + (f" (paper: nearly all for q > 3; read as >= {NEARLY_ALL:.0%}: {nearly_all})" if high else "")
+    )
     return table, bool(ok), summary
 
 
@@ -181,8 +201,14 @@ def draw_fig18(table, p):
     """Fig. 18, panels (a) beta_min and (b) r_j, from :func:`fig18_table`'s table."""
     from .plotting import plot_cumulative_curves, subplots
 
-    fig, (ax_b, ax_r) = subplots(1, 2, figsize=(11, 4.2), title=(
-        f"Mengali et al. 2012, Fig. 18: nodal flyby from the 1 AU circle, {table['catalogue'].iloc[0]}, kappa = {float(p['kappa']):g}"))
+    fig, (ax_b, ax_r) = subplots(
+        1,
+        2,
+        figsize=(11, 4.2),
+        title=(
+            f"Mengali et al. 2012, Fig. 18: nodal flyby from the 1 AU circle, {table['catalogue'].iloc[0]}, kappa = {float(p['kappa']):g}"
+        ),
+    )
     plot_cumulative_curves(table, "beta_min", ylabel="beta_min", title="(a) dimensionless characteristic acceleration", ax=ax_b)
     plot_cumulative_curves(table, "jettison_au", ylabel="jettison distance r_j [AU]", title="(b) jettison distance", ax=ax_r)
     return fig
@@ -218,8 +244,10 @@ def table2_table(p, backend=None, workers=None, progress=False):
     summary = f"{_catalogue_label(catalogue)}: counts rise with a0 in every column: {rising}"
     if paper:
         compared = sum(1 for c in table.columns if c.startswith("paper"))
-        summary += (f"; every cell against the paper's Table 2 (rows read by their labels) within the population's reach: "
-                    f"{not worst}" + (f" ({'; '.join(worst)})" if worst else "") + f" [{compared} columns compared]")
+        summary += (
+            f"; every cell against the paper's Table 2 (rows read by their labels) within the population's reach: "
+            f"{not worst}" + (f" ({'; '.join(worst)})" if worst else "") + f" [{compared} columns compared]"
+        )
     return table, bool(ok), summary
 
 
@@ -227,5 +255,10 @@ def draw_table2(table, p):
     """Table 2 as a figure, from :func:`table2_table`'s table."""
     from .plotting import plot_table
 
-    return plot_table(table, title=(f"Mengali et al. 2012, Table 2: reachable NEAs with a0_min <= a0_max, "
-                                    f"{p['catalogue']}, kappa = {float(p['kappa']):g}"), float_format="{:g}")
+    return plot_table(
+        table,
+        title=(
+            f"Mengali et al. 2012, Table 2: reachable NEAs with a0_min <= a0_max, {p['catalogue']}, kappa = {float(p['kappa']):g}"
+        ),
+        float_format="{:g}",
+    )

@@ -150,7 +150,9 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     CostateEstimate
     """
     if not solution.success:
-        raise ValueError(f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to estimate costates")
+        raise ValueError(
+            f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to estimate costates"
+        )
     raw = np.asarray(solution.defect_multipliers, dtype=float)
     # State and control at the interval midpoints (samples interleave node, midpoint, node ...;
     # a refined solution does so phase by phase), one multiplier column per interval.
@@ -174,7 +176,9 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     tf = float(t_nodes[-1])
     psi_x = _terminal_jacobian(solution.mission, solution.x[:, -1])
     nu, *_ = np.linalg.lstsq(psi_x.T, lamf, rcond=None)
-    guess = ShootingGuess(lam0=lam0, tf=tf, nu=nu, source=f"direct solution's defect multipliers ({solution.method}, {solution.nodes} nodes)")
+    guess = ShootingGuess(
+        lam0=lam0, tf=tf, nu=nu, source=f"direct solution's defect multipliers ({solution.method}, {solution.nodes} nodes)"
+    )
     return CostateEstimate(t=t_mid, lam=lam, scale=scale, guess=guess)
 
 
@@ -233,9 +237,7 @@ class Shooting:
         nu = ca.SX.sym("nu", self.q)
         H, _ = self.system.hamiltonian_mode(zf, mode)
         residual = ca.vertcat(psi, lamf - ca.mtimes(ca.jacobian(psi, xf).T, nu), H - 1.0)
-        self._terminal = ca.Function(
-            "terminal", [zf, nu, mode], [residual, ca.jacobian(residual, zf), ca.jacobian(residual, nu)]
-        )
+        self._terminal = ca.Function("terminal", [zf, nu, mode], [residual, ca.jacobian(residual, zf), ca.jacobian(residual, nu)])
 
     # -- integration -------------------------------------------------------------------------
     def propagate(self, lam0: np.ndarray, tf: float, *, stm: bool = False, dense: bool = False) -> _Propagation:
@@ -270,7 +272,13 @@ class Shooting:
             try:
                 sol = solve_ivp(fun, (t, tf), y0, method="DOP853", rtol=RTOL, atol=ATOL, events=event_fns, dense_output=dense)
             except _NonFinite:
-                return self._failed(f"non-finite state-costate derivative after t = {t:.6g} (e.g. a zero primer vector)", z, mode, events, segments)
+                return self._failed(
+                    f"non-finite state-costate derivative after t = {t:.6g} (e.g. a zero primer vector)",
+                    z,
+                    mode,
+                    events,
+                    segments,
+                )
             if sol.status == -1:
                 return self._failed(f"integration failed at t = {t:.6g}: {sol.message}", z, mode, events, segments)
             fired = [(sol.t_events[i][0], i) for i in range(len(event_fns)) if sol.t_events[i].size]
@@ -286,13 +294,25 @@ class Shooting:
             kind = event_fns[index].kind
             segments.append((t, t_event, mode, sol.sol))
             if kind == "limit":
-                return self._failed(f"trajectory left {R_LIMITS[0]} < r < {R_LIMITS[1]} AU at t = {t_event:.6g}", y_event[:8], mode, events, segments)
+                return self._failed(
+                    f"trajectory left {R_LIMITS[0]} < r < {R_LIMITS[1]} AU at t = {t_event:.6g}",
+                    y_event[:8],
+                    mode,
+                    events,
+                    segments,
+                )
             new_mode = self.system.next_mode(mode, kind, y_event[4:8])
             z = y_event[:8]
             if stm:
                 phi = self._saltation(z, mode, new_mode, kind, y_event[8:].reshape(8, 8, order="F"))
                 if phi is None:
-                    return self._failed(f"the switching function grazes zero at t = {t_event:.6g} (no transversal switch)", z, new_mode, events, segments)
+                    return self._failed(
+                        f"the switching function grazes zero at t = {t_event:.6g} (no transversal switch)",
+                        z,
+                        new_mode,
+                        events,
+                        segments,
+                    )
             events.append((t_event, kind, new_mode))
             if len(events) > MAX_EVENTS:
                 return self._failed(f"more than {MAX_EVENTS} control switches (chattering)", z, new_mode, events, segments)
@@ -458,7 +478,9 @@ class Shooting:
             return infeasible, None
         return res, jac
 
-    def multiple_newton(self, P0: np.ndarray, fractions: np.ndarray, *, tol: float = DEFAULT_TOL, max_iter: int = DEFAULT_MAX_ITER):
+    def multiple_newton(
+        self, P0: np.ndarray, fractions: np.ndarray, *, tol: float = DEFAULT_TOL, max_iter: int = DEFAULT_MAX_ITER
+    ):
         """Damped Newton iteration on the multiple-shooting equations; as :meth:`newton`."""
 
         def residual(P, jacobian=False, tf_max=MAX_TF):
@@ -750,7 +772,9 @@ def solve_indirect(
         if ok_c:
             p, norm, iterations, message, ok, prop = p_c, norm_c, iterations_c, message_c, True, prop_c
     elapsed = time.perf_counter() - t_start
-    return _package(shooting, p, norm, iterations, message, tol, tuple(attempts), elapsed, samples_per_day, _hint(guess), ok, prop)
+    return _package(
+        shooting, p, norm, iterations, message, tol, tuple(attempts), elapsed, samples_per_day, _hint(guess), ok, prop
+    )
 
 
 #: Multiple shooting cuts the flight into arcs of about this length [canonical, ~ 58 days] ...
@@ -889,7 +913,9 @@ def _extremal_check(shooting: Shooting, p, norm: float, message: str, tol: float
     return True, message, prop
 
 
-def _package(shooting: Shooting, p, norm, iterations, message, tol, attempts, elapsed, samples_per_day, hint, ok, prop) -> IndirectSolution:
+def _package(
+    shooting: Shooting, p, norm, iterations, message, tol, attempts, elapsed, samples_per_day, hint, ok, prop
+) -> IndirectSolution:
     mission, sail = shooting.mission, shooting.sail
     converged = ok
     tf = float(p[4])
@@ -900,10 +926,24 @@ def _package(shooting: Shooting, p, norm, iterations, message, tol, attempts, el
     if prop is None or not prop.ok or not prop.segments:
         empty = np.zeros((0,))
         return IndirectSolution(
-            status="failed", message=message if not converged else f"re-integration failed: {prop.message if prop else 'tf <= 0'}",
-            mission=mission, sail=sail, tf_days=None, residual=norm, iterations=iterations, solve_time_s=elapsed,
-            lam0=p[:4], nu=p[5:], t=empty, x=np.zeros((4, 0)), lam=np.zeros((4, 0)), u=np.zeros((2, 0)),
-            switching=empty, hamiltonian=empty, attempts=attempts, hint=hint,
+            status="failed",
+            message=message if not converged else f"re-integration failed: {prop.message if prop else 'tf <= 0'}",
+            mission=mission,
+            sail=sail,
+            tf_days=None,
+            residual=norm,
+            iterations=iterations,
+            solve_time_s=elapsed,
+            lam0=p[:4],
+            nu=p[5:],
+            t=empty,
+            x=np.zeros((4, 0)),
+            lam=np.zeros((4, 0)),
+            u=np.zeros((2, 0)),
+            switching=empty,
+            hamiltonian=empty,
+            attempts=attempts,
+            hint=hint,
         )
     if converged:
         # the residual of exactly this integration
@@ -973,8 +1013,10 @@ def _law_violation(prop: _Propagation, system) -> str:
         bad = system.law_violation(dense(ts)[4:8], mode)
         if np.any(bad):
             t_bad = float(ts[np.argmax(bad)] * TU_DAYS)
-            return (f"the control law (Eqs. 26-28) is violated at t = {t_bad:.3f} days on a "
-                    f"{'thrust' if mode.thrust else 'coast'} arc: an event was missed within one integration step")
+            return (
+                f"the control law (Eqs. 26-28) is violated at t = {t_bad:.3f} days on a "
+                f"{'thrust' if mode.thrust else 'coast'} arc: an event was missed within one integration step"
+            )
     return ""
 
 

@@ -469,7 +469,9 @@ class DistanceMission(_ParkingOrbitMission):
     def __post_init__(self) -> None:
         R = _validate.positive("distance_au", self.distance_au)
         if abs(R - self.orbit.r0_au) <= 1e-9 * R:
-            raise ValueError(f"distance_au = {self.distance_au!r} is out of range: must differ from the switch-on distance {self.orbit.r0_au:g} AU")
+            raise ValueError(
+                f"distance_au = {self.distance_au!r} is out of range: must differ from the switch-on distance {self.orbit.r0_au:g} AU"
+            )
         object.__setattr__(self, "distance_au", R)
 
     @property
@@ -523,7 +525,9 @@ class ResonanceMission(_ParkingOrbitMission):
     def __post_init__(self) -> None:
         q = parse_ratio(self.ratio)
         if abs(q - 1.0) <= 1e-9:
-            raise ValueError(f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)")
+            raise ValueError(
+                f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)"
+            )
         object.__setattr__(self, "ratio", q)
 
     def _steering_sign(self) -> float:
@@ -592,7 +596,9 @@ class NodalFlybyMission(_ParkingOrbitMission):
     def __post_init__(self) -> None:
         q = parse_ratio(self.ratio)
         if abs(q - 1.0) <= 1e-9:
-            raise ValueError(f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)")
+            raise ValueError(
+                f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)"
+            )
         object.__setattr__(self, "ratio", q)
         object.__setattr__(self, "node_au", _validate.positive("node_au", self.node_au))
         _require_circular_orbit(self.orbit, "nodal flyby")
@@ -609,7 +615,9 @@ class NodalFlybyMission(_ParkingOrbitMission):
 
     @property
     def name(self) -> str:
-        return f"nodal flyby at {self.node_au:.6g} AU, resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
+        return (
+            f"nodal flyby at {self.node_au:.6g} AU, resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
+        )
 
     @property
     def rf_au(self) -> float:
@@ -678,8 +686,7 @@ class NodalFlybyMission(_ParkingOrbitMission):
             raise Unreachable(
                 f"unreachable by the first guess: neither full thrust at the cone edge nor radial thrust, up to the energy of "
                 f"the {ratio_label(self.ratio)} resonant orbit and then a coast, passes {self.node_au:g} AU (a limit of "
-                "the first guess, not a proof)"
-                + self._radial_hint(sail)
+                "the first guess, not a proof)" + self._radial_hint(sail)
             )
         t1, sol1, t2, sol2, u_thrust = best
         tf = t1 + t2
@@ -699,9 +706,11 @@ class NodalFlybyMission(_ParkingOrbitMission):
             return f" ({need.reason})"
         r_p, r_a = need.target_apsides_au
         where = "inside" if r_p <= self.node_au <= r_a else "outside"
-        return (f"; with radial thrust it needs beta {'>=' if need.attained else '>'} {need.beta_min:.6g} "
-                f"({need.a0_min_mm_s2:.6g} mm/s^2; this sail has {sail.a0_mm_s2:g}), and the node is {where} the "
-                f"radial-thrust coast orbit's [r_p, r_a] = [{r_p:.4g}, {r_a:.4g}] AU (Mengali et al. 2012, Eqs. (35)-(39))")
+        return (
+            f"; with radial thrust it needs beta {'>=' if need.attained else '>'} {need.beta_min:.6g} "
+            f"({need.a0_min_mm_s2:.6g} mm/s^2; this sail has {sail.a0_mm_s2:g}), and the node is {where} the "
+            f"radial-thrust coast orbit's [r_p, r_a] = [{r_p:.4g}, {r_a:.4g}] AU (Mengali et al. 2012, Eqs. (35)-(39))"
+        )
 
     def to_dict(self) -> dict:
         return {"mission": "nodal_flyby", **self.orbit.to_dict(), "ratio": self.ratio, "node_au": self.node_au}

@@ -62,9 +62,29 @@ STATUSES = ("reachable", "infeasible", "no node in range")
 
 #: Columns of :attr:`NodalStudy.table`, in order.
 STUDY_COLUMNS = (
-    "designation", "q", "q_label", "a_au", "e", "argp_deg", "period_days", "period_ratio",
-    "r_asc_au", "r_desc_au", "a_k_au", "e_k", "r_p_au", "r_a_au", "asc_in_range", "desc_in_range",
-    "status", "reachable", "case", "beta_min", "a0_min_mm_s2", "attained", "jettison_au",
+    "designation",
+    "q",
+    "q_label",
+    "a_au",
+    "e",
+    "argp_deg",
+    "period_days",
+    "period_ratio",
+    "r_asc_au",
+    "r_desc_au",
+    "a_k_au",
+    "e_k",
+    "r_p_au",
+    "r_a_au",
+    "asc_in_range",
+    "desc_in_range",
+    "status",
+    "reachable",
+    "case",
+    "beta_min",
+    "a0_min_mm_s2",
+    "attained",
+    "jettison_au",
 )
 
 
@@ -251,7 +271,9 @@ class NodalStudy:
         """
         if isinstance(body, str):
             if self.catalogue is None:
-                raise ValueError(f"body = {body!r}: a designation needs a study of a Catalogue; give the 0-based position instead")
+                raise ValueError(
+                    f"body = {body!r}: a designation needs a study of a Catalogue; give the 0-based position instead"
+                )
             body = self.catalogue.elements.index.get_loc(self.catalogue.get(body).name)
         position = _validate.integer_at_least("body", body, 0)
         if position >= self.n_bodies:
@@ -289,7 +311,9 @@ class NodalStudy:
             "both_nodes_inside_half_au": half,
             "reachable": int(rows["reachable"].sum()),
             "case_b_fraction": _case_b_fraction(rows),
-            "reachable_with_a0": [{"a0_max_mm_s2": float(x), "count": self.reachable_with(x, rows["q"].iloc[0])} for x in a0_max_mm_s2],
+            "reachable_with_a0": [
+                {"a0_max_mm_s2": float(x), "count": self.reachable_with(x, rows["q"].iloc[0])} for x in a0_max_mm_s2
+            ],
         }
 
     def summary(self, a0_max_mm_s2: Sequence[float] = ()) -> dict:
@@ -350,9 +374,19 @@ def _evaluate(a: np.ndarray, r_asc: np.ndarray, r_desc: np.ndarray, q: float, ka
             x_j = np.log1p((1.0 - kappa) * gap / b_star) / (1.0 - kappa)
     in_range = asc_in | desc_in
     status = np.select([~feasible, ~in_range], STATUSES[1:], default=STATUSES[0])
-    return {"ratio": ratio, "a_k": a_k, "e_k": e_k, "r_p": r_p, "r_a": r_a, "asc_in": asc_in, "desc_in": desc_in,
-            "status": status, "case_a": case_a, "beta": np.where(case_a, h_a, b_star),
-            "jettison": np.where(case_a, r_a, np.exp(x_j))}
+    return {
+        "ratio": ratio,
+        "a_k": a_k,
+        "e_k": e_k,
+        "r_p": r_p,
+        "r_a": r_a,
+        "asc_in": asc_in,
+        "desc_in": desc_in,
+        "status": status,
+        "case_a": case_a,
+        "beta": np.where(case_a, h_a, b_star),
+        "jettison": np.where(case_a, r_a, np.exp(x_j)),
+    }
 
 
 def nodal_study(catalogue="gtoc5", q=(1.0, 1.5, 2.0), kappa: float = KAPPA_DEFAULT) -> NodalStudy:
@@ -387,37 +421,55 @@ def nodal_study(catalogue="gtoc5", q=(1.0, 1.5, 2.0), kappa: float = KAPPA_DEFAU
     for qv in qs:
         v = _evaluate(a, r_asc, r_desc, qv, kappa, tan)
         reachable = v["status"] == STATUSES[0]
-        frames.append(pd.DataFrame({
-            "designation": designation,
-            "q": qv,
-            "q_label": ratio_label(qv),
-            "a_au": a, "e": e, "argp_deg": argp,
-            "period_days": period_days,
-            "period_ratio": v["ratio"],
-            "r_asc_au": r_asc, "r_desc_au": r_desc,
-            "a_k_au": v["a_k"], "e_k": v["e_k"], "r_p_au": v["r_p"], "r_a_au": v["r_a"],
-            "asc_in_range": v["asc_in"], "desc_in_range": v["desc_in"],
-            "status": v["status"],
-            "reachable": reachable,
-            "case": np.where(reachable, np.where(v["case_a"], "a", "b"), None),
-            "beta_min": np.where(reachable, v["beta"], np.nan),
-            "a0_min_mm_s2": np.where(reachable, canonical_to_mm_s2(v["beta"]), np.nan),
-            "attained": reachable & v["case_a"],
-            "jettison_au": np.where(reachable, v["jettison"], np.nan),
-        }))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "designation": designation,
+                    "q": qv,
+                    "q_label": ratio_label(qv),
+                    "a_au": a,
+                    "e": e,
+                    "argp_deg": argp,
+                    "period_days": period_days,
+                    "period_ratio": v["ratio"],
+                    "r_asc_au": r_asc,
+                    "r_desc_au": r_desc,
+                    "a_k_au": v["a_k"],
+                    "e_k": v["e_k"],
+                    "r_p_au": v["r_p"],
+                    "r_a_au": v["r_a"],
+                    "asc_in_range": v["asc_in"],
+                    "desc_in_range": v["desc_in"],
+                    "status": v["status"],
+                    "reachable": reachable,
+                    "case": np.where(reachable, np.where(v["case_a"], "a", "b"), None),
+                    "beta_min": np.where(reachable, v["beta"], np.nan),
+                    "a0_min_mm_s2": np.where(reachable, canonical_to_mm_s2(v["beta"]), np.nan),
+                    "attained": reachable & v["case_a"],
+                    "jettison_au": np.where(reachable, v["jettison"], np.nan),
+                }
+            )
+        )
     table = pd.concat(frames, ignore_index=True)
     table["status"] = pd.Categorical(table["status"], categories=STATUSES)
     return NodalStudy(
-        table=table, q=qs, kappa=kappa, beta_star=float(tan.beta_star), r_t_au=tan.r_t_au,
-        source=cat.source if cat is not None else "DataFrame", n_bodies=len(a),
+        table=table,
+        q=qs,
+        kappa=kappa,
+        beta_star=float(tan.beta_star),
+        r_t_au=tan.r_t_au,
+        source=cat.source if cat is not None else "DataFrame",
+        n_bodies=len(a),
         skipped_malformed=cat.skipped_malformed if cat is not None else 0,
         excluded_not_nea=cat.excluded_not_nea if cat is not None else 0,
-        notice=cat.notice if cat is not None else "", catalogue=cat,
+        notice=cat.notice if cat is not None else "",
+        catalogue=cat,
     )
 
 
-def unreachable_counts(catalogue="gtoc5", q=tuple(np.round(np.arange(1.0, 10.0001, 0.05), 2)),
-                       kappa: float = KAPPA_DEFAULT) -> pd.DataFrame:
+def unreachable_counts(
+    catalogue="gtoc5", q=tuple(np.round(np.arange(1.0, 10.0001, 0.05), 2)), kappa: float = KAPPA_DEFAULT
+) -> pd.DataFrame:
     """Unreachable asteroids against q (Mengali et al. 2012, Fig. 17), without the per-body table.
 
     Returns
@@ -436,10 +488,18 @@ def unreachable_counts(catalogue="gtoc5", q=tuple(np.round(np.arange(1.0, 10.000
         v = _evaluate(a, r_asc, r_desc, qv, kappa, tan)
         n = {name: int(np.sum(v["status"] == name)) for name in STATUSES}
         unreachable = len(a) - n["reachable"]
-        rows.append({"q": qv, "infeasible": n["infeasible"], "no_node_in_range": n["no node in range"], "unreachable": unreachable,
-                     "unreachable_percent": 100.0 * unreachable / len(a), "both_nodes_inside_half_au": half,
-                     "reachable": n["reachable"],
-                     "case_b_fraction": float(np.mean(~v["case_a"][v["status"] == STATUSES[0]])) if n["reachable"] else math.nan})
+        rows.append(
+            {
+                "q": qv,
+                "infeasible": n["infeasible"],
+                "no_node_in_range": n["no node in range"],
+                "unreachable": unreachable,
+                "unreachable_percent": 100.0 * unreachable / len(a),
+                "both_nodes_inside_half_au": half,
+                "reachable": n["reachable"],
+                "case_b_fraction": float(np.mean(~v["case_a"][v["status"] == STATUSES[0]])) if n["reachable"] else math.nan,
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -464,16 +524,32 @@ def nodal_study_per_body(catalogue, q=1.0, kappa: float = KAPPA_DEFAULT) -> pd.D
     for qv in qs:
         for k, (a, ra_node, rd_node) in enumerate(zip(elements["a_au"].to_numpy(float), r_asc, r_desc)):
             res = resonance(qv * a**1.5, kappa=kappa)
-            row = {"designation": designations.iloc[k], "q": qv, "status": "infeasible", "reachable": False, "case": None,
-                   "beta_min": math.nan, "a0_min_mm_s2": math.nan, "jettison_au": math.nan, "r_p_au": math.nan, "r_a_au": math.nan}
+            row = {
+                "designation": designations.iloc[k],
+                "q": qv,
+                "status": "infeasible",
+                "reachable": False,
+                "case": None,
+                "beta_min": math.nan,
+                "a0_min_mm_s2": math.nan,
+                "jettison_au": math.nan,
+                "r_p_au": math.nan,
+                "r_a_au": math.nan,
+            }
             if res.target_apsides_au is not None:
                 r_p, r_a = res.target_apsides_au
                 row.update(r_p_au=r_p, r_a_au=r_a)
                 if not (r_p <= ra_node <= r_a or r_p <= rd_node <= r_a):
                     row["status"] = "no node in range"
                 else:
-                    row.update(status="reachable", reachable=True, case=res.case, beta_min=res.beta_min,
-                               a0_min_mm_s2=res.a0_min_mm_s2, jettison_au=res.jettison_au)
+                    row.update(
+                        status="reachable",
+                        reachable=True,
+                        case=res.case,
+                        beta_min=res.beta_min,
+                        a0_min_mm_s2=res.a0_min_mm_s2,
+                        jettison_au=res.jettison_au,
+                    )
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -562,9 +638,15 @@ class SteeredFlyby:
     def to_dict(self) -> dict:
         """JSON-ready summary (the trajectories are in :meth:`to_dataframe`)."""
         return {
-            "designation": self.designation, "q": self.q, "q_label": ratio_label(self.q), "period_ratio": self.period_ratio,
-            "a0_mm_s2": self.sail.a0_mm_s2, "alpha_max_deg": self.sail.alpha_max_deg, "kappa": self.sail.kappa,
-            "radial_a0_min_mm_s2": self.radial.a0_min_mm_s2, "radial_jettison_au": self.radial.jettison_au,
+            "designation": self.designation,
+            "q": self.q,
+            "q_label": ratio_label(self.q),
+            "period_ratio": self.period_ratio,
+            "a0_mm_s2": self.sail.a0_mm_s2,
+            "alpha_max_deg": self.sail.alpha_max_deg,
+            "kappa": self.sail.kappa,
+            "radial_a0_min_mm_s2": self.radial.a0_min_mm_s2,
+            "radial_jettison_au": self.radial.jettison_au,
             "best_node": None if self.best is None else self.best.node,
             "tf_days": self.tf_days,
             "attempts": [a.to_dict() for a in self.attempts],
@@ -578,8 +660,17 @@ class SteeredFlyby:
         return self.direct.to_dataframe()
 
 
-def steered_flyby(body, q, a0_mm_s2: float, alpha_max_deg: float, kappa: float = KAPPA_DEFAULT, *,
-                  catalogue="gtoc5", indirect: bool = True, nodes: int | None = None) -> SteeredFlyby:
+def steered_flyby(
+    body,
+    q,
+    a0_mm_s2: float,
+    alpha_max_deg: float,
+    kappa: float = KAPPA_DEFAULT,
+    *,
+    catalogue="gtoc5",
+    indirect: bool = True,
+    nodes: int | None = None,
+) -> SteeredFlyby:
     """Minimum-time nodal flyby of one asteroid with a steered E-sail, direct and indirect.
 
     From the 1 AU circle, arrive at r = r_node with the energy of the orbit of period q T_n
@@ -643,8 +734,18 @@ def steered_flyby(body, q, a0_mm_s2: float, alpha_max_deg: float, kappa: float =
     attempts, best, best_pair = [], None, (None, None)
     for label, r_node in (("ascending", r_asc), ("descending", r_desc)):
         if r_node > 2.0 * a_k:  # no orbit of energy -1/(2 a_k) goes beyond its aphelion bound 2 a_k
-            attempts.append(NodeAttempt(label, r_node, "unreachable", None, None, None, None,
-                                        f"the node at {r_node:.4g} AU lies beyond 2 a_k = {2 * a_k:.4g} AU, farther than any orbit of that energy"))
+            attempts.append(
+                NodeAttempt(
+                    label,
+                    r_node,
+                    "unreachable",
+                    None,
+                    None,
+                    None,
+                    None,
+                    f"the node at {r_node:.4g} AU lies beyond 2 a_k = {2 * a_k:.4g} AU, farther than any orbit of that energy",
+                )
+            )
             continue
         mission = NodalFlybyMission(ratio=ratio, node_au=r_node)
         direct = solve(mission, sail, nodes=nodes)
@@ -656,10 +757,19 @@ def steered_flyby(body, q, a0_mm_s2: float, alpha_max_deg: float, kappa: float =
             ind = solve_indirect(mission, sail, direct)
             ind_status = "optimal" if ind.success else "failed"
             rel = compare(direct, ind).relative_difference_tf if ind.success else None
-        attempt = NodeAttempt(label, r_node, direct.status, direct.tf_days, ind_status, rel,
-                              direct.verification.final_state_error, "" if ind is None or ind.success else str(ind.message))
+        attempt = NodeAttempt(
+            label,
+            r_node,
+            direct.status,
+            direct.tf_days,
+            ind_status,
+            rel,
+            direct.verification.final_state_error,
+            "" if ind is None or ind.success else str(ind.message),
+        )
         attempts.append(attempt)
         if best is None or attempt.tf_days < best.tf_days:
             best, best_pair = attempt, (direct, ind)
-    return SteeredFlyby(name, qv, ratio, sail, radial_answer, tuple(attempts), best, best_pair[0], best_pair[1],
-                        time.perf_counter() - started)
+    return SteeredFlyby(
+        name, qv, ratio, sail, radial_answer, tuple(attempts), best, best_pair[0], best_pair[1], time.perf_counter() - started
+    )

@@ -278,11 +278,20 @@ class WireBudget:
 
     def wire_length_m(self, sail_mass_kg: float) -> float:
         """Wire length whose body + wire mass is ``sail_mass_kg``."""
-        return _validate.positive("sail_mass_kg", sail_mass_kg) / (self.body_mass_per_length_kg_m + self.wire_mass_per_length_kg_m)
+        return _validate.positive("sail_mass_kg", sail_mass_kg) / (
+            self.body_mass_per_length_kg_m + self.wire_mass_per_length_kg_m
+        )
 
 
-def wire_budget(v0_v, rw_m, wind: SolarWind = SolarWind(), rho_w: float = RHO_W_DEFAULT,
-                power_per_mass_w_kg: float = BODY_POWER_PER_MASS_W_KG, k_force: float = K_FORCE, r0_m=None) -> WireBudget:
+def wire_budget(
+    v0_v,
+    rw_m,
+    wind: SolarWind = SolarWind(),
+    rho_w: float = RHO_W_DEFAULT,
+    power_per_mass_w_kg: float = BODY_POWER_PER_MASS_W_KG,
+    k_force: float = K_FORCE,
+    r0_m=None,
+) -> WireBudget:
     """J&S Sect. 6: thrust, mass per length and acceleration of a single charged wire at 1 AU.
 
     Parameters
@@ -307,7 +316,9 @@ def wire_budget(v0_v, rw_m, wind: SolarWind = SolarWind(), rho_w: float = RHO_W_
     """
     n = wind.density_m3()
     force = float(force_per_length_n_m(v0_v, n, wind.te_ev, wind.v_m_s, rw_m, k_force, r0_m))
-    body = float(v0_v * oml_current_per_length_a_m(v0_v, n, rw_m)) / _validate.positive("power_per_mass_w_kg", power_per_mass_w_kg)
+    body = float(v0_v * oml_current_per_length_a_m(v0_v, n, rw_m)) / _validate.positive(
+        "power_per_mass_w_kg", power_per_mass_w_kg
+    )
     wire = math.pi * _validate.positive("rw_m", rw_m) ** 2 * _validate.positive("rho_w", rho_w)
     return WireBudget(force, body, wire, force / (body + wire))
 
@@ -341,7 +352,9 @@ def force_per_length_approx_at(r_au, v0_v, rw_m, wind: SolarWind = SolarWind()):
     return force_per_length_at(1.0, v0_v, rw_m, wind) * _positive_array("r_au", r_au) ** (-7.0 / 6.0)
 
 
-def body_mass_per_length_kg_m(v0_v, rw_m, k_t: float = K_T_DEFAULT, beta_kg_w: float = BETA_DEFAULT, wind: SolarWind = SolarWind()):
+def body_mass_per_length_kg_m(
+    v0_v, rw_m, k_t: float = K_T_DEFAULT, beta_kg_w: float = BETA_DEFAULT, wind: SolarWind = SolarWind()
+):
     """sigma_mb = 2 k_t beta n r_w sqrt(2 e^3 V^3 / m_e) = k_t beta V dI/dz [kg/m], MQJ Eq. (6)."""
     k_t = _validate.positive("k_t", k_t)
     beta = _validate.positive("beta_kg_w", beta_kg_w)
@@ -353,15 +366,19 @@ def tether_mass_per_length_kg_m(rw_m, k_t: float = K_T_DEFAULT, rho_w: float = R
     return _validate.positive("k_t", k_t) * math.pi * _validate.positive("rho_w", rho_w) * _validate.positive("rw_m", rw_m) ** 2
 
 
-def spacecraft_mass_per_length_kg_m(v0_v, rw_m, payload_fraction, k_t=K_T_DEFAULT, beta_kg_w=BETA_DEFAULT,
-                                    rho_w=RHO_W_DEFAULT, wind: SolarWind = SolarWind()):
+def spacecraft_mass_per_length_kg_m(
+    v0_v, rw_m, payload_fraction, k_t=K_T_DEFAULT, beta_kg_w=BETA_DEFAULT, rho_w=RHO_W_DEFAULT, wind: SolarWind = SolarWind()
+):
     """sigma_m = (sigma_mb + sigma_mt) / (1 - eta) [kg/m], MQJ Eq. (8)."""
     eta = _validate.in_range("payload_fraction", payload_fraction, 0.0, 1.0, high_open=True)
-    return (body_mass_per_length_kg_m(v0_v, rw_m, k_t, beta_kg_w, wind) + tether_mass_per_length_kg_m(rw_m, k_t, rho_w)) / (1.0 - eta)
+    return (body_mass_per_length_kg_m(v0_v, rw_m, k_t, beta_kg_w, wind) + tether_mass_per_length_kg_m(rw_m, k_t, rho_w)) / (
+        1.0 - eta
+    )
 
 
-def acceleration_1au_m_s2(v0_v, rw_m, payload_fraction, k_t=K_T_DEFAULT, beta_kg_w=BETA_DEFAULT,
-                          rho_w=RHO_W_DEFAULT, wind: SolarWind = SolarWind()):
+def acceleration_1au_m_s2(
+    v0_v, rw_m, payload_fraction, k_t=K_T_DEFAULT, beta_kg_w=BETA_DEFAULT, rho_w=RHO_W_DEFAULT, wind: SolarWind = SolarWind()
+):
     """Characteristic acceleration a_earth = sigma_F(1 AU) / sigma_m, MQJ Eq. (10).
 
     Parameters
@@ -414,7 +431,9 @@ def optimal_voltage_v(rw_m, k_t=K_T_DEFAULT, beta_kg_w=BETA_DEFAULT, rho_w=RHO_W
     lo, hi = V_STAR_SEARCH_KV
     result = minimize_scalar(
         lambda kv: -acceleration_1au_m_s2(kv * 1e3, rw_m, 0.0, k_t, beta_kg_w, rho_w, wind),
-        bounds=(lo, hi), method="bounded", options={"xatol": 1e-7},
+        bounds=(lo, hi),
+        method="bounded",
+        options={"xatol": 1e-7},
     )
     kv = float(result.x)
     if not (lo * 1.001 < kv < hi * 0.999) or not math.isfinite(result.fun):
@@ -461,7 +480,9 @@ def tether_length_m(payload_kg, payload_fraction, mass_per_length_kg_m) -> float
 
 def gun_power_w(v0_v, rw_m, total_length_m, k_t=K_T_DEFAULT, efficiency=GUN_EFFICIENCY, wind: SolarWind = SolarWind()) -> float:
     """Solar-panel power to run the electron gun: V I / efficiency with I = k_t (dI/dz) L (MQJ, after Eq. 13)."""
-    current = k_t * oml_current_per_length_a_m(v0_v, wind.density_m3(), rw_m) * _validate.positive("total_length_m", total_length_m)
+    current = (
+        k_t * oml_current_per_length_a_m(v0_v, wind.density_m3(), rw_m) * _validate.positive("total_length_m", total_length_m)
+    )
     return v0_v * current / _validate.in_range("efficiency", efficiency, 0.0, 1.0, low_open=True)
 
 
@@ -587,8 +608,10 @@ class SailDesign:
 
     def _dry_mass_per_length(self, v: float) -> float:
         """sigma_mb + sigma_mt [kg/m], MQJ Eqs. (6)-(7)."""
-        return float(body_mass_per_length_kg_m(v, self.wire_radius_m, self.k_t, self.beta_kg_w, self.wind)
-                     + tether_mass_per_length_kg_m(self.wire_radius_m, self.k_t, self.rho_w_kg_m3))
+        return float(
+            body_mass_per_length_kg_m(v, self.wire_radius_m, self.k_t, self.beta_kg_w, self.wind)
+            + tether_mass_per_length_kg_m(self.wire_radius_m, self.k_t, self.rho_w_kg_m3)
+        )
 
     def _payload_ratio(self) -> float | None:
         """q = m_pay / (dry mass) = eta / (1 - eta) when the payload mass and length are given."""
@@ -623,7 +646,11 @@ class SailDesign:
             length = tether_length_m(self.payload_kg, eta, sigma_m)  # Eq. (13)
         else:
             length = None
-        current = None if length is None else self.k_t * float(oml_current_per_length_a_m(v, self.wind.density_m3(), self.wire_radius_m)) * length
+        current = (
+            None
+            if length is None
+            else self.k_t * float(oml_current_per_length_a_m(v, self.wind.density_m3(), self.wire_radius_m)) * length
+        )
         out = {
             "wire_radius_um": self.wire_radius_um,
             "voltage_kv": v / 1e3,

@@ -216,8 +216,14 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         ax.plot([tan.x_t], [tan.energy_t], "s", color="C3")
         ax.annotate(r"$P_t$", (tan.x_t, tan.energy_t), textcoords="offset points", xytext=(4, -14))
         xs = np.linspace(0.0, x_hi, 400)
-        ax.plot(xs, radial.energy_line(xs, tan.beta_star, orbit, kappa), color="C3", lw=0.8, ls="--",
-                label=rf"$\beta^* = {tan.beta_star:.6f}$")
+        ax.plot(
+            xs,
+            radial.energy_line(xs, tan.beta_star, orbit, kappa),
+            color="C3",
+            lw=0.8,
+            ls="--",
+            label=rf"$\beta^* = {tan.beta_star:.6f}$",
+        )
     if beta is not None and (tan.x_t is None or abs(beta - tan.beta_star) > 1e-12 * tan.beta_star):
         x_end = x_hi
         r_a = radial.aphelion(beta, orbit, kappa)
@@ -342,7 +348,9 @@ def plot_sweep_curves(table, x: str = "a0_mm_s2", group: str = "alpha_max_deg", 
     ok = table[table["status"] == "optimal"]
     for value, curve in ok.groupby(group):
         curve = curve.sort_values(x)
-        (line,) = ax.plot(curve[x], curve["tf_days"], "-o", ms=3.5, label=f"{labels.get(group, group)} = {value:g} {units.get(group, '')}")
+        (line,) = ax.plot(
+            curve[x], curve["tf_days"], "-o", ms=3.5, label=f"{labels.get(group, group)} = {value:g} {units.get(group, '')}"
+        )
         if "indirect_status" in curve:
             bad = curve[curve["indirect_status"] != "optimal"]
             ax.plot(bad[x], bad["tf_days"], "o", mfc="white", color=line.get_color())
@@ -455,8 +463,9 @@ def plot_sail_rate(df, title: str = ""):
     return fig
 
 
-def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, group_label: str,
-                title: str = "", styles=None, ax=None):
+def plot_curves(
+    table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, group_label: str, title: str = "", styles=None, ax=None
+):
     """One line of ``y`` against ``x`` per value of ``group``: the papers' parametric figures.
 
     Parameters
@@ -490,8 +499,10 @@ def plot_curves(table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, 
 
 def plot_table(table, title: str = "", float_format: str = "{:.4f}"):
     """A table as a figure (Mengali et al. 2012, Table 1), numbers formatted to the paper's digits."""
-    cells = [[float_format.format(v) if isinstance(v, (float, np.floating)) else str(v) for v in row]
-             for row in table.itertuples(index=False)]
+    cells = [
+        [float_format.format(v) if isinstance(v, (float, np.floating)) else str(v) for v in row]
+        for row in table.itertuples(index=False)
+    ]
     fig, ax = plt.subplots(figsize=(min(2 + 1.1 * len(table.columns), 16), 0.6 + 0.24 * (len(table) + 1)), layout="constrained")
     ax.axis("off")
     tab = ax.table(cellText=cells, colLabels=list(table.columns), loc="center", cellLoc="center")
@@ -525,8 +536,11 @@ def plot_aphelion_curves(table, title: str = ""):
     ax_a.plot(table["beta"], table["aphelion_r0"], "-k", label="aphelion distance r_a / r0")
     ax_b.plot(table["beta"], table["aphelion_accel"], "-k", label="radial acceleration at r_a")
     ax_a.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r_a / r0", title="(a) aphelion distance")
-    ax_b.set(xlabel="dimensionless characteristic acceleration beta", ylabel="r'' at r_a [mu_sun / r0²]",
-             title="(b) radial component of acceleration")
+    ax_b.set(
+        xlabel="dimensionless characteristic acceleration beta",
+        ylabel="r'' at r_a [mu_sun / r0²]",
+        title="(b) radial component of acceleration",
+    )
     for ax in (ax_a, ax_b):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
@@ -552,7 +566,9 @@ def plot_propulsion_comparison(table, x: str = "a0_mm_s2", title: str = "", ax=N
     for (propulsion, alpha), curve in ok.groupby(["propulsion", "alpha_max_deg"], sort=False):
         curve = curve.sort_values(x)
         style = "-o" if propulsion == "esail" else "--s"
-        (line,) = ax.plot(curve[x], curve["tf_days"], style, ms=3.5, label=f"{names.get(propulsion, propulsion)}, alpha_max = {alpha:g} deg")
+        (line,) = ax.plot(
+            curve[x], curve["tf_days"], style, ms=3.5, label=f"{names.get(propulsion, propulsion)}, alpha_max = {alpha:g} deg"
+        )
         crossover = curve.get("crossover_a0_mm_s2")
         if crossover is not None and crossover.notna().any():
             value = float(crossover.dropna().iloc[0])
@@ -579,8 +595,13 @@ def plot_unreachable_curve(table, title: str = "", ax=None):
     fig, ax = _axes(ax, (6.5, 4.5))
     ax.plot(table["q"], table["unreachable"], "-k", label="unreachable (infeasible + no node in range)")
     ax.plot(table["q"], table["infeasible"], ":k", label="infeasible (q T_n <= T_0)")
-    ax.axhline(float(table["both_nodes_inside_half_au"].iloc[0]), color="C3", ls="--", lw=1,
-               label=f"both nodes inside 0.5 AU ({int(table['both_nodes_inside_half_au'].iloc[0])})")
+    ax.axhline(
+        float(table["both_nodes_inside_half_au"].iloc[0]),
+        color="C3",
+        ls="--",
+        lw=1,
+        label=f"both nodes inside 0.5 AU ({int(table['both_nodes_inside_half_au'].iloc[0])})",
+    )
     ax.set_yscale("log")
     ax.set(xlabel="resonance ratio q = T_k / T_n", ylabel="number of unreachable asteroids", title=title)
     ax.title.set_fontsize(10)

@@ -336,9 +336,17 @@ class SolarPMPSystem(PMPSystem):
         best = lam_vr * g[0] + lam_vt * g[1]
         # (alpha*, alpha_max^2 - alpha*^2 and its gradient, the best admissible h and its
         # gradient, g at that attitude by the envelope theorem)
-        self._fns = ca.Function("solar_law", [lam_vr, lam_vt], [
-            alpha, sail.alpha_max**2 - alpha**2, ca.gradient(sail.alpha_max**2 - alpha**2, ca.vertcat(lam_vr, lam_vt)),
-            best, ca.vertcat(g[0], g[1])])
+        self._fns = ca.Function(
+            "solar_law",
+            [lam_vr, lam_vt],
+            [
+                alpha,
+                sail.alpha_max**2 - alpha**2,
+                ca.gradient(sail.alpha_max**2 - alpha**2, ca.vertcat(lam_vr, lam_vt)),
+                best,
+                ca.vertcat(g[0], g[1]),
+            ],
+        )
         self.can_feather = sail.alpha_max_deg == 90.0
         super().__init__(sail)
 

@@ -64,8 +64,11 @@ def min_time(mission: Rendezvous, sail, **solve_options):
     candidates = [first]
     # An extra start that fails is dropped, not rescued, and it fails fast: from a poor start
     # IPOPT can spend thousands of iterations in restoration before it reports infeasibility.
-    extra = {**solve_options, "retries": False,
-             "ipopt_options": {"max_iter": EXTRA_START_MAX_ITER, **(solve_options.get("ipopt_options") or {})}}
+    extra = {
+        **solve_options,
+        "retries": False,
+        "ipopt_options": {"max_iter": EXTRA_START_MAX_ITER, **(solve_options.get("ipopt_options") or {})},
+    }
     for k in SOLAR_GUESS_STRETCHES:
         candidates.append(solve(mission, sail, guess=Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u), **extra))
     good = [c for c in candidates if c.success]
@@ -106,9 +109,16 @@ class Crossover:
         return pd.DataFrame(rows).sort_values("a0_mm_s2").reset_index(drop=True)
 
 
-def crossover_acceleration(mission: Rendezvous, esail_alpha_max_deg: float, *, solar: str = "solar-optical",
-                           solar_alpha_max_deg: float = 90.0, bracket: tuple[float, float] = (0.3, 3.0),
-                           xtol_mm_s2: float = 1e-3, kappa: float = KAPPA_DEFAULT) -> Crossover:
+def crossover_acceleration(
+    mission: Rendezvous,
+    esail_alpha_max_deg: float,
+    *,
+    solar: str = "solar-optical",
+    solar_alpha_max_deg: float = 90.0,
+    bracket: tuple[float, float] = (0.3, 3.0),
+    xtol_mm_s2: float = 1e-3,
+    kappa: float = KAPPA_DEFAULT,
+) -> Crossover:
     """Root of tf_esail(a0) - tf_solar(a0) in ``bracket`` (Brent's method, scipy.optimize.brentq).
 
     Mengali et al. 2008 read 0.55 mm/s^2 (alpha_max = 20 deg) and 1.6 mm/s^2 (30 deg) off their
@@ -170,14 +180,24 @@ def crossover_acceleration(mission: Rendezvous, esail_alpha_max_deg: float, *, s
         f_lo, f_hi = difference(lo), difference(hi)
         if f_lo * f_hi > 0:
             faster = "the E-sail" if f_lo < 0 else "the solar sail"
-            return Crossover(None, None, evaluations=tuple(evaluations), message=(
-                f"no crossover in a0 = [{lo:g}, {hi:g}] mm/s^2: {faster} is faster at both ends"), **common)
+            return Crossover(
+                None,
+                None,
+                evaluations=tuple(evaluations),
+                message=(f"no crossover in a0 = [{lo:g}, {hi:g}] mm/s^2: {faster} is faster at both ends"),
+                **common,
+            )
         root = brentq(difference, lo, hi, xtol=xtol_mm_s2)
     except _Failed as exc:
         return Crossover(None, None, evaluations=tuple(evaluations), message=str(exc), **common)
     tf = next((e for a, e, _ in evaluations if a == root), None)
-    return Crossover(float(root), tf, evaluations=tuple(evaluations),
-                     message=f"crossover at a0 = {root:.4f} mm/s^2 (Brent, xtol {xtol_mm_s2:g})", **common)
+    return Crossover(
+        float(root),
+        tf,
+        evaluations=tuple(evaluations),
+        message=f"crossover at a0 = {root:.4f} mm/s^2 (Brent, xtol {xtol_mm_s2:g})",
+        **common,
+    )
 
 
 @dataclass(frozen=True)
@@ -206,8 +226,18 @@ class PayloadComparison:
         """One row: the inputs, both fractions and the decrease."""
         import pandas as pd
 
-        return pd.DataFrame([{"a0_mm_s2": self.a0_mm_s2, "rw_um": self.rw_um, "sail_loading_g_m2": self.sail_loading_g_m2,
-                              "eta_esail": self.esail, "eta_solar": self.solar, "relative_decrease": self.relative_decrease}])
+        return pd.DataFrame(
+            [
+                {
+                    "a0_mm_s2": self.a0_mm_s2,
+                    "rw_um": self.rw_um,
+                    "sail_loading_g_m2": self.sail_loading_g_m2,
+                    "eta_esail": self.esail,
+                    "eta_solar": self.solar,
+                    "relative_decrease": self.relative_decrease,
+                }
+            ]
+        )
 
 
 def payload_comparison(a0_mm_s2: float = 0.5, rw_um: float = 10.0, sail_loading_g_m2: float = 10.0) -> PayloadComparison:
@@ -215,5 +245,10 @@ def payload_comparison(a0_mm_s2: float = 0.5, rw_um: float = 10.0, sail_loading_
     from .physics import payload_fraction_fit
     from .solar_sail import solar_payload_fraction
 
-    return PayloadComparison(a0_mm_s2, rw_um, sail_loading_g_m2, payload_fraction_fit(rw_um, a0_mm_s2),
-                             solar_payload_fraction(a0_mm_s2, sail_loading_g_m2))
+    return PayloadComparison(
+        a0_mm_s2,
+        rw_um,
+        sail_loading_g_m2,
+        payload_fraction_fit(rw_um, a0_mm_s2),
+        solar_payload_fraction(a0_mm_s2, sail_loading_g_m2),
+    )

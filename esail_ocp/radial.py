@@ -635,22 +635,52 @@ def escape(orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, v_in
         b_needed = (e_target - orbit.energy0) * (kappa - 1.0)
         beta = beta_from_slope(max(b_needed, b_star), orbit, kappa)
         return RadialResult(
-            "escape", target, kappa, orbit, True,
-            "infimum: the energy reaches the target only as r -> infinity", "asymptotic", beta, False, None,
-            e_target, None, tan,
+            "escape",
+            target,
+            kappa,
+            orbit,
+            True,
+            "infimum: the energy reaches the target only as r -> infinity",
+            "asymptotic",
+            beta,
+            False,
+            None,
+            e_target,
+            None,
+            tan,
         )
     x_j = _x_for_work((e_target - orbit.energy0) / b_star, kappa)
     if x_j is None:
         b_needed = (e_target - orbit.energy0) * (kappa - 1.0)
         return RadialResult(
-            "escape", target, kappa, orbit, True,
+            "escape",
+            target,
+            kappa,
+            orbit,
+            True,
             "infimum: the finite total thrust work decides; the energy reaches the target only as r -> infinity",
-            "asymptotic", beta_from_slope(b_needed, orbit, kappa), False, None, e_target, None, tan,
+            "asymptotic",
+            beta_from_slope(b_needed, orbit, kappa),
+            False,
+            None,
+            e_target,
+            None,
+            tan,
         )
     return RadialResult(
-        "escape", target, kappa, orbit, True,
+        "escape",
+        target,
+        kappa,
+        orbit,
+        True,
         "infimum: at beta* the spacecraft approaches the unstable circular orbit r_t for ever; any beta above it escapes",
-        "tangency", tan.beta_star, False, orbit.r0_au * math.exp(x_j), e_target, None, tan,
+        "tangency",
+        tan.beta_star,
+        False,
+        orbit.r0_au * math.exp(x_j),
+        e_target,
+        None,
+        tan,
     )
 
 
@@ -679,17 +709,47 @@ def _to_keplerian(mission, target, kappa, orbit, tan, gap, root, x_target, inwar
             if x_target is not None and x_target < x_a:
                 coast = _leg_time(x_target, x_a, 0.0, orbit, 1.0, gap) * TU_DAYS
         return RadialResult(
-            mission, target, kappa, orbit, True, "minimum attained: the energy line ends on the well at the target aphelion",
-            case, beta, True, apsides[1], e_target, apsides, tan, powered, coast,
+            mission,
+            target,
+            kappa,
+            orbit,
+            True,
+            "minimum attained: the energy line ends on the well at the target aphelion",
+            case,
+            beta,
+            True,
+            apsides[1],
+            e_target,
+            apsides,
+            tan,
+            powered,
+            coast,
         )
     x_j = _x_for_work(gap / M, kappa)
     case = "c (r_a > r_t)" if inward else "b"
     if x_j is None:
-        return _unreachable(mission, target, kappa, orbit, tan, "the finite total thrust work of the kappa > 1 law cannot supply the target energy")
+        return _unreachable(
+            mission,
+            target,
+            kappa,
+            orbit,
+            tan,
+            "the finite total thrust work of the kappa > 1 law cannot supply the target energy",
+        )
     return RadialResult(
-        mission, target, kappa, orbit, True,
+        mission,
+        target,
+        kappa,
+        orbit,
+        True,
         "infimum: the target lies beyond the tangency r_t, so the energy line must clear the well there; every larger beta works, this one never does",
-        case, beta_from_slope(M, orbit, kappa), False, orbit.r0_au * math.exp(x_j), e_target, apsides, tan,
+        case,
+        beta_from_slope(M, orbit, kappa),
+        False,
+        orbit.r0_au * math.exp(x_j),
+        e_target,
+        apsides,
+        tan,
     )
 
 
@@ -715,7 +775,11 @@ def distance(distance_au: float, orbit: ParkingOrbit | None = None, kappa: float
         )
     if R <= 0.5 * r0:
         return _unreachable(
-            "distance", target, kappa, orbit, tan,
+            "distance",
+            target,
+            kappa,
+            orbit,
+            tan,
             f"unreachable: outward radial thrust keeps the angular momentum, so no coast orbit has its perihelion at or below r0/2 = {0.5 * r0:g} AU (Eq. (30))",
         )
     X = math.log(R / r0)
@@ -740,7 +804,11 @@ def resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEF
     tan = tangency(orbit, kappa)
     if q <= 1.0 + 1e-9:
         return _unreachable(
-            "resonance", target, kappa, orbit, tan,
+            "resonance",
+            target,
+            kappa,
+            orbit,
+            tan,
             f"unreachable: ratio = {q:g} <= 1; outward radial thrust only raises the energy, so the period can only grow (ratio 1 is the parking orbit)",
         )
     if q > RATIO_MAX:
@@ -768,7 +836,12 @@ def motion(beta: float, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_
     if rel > 0:
         return {"case": "escape", "escape_au": escape_distance(beta, orbit, kappa), "aphelion_au": None, "aphelion_accel": None}
     r_a = aphelion(beta, orbit, kappa)
-    return {"case": "bounded", "escape_au": None, "aphelion_au": r_a, "aphelion_accel": float(radial_acceleration(r_a, beta, orbit, kappa))}
+    return {
+        "case": "bounded",
+        "escape_au": None,
+        "aphelion_au": r_a,
+        "aphelion_accel": float(radial_acceleration(r_a, beta, orbit, kappa)),
+    }
 
 
 def a0_to_beta(a0_mm_s2: float) -> float:
@@ -799,8 +872,15 @@ class RadialTrajectory:
         return pd.DataFrame({"t_days": self.t_days, "phase": self.phase, "r_au": self.x[0], "theta_deg": np.degrees(self.x[1])})
 
 
-def propagate(beta: float, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *, t_days: float,
-              jettison_au: float | None = None, samples: int = 2000) -> RadialTrajectory:
+def propagate(
+    beta: float,
+    orbit: ParkingOrbit | None = None,
+    kappa: float = KAPPA_DEFAULT,
+    *,
+    t_days: float,
+    jettison_au: float | None = None,
+    samples: int = 2000,
+) -> RadialTrajectory:
     """Integrate Eqs. (1)-(3) (the package's polar dynamics with radial thrust) for ``t_days``.
 
     The thrust is on from switch-on until the spacecraft first reaches ``jettison_au`` (if given),

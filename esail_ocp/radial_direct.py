@@ -195,7 +195,9 @@ def _guess(x0, kappa, e_jettison, max_tu, apsis_direction):
             break
         beta *= 2.0
     else:
-        raise ValueError(f"no first guess reaches the energy {e_jettison:g} within the powered-phase bound, even with beta = {beta:g}")
+        raise ValueError(
+            f"no first guess reaches the energy {e_jettison:g} within the powered-phase bound, even with beta = {beta:g}"
+        )
     if apsis_direction == 0:
         return beta, t1, sol1, 0.0, None
     x1 = sol1(t1)
@@ -246,8 +248,17 @@ def _define(b: core.Builder, nodes: int, two_phase: bool) -> None:
     b.minimize(beta_ratio)
 
 
-def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_au, e_escape,
-           max_powered_days: float, nodes: int, ipopt_options) -> RadialDirectSolution:
+def _solve(
+    mission: str,
+    target: dict,
+    orbit: ParkingOrbit,
+    kappa: float,
+    apsis_au,
+    e_escape,
+    max_powered_days: float,
+    nodes: int,
+    ipopt_options,
+) -> RadialDirectSolution:
     """Two-phase problem ending at the apsis ``apsis_au`` of the coast, or (escape) one phase
     ending on the energy ``e_escape``."""
     x0 = orbit.state()
@@ -267,20 +278,29 @@ def _solve(mission: str, target: dict, orbit: ParkingOrbit, kappa: float, apsis_
     problem = core.problem(key, lambda b: _define(b, nodes, two_phase))
     t2_scale = 1.0
     parameters = {
-        "kappa": kappa, "x0": x0, "beta_scale": beta_g, "t1_scale": t1g, "t1_max_ratio": max_tu / t1g,
-        "radius_floor": 0.1 * orbit.r0_au, "powered.mesh": uniform_mesh(nodes - 1),
+        "kappa": kappa,
+        "x0": x0,
+        "beta_scale": beta_g,
+        "t1_scale": t1g,
+        "t1_max_ratio": max_tu / t1g,
+        "radius_floor": 0.1 * orbit.r0_au,
+        "powered.mesh": uniform_mesh(nodes - 1),
     }
     if two_phase:
         t2_scale = t2g if t2g > 1e-6 else 1.0
-        parameters.update({"t2_scale": t2_scale, "t2_max_ratio": 1e3 / t2_scale, "apsis": R,
-                           "coast.mesh": uniform_mesh(nodes - 1)})
+        parameters.update(
+            {"t2_scale": t2_scale, "t2_max_ratio": 1e3 / t2_scale, "apsis": R, "coast.mesh": uniform_mesh(nodes - 1)}
+        )
     else:
         parameters["escape_energy"] = e_escape
 
     def initial(problem):
         mesh = uniform_mesh(nodes - 1)
-        values = {"beta_ratio": 1.0, "t1_ratio": 1.0,
-                  **problem.phase_initial("powered", mesh, lambda s: sol1(s * t1g), lambda s: np.full((1, np.size(s)), beta_g))}
+        values = {
+            "beta_ratio": 1.0,
+            "t1_ratio": 1.0,
+            **problem.phase_initial("powered", mesh, lambda s: sol1(s * t1g), lambda s: np.full((1, np.size(s)), beta_g)),
+        }
         if two_phase:
             x1g = sol1(t1g)
             x2_guess = (lambda s: sol2(s * t2g)) if sol2 is not None else (lambda s: np.tile(x1g[:, None], (1, np.size(s))))
@@ -380,7 +400,7 @@ def _resimulation_deviation(x0, beta, kappa, T1, T2, t, x, phase, is_node) -> tu
         nodes = np.flatnonzero(mask & is_node)
         for a, b in zip(nodes[:-1], nodes[1:]):
             step = solve_ivp(rhs, (t[a], t[b]), x[:, a], method="DOP853", rtol=1e-12, atol=1e-13)
-            local = max(local, float(position_difference_km(step.y[:, -1:], x[:, b:b + 1])[0]))
+            local = max(local, float(position_difference_km(step.y[:, -1:], x[:, b : b + 1])[0]))
     return float(position_difference_km(x, x_int).max()), float(velocity_difference_m_s(x, x_int).max()), local
 
 
@@ -392,9 +412,15 @@ def _common(orbit, kappa, nodes, max_powered_days):
     return orbit, kappa, nodes, max_days
 
 
-def solve_distance(distance_au: float, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *,
-                   nodes: int = DEFAULT_NODES, max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
-                   ipopt_options=None) -> RadialDirectSolution:
+def solve_distance(
+    distance_au: float,
+    orbit: ParkingOrbit | None = None,
+    kappa: float = KAPPA_DEFAULT,
+    *,
+    nodes: int = DEFAULT_NODES,
+    max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
+    ipopt_options=None,
+) -> RadialDirectSolution:
     """Minimum beta to reach the Sun distance ``distance_au`` (powered phase, then coast to r = R).
 
     See :func:`esail_ocp.radial.distance` for the closed-form answer it is checked against.
@@ -406,9 +432,15 @@ def solve_distance(distance_au: float, orbit: ParkingOrbit | None = None, kappa:
     return _solve("distance", {"distance_au": R}, orbit, kappa, R, None, max_days, nodes, ipopt_options)
 
 
-def solve_resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *,
-                    nodes: int = DEFAULT_NODES, max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
-                    ipopt_options=None) -> RadialDirectSolution:
+def solve_resonance(
+    ratio,
+    orbit: ParkingOrbit | None = None,
+    kappa: float = KAPPA_DEFAULT,
+    *,
+    nodes: int = DEFAULT_NODES,
+    max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
+    ipopt_options=None,
+) -> RadialDirectSolution:
     """Minimum beta to reach the Keplerian orbit of period ratio ``ratio`` (Eq. (37) energy).
 
     The coast ends at the target orbit's aphelion (Eq. (36)): with the parking orbit's angular
@@ -426,9 +458,15 @@ def solve_resonance(ratio, orbit: ParkingOrbit | None = None, kappa: float = KAP
     return _solve("resonance", {"ratio": q}, orbit, kappa, r_a, None, max_days, nodes, ipopt_options)
 
 
-def solve_escape(orbit: ParkingOrbit | None = None, kappa: float = KAPPA_DEFAULT, *, v_inf_km_s: float = 0.0,
-                 nodes: int = DEFAULT_NODES, max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
-                 ipopt_options=None) -> RadialDirectSolution:
+def solve_escape(
+    orbit: ParkingOrbit | None = None,
+    kappa: float = KAPPA_DEFAULT,
+    *,
+    v_inf_km_s: float = 0.0,
+    nodes: int = DEFAULT_NODES,
+    max_powered_days: float = DEFAULT_MAX_POWERED_DAYS,
+    ipopt_options=None,
+) -> RadialDirectSolution:
     """Minimum beta to reach the energy V_inf^2 / 2 within ``max_powered_days``.
 
     The unbounded-time minimum beta* is an infimum (DESIGN.md point 4); this bounded problem's

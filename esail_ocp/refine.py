@@ -276,8 +276,10 @@ def _branch_of_samples(u: np.ndarray, alpha_max: float) -> list:
 def _require_esail(sail) -> None:
     """The arcs (coast, cone edge, free steering) are the E-sail's control law, Eqs. (26)-(28)."""
     if not sail.can_coast:
-        raise ValueError(f"sail.propulsion = {sail.propulsion!r} is out of range for refine: the switching-structure "
-                         "refinement knows the E-sail's control law only (propulsion 'esail')")
+        raise ValueError(
+            f"sail.propulsion = {sail.propulsion!r} is out of range for refine: the switching-structure "
+            "refinement knows the E-sail's control law only (propulsion 'esail')"
+        )
 
 
 def detect_structure(solution: Solution) -> tuple:
@@ -297,7 +299,9 @@ def detect_structure(solution: Solution) -> tuple:
     tuple of Arc
     """
     if not solution.success:
-        raise ValueError(f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine")
+        raise ValueError(
+            f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine"
+        )
     branches = _branch_of_samples(solution.u, solution.sail.alpha_max)
     runs = []  # [branch, first sample, last sample]
     for k, b in enumerate(branches):
@@ -448,8 +452,7 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
     previous_end, handles = None, []
     for k, phase in enumerate(phases):
         arc = phase.arc
-        h = b.phase(f"phase{k}", _phase_dynamics(sail, arc.kind, arc.sign), phase.mesh.size - 1, t_scale * d[k],
-                    parameters=model)
+        h = b.phase(f"phase{k}", _phase_dynamics(sail, arc.kind, arc.sign), phase.mesh.size - 1, t_scale * d[k], parameters=model)
         if arc.kind == "free":
             b.subject_to(f"phase{k}.cone", ca.Opti.bounded(-alpha_max, h.u_all, alpha_max))
             # At a junction with a cone-edge arc the steering angle is continuous (the costates
@@ -575,7 +578,9 @@ def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory") -> tupl
         branches = [_law_branch(lam[:, j], sail.alpha_max) for j in range(lam.shape[1])]
         pieces = _split_by_law(arc, t_mid * TU_DAYS, branches)
         if len(pieces) > 1:
-            changes.append(f"split {arc.label} [{arc.start_days:.3f}, {arc.end_days:.3f}] d into {' | '.join(p.label for p in pieces)}")
+            changes.append(
+                f"split {arc.label} [{arc.start_days:.3f}, {arc.end_days:.3f}] d into {' | '.join(p.label for p in pieces)}"
+            )
             primer.append((t_mid, lam))
         new_arcs.extend(pieces)
     if not changes:
@@ -604,7 +609,9 @@ def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list, alpha_max: 
         inside = (guess.t * TU_DAYS >= arc.start_days) & (guess.t * TU_DAYS <= arc.end_days)
         if not np.any(inside) or t_mid.size < 2:
             continue
-        alpha = np.clip(np.arctan2(np.interp(guess.t[inside], t_mid, lam[3]), np.interp(guess.t[inside], t_mid, lam[2])), -bound, bound)
+        alpha = np.clip(
+            np.arctan2(np.interp(guess.t[inside], t_mid, lam[3]), np.interp(guess.t[inside], t_mid, lam[2])), -bound, bound
+        )
         u[:, inside] = np.vstack([np.cos(alpha), np.sin(alpha)])
     return _Trajectory(guess.t, guess.x, u)
 
@@ -752,7 +759,9 @@ def refine(
     if not isinstance(solution, Solution):
         raise ValueError(f"solution = {type(solution).__name__} is not supported: must be a direct Solution")
     if not solution.success:
-        raise ValueError(f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine")
+        raise ValueError(
+            f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine"
+        )
     _require_esail(solution.sail)
     arcs = detect_structure(solution)
     density = (solution.nodes - 1) / solution.tf_days
@@ -798,7 +807,9 @@ def continue_refined(
     if not isinstance(previous, RefinedSolution) or not previous.success:
         raise ValueError(f"previous = {type(previous).__name__} is out of range: must be a successful RefinedSolution")
     if not (callable(getattr(mission, "initial_state", None)) and callable(getattr(mission, "terminal_constraints", None))):
-        raise ValueError(f"mission = {mission!r} is out of range: must be a mission with initial_state() and terminal_constraints()")
+        raise ValueError(
+            f"mission = {mission!r} is out of range: must be a mission with initial_state() and terminal_constraints()"
+        )
     if sail is not None and not isinstance(sail, Sail):
         raise ValueError(f"sail = {sail!r} is out of range: must be a Sail or None")
     if guess is not None and not isinstance(guess, Guess):
@@ -857,7 +868,17 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
         previous_worst = worst
         phases = _refine_mesh(result, errors, tolerance, stalled)
         new_intervals = sum(p.mesh.size - 1 for p in phases)
-        steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, worst, f"mesh refined to {new_intervals} intervals"))
+        steps.append(
+            RefinementStep(
+                structure,
+                intervals,
+                result.message,
+                result.iterations,
+                tf_days,
+                worst,
+                f"mesh refined to {new_intervals} intervals",
+            )
+        )
         if new_intervals > MAX_INTERVALS:
             reason = f"the mesh would need {new_intervals} intervals, more than MAX_INTERVALS = {MAX_INTERVALS}"
             break
@@ -865,10 +886,14 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
         reason = f"no stable structure and mesh within max_iterations = {max_iterations}"
     converged = bool(steps) and steps[-1].action == "converged"
     elapsed = time.perf_counter() - t_start
-    return _package(mission, sail, method or plain.method, plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate)
+    return _package(
+        mission, sail, method or plain.method, plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate
+    )
 
 
-def _package(mission, sail, method, plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate) -> RefinedSolution:
+def _package(
+    mission, sail, method, plain, result, errors, steps, converged, reason, tolerance, elapsed, resimulate
+) -> RefinedSolution:
     arcs = result.arcs
     switches = tuple(a.end_days for a, b in zip(arcs[:-1], arcs[1:]) if a.thrust != b.thrust)
     coasts = tuple((a.start_days, a.end_days) for a in arcs if not a.thrust)
@@ -878,7 +903,9 @@ def _package(mission, sail, method, plain, result, errors, steps, converged, rea
     refined = RefinedSolution(
         status="optimal" if converged else "failed",
         message=message,
-        hint="" if converged else f"refinement stopped: {reason}" + ("; the plain solution (.plain) is unaffected" if plain else ""),
+        hint=""
+        if converged
+        else f"refinement stopped: {reason}" + ("; the plain solution (.plain) is unaffected" if plain else ""),
         mission=mission,
         sail=sail,
         method=method,

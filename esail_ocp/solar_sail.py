@@ -71,8 +71,14 @@ class SailOptics:
     nonlambertian_back: float
 
     def __post_init__(self) -> None:
-        for name in ("reflectivity", "specularity", "emissivity_front", "emissivity_back",
-                     "nonlambertian_front", "nonlambertian_back"):
+        for name in (
+            "reflectivity",
+            "specularity",
+            "emissivity_front",
+            "emissivity_back",
+            "nonlambertian_front",
+            "nonlambertian_back",
+        ):
             object.__setattr__(self, name, _validate.in_range(name, getattr(self, name), 0.0, 1.0))
         if self.emissivity_front + self.emissivity_back == 0.0 and self.reflectivity < 1.0:
             raise ValueError(
@@ -240,11 +246,20 @@ class SolarSail:
     def to_dict(self) -> dict:
         """The sail's parameters, JSON-ready."""
         o = self.optics
-        return {"propulsion": self.propulsion, "a0_mm_s2": self.a0_mm_s2, "alpha_max_deg": self.alpha_max_deg,
-                "kappa": KAPPA_SOLAR, "optics": {"reflectivity": o.reflectivity, "specularity": o.specularity,
-                                                 "emissivity_front": o.emissivity_front, "emissivity_back": o.emissivity_back,
-                                                 "nonlambertian_front": o.nonlambertian_front,
-                                                 "nonlambertian_back": o.nonlambertian_back}}
+        return {
+            "propulsion": self.propulsion,
+            "a0_mm_s2": self.a0_mm_s2,
+            "alpha_max_deg": self.alpha_max_deg,
+            "kappa": KAPPA_SOLAR,
+            "optics": {
+                "reflectivity": o.reflectivity,
+                "specularity": o.specularity,
+                "emissivity_front": o.emissivity_front,
+                "emissivity_back": o.emissivity_back,
+                "nonlambertian_front": o.nonlambertian_front,
+                "nonlambertian_back": o.nonlambertian_back,
+            },
+        }
 
 
 def ideal_cone_angle(lam_r, lam_theta, atan2=math.atan2, sqrt=math.sqrt):

@@ -246,9 +246,7 @@ class Solution(TrajectoryResult):
             If the solve failed and ``allow_failed`` is False.
         """
         if not self.success and not allow_failed:
-            raise RuntimeError(
-                f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate"
-            )
+            raise RuntimeError(f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate")
         accel = self.sail.acceleration(self.x[0])
         shape = self.sail.thrust_shape(self.u)  # the control itself for an E-sail; a solar sail's force model
         data = {

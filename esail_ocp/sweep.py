@@ -45,8 +45,12 @@ def rendezvous_problem(point: Mapping) -> tuple[Rendezvous, Sail]:
     if unknown:
         raise ValueError(f"parameters = {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
     mission = Rendezvous(rf_au=point.get("rf_au", 1.52368), r0_au=point.get("r0_au", 1.0))
-    sail = make_sail(point.get("propulsion", "esail"), point.get("a0_mm_s2", 0.5), point.get("alpha_max_deg", 20.0),
-                     kappa=point.get("kappa", KAPPA_DEFAULT))
+    sail = make_sail(
+        point.get("propulsion", "esail"),
+        point.get("a0_mm_s2", 0.5),
+        point.get("alpha_max_deg", 20.0),
+        kappa=point.get("kappa", KAPPA_DEFAULT),
+    )
     return mission, sail
 
 
@@ -236,8 +240,13 @@ def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, reco
         raise ValueError("backend = 'dask' needs dask.distributed: pip install 'esail-ocp[parallel]'") from None
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        )
     try:
         with Client(scheduler if scheduler is not None else cluster) as client:
             futures = []
@@ -295,8 +304,12 @@ def _run_processes(todo: list, points: list, options: tuple, workers: int, recor
     guard = (_exit_with_parent, (os.getpid(),))
     manager = SyncManager(ctx=context)
     manager.start(*guard)
-    with manager, ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=context,
-                                      initializer=guard[0], initargs=guard[1]) as pool:
+    with (
+        manager,
+        ProcessPoolExecutor(
+            max_workers=min(workers, len(todo)), mp_context=context, initializer=guard[0], initargs=guard[1]
+        ) as pool,
+    ):
         queue = manager.Queue()
         futures = [pool.submit(_chain_worker, [(k, points[k]) for k in chain], options, queue) for chain in todo]
         remaining = sum(len(chain) for chain in todo)
@@ -345,8 +358,11 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
         from .indirect import solve_indirect
 
         ind = solve_indirect(mission, sail, solution)
-        row.update(indirect_status=ind.status, tf_indirect_days=ind.tf_days if ind.success else math.nan,
-                   relative_difference_tf=(ind.tf_days - solution.tf_days) / solution.tf_days if ind.success else math.nan)
+        row.update(
+            indirect_status=ind.status,
+            tf_indirect_days=ind.tf_days if ind.success else math.nan,
+            relative_difference_tf=(ind.tf_days - solution.tf_days) / solution.tf_days if ind.success else math.nan,
+        )
     if solution.success and refine:
         from .refine import refine as refine_solution
 
@@ -357,4 +373,3 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
 
 
 __all__ = ["BACKENDS", "RENDEZVOUS_PARAMETERS", "chains", "progress_bar", "rendezvous_problem", "snake_order", "sweep"]
-

@@ -41,10 +41,12 @@ def _solve_and_report(R: float, orbit: ParkingOrbit, kappa: float) -> RadialDire
     if not direct.success:
         raise RuntimeError(f"direct distance solve failed for kappa = {kappa:g}: {direct.message}")
     exact = radial.distance(R, orbit, kappa=kappa)
-    print(f"  kappa = {kappa:.6g}: case {exact.case}; beta_min direct {direct.beta:.8f}, analytic {exact.beta_min:.8f} "
-          f"(rel. diff {(direct.beta - exact.beta_min) / exact.beta_min:.1e}); a0 = {direct.a0_mm_s2:.4f} mm/s^2; "
-          f"jettison at {direct.jettison_au:.6f} AU (analytic {exact.jettison_au:.6f}); "
-          f"powered {direct.powered_days:.2f} d (quadrature {exact.powered_days:.2f} d)")
+    print(
+        f"  kappa = {kappa:.6g}: case {exact.case}; beta_min direct {direct.beta:.8f}, analytic {exact.beta_min:.8f} "
+        f"(rel. diff {(direct.beta - exact.beta_min) / exact.beta_min:.1e}); a0 = {direct.a0_mm_s2:.4f} mm/s^2; "
+        f"jettison at {direct.jettison_au:.6f} AU (analytic {exact.jettison_au:.6f}); "
+        f"powered {direct.powered_days:.2f} d (quadrature {exact.powered_days:.2f} d)"
+    )
     return direct
 
 
@@ -52,8 +54,10 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
     """Solve (kappa = 1 and 7/6), print the comparison, optionally write the figure; return the kappa = 1 solution."""
     inputs = setup()
     R, orbit, kappa = inputs["distance_au"], inputs["orbit"], inputs["kappa"]
-    print(f"Distance {orbit.a_au:g} AU -> {R:g} AU, radial thrust, one jettison "
-          f"(R~ = log(R/r0) = {np.log(R / orbit.r0_au):.6f}, paper 0.421338)")
+    print(
+        f"Distance {orbit.a_au:g} AU -> {R:g} AU, radial thrust, one jettison "
+        f"(R~ = log(R/r0) = {np.log(R / orbit.r0_au):.6f}, paper 0.421338)"
+    )
     solution = _solve_and_report(R, orbit, kappa)
     rel = (figure_of_merit(solution) - REFERENCE["value"]) / REFERENCE["value"]
     print(f"  paper: beta_min = {REFERENCE['value']}, a0 = 0.832 mm/s^2; direct - paper relative difference {rel:.1e}")

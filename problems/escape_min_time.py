@@ -44,12 +44,16 @@ def main(figure_path: str | None = None) -> Solution:
     if not indirect.success:
         raise RuntimeError(f"indirect escape solve failed: {indirect.message}")
     comparison = compare(direct, indirect)
-    print(f"Minimum-time {mission.name}: a0 = {sail.a0_mm_s2:g} mm/s^2, alpha_max = {sail.alpha_max_deg:g} deg, "
-          f"kappa = {sail.kappa:.6g}")
+    print(
+        f"Minimum-time {mission.name}: a0 = {sail.a0_mm_s2:g} mm/s^2, alpha_max = {sail.alpha_max_deg:g} deg, "
+        f"kappa = {sail.kappa:.6g}"
+    )
     print(f"  direct   tf = {direct.tf_days:.4f} days ({direct.nodes} nodes), coast arcs {direct.coast_arcs_days}")
     print(f"  indirect tf = {indirect.tf_days:.4f} days (residual {indirect.residual:.1e})")
-    print(f"  relative difference (indirect - direct) / direct = {comparison.relative_difference_tf:.2e}; "
-          f"max position difference {comparison.max_position_difference_km:.3g} km")
+    print(
+        f"  relative difference (indirect - direct) / direct = {comparison.relative_difference_tf:.2e}; "
+        f"max position difference {comparison.max_position_difference_km:.3g} km"
+    )
     if figure_path:
         plot(direct, figure_path)
     return direct

@@ -45,8 +45,10 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
     analytic = radial.escape(orbit, kappa=kappa)
     tan = analytic.tangency
     print(f"Escape from a circular orbit of {orbit.a_au:g} AU, radial thrust, kappa = {kappa:g}")
-    print(f"  analytic: beta* = {tan.beta_star:.6f} (paper 0.203632), r_t = {tan.r_t_au:.6f} r0 (paper 3.512862), "
-          f"E_t = {tan.energy_t:.6f} (paper -0.244150), a0* = {tan.a0_star_mm_s2:.4f} mm/s^2")
+    print(
+        f"  analytic: beta* = {tan.beta_star:.6f} (paper 0.203632), r_t = {tan.r_t_au:.6f} r0 (paper 3.512862), "
+        f"E_t = {tan.energy_t:.6f} (paper -0.244150), a0* = {tan.a0_star_mm_s2:.4f} mm/s^2"
+    )
     print(f"  {'bound [d]':>9} {'direct beta':>12} {'analytic beta(T)':>17} {'rel. diff':>10} {'beta - beta*':>13}")
     solution = None
     for bound in inputs["bounds_days"]:
@@ -54,11 +56,15 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
         if not solution.success:
             raise RuntimeError(f"direct escape solve failed for the {bound:g}-day bound: {solution.message}")
         exact = radial.escape_beta_for_time(bound, orbit, kappa)
-        print(f"  {bound:9.0f} {solution.beta:12.8f} {exact:17.8f} {(solution.beta - exact) / exact:10.2e} "
-              f"{solution.beta - tan.beta_star:13.3e}")
+        print(
+            f"  {bound:9.0f} {solution.beta:12.8f} {exact:17.8f} {(solution.beta - exact) / exact:10.2e} "
+            f"{solution.beta - tan.beta_star:13.3e}"
+        )
     rel = (figure_of_merit(solution) - REFERENCE["value"]) / REFERENCE["value"]
-    print(f"  longest bound: direct beta = {solution.beta:.6f} vs paper beta* = {REFERENCE['value']} "
-          f"(relative difference {rel:.2e}; the bound is active: {solution.bound_active})")
+    print(
+        f"  longest bound: direct beta = {solution.beta:.6f} vs paper beta* = {REFERENCE['value']} "
+        f"(relative difference {rel:.2e}; the bound is active: {solution.bound_active})"
+    )
     if figure_path:
         plot(solution, figure_path)
     return solution
@@ -72,7 +78,9 @@ def plot(solution: RadialDirectSolution, path: str) -> None:
 
     fig, (ax_e, ax_t) = plt.subplots(1, 2, figsize=(13, 5.5), layout="constrained")
     plot_energy_plane(radial.escape(solution.orbit, kappa=solution.kappa), ax=ax_e)
-    plot_radial_trajectory(solution, ax=ax_t, label=f"direct, beta = {solution.beta:.6f}, {solution.max_powered_days:g}-day bound")
+    plot_radial_trajectory(
+        solution, ax=ax_t, label=f"direct, beta = {solution.beta:.6f}, {solution.max_powered_days:g}-day bound"
+    )
     ax_t.set_title("escape trajectory, thrust always on")
     ax_t.legend(loc="lower left", fontsize=8)
     save_figure(fig, path)

@@ -38,15 +38,19 @@ def figure_of_merit(result: FamilyCurve) -> float:
 def main(figure_path: str | None = None, rf_values=RF_AU) -> FamilyCurve:
     """Solve the curve, print it with its checks, optionally draw it; return the result."""
     rfs, sail = setup()
-    print(f"Minimum-time rendezvous 1 AU -> r_f, a0 = {sail.a0_mm_s2:g} mm/s^2, alpha_max = {sail.alpha_max_deg:g} deg "
-          "(Mengali et al. 2008, Fig. 13)")
+    print(
+        f"Minimum-time rendezvous 1 AU -> r_f, a0 = {sail.a0_mm_s2:g} mm/s^2, alpha_max = {sail.alpha_max_deg:g} deg "
+        "(Mengali et al. 2008, Fig. 13)"
+    )
     result = follow_families(rf_values, sail, verbose=True)
     best = result.best()
     confirmed = [c for c in best.values() if c is not None]
     if confirmed:
         worst = max(abs(c.row()["rel_difference"]) for c in confirmed)
-        print(f"  {len(confirmed)} of {len(best)} points confirmed by the indirect solver (largest relative "
-              f"difference {worst:.1e}); flight time increasing with r_f: {result.monotone}")
+        print(
+            f"  {len(confirmed)} of {len(best)} points confirmed by the indirect solver (largest relative "
+            f"difference {worst:.1e}); flight time increasing with r_f: {result.monotone}"
+        )
     if figure_path:
         plot(result, figure_path)
     return result

@@ -42,10 +42,12 @@ def _solve_and_report(ratio, orbit: ParkingOrbit, kappa: float) -> RadialDirectS
     if not direct.success:
         raise RuntimeError(f"direct resonance solve failed for kappa = {kappa:g}: {direct.message}")
     exact = radial.resonance(ratio, orbit, kappa=kappa)
-    print(f"  kappa = {kappa:.6g}: case {exact.case}; beta_min direct {direct.beta:.8f}, analytic {exact.beta_min:.8f} "
-          f"(rel. diff {(direct.beta - exact.beta_min) / exact.beta_min:.1e}); a0 = {direct.a0_mm_s2:.4f} mm/s^2; "
-          f"jettison at {direct.jettison_au:.6f} AU (analytic {exact.jettison_au:.6f}); "
-          f"powered {direct.powered_days:.2f} d (quadrature {exact.powered_days:.2f} d)")
+    print(
+        f"  kappa = {kappa:.6g}: case {exact.case}; beta_min direct {direct.beta:.8f}, analytic {exact.beta_min:.8f} "
+        f"(rel. diff {(direct.beta - exact.beta_min) / exact.beta_min:.1e}); a0 = {direct.a0_mm_s2:.4f} mm/s^2; "
+        f"jettison at {direct.jettison_au:.6f} AU (analytic {exact.jettison_au:.6f}); "
+        f"powered {direct.powered_days:.2f} d (quadrature {exact.powered_days:.2f} d)"
+    )
     return direct
 
 
@@ -55,8 +57,10 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
     ratio, orbit, kappa = inputs["ratio"], inputs["orbit"], inputs["kappa"]
     exact = radial.resonance(ratio, orbit, kappa=kappa)
     r_p, r_a = exact.target_apsides_au
-    print(f"Resonance {ratio} with the {orbit.a_au:g} AU orbit, radial thrust, one jettison: target "
-          f"r_p = {r_p / orbit.r0_au:.4f} r0, r_a = {r_a / orbit.r0_au:.4f} r0 (Table 1: 0.6726, 1.9481)")
+    print(
+        f"Resonance {ratio} with the {orbit.a_au:g} AU orbit, radial thrust, one jettison: target "
+        f"r_p = {r_p / orbit.r0_au:.4f} r0, r_a = {r_a / orbit.r0_au:.4f} r0 (Table 1: 0.6726, 1.9481)"
+    )
     solution = _solve_and_report(ratio, orbit, kappa)
     rel = (figure_of_merit(solution) - REFERENCE["value"]) / REFERENCE["value"]
     print(f"  Table 1: beta_min = {REFERENCE['value']}, r_j = 1.9481 r0; direct - paper relative difference {rel:.1e}")
@@ -77,7 +81,9 @@ def plot(solution: RadialDirectSolution, path: str) -> None:
     plot_energy_plane(radial.resonance(ratio, solution.orbit, kappa=solution.kappa), ax=ax_e)
     plot_radial_trajectory(solution, ax=ax_t, label=f"thrust on, beta = {solution.beta:.6f}")
     jet = solution.x[:, np.flatnonzero(solution.phase == 0)[-1]]
-    ax_t.plot(*radial.keplerian_orbit_xy(jet), color="C1", lw=1.0, ls="--", label=f"target orbit, T/T0 = {radial.ratio_label(ratio)}")
+    ax_t.plot(
+        *radial.keplerian_orbit_xy(jet), color="C1", lw=1.0, ls="--", label=f"target orbit, T/T0 = {radial.ratio_label(ratio)}"
+    )
     ax_t.plot([jet[0] * np.cos(jet[1])], [jet[0] * np.sin(jet[1])], "D", color="C1")
     ax_t.set_title("transfer to the resonant orbit (jettison at its aphelion)")
     ax_t.legend(loc="upper right", fontsize=8)

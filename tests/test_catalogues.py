@@ -51,18 +51,59 @@ GTOC5_LINES = {
 
 # mpc_nea_extended.json.gz, by 0-based record index (the keys used; the records hold more):
 MPC_RECORDS = {
-    0: {"Number": "(433)", "Name": "Eros", "Principal_desig": "A898 PA", "Other_desigs": ["1956 PC"],
-        "Epoch": 2461000.5, "a": 1.458121, "e": 0.222836, "i": 10.82847, "Node": 304.2701,
-        "Peri": 178.92976, "M": 310.55432, "Orbit_type": "Amor"},
-    3: {"Number": "(1036)", "Name": "Ganymed", "Principal_desig": "A924 UB", "Other_desigs": ["1952 BF", "1954 HH"],
-        "Epoch": 2461000.5, "a": 2.6649688, "e": 0.5332133, "i": 26.68074, "Node": 215.44119,
-        "Peri": 132.50313, "M": 97.59385, "Orbit_type": "Amor"},
-    404: {"Number": "(99942)", "Name": "Apophis", "Principal_desig": "2004 MN4",
-          "Epoch": 2461000.5, "a": 0.9223803, "e": 0.1911663, "i": 3.34096, "Node": 203.89965,
-          "Peri": 126.67283, "M": 312.80547, "Orbit_type": "Aten"},
-    38861: {"Number": "(401925)", "Principal_desig": "2002 AT15",
-            "Epoch": 2461000.5, "a": 1.8939372, "e": 0.4752488, "i": 36.3813, "Node": 108.39526,
-            "Peri": 266.51127, "M": 86.34042, "Orbit_type": "Apollo"},
+    0: {
+        "Number": "(433)",
+        "Name": "Eros",
+        "Principal_desig": "A898 PA",
+        "Other_desigs": ["1956 PC"],
+        "Epoch": 2461000.5,
+        "a": 1.458121,
+        "e": 0.222836,
+        "i": 10.82847,
+        "Node": 304.2701,
+        "Peri": 178.92976,
+        "M": 310.55432,
+        "Orbit_type": "Amor",
+    },
+    3: {
+        "Number": "(1036)",
+        "Name": "Ganymed",
+        "Principal_desig": "A924 UB",
+        "Other_desigs": ["1952 BF", "1954 HH"],
+        "Epoch": 2461000.5,
+        "a": 2.6649688,
+        "e": 0.5332133,
+        "i": 26.68074,
+        "Node": 215.44119,
+        "Peri": 132.50313,
+        "M": 97.59385,
+        "Orbit_type": "Amor",
+    },
+    404: {
+        "Number": "(99942)",
+        "Name": "Apophis",
+        "Principal_desig": "2004 MN4",
+        "Epoch": 2461000.5,
+        "a": 0.9223803,
+        "e": 0.1911663,
+        "i": 3.34096,
+        "Node": 203.89965,
+        "Peri": 126.67283,
+        "M": 312.80547,
+        "Orbit_type": "Aten",
+    },
+    38861: {
+        "Number": "(401925)",
+        "Principal_desig": "2002 AT15",
+        "Epoch": 2461000.5,
+        "a": 1.8939372,
+        "e": 0.4752488,
+        "i": 36.3813,
+        "Node": 108.39526,
+        "Peri": 266.51127,
+        "M": 86.34042,
+        "Orbit_type": "Apollo",
+    },
 }
 
 ELEMENT_COLUMNS = ("a_au", "e", "i_deg", "node_deg", "argp_deg", "mean_anomaly_deg")
@@ -291,8 +332,16 @@ def test_parse_designation_rejects(text):
 # Malformed input (small files)
 
 
-def _gtoc5_row(epoch="55400", a="1.45815287", e="0.222828423", i="10.8289895", w="178.757943",
-               node="304.3704776", m="55.6339111", name="433 Eros") -> str:
+def _gtoc5_row(
+    epoch="55400",
+    a="1.45815287",
+    e="0.222828423",
+    i="10.8289895",
+    w="178.757943",
+    node="304.3704776",
+    m="55.6339111",
+    name="433 Eros",
+) -> str:
     return "\t".join([epoch, a, e, i, w, node, m, name]) + "\n"
 
 
@@ -349,8 +398,17 @@ def test_gtoc5_each_kind_of_malformed_row(tmp_path, row, reason):
 def _mpc_records() -> list:
     eros = dict(MPC_RECORDS[0], Semilatus_rectum=0.6928584)  # the wrong field is ignored
     at15 = {k: v for k, v in MPC_RECORDS[38861].items() if k != "a"}
-    distant = {"Principal_desig": "2016 XK24", "Epoch": 2461000.5, "a": 132.4433464, "e": 0.9904369,
-               "i": 10.0, "Node": 10.0, "Peri": 10.0, "M": 1.0, "Orbit_type": "Distant Object"}
+    distant = {
+        "Principal_desig": "2016 XK24",
+        "Epoch": 2461000.5,
+        "a": 132.4433464,
+        "e": 0.9904369,
+        "i": 10.0,
+        "Node": 10.0,
+        "Peri": 10.0,
+        "M": 1.0,
+        "Orbit_type": "Distant Object",
+    }
     return [eros, at15, distant]
 
 
@@ -377,11 +435,20 @@ def test_mpc_not_a_record(tmp_path):
 
 
 SBDB_FIELDS = ["full_name", "a", "e", "i", "om", "w", "ma", "epoch", "class", "neo"]
-SBDB_EROS = ["   433 Eros (A898 PA)", "1.458121", "0.222836", "10.82847", "304.2701", "178.92976", "310.55432",
-             "2461000.5", "AMO", "Y"]  # values of the MPC record 0
+SBDB_EROS = [
+    "   433 Eros (A898 PA)",
+    "1.458121",
+    "0.222836",
+    "10.82847",
+    "304.2701",
+    "178.92976",
+    "310.55432",
+    "2461000.5",
+    "AMO",
+    "Y",
+]  # values of the MPC record 0
 SBDB_CERES = ["     1 Ceres (A899 OF)", "2.7658", "0.0796", "10.588", "80.25", "73.3", "231.5", "2461000.5", "MBA", "N"]
-SBDB_BAD = ["       (2002 AT15)", "1.8939372", "abc", "36.3813", "108.39526", "266.51127", "86.34042",
-            "2461000.5", "APO", "Y"]
+SBDB_BAD = ["       (2002 AT15)", "1.8939372", "abc", "36.3813", "108.39526", "266.51127", "86.34042", "2461000.5", "APO", "Y"]
 
 
 def _csv(rows, fields=SBDB_FIELDS) -> str:
@@ -410,8 +477,16 @@ def test_sbdb_api_json_q_rule_and_epoch_mjd(tmp_path):
     ceres = SBDB_CERES[:7] + ["61000", "MBA"]
     at15 = ["       (2002 AT15)", "1.8939372", None, "36.3813", "108.39526", "266.51127", "86.34042", "61000", "APO"]
     path = tmp_path / "sbdb.json"
-    path.write_text(json.dumps({"signature": {"source": "NASA/JPL SBDB Query API", "version": "1.0"},
-                                "count": 3, "fields": fields, "data": [eros, ceres, at15]}))
+    path.write_text(
+        json.dumps(
+            {
+                "signature": {"source": "NASA/JPL SBDB Query API", "version": "1.0"},
+                "count": 3,
+                "fields": fields,
+                "data": [eros, ceres, at15],
+            }
+        )
+    )
     with pytest.raises(ValueError, match=r"record 2 \(0-based\) \(2002 AT15\): e is missing"):
         read_sbdb(path)
     cat = read_catalogue(path, skip_malformed=True)

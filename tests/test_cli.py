@@ -38,7 +38,7 @@ def test_console_script_json_mars():
     # Mengali et al. 2008, "Numerical Simulations": 587 days (whole days; tolerance 1 day)
     assert out["tf_days"] == pytest.approx(587.0, abs=1.0)
     assert out["iterations"] > 0
-    (start, end), = out["coast_arcs_days"]
+    ((start, end),) = out["coast_arcs_days"]
     assert end - start == pytest.approx(85.0, abs=5.0)  # Fig. 9, "about 85 days"
 
 
@@ -102,7 +102,10 @@ def test_demo_main_job(tmp_path, capsys):
     assert len(radial) == 4
     for line in radial:
         assert abs(float(line.split("relative difference")[1].split(")")[0])) <= 1e-5
-    beta = {ln.split(",")[0].strip() + ln.split("kappa = ")[1].split(":")[0]: float(ln.split("beta_min = ")[1].split()[0].rstrip(",")) for ln in radial}
+    beta = {
+        ln.split(",")[0].strip() + ln.split("kappa = ")[1].split(":")[0]: float(ln.split("beta_min = ")[1].split()[0].rstrip(","))
+        for ln in radial
+    }
     assert beta["distance 1.524 AU1"] == pytest.approx(0.140291, rel=1e-5)
     assert beta["resonance 3:21"] == pytest.approx(0.1776, abs=5.1e-5)
 
@@ -160,4 +163,3 @@ def test_bad_input_exit_status_from_shell():
     assert proc.stderr.count("\n") == 1 and "alpha_max_deg = 95.0" in proc.stderr and "[0, 90)" in proc.stderr
     proc = run_cli("rendezvous", "--rf-au", "abc")
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
-

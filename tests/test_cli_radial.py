@@ -39,8 +39,9 @@ def test_resonance_ratio_forms(capsys, ratio):
 
 
 def test_escape_elliptic_and_min_time(capsys):
-    code, out = _json(capsys, "escape", "--kappa", "1", "--a-au", "0.3870989", "--e0", "0.2056307",
-                      "--a0-mm-s2", "3", "--alpha-max-deg", "20")
+    code, out = _json(
+        capsys, "escape", "--kappa", "1", "--a-au", "0.3870989", "--e0", "0.2056307", "--a0-mm-s2", "3", "--alpha-max-deg", "20"
+    )
     assert code == 0
     assert out["beta_min"] == pytest.approx(0.449, abs=5e-4)  # section 3.2, Mercury
     assert out["attained"] is False

@@ -150,23 +150,26 @@ def test_reproduce_command_line(tmp_path, capsys):
     assert "same case everywhere: True" in out and (tmp_path / "mqa2012-table1.csv").exists()
 
 
-@pytest.mark.parametrize("name, parameters, match", [
-    ("fig8a", {"voltage": 3}, "voltage"),
-    ("fig8a", {"a0_mm_s2": "abc"}, "a0_mm_s2"),
-    ("fig8a", {"a0_mm_s2": 1.0}, "sequence"),
-    ("fig8a", {"a0_mm_s2": ()}, "non-empty"),
-    ("fig8a", {"a0_mm_s2": (0.5, 0.5)}, "distinct"),
-    ("fig8a", {"alpha_max_deg": (-5.0, 20.0)}, r"\[0, 90\)"),
-    ("fig9", {"alpha_max_deg": None}, "alpha_max_deg"),
-    ("fig9", {"a0_mm_s2": float("nan")}, "a0_mm_s2"),
-    ("fig13", {"rf_au": 1.5}, "rf_au"),
-    ("js2007-fig1", {"te_ev": (12.0, -6.0)}, "te_ev"),
-    ("mqa2012-fig4", {"kappa": 0.0}, "kappa"),
-    ("mqa2012-fig4", {"beta_fraction": (0.5, 1.5)}, "beta_fraction"),
-    ("mqa2012-fig7", {"e0": (1.0,)}, "e0"),
-    ("mqa2012-table1", {"ratio": ("3:x",)}, "ratio"),
-    ("mqa2012-table1", {"ratio": "10"}, "sequence"),
-])
+@pytest.mark.parametrize(
+    "name, parameters, match",
+    [
+        ("fig8a", {"voltage": 3}, "voltage"),
+        ("fig8a", {"a0_mm_s2": "abc"}, "a0_mm_s2"),
+        ("fig8a", {"a0_mm_s2": 1.0}, "sequence"),
+        ("fig8a", {"a0_mm_s2": ()}, "non-empty"),
+        ("fig8a", {"a0_mm_s2": (0.5, 0.5)}, "distinct"),
+        ("fig8a", {"alpha_max_deg": (-5.0, 20.0)}, r"\[0, 90\)"),
+        ("fig9", {"alpha_max_deg": None}, "alpha_max_deg"),
+        ("fig9", {"a0_mm_s2": float("nan")}, "a0_mm_s2"),
+        ("fig13", {"rf_au": 1.5}, "rf_au"),
+        ("js2007-fig1", {"te_ev": (12.0, -6.0)}, "te_ev"),
+        ("mqa2012-fig4", {"kappa": 0.0}, "kappa"),
+        ("mqa2012-fig4", {"beta_fraction": (0.5, 1.5)}, "beta_fraction"),
+        ("mqa2012-fig7", {"e0": (1.0,)}, "e0"),
+        ("mqa2012-table1", {"ratio": ("3:x",)}, "ratio"),
+        ("mqa2012-table1", {"ratio": "10"}, "sequence"),
+    ],
+)
 def test_reproduce_refuses_bad_parameters(tmp_path, name, parameters, match):
     with pytest.raises(ValueError, match=match):
         reproduce(name, tmp_path, parameters=parameters)
@@ -186,8 +189,9 @@ def test_a_sweep_figure_whose_points_all_fail_is_reported_not_raised(tmp_path):
     """A sweep in which no point solved has no indirect columns; the summary must still be made."""
     from esail_ocp import figures
 
-    failed = pd.DataFrame({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5], "status": ["maxiter"], "message": ["x"],
-                           "tf_days": [float("nan")]})
+    failed = pd.DataFrame(
+        {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5], "status": ["maxiter"], "message": ["x"], "tf_days": [float("nan")]}
+    )
     ok, summary = figures._sweep_summary(failed)
     assert not ok and "0 of 1 points converged" in summary
     # integer resonance ratios are the printed rows "3", "4", ... and are compared with them

@@ -64,7 +64,7 @@ def test_paper_cases(case, paper_tf_days, request):
 
 
 def test_earth_mars_coast_length(mars_indirect):
-    (start, end), = mars_indirect.coast_arcs_days
+    ((start, end),) = mars_indirect.coast_arcs_days
     assert end - start == pytest.approx(85.0, abs=5.0)  # Fig. 9: "about 85 days"; see test_rendezvous_paper
 
 
@@ -181,8 +181,12 @@ def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect):
     est = costates_from_direct(mars_solution)
     fractions = np.linspace(0.0, 1.0, 5)
     t_cuts = fractions[1:-1] * est.guess.tf
-    cuts = np.vstack([np.vstack([np.interp(t_cuts, mars_solution.t, r) for r in mars_solution.x]),
-                      np.vstack([np.interp(t_cuts, est.t, r) for r in est.lam])]).T.ravel()
+    cuts = np.vstack(
+        [
+            np.vstack([np.interp(t_cuts, mars_solution.t, r) for r in mars_solution.x]),
+            np.vstack([np.interp(t_cuts, est.t, r) for r in est.lam]),
+        ]
+    ).T.ravel()
     P = np.concatenate([est.guess.lam0, cuts, [est.guess.tf], est.guess.nu])
     _, jac = shooting.multiple_residual(P, fractions, jacobian=True)
     fd = np.zeros_like(jac)
@@ -241,7 +245,12 @@ def test_bad_arguments(mars_solution, mars_indirect):
     with pytest.raises(ValueError, match="status"):
         solve_indirect(mission, sail, failed_direct)
     with pytest.raises(ValueError, match="mission"):
-        solve_indirect(Rendezvous.to_target("venus"), Sail(1.0, 25.0), ShootingGuess([0, 0, -1, 0.1], 5.0, [0, 0, 0]), neighbour=mars_indirect)
+        solve_indirect(
+            Rendezvous.to_target("venus"),
+            Sail(1.0, 25.0),
+            ShootingGuess([0, 0, -1, 0.1], 5.0, [0, 0, 0]),
+            neighbour=mars_indirect,
+        )
 
 
 def test_cli_indirect(capsys):

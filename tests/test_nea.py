@@ -229,7 +229,9 @@ def test_kappa_changes_beta_not_geometry(gtoc5):
     # (1 - e^-x)^2 / (2 g(x)), g(x) = (e^((1 - kappa) x) - 1) / (1 - kappa), on a fine grid
     x = np.linspace(1e-4, 15.0, 2_000_001)
     g = np.expm1(-x / 6.0) / (-1.0 / 6.0)
-    assert seven.kappa == pytest.approx(7 / 6) and seven.beta_star == pytest.approx(np.max((-np.expm1(-x)) ** 2 / (2 * g)), rel=1e-9)
+    assert seven.kappa == pytest.approx(7 / 6) and seven.beta_star == pytest.approx(
+        np.max((-np.expm1(-x)) ** 2 / (2 * g)), rel=1e-9
+    )
     assert not (one.table["beta_min"].dropna() == seven.table["beta_min"].dropna()).all()
 
 
@@ -356,7 +358,9 @@ def test_radial_thrust_flyby_time_is_the_quadrature():
     orbit, k, beta = ParkingOrbit(), sail.kappa, sail.a0
     gap = 0.5 - 0.5 / mission.a_k_au  # E~_k - E~0 (Eq. (34))
     r_j = math.exp(math.log1p((1 - k) * gap / beta) / (1 - k))  # g(x_j) = gap / beta
-    t_quad = radial.powered_time_days(beta, r_j, orbit, k) + radial.coast_time_days(r_j, mission.node_au, -0.5 / mission.a_k_au, orbit)
+    t_quad = radial.powered_time_days(beta, r_j, orbit, k) + radial.coast_time_days(
+        r_j, mission.node_au, -0.5 / mission.a_k_au, orbit
+    )
     direct = solve(mission, sail)
     assert direct.success, direct.hint
     indirect = solve_indirect(mission, sail, direct)
@@ -424,18 +428,21 @@ def test_cli_nea_one_body_and_parquet(capsys, tmp_path):
     assert len(pd.read_parquet(out)) == 40871
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--q", "3:0"], "q = '3:0'"),
-    (["--q", "0"], "q = '0'"),
-    (["--q", "nan"], "q = 'nan'"),
-    (["--kappa", "-1"], "kappa"),
-    (["--catalogue", "/nowhere/x.json"], "nowhere"),
-    (["--name", "No Such Asteroid"], "No Such Asteroid"),
-    (["--a0-mm-s2", "1.0"], "--name"),
-    (["--a0-max-mm-s2", "0"], "a0-max-mm-s2"),
-    (["--out", "/nowhere/t.csv"], "nowhere"),
-    (["--out", "t.txt"], "t.txt"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--q", "3:0"], "q = '3:0'"),
+        (["--q", "0"], "q = '0'"),
+        (["--q", "nan"], "q = 'nan'"),
+        (["--kappa", "-1"], "kappa"),
+        (["--catalogue", "/nowhere/x.json"], "nowhere"),
+        (["--name", "No Such Asteroid"], "No Such Asteroid"),
+        (["--a0-mm-s2", "1.0"], "--name"),
+        (["--a0-max-mm-s2", "0"], "a0-max-mm-s2"),
+        (["--out", "/nowhere/t.csv"], "nowhere"),
+        (["--out", "t.txt"], "t.txt"),
+    ],
+)
 def test_cli_nea_bad_input_exit_2(args, needle, capsys):
     assert main(["nea", *args]) == 2
     err = capsys.readouterr().err

@@ -70,8 +70,12 @@ def test_effective_radius_and_heating_time():
     # Eq. (13) is T_e (dN/dz) / (eta V0 dI/dz) with Eqs. (9) and (12): both forms agree
     wind_20m = 20.0  # r0 that J&S use; pick n so that Eq. (3) gives it exactly
     n = P.EPS0 * 12.0 * P.E / (P.E**2 * (wind_20m / 2) ** 2)
-    ratio = 12.0 * P.E * P.trapped_electrons_per_length(15e3, n, 12.0, 10e-6) / (
-        0.01 * 15e3 * P.oml_current_per_length_a_m(15e3, n, 10e-6))
+    ratio = (
+        12.0
+        * P.E
+        * P.trapped_electrons_per_length(15e3, n, 12.0, 10e-6)
+        / (0.01 * 15e3 * P.oml_current_per_length_a_m(15e3, n, 10e-6))
+    )
     assert ratio == pytest.approx(P.heating_doubling_time_s(15e3, 10e-6, 20.0, 0.01), rel=1e-12)
 
 
@@ -241,8 +245,23 @@ def test_cli_design_json(capsys):
     a0 = 0.5 mm/s^2 and 1550 km of tether (Eqs. 10-13); V* within 1.5 % of the Eq. (11) fit."""
     from esail_ocp.cli import main
 
-    assert main(["design", "--wire-radius-um", "10", "--voltage-kv", "optimal", "--payload-fraction", "0.723",
-                 "--payload-kg", "100", "--json"]) == 0
+    assert (
+        main(
+            [
+                "design",
+                "--wire-radius-um",
+                "10",
+                "--voltage-kv",
+                "optimal",
+                "--payload-fraction",
+                "0.723",
+                "--payload-kg",
+                "100",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = __import__("json").loads(capsys.readouterr().out)
     for key in ("a0_mm_s2", "voltage_kv", "force_per_length_nN_m", "total_tether_length_km", "power_w"):
         assert out[key] is not None and math.isfinite(out[key])
@@ -256,23 +275,43 @@ def test_cli_design_power_estimate_and_mission(capsys):
     rendezvous flown with the designed sail."""
     from esail_ocp.cli import main
 
-    assert main(["design", "--wire-radius-um", "10", "--voltage-kv", "20", "--payload-kg", "100",
-                 "--tether-length-km", "1550", "--target", "mars", "--json"]) == 0
+    assert (
+        main(
+            [
+                "design",
+                "--wire-radius-um",
+                "10",
+                "--voltage-kv",
+                "20",
+                "--payload-kg",
+                "100",
+                "--tether-length-km",
+                "1550",
+                "--target",
+                "mars",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = __import__("json").loads(capsys.readouterr().out)
     assert out["current_ma"] == pytest.approx(13.0, abs=0.5)
     assert out["power_w"] == pytest.approx(290.0, abs=5.0)
     assert out["rendezvous"]["status"] == "optimal" and out["rendezvous"]["a0_mm_s2"] == pytest.approx(out["a0_mm_s2"])
 
 
-@pytest.mark.parametrize("argv", [
-    ["design", "--wire-radius-um", "10", "--payload-fraction", "0.5", "--full-physics"],  # needs --target
-    ["design", "--wire-radius-um", "10", "--payload-kg", "1e300", "--tether-length-km", "1e-300", "--json"],
-    ["design", "--wire-radius-um", "10", "--payload-fraction", "0.5", "--voltage-kv", "0.02"],
-    ["design", "--wire-radius-um", "-1", "--payload-fraction", "0.5"],
-    ["design", "--wire-radius-um", "10", "--voltage-kv", "abc", "--payload-fraction", "0.5"],
-    ["design", "--wire-radius-um", "10", "--payload-kg", "100"],
-    ["design", "--wire-radius-um", "10", "--payload-fraction", "0.5", "--te-ev", "0"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["design", "--wire-radius-um", "10", "--payload-fraction", "0.5", "--full-physics"],  # needs --target
+        ["design", "--wire-radius-um", "10", "--payload-kg", "1e300", "--tether-length-km", "1e-300", "--json"],
+        ["design", "--wire-radius-um", "10", "--payload-fraction", "0.5", "--voltage-kv", "0.02"],
+        ["design", "--wire-radius-um", "-1", "--payload-fraction", "0.5"],
+        ["design", "--wire-radius-um", "10", "--voltage-kv", "abc", "--payload-fraction", "0.5"],
+        ["design", "--wire-radius-um", "10", "--payload-kg", "100"],
+        ["design", "--wire-radius-um", "10", "--payload-fraction", "0.5", "--te-ev", "0"],
+    ],
+)
 def test_cli_design_bad_input(argv, capsys):
     from esail_ocp.cli import main
 
@@ -288,8 +327,23 @@ def test_cli_design_bad_input(argv, capsys):
 def test_cli_design_text_report(capsys):
     from esail_ocp.cli import main
 
-    assert main(["design", "--wire-radius-um", "10", "--payload-fraction", "0.723", "--payload-kg", "100",
-                 "--target", "venus", "--full-physics"]) == 0
+    assert (
+        main(
+            [
+                "design",
+                "--wire-radius-um",
+                "10",
+                "--payload-fraction",
+                "0.723",
+                "--payload-kg",
+                "100",
+                "--target",
+                "venus",
+                "--full-physics",
+            ]
+        )
+        == 0
+    )
     lines = dict(ln.split(None, 1) for ln in capsys.readouterr().out.splitlines() if not ln.startswith("rendezvous"))
     assert float(lines["a0_mm_s2"]) == pytest.approx(0.5, abs=0.002)  # MQJ example, as above
     assert lines["power_w"].strip() != "-"

@@ -31,8 +31,13 @@ def paper_hamiltonian(x, lam, alpha, tau, a0, kappa=7 / 6):
     """Mengali et al. 2008, Eq. (20) (exponent 7/6 generalised to kappa)."""
     r, _, vr, vt = x
     lr, lt, lvr, lvt = lam
-    return (lr * vr + lt * vt / r + lvr * (vt**2 / r - 1 / r**2) - lvt * vr * vt / r
-            + a0 * tau * (lvr * np.cos(alpha) + lvt * np.sin(alpha)) * (1 / r) ** kappa)
+    return (
+        lr * vr
+        + lt * vt / r
+        + lvr * (vt**2 / r - 1 / r**2)
+        - lvt * vr * vt / r
+        + a0 * tau * (lvr * np.cos(alpha) + lvt * np.sin(alpha)) * (1 / r) ** kappa
+    )
 
 
 def paper_costate_rates(x, lam, alpha, tau, a0, kappa=7 / 6):
@@ -40,8 +45,9 @@ def paper_costate_rates(x, lam, alpha, tau, a0, kappa=7 / 6):
     r, _, vr, vt = x
     lr, lt, lvr, lvt = lam
     s = lvr * np.cos(alpha) + lvt * np.sin(alpha)
-    dlr = (lt * vt / r**2 + lvr * (vt**2 / r**2 - 2 / r**3) - lvt * vr * vt / r**2
-           + kappa * a0 * tau / r * (1 / r) ** kappa * s)  # Eq. (21)
+    dlr = (
+        lt * vt / r**2 + lvr * (vt**2 / r**2 - 2 / r**3) - lvt * vr * vt / r**2 + kappa * a0 * tau / r * (1 / r) ** kappa * s
+    )  # Eq. (21)
     dlt = np.zeros_like(r)  # Eq. (22)
     dlvr = -lr + lvt * vt / r  # Eq. (23)
     dlvt = -lt / r - 2 * lvr * vt / r + lvt * vr / r  # Eq. (24)
@@ -59,7 +65,9 @@ def test_hamiltonian_and_costate_equations_match_eqs_20_to_24(kappa):
         rates = np.asarray(system.costate_fn(x[:, k], lam[:, k], u[:, k])).ravel()
         # Both sides are the same formula evaluated differently: agreement to rounding.
         assert H == pytest.approx(paper_hamiltonian(x[:, k], lam[:, k], alpha[k], tau[k], sail.a0, kappa), rel=1e-12, abs=1e-12)
-        np.testing.assert_allclose(rates, paper_costate_rates(x[:, k], lam[:, k], alpha[k], tau[k], sail.a0, kappa), rtol=1e-11, atol=1e-11)
+        np.testing.assert_allclose(
+            rates, paper_costate_rates(x[:, k], lam[:, k], alpha[k], tau[k], sail.a0, kappa), rtol=1e-11, atol=1e-11
+        )
     # and the vectorised numpy Hamiltonian agrees too
     np.testing.assert_allclose(hamiltonian(x, lam, u, sail), paper_hamiltonian(x, lam, alpha, tau, sail.a0, kappa), rtol=1e-12)
 

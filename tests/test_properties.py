@@ -84,8 +84,10 @@ def test_distance_analysis_is_finite_or_refused(R, kappa, a):
 
 
 @FAST
-@given(ratio=st.one_of(anything, st.text(max_size=8), st.from_regex(r"\A-?[0-9]{1,3}:-?[0-9]{1,3}\Z")),
-       kappa=st.floats(min_value=0.05, max_value=3.0))
+@given(
+    ratio=st.one_of(anything, st.text(max_size=8), st.from_regex(r"\A-?[0-9]{1,3}:-?[0-9]{1,3}\Z")),
+    kappa=st.floats(min_value=0.05, max_value=3.0),
+)
 def test_resonance_analysis_is_finite_or_refused(ratio, kappa):
     try:
         result = radial.resonance(ratio, kappa=kappa)
@@ -107,13 +109,21 @@ def test_escape_analysis_is_finite_or_refused(e0, theta0, v_inf, kappa):
     assert result.tangency.beta_star > 0
 
 
-numbers = st.one_of(st.sampled_from(["nan", "inf", "-inf", "0", "-1", "1e308", "1e-308", "abc", ""]),
-                    st.floats(allow_nan=False, allow_infinity=False, width=32).map(repr))
+numbers = st.one_of(
+    st.sampled_from(["nan", "inf", "-inf", "0", "-1", "1e308", "1e-308", "abc", ""]),
+    st.floats(allow_nan=False, allow_infinity=False, width=32).map(repr),
+)
 
 
 @settings(derandomize=True, deadline=None, max_examples=80)
-@given(command=st.sampled_from(["escape", "distance", "resonance"]), kappa=numbers, a=numbers, e0=numbers,
-       theta0=numbers, target=numbers)
+@given(
+    command=st.sampled_from(["escape", "distance", "resonance"]),
+    kappa=numbers,
+    a=numbers,
+    e0=numbers,
+    theta0=numbers,
+    target=numbers,
+)
 def test_cli_radial_never_tracebacks(command, kappa, a, e0, theta0, target):
     argv = [command, "--kappa", kappa, "--a-au", a, "--e0", e0, "--theta0-deg", theta0, "--json"]
     if command == "distance":
@@ -140,8 +150,12 @@ def _finite_if_optimal(solution):
 
 
 @SOLVES
-@given(a0=st.floats(min_value=0.3, max_value=6.0), alpha=st.floats(min_value=5.0, max_value=60.0),
-       kappa=st.floats(min_value=0.5, max_value=2.0), rf=st.floats(min_value=0.5, max_value=3.0))
+@given(
+    a0=st.floats(min_value=0.3, max_value=6.0),
+    alpha=st.floats(min_value=5.0, max_value=60.0),
+    kappa=st.floats(min_value=0.5, max_value=2.0),
+    rf=st.floats(min_value=0.5, max_value=3.0),
+)
 def test_rendezvous_solve_is_finite_or_failed(a0, alpha, kappa, rf):
     if abs(rf - 1.0) < 0.05:
         rf += 0.1
@@ -149,8 +163,12 @@ def test_rendezvous_solve_is_finite_or_failed(a0, alpha, kappa, rf):
 
 
 @SOLVES
-@given(kind=st.sampled_from(["escape", "distance", "resonance"]), a0=st.floats(min_value=0.5, max_value=5.0),
-       alpha=st.sampled_from([0.0, 10.0, 30.0]), target=st.floats(min_value=0.4, max_value=6.0))
+@given(
+    kind=st.sampled_from(["escape", "distance", "resonance"]),
+    a0=st.floats(min_value=0.5, max_value=5.0),
+    alpha=st.sampled_from([0.0, 10.0, 30.0]),
+    target=st.floats(min_value=0.4, max_value=6.0),
+)
 def test_parking_orbit_solve_is_finite_failed_or_unreachable(kind, a0, alpha, target):
     if kind == "escape":
         mission = EscapeMission()
@@ -168,8 +186,20 @@ def test_parking_orbit_solve_is_finite_failed_or_unreachable(kind, a0, alpha, ta
 @settings(derandomize=True, deadline=None, max_examples=25)
 @given(a0=numbers, alpha=numbers, rf=numbers, kappa=numbers)
 def test_cli_rendezvous_never_tracebacks(a0, alpha, rf, kappa):
-    argv = ["rendezvous", "--rf-au", rf, "--a0-mm-s2", a0, "--alpha-max-deg", alpha, "--kappa", kappa,
-            "--max-iter", "100", "--json"]
+    argv = [
+        "rendezvous",
+        "--rf-au",
+        rf,
+        "--a0-mm-s2",
+        a0,
+        "--alpha-max-deg",
+        alpha,
+        "--kappa",
+        kappa,
+        "--max-iter",
+        "100",
+        "--json",
+    ]
     code, out, err = _run_cli(argv)
     assert code in (0, 1, 2), (argv, code)
     assert "Traceback" not in err.getvalue()
@@ -179,8 +209,12 @@ def test_cli_rendezvous_never_tracebacks(a0, alpha, rf, kappa):
 
 
 @settings(derandomize=True, deadline=None, max_examples=5)
-@given(a0=st.floats(min_value=0.3, max_value=6.0), alpha=st.floats(min_value=10.0, max_value=50.0),
-       rf=st.floats(min_value=0.6, max_value=2.5), tolerance=st.floats(min_value=1e-11, max_value=1e-5))
+@given(
+    a0=st.floats(min_value=0.3, max_value=6.0),
+    alpha=st.floats(min_value=10.0, max_value=50.0),
+    rf=st.floats(min_value=0.6, max_value=2.5),
+    tolerance=st.floats(min_value=1e-11, max_value=1e-5),
+)
 def test_refinement_is_finite_or_failed(a0, alpha, rf, tolerance):
     """A refined solution marked optimal is finite, meets its tolerance and stays near the plain one."""
     if abs(rf - 1.0) < 0.05:
@@ -197,7 +231,9 @@ def test_refinement_is_finite_or_failed(a0, alpha, rf, tolerance):
 @settings(derandomize=True, deadline=None, max_examples=40)
 @given(tolerance=st.one_of(numbers, st.just("1e-9")), refine=st.booleans())
 def test_cli_refine_flags_never_traceback(tolerance, refine):
-    argv = ["rendezvous", "--target", "venus", "--tolerance", tolerance, "--max-iter", "1", "--json"] + (["--refine"] if refine else [])
+    argv = ["rendezvous", "--target", "venus", "--tolerance", tolerance, "--max-iter", "1", "--json"] + (
+        ["--refine"] if refine else []
+    )
     code, out, err = _run_cli(argv)
     assert code in (1, 2), (argv, code)  # max_iter 1 cannot converge; bad tolerances are refused
     assert "Traceback" not in err.getvalue()

@@ -41,11 +41,15 @@ def test_tangency_point_is_an_unstable_equilibrium():
     tan = radial.tangency(CIRCLE, kappa=1.0)
     assert radial.radial_acceleration(tan.r_t_au, tan.beta_star, CIRCLE, 1.0) == pytest.approx(0.0, abs=1e-12)
     h = 1e-5
-    d_dr = (radial.radial_acceleration(tan.r_t_au + h, tan.beta_star, CIRCLE, 1.0)
-            - radial.radial_acceleration(tan.r_t_au - h, tan.beta_star, CIRCLE, 1.0)) / (2 * h)
+    d_dr = (
+        radial.radial_acceleration(tan.r_t_au + h, tan.beta_star, CIRCLE, 1.0)
+        - radial.radial_acceleration(tan.r_t_au - h, tan.beta_star, CIRCLE, 1.0)
+    ) / (2 * h)
     assert tan.r_t_au * d_dr == pytest.approx(0.0349, abs=5e-5)
     x = tan.x_t  # Eq. (23) typed from the paper
-    assert 2 * math.exp(-2 * x) - 3 * math.exp(-3 * x) - tan.beta_star * math.exp(-x) == pytest.approx(tan.r_t_au * d_dr, rel=1e-6)
+    assert 2 * math.exp(-2 * x) - 3 * math.exp(-3 * x) - tan.beta_star * math.exp(-x) == pytest.approx(
+        tan.r_t_au * d_dr, rel=1e-6
+    )
 
 
 def test_escape_distance_at_1p1_beta_star():

@@ -77,8 +77,9 @@ def test_elliptic_escape_approaches_beta_star(kappa):
         previous = direct.beta
 
 
-@pytest.mark.parametrize("solve, arg", [(radial_direct.solve_distance, 5.2), (radial_direct.solve_resonance, "5")],
-                         ids=["distance_5.2", "resonance_5"])
+@pytest.mark.parametrize(
+    "solve, arg", [(radial_direct.solve_distance, 5.2), (radial_direct.solve_resonance, "5")], ids=["distance_5.2", "resonance_5"]
+)
 def test_infimum_cases_approach_beta_star(solve, arg):
     """Targets beyond r_t (paper cases 4.2 and 5.2): beta* is not attained; the direct answer
     with a growing bound on the thrust-on time lies above beta* and approaches it."""

@@ -162,12 +162,15 @@ def test_refinement_out_of_iterations_is_not_converged(mars_solution):
     assert "max_iterations = 1" in failed.hint
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"tolerance": 0.0}, "tolerance"),
-    ({"tolerance": 1.0}, "tolerance"),
-    ({"tolerance": math.nan}, "tolerance"),
-    ({"max_iterations": 0}, "max_iterations"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"tolerance": 0.0}, "tolerance"),
+        ({"tolerance": 1.0}, "tolerance"),
+        ({"tolerance": math.nan}, "tolerance"),
+        ({"max_iterations": 0}, "max_iterations"),
+    ],
+)
 def test_bad_refinement_input(mars_solution, kwargs, match):
     with pytest.raises(ValueError, match=match):
         refine(mars_solution, **kwargs)
@@ -180,7 +183,10 @@ def test_refine_rejects_failed_solutions_and_stray_tolerance(mars_solution):
     with pytest.raises(ValueError, match="tolerance"):
         solve(mars_solution.mission, mars_solution.sail, tolerance=1e-8)
     # a plain failure is returned as it is
-    assert solve(mars_solution.mission, mars_solution.sail, refine=True, ipopt_options={"max_iter": 2}, retries=False).status == "failed"
+    assert (
+        solve(mars_solution.mission, mars_solution.sail, refine=True, ipopt_options={"max_iter": 2}, retries=False).status
+        == "failed"
+    )
 
 
 def _oscillator_error(mesh: np.ndarray) -> float:

@@ -31,7 +31,7 @@ def test_earth_venus_flight_time(venus_solution):
 
 
 def test_earth_mars_single_coast_arc(mars_solution):
-    (start, end), = mars_solution.coast_arcs_days
+    ((start, end),) = mars_solution.coast_arcs_days
     assert end - start == pytest.approx(85.0, abs=5.0)
     assert 0.0 < start < end < mars_solution.tf_days  # thrust, coast, thrust
 
@@ -40,7 +40,7 @@ def test_earth_mars_thrust_angle_at_cone_edge(mars_solution):
     df = mars_solution.to_dataframe()
     thrusting = df[df["throttle"] > 0.99]
     # every full-throttle sample, on both arcs (before and after the coast)
-    (start, end), = mars_solution.coast_arcs_days
+    ((start, end),) = mars_solution.coast_arcs_days
     assert (thrusting["t_days"] < start).sum() > 10 and (thrusting["t_days"] > end).sum() > 10
     np.testing.assert_allclose(thrusting["alpha_deg"], 20.0, atol=0.05)
 

@@ -54,8 +54,14 @@ def test_ideal_sail_is_two_p_a_cos_squared_along_the_normal():
 
 def test_optical_model_is_mcinnes_with_the_jpl_coefficients():
     o = JPL_SQUARE_SAIL
-    assert (o.reflectivity, o.specularity, o.emissivity_front, o.emissivity_back, o.nonlambertian_front,
-            o.nonlambertian_back) == (0.88, 0.94, 0.05, 0.55, 0.79, 0.55)
+    assert (
+        o.reflectivity,
+        o.specularity,
+        o.emissivity_front,
+        o.emissivity_back,
+        o.nonlambertian_front,
+        o.nonlambertian_back,
+    ) == (0.88, 0.94, 0.05, 0.55, 0.79, 0.55)
     sail = SolarSail(1.0, optics=o)
     r, s, e_f, e_b, B_f, B_b = 0.88, 0.94, 0.05, 0.55, 0.79, 0.55
     c = np.cos(ALPHA)
@@ -259,8 +265,20 @@ def test_escape_with_an_ideal_sail():
 def test_sweep_over_propulsion(tmp_path, capsys):
     """A sweep grid may name the propulsion; the rows say which (MQJ 2008: 327 days E-sail, Venus)."""
     out = tmp_path / "sweep.csv"
-    argv = ["sweep", "--target", "venus", "--propulsion", "esail", "solar-ideal", "--a0-mm-s2", "0.5", "--backend", "serial",
-            "--out", str(out)]
+    argv = [
+        "sweep",
+        "--target",
+        "venus",
+        "--propulsion",
+        "esail",
+        "solar-ideal",
+        "--a0-mm-s2",
+        "0.5",
+        "--backend",
+        "serial",
+        "--out",
+        str(out),
+    ]
     assert main(argv) == 0
     import pandas as pd
 

@@ -194,8 +194,21 @@ def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
     from esail_ocp.cli import main
 
     out = tmp_path / "table.csv"
-    argv = ["sweep", "--target", "venus", "--a0-mm-s2", "0.5", "-1", "--alpha-max-deg", "20", "--backend", "serial",
-            "--out", str(out), "--progress"]
+    argv = [
+        "sweep",
+        "--target",
+        "venus",
+        "--a0-mm-s2",
+        "0.5",
+        "-1",
+        "--alpha-max-deg",
+        "20",
+        "--backend",
+        "serial",
+        "--out",
+        str(out),
+        "--progress",
+    ]
     assert main(argv) == 1  # one invalid point: recorded, reported, and the exit status says so
     captured = capsys.readouterr()
     assert "1 of 2 points failed" in captured.err and "sweep" in captured.err  # the tqdm bar is on stderr

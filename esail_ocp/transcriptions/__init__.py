@@ -17,7 +17,9 @@ def get_transcription(method: str | type[Transcription]) -> type[Transcription]:
     try:
         return TRANSCRIPTIONS[method]
     except (KeyError, TypeError):
-        raise ValueError(f"method = {method!r} is not known: must be one of {sorted(TRANSCRIPTIONS)} or a Transcription subclass") from None
+        raise ValueError(
+            f"method = {method!r} is not known: must be one of {sorted(TRANSCRIPTIONS)} or a Transcription subclass"
+        ) from None
 
 
 __all__ = ["Samples", "Transcription", "HermiteSimpson", "TRANSCRIPTIONS", "get_transcription", "check_mesh", "uniform_mesh"]
