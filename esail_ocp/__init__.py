@@ -19,9 +19,7 @@ Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, 
 0.1402915593...
 """
 
-# Defined before the imports below: the solver cache keys its entries by it.
-__version__ = "0.1.0"
-
+from ._version import __version__ as __version__
 from .compare import Comparison, compare
 from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from .direct import DEFAULT_NODES, solve

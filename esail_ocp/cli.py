@@ -14,14 +14,14 @@ from pathlib import Path
 import pandas as pd
 
 from . import cli_nea, cli_radial
-from ._validate import in_range
+from .cli_refine import add_refine_arguments, check_refine_arguments, run_refinement
 from .constants import R_MARS_AU, R_VENUS_AU
 from .direct import solve
 from .indirect import DEFAULT_MAX_ITER, solve_indirect
 from .io import check_output_path, check_table_path, write_csv
 from .missions import TARGETS_AU, Rendezvous
 from .propulsion import make_sail, min_time
-from .refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
+from .refine import refine
 from .solar_sail import PROPULSIONS
 from .thrust import KAPPA_DEFAULT, Sail
 
@@ -157,45 +157,6 @@ def _build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="the paper's Earth-Mars and Earth-Venus cases, with a figure")
     demo.add_argument("--out", type=Path, default=Path("."), help="folder for the figure and CSV (.)")
     return parser
-
-
-def add_refine_arguments(parser) -> None:
-    """``--refine`` and ``--tolerance``, shared by every command with a minimum-time direct solve."""
-    parser.add_argument(
-        "--refine",
-        action="store_true",
-        help="refine the direct solution: switching structure as phases with free durations, "
-        "mesh refined to --tolerance (JSON: 'refinement')",
-    )
-    parser.add_argument(
-        "--tolerance",
-        type=float,
-        default=None,
-        help=f"with --refine: local-error tolerance, canonical units ({DEFAULT_TOLERANCE:g})",
-    )
-
-
-def check_refine_arguments(args) -> None:
-    """Reject --tolerance without --refine, a tolerance out of range, and --refine with a solar
-    sail (the refinement knows the E-sail's control law only), before any solve."""
-    propulsion = getattr(args, "propulsion", "esail")
-    if args.refine and propulsion != "esail":
-        raise ValueError(
-            f"--refine is out of range for --propulsion {propulsion}: the switching-structure refinement "
-            "knows the E-sail's control law only"
-        )
-    if args.tolerance is None:
-        return
-    if not args.refine:
-        raise ValueError(f"--tolerance = {args.tolerance!r} is out of range: it applies only with --refine")
-    in_range("--tolerance", args.tolerance, *TOLERANCE_RANGE)
-
-
-def run_refinement(args, solution):
-    """The refined solution when ``--refine`` was given and the plain solve succeeded, else None."""
-    if not args.refine or not solution.success:
-        return None
-    return refine(solution, tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
 
 
 def _voltage(text: str):

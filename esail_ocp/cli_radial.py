@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from . import radial, radial_direct
+from .cli_refine import add_refine_arguments, check_refine_arguments, run_refinement
 from .compare import compare
 from .direct import solve
 from .indirect import solve_indirect
@@ -28,7 +29,6 @@ EXIT_OK, EXIT_FAILED = 0, 1
 
 def add_parsers(sub) -> None:
     """Add the three sub-commands to an argparse sub-parser collection."""
-    from .cli import add_refine_arguments  # cli imports this module: import here, not at the top
 
     helps = {
         "escape": "minimum acceleration (radial thrust) and minimum time (steered) to escape from the Sun",
@@ -108,7 +108,6 @@ def _clean(value):
 
 
 def _min_time(args, orbit) -> tuple[dict, int]:
-    from .cli import run_refinement
 
     sail = Sail(args.a0_mm_s2, args.alpha_max_deg, kappa=args.kappa)
     try:
@@ -164,7 +163,6 @@ def _min_time(args, orbit) -> tuple[dict, int]:
 
 def run(args) -> int:
     """Run ``escape``, ``distance`` or ``resonance``; returns the exit status."""
-    from .cli import check_refine_arguments
 
     check_refine_arguments(args)
     if args.refine and args.a0_mm_s2 is None:
@@ -199,17 +197,15 @@ def run(args) -> int:
 
 
 def _plot(path: Path, result, direct) -> None:
-    import matplotlib.pyplot as plt
-
-    from .plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure
+    from .plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure, subplots
 
     path = check_figure_path("--plot", path)
-    fig, axes = plt.subplots(
-        1, 2 if direct is not None and direct.success else 1, figsize=(13, 5.5), layout="constrained", squeeze=False
-    )
-    plot_energy_plane(result, ax=axes[0, 0])
-    if direct is not None and direct.success:
-        plot_radial_trajectory(direct, ax=axes[0, 1], label=f"direct, beta = {direct.beta:.6f}")
+    with_direct = direct is not None and direct.success
+    fig, axes = subplots(1, 2 if with_direct else 1, figsize=(13, 5.5))
+    axes = list(axes) if with_direct else [axes]
+    plot_energy_plane(result, ax=axes[0])
+    if with_direct:
+        plot_radial_trajectory(direct, ax=axes[1], label=f"direct, beta = {direct.beta:.6f}")
     save_figure(fig, path)
 
 

@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import casadi as ca
 import numpy as np
 
 from . import _validate
@@ -209,6 +208,6 @@ class Sail:
         off the optimum. ``relaxed`` has no meaning for an E-sail (its control set is convex).
         """
         if self.alpha_max == 0.0:
-            return [u_theta == 0, ca.Opti.bounded(0.0, u_r, 1.0)]
+            return [u_theta == 0, (0.0 <= u_r) <= 1.0]  # what Opti.bounded(0, u_r, 1) writes
         tan_max = p[2]
         return [u_r**2 + u_theta**2 - 1.0 <= 0, u_theta - u_r * tan_max <= 0, -u_theta - u_r * tan_max <= 0]

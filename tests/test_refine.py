@@ -260,10 +260,10 @@ def test_cli_refine_text_and_bad_tolerance(capsys):
 
 
 def test_cli_refine_failure_exit_status(capsys, monkeypatch):
-    import esail_ocp.cli as cli
+    import esail_ocp.cli_refine as cli_refine
 
     # one multi-phase solve cannot both settle the structure and meet 1e-11
-    monkeypatch.setattr(cli, "refine", lambda solution, tolerance: refine(solution, tolerance=1e-11, max_iterations=1))
+    monkeypatch.setattr(cli_refine, "refine", lambda solution, tolerance: refine(solution, tolerance=1e-11, max_iterations=1))
     code = main(["rendezvous", "--target", "mars", "--refine", "--json"])
     captured = capsys.readouterr()
     assert code == 1

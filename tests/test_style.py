@@ -1,0 +1,49 @@
+"""The code's shape is checked like its answers: ruff's lint and format check (rules and line
+length in pyproject.toml) and import-linter's contracts (the layers of the flow, no import cycle,
+matplotlib only in the plotting module) run in every default test run."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CODE = ["esail_ocp", "tests", "benchmarks", "problems"]
+
+
+def _run(*command: str) -> subprocess.CompletedProcess:
+    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+def test_ruff_lint():
+    proc = _run(sys.executable, "-m", "ruff", "check", *CODE)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_ruff_format():
+    proc = _run(sys.executable, "-m", "ruff", "format", "--check", *CODE)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_import_contracts():
+    lint_imports = shutil.which("lint-imports", path=str(Path(sys.executable).parent)) or shutil.which("lint-imports")
+    assert lint_imports, "import-linter is part of the test extra: pip install -e '.[test]'"
+    proc = _run(lint_imports)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "0 broken" in proc.stdout
+
+
+def test_no_import_cycle():
+    """No module of the package imports, directly or through others, a module that imports it
+    (imports inside functions count: grimp reads them all)."""
+    import grimp
+
+    graph = grimp.build_graph("esail_ocp")
+    cycles = []
+    for module in sorted(graph.modules):
+        for imported in graph.find_modules_directly_imported_by(module):
+            if imported != "esail_ocp" and graph.chain_exists(importer=imported, imported=module):
+                cycles.append(f"{module} <-> {imported}")
+    assert not cycles, cycles
