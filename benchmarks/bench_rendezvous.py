@@ -42,13 +42,14 @@ from esail_ocp.core import IPOPT_DEFAULTS
 from esail_ocp.dynamics import polar_dynamics
 from esail_ocp.thrust import control_set_constraints
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _previous_main import PREVIOUS_MAIN, compare_with_previous  # noqa: E402 -- the benchmarks' shared helper
+
 #: Targets: speed-up over the faster rockit method at equal or better accuracy; a new process's
 #: whole solve over IPOPT's own time (cache filled by an earlier process); IPOPT iterations.
 TARGET_SPEEDUP = 30.0
 TARGET_COLD_OVERHEAD = 1.5
 TARGET_ITERATIONS = 30
-#: The main branch before the phase-core redesign, compared against in a git worktree.
-PREVIOUS_MAIN = "e5f0261"
 
 
 def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float]:
@@ -97,34 +98,6 @@ def cold_overhead(repeats: int) -> dict:
     median = statistics.median(ratios)
     run = runs[ratios.index(median)] if median in ratios else runs[0]
     return {"ratio": median, "run": run}
-
-
-def previous_main(revision: str, repeats: int) -> dict | None:
-    """Median cold solve of ``revision`` (checked out in a git worktree) and of this tree, each in
-    a new process per run, the first solve of a process (plugin loading) not counted."""
-    root = Path(__file__).resolve().parents[1]
-    try:
-        commit = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", revision], capture_output=True, text=True, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        print(f"  previous main {revision!r} not found (not a git checkout?): comparison skipped")
-        return None
-    with tempfile.TemporaryDirectory() as folder:
-        tree = Path(folder) / "previous"
-        subprocess.run(
-            ["git", "-C", str(root), "worktree", "add", "--detach", str(tree), commit], capture_output=True, check=True
-        )
-        try:
-            times = {"previous": [], "current": []}
-            for _ in range(repeats):
-                for name, path in (("previous", str(tree)), ("current", str(root))):
-                    with tempfile.TemporaryDirectory() as empty:  # an empty cache for every run
-                        times[name].append(new_process_solve({cache.ENV_VAR: empty}, path)["total_s"])
-        finally:
-            subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(tree)], capture_output=True)
-    previous, current = statistics.median(times["previous"]), statistics.median(times["current"])
-    return {"commit": commit, "previous_s": previous, "current_s": current, "speedup": previous / current}
 
 
 def rockit_run(mission: Rendezvous, sail: Sail, method: str, intervals: int) -> tuple[float, float]:
@@ -209,7 +182,7 @@ def main() -> dict:
         "meets_iteration_target": plain.iterations <= TARGET_ITERATIONS,
     }
 
-    overhead = cold_overhead(max(repeats, 3))
+    overhead = cold_overhead(1 if args.quick else max(repeats, 3))
     timings = overhead["run"]["timings"]
     print(
         f"  new process, cache filled by an earlier one: solve {overhead['run']['total_s']:.3f} s over IPOPT's own "
@@ -222,23 +195,13 @@ def main() -> dict:
         meets_cold_overhead_target=overhead["ratio"] <= TARGET_COLD_OVERHEAD,
     )
 
-    if args.quick:
-        result.update(speedup_vs_previous_main=None, previous_main=None)
-    else:
-        previous = previous_main(args.previous, repeats)
-        if previous is None:
-            result.update(speedup_vs_previous_main=None, previous_main=None)
-        else:
-            print(
-                f"  previous main {previous['commit']}: {previous['previous_s']:.3f} s cold in a new process; "
-                f"this tree {previous['current_s']:.3f} s: {previous['speedup']:.2f}x"
-            )
-            result.update(
-                speedup_vs_previous_main=previous["speedup"],
-                previous_main=previous["commit"],
-                previous_main_s=previous["previous_s"],
-                current_new_process_s=previous["current_s"],
-            )
+    result.update(speedup_vs_previous_main=None, previous_main=None)
+    if not args.quick:
+        print("  cold solve in a new process (empty cache), this tree against the previous main:")
+        previous = compare_with_previous(
+            args.previous, repeats, lambda tree, scratch: new_process_solve({cache.ENV_VAR: str(scratch)}, str(tree))["total_s"]
+        )
+        result.update(previous or {})
 
     rockit_available = not args.no_rockit
     if rockit_available:

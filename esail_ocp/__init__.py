@@ -6,7 +6,7 @@ The public API:
 >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
 >>> sol.status, round(sol.tf_days)  # doctest: +SKIP
 ('optimal', 587)
->>> ind = solve_indirect(sol.mission, sol.sail, sol)  # Pontryagin shooting, seeded by sol  # doctest: +SKIP
+>>> ind = solve_indirect(sol)  # Pontryagin shooting, seeded by sol (its mission and sail)  # doctest: +SKIP
 >>> compare(sol, ind).relative_difference_tf  # doctest: +SKIP
 5.7e-07
 
@@ -36,6 +36,7 @@ from .missions import (
 )
 from .radial import ParkingOrbit, RadialResult
 from .radial_direct import RadialDirectSolution
+from .refine import RefinedSolution
 from .solution import Solution
 from .thrust import KAPPA_DEFAULT, Sail
 
@@ -52,6 +53,7 @@ __all__ = [
     "NodalFlybyMission",
     "ParkingOrbit",
     "RadialDirectSolution",
+    "RefinedSolution",
     "RadialResult",
     "ResonanceMission",
     "Unreachable",

@@ -305,7 +305,7 @@ def _indirect(solution, max_iter: int):
     """The shooting solution seeded by ``solution``'s costates; None when the direct solve failed."""
     if not solution.success:
         return None
-    return solve_indirect(solution.mission, solution.sail, solution, max_iter=max_iter)
+    return solve_indirect(solution, max_iterations=max_iter)
 
 
 def _arcs(solution) -> str:

@@ -74,7 +74,9 @@ def solve(
     method : str
         Transcription, a key of :data:`esail_ocp.transcriptions.TRANSCRIPTIONS`.
     guess : Guess or Solution, optional
-        Initial guess; by default the mission's own (:meth:`Rendezvous.initial_guess`). A solved
+        Initial guess; by default the mission's own (:meth:`Rendezvous.initial_guess`) and, for a
+        solar sail on a rendezvous, the extra starts of :meth:`Rendezvous.extra_first_guesses`
+        too, the fastest answer kept (its problem has local optima with feathered arcs). A solved
         neighbour makes a good guess (continuation). A neighbouring :class:`Solution` of the same
         kind of mission on the same mesh also gives its constraint multipliers: a primal-dual
         warm start (:data:`WARM_START_OPTIONS`), which typically saves a third to a half of the
@@ -103,10 +105,13 @@ def solve(
 
     Returns
     -------
-    Solution
-        ``status == "optimal"`` with ``tf_days`` set when IPOPT converged;
+    Solution or RefinedSolution
+        A :class:`~esail_ocp.RefinedSolution` (a Solution with the arcs, switch times and the
+        refinement's history) with ``refine=True`` and a successful plain solve, else a
+        :class:`Solution`: ``status == "optimal"`` with ``tf_days`` set when IPOPT converged;
         ``status == "unreachable"`` (reason in ``hint``) when the mission's first-guess flight
-        never meets the target (e.g. radial thrust below beta*); otherwise ``status == "failed"``, ``message`` holding IPOPT's return status, ``tf_days = None``.
+        never meets the target (e.g. radial thrust below beta*); otherwise ``status == "failed"``,
+        ``message`` holding IPOPT's return status, ``tf_days = None``.
         A converged solution on a mesh with fewer than ``MIN_INTERVALS_PER_REV`` intervals per
         revolution is also reported as failed (message ``Mesh_Too_Coarse``).
     """
@@ -137,6 +142,27 @@ def solve(
         return refine_solution(plain, tolerance=tolerance, ipopt_options=ipopt_options)
     get_transcription(method)
     mission.check_sail(sail)
+    first = _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start)
+    extras = mission.extra_first_guesses(sail) if guess is None and hasattr(mission, "extra_first_guesses") else []
+    if not extras or first.status == "unreachable":
+        return first
+    # Other starts, the fastest answer kept. An extra start that fails is dropped, not rescued,
+    # and it fails fast: from a poor start IPOPT can spend thousands of iterations in
+    # restoration before it reports infeasibility.
+    extra_options = {"max_iter": EXTRA_START_MAX_ITER, **(ipopt_options or {})}
+    candidates = [first] + [
+        _solve_from(mission, sail, nodes, method, g, extra_options, verbose, False, dual_warm_start) for g in extras
+    ]
+    good = [c for c in candidates if c.success]
+    return min(good, key=lambda c: c.tf_days) if good else first
+
+
+#: IPOPT iterations allowed to each extra start (:meth:`Rendezvous.extra_first_guesses`).
+EXTRA_START_MAX_ITER = 300
+
+
+def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start) -> Solution:
+    """:func:`solve` from one first guess (the mission's own when ``guess`` is None)."""
     if guess is None:
         try:
             guess = mission.initial_guess(sail)
@@ -178,12 +204,9 @@ RETRY_POLICY = (
 )
 
 
-#: A solar sail's relaxed optimum is taken as it is when every sample has |n| >= 1 - this.
-UNIT_NORMAL_TOL = 1e-6
-
-
 def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None) -> Solution:
-    """:func:`_solve_retrying_once`; for a solar sail, the relaxed problem first, then the exact one.
+    """:func:`_solve_retrying_once`; for a model with ``relaxed_first`` (a solar sail), the relaxed
+    problem first, then the exact one where the model says the relaxed answer is not exact.
 
     A solar sail's normal n must be a unit vector, a non-convex set (a circle arc): posed so,
     IPOPT stops at local optima with feathered arcs (Earth-Mars, ideal sail, 0.5 mm/s^2: 637
@@ -194,10 +217,10 @@ def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose,
     at alpha_max = 90 deg). Where the relaxed optimum still has |n| < 1 somewhere (a cone
     bound, or a degenerate primer), it is polished with |n| = 1 from there.
     """
-    if sail.can_coast:
+    if not sail.relaxed_first:
         return _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour)
     relaxed = _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour, relaxed=True)
-    if not relaxed.success or float(np.min(np.hypot(relaxed.u[0], relaxed.u[1]))) >= 1.0 - UNIT_NORMAL_TOL:
+    if not relaxed.success or sail.relaxation_is_exact(relaxed.u):
         return relaxed
     return _solve_retrying_once(mission, sail, nodes, method, relaxed.as_guess(), ipopt_options, verbose, retries, relaxed=False)
 

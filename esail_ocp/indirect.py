@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, field, replace
 
 import casadi as ca
@@ -687,22 +688,29 @@ def _as_guess(guess, shooting: Shooting) -> ShootingGuess:
 
 def solve_indirect(
     mission,
-    sail: Sail,
-    guess,
+    sail: Sail | None = None,
+    guess=None,
     *,
     neighbour: IndirectSolution | None = None,
-    tol: float = DEFAULT_TOL,
-    max_iter: int = DEFAULT_MAX_ITER,
+    tolerance: float = DEFAULT_TOL,
+    max_iterations: int = DEFAULT_MAX_ITER,
     samples_per_day: float = 2.0,
+    tol: float | None = None,
+    max_iter: int | None = None,
 ) -> IndirectSolution:
     """Solve the minimum-time problem by shooting on the necessary conditions.
+
+    ``solve_indirect(solution)`` takes the mission and the sail from a guess that carries them
+    (a direct :class:`Solution` or an :class:`IndirectSolution`); ``solve_indirect(mission, sail,
+    guess)`` names them.
 
     Parameters
     ----------
     mission
-        The mission (e.g. :class:`esail_ocp.Rendezvous`).
-    sail : Sail
-        Thrust law and cone half-angle.
+        The mission (e.g. :class:`esail_ocp.Rendezvous`), or the guess when it is the only
+        argument.
+    sail : Sail, optional
+        Thrust law and cone half-angle; by default the guess's.
     guess : Solution, IndirectSolution or ShootingGuess
         Initial guess; a direct :class:`Solution` is turned into costates through its defect
         multipliers (:func:`costates_from_direct`).
@@ -710,12 +718,16 @@ def solve_indirect(
         A solved neighbouring problem (same mission and kappa, another a0 or alpha_max). If the
         single shot from ``guess`` fails, the solve continues from the neighbour's sail to
         ``sail`` in steps, halving the step on failure.
-    tol : float
-        Convergence threshold on the largest residual component (canonical), in (0, 1e-3].
-    max_iter : int
+    tolerance : float
+        Convergence threshold on the largest residual component (canonical), in (0, 1e-3]; the
+        name the refinement and ``solve`` use too.
+    max_iterations : int
         Newton iterations per attempt (>= 1).
     samples_per_day : float
         Density of the returned histories (> 0); every event time is included.
+    tol, max_iter : optional
+        The former names of ``tolerance`` and ``max_iterations``, still accepted (with a
+        ``DeprecationWarning``).
 
     Returns
     -------
@@ -723,9 +735,24 @@ def solve_indirect(
         ``status == "failed"`` with ``tf_days = None`` and the final residual when no attempt
         converged; ``attempts`` lists what was tried.
     """
+    if guess is None and sail is None:  # solve_indirect(solution)
+        guess = mission
+        mission, sail = getattr(guess, "mission", None), getattr(guess, "sail", None)
+        if mission is None or sail is None:
+            raise ValueError(
+                f"guess = {type(guess).__name__} carries no mission and sail: call solve_indirect(mission, sail, guess)"
+            )
+    elif guess is None or sail is None:
+        raise ValueError("solve_indirect takes (guess) or (mission, sail, guess): got a mission without both sail and guess")
     mission.check_sail(sail)
-    tol = _validate.in_range("tol", tol, 0.0, 1e-3, low_open=True)
-    max_iter = _validate.integer_at_least("max_iter", max_iter, 1)
+    if tol is not None:
+        warnings.warn("solve_indirect(tol=...) is now tolerance=...", DeprecationWarning, stacklevel=2)
+        tolerance = tol
+    if max_iter is not None:
+        warnings.warn("solve_indirect(max_iter=...) is now max_iterations=...", DeprecationWarning, stacklevel=2)
+        max_iterations = max_iter
+    tol = _validate.in_range("tolerance", tolerance, 0.0, 1e-3, low_open=True)
+    max_iter = _validate.integer_at_least("max_iterations", max_iterations, 1)
     samples_per_day = _validate.positive("samples_per_day", samples_per_day)
     if neighbour is not None:
         _check_neighbour(mission, sail, neighbour)

@@ -221,6 +221,15 @@ class Rendezvous:
                 return Guess(tf=t_reach, s=guess.s, x=path(guess.s * t_reach), u=guess.u)
         return guess
 
+    def extra_first_guesses(self, sail: Sail) -> list:
+        """First guesses :func:`esail_ocp.solve` tries besides :meth:`initial_guess`, keeping the
+        fastest answer: :meth:`spiral_guess` with its flight time stretched by each of the sail's
+        ``guess_stretches`` (none for an E-sail, 1, 2 and 3 for a solar sail)."""
+        if not sail.guess_stretches:
+            return []
+        base = self.spiral_guess(sail)
+        return [Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u) for k in sail.guess_stretches]
+
     def spiral_guess(self, sail: Sail, n: int = 201) -> Guess:
         """A spiral from r0 to rf, circular speed along the way, thrust on at ``sail.guess_angle()``.
 

@@ -1,17 +1,18 @@
-"""Figures of a solution. The only module of the package that imports matplotlib."""
+"""Figures of a solution. The only module of the package that imports matplotlib.
+
+Importing it leaves matplotlib as the user set it up: it never selects a backend (matplotlib
+picks a non-interactive one by itself where there is no screen) and never closes a figure it did
+not make (:func:`save_figure` closes the figure it saved).
+"""
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-import matplotlib
-
-if os.environ.get("MPLBACKEND") is None and not os.environ.get("DISPLAY"):
-    matplotlib.use("Agg")  # headless machines and CI: no screen, no GUI backend
-
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from .constants import TU_DAYS
 from .io import check_output_path, write_atomic
@@ -28,8 +29,7 @@ def _axes(ax, figsize: tuple):
 def check_figure_path(name: str, path: str | os.PathLike) -> Path:
     """Raise ``ValueError`` unless ``path`` is writable and its suffix a format matplotlib writes."""
     path = check_output_path(name, path)
-    formats = plt.figure().canvas.get_supported_filetypes()
-    plt.close("all")
+    formats = Figure().canvas.get_supported_filetypes()  # a figure outside pyplot: nothing to close
     if path.suffix.lstrip(".").lower() not in formats:
         raise ValueError(f"{name} = {str(path)!r}: unknown figure format {path.suffix!r}: must be one of {sorted(formats)}")
     return path

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from . import _validate
 from .direct import solve
-from .missions import Guess, Rendezvous
+from .missions import Rendezvous
 from .solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, PROPULSIONS, SolarSail
 from .thrust import KAPPA_DEFAULT, Sail
 
@@ -35,44 +35,14 @@ def make_sail(propulsion: str, a0_mm_s2: float, alpha_max_deg: float, kappa: flo
     raise ValueError(f"propulsion = {propulsion!r} is not known: must be one of {list(PROPULSIONS)}")
 
 
-#: IPOPT iterations allowed to each extra start of :func:`min_time`.
-EXTRA_START_MAX_ITER = 300
-#: Flight-time stretches of the smoothstep guess tried by :func:`min_time` for a solar sail.
-SOLAR_GUESS_STRETCHES = (1.0, 2.0, 3.0)
-
-
 def min_time(mission: Rendezvous, sail, **solve_options):
-    """The fastest converged direct solution over several first guesses.
+    """The fastest converged direct solution over several first guesses: :func:`esail_ocp.solve`.
 
-    An E-sail, and any mission but a rendezvous, is solved once (:func:`esail_ocp.solve`). A
-    solar sail on a rendezvous is solved from the
-    mission's own guess (the spiral at the angle of largest circumferential thrust) and from the
-    smoothstep spiral with its flight time stretched by :data:`SOLAR_GUESS_STRETCHES`, flown at
-    the same angle: it can feather, and its minimum-time problem then has local optima with
-    feathered arcs and extra revolutions (Earth-Mars, ideal sail, 1.6 mm/s^2: 403.8, 394.2 and
-    347.9 days from three guesses).
-
-    Returns
-    -------
-    Solution
-        The fastest successful one, or the first failure if none succeeded.
+    ``solve`` itself now tries the mission's extra first guesses for a solar sail
+    (:meth:`esail_ocp.Rendezvous.extra_first_guesses`) and keeps the fastest; this name is kept
+    so that code written for it goes on working.
     """
-    first = solve(mission, sail, **solve_options)
-    if sail.can_coast or not isinstance(mission, Rendezvous):  # the extra guesses are rendezvous spirals
-        return first
-    base = mission.spiral_guess(sail)
-    candidates = [first]
-    # An extra start that fails is dropped, not rescued, and it fails fast: from a poor start
-    # IPOPT can spend thousands of iterations in restoration before it reports infeasibility.
-    extra = {
-        **solve_options,
-        "retries": False,
-        "ipopt_options": {"max_iter": EXTRA_START_MAX_ITER, **(solve_options.get("ipopt_options") or {})},
-    }
-    for k in SOLAR_GUESS_STRETCHES:
-        candidates.append(solve(mission, sail, guess=Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u), **extra))
-    good = [c for c in candidates if c.success]
-    return min(good, key=lambda c: c.tf_days) if good else first
+    return solve(mission, sail, **solve_options)
 
 
 @dataclass(frozen=True)

@@ -219,6 +219,21 @@ class SolarSail:
         """Everything a built direct problem bakes in: the optics and the cone bound."""
         return f"solar optics={self.optics!r} alpha_max_deg={self.alpha_max_deg!r}"
 
+    #: The unit-normal set is not convex: the direct solver solves |n| <= 1 first, then polishes
+    #: with |n| = 1 where the relaxed optimum left |n| < 1 (:func:`esail_ocp.direct.solve`).
+    relaxed_first = True
+    #: A relaxed optimum is taken as it is when every sample has |n| >= 1 - this.
+    UNIT_NORMAL_TOL = 1e-6
+    #: Flight-time stretches of the smoothstep rendezvous guess tried besides the mission's own
+    #: (:meth:`esail_ocp.Rendezvous.extra_first_guesses`): a solar sail can feather, and its
+    #: minimum-time problem then has local optima with feathered arcs and extra revolutions
+    #: (Earth-Mars, ideal sail, 1.6 mm/s^2: 403.8, 394.2 and 347.9 days from three guesses).
+    guess_stretches = (1.0, 2.0, 3.0)
+
+    def relaxation_is_exact(self, u) -> bool:
+        """Whether every sail normal of ``u`` (2, m) is a unit vector to :data:`UNIT_NORMAL_TOL`."""
+        return float(np.min(np.hypot(u[0], u[1]))) >= 1.0 - self.UNIT_NORMAL_TOL
+
     def parametric_acceleration(self, r, p):
         """:meth:`acceleration` with a_c taken from ``p`` (:meth:`direct_parameters`)."""
         return power_law_acceleration(r, p[0], KAPPA_SOLAR)

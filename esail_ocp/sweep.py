@@ -157,7 +157,9 @@ def sweep(
     -------
     pandas.DataFrame
         Columns: the parameters, ``status``, ``message``, ``tf_days``, ``iterations``, ``nodes``,
-        ``dual_warm_start``, ``final_state_error``, ``solve_s`` and, if asked, ``tf_indirect_days``,
+        ``dual_warm_start``, ``final_state_error``, ``direct_s`` (the direct solve's whole time) and
+        ``ipopt_s`` (IPOPT's own part of it), ``solve_s`` (the point's, checks included) and, if
+        asked, ``tf_indirect_days``,
         ``indirect_status``, ``relative_difference_tf``, ``tf_refined_days``, ``refined_status``.
         A point whose input is invalid has status ``"invalid"`` and the reason in ``message``;
         one whose solve raised a RuntimeError, ``"error"``. Neither stops the sweep.
@@ -332,7 +334,8 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
     try:
         mission, sail = problem(point)
         solution = solve(mission, sail, guess=neighbour) if neighbour is not None else solve(mission, sail)
-        if not sail.can_coast:  # a solar sail's local optima: the neighbour's family against fresh guesses
+        if neighbour is not None and sail.guess_stretches:
+            # a solar sail's local optima: the neighbour's family against the fresh guesses
             fresh = min_time(mission, sail)
             if fresh.success and (not solution.success or fresh.tf_days < solution.tf_days):
                 solution = fresh
@@ -353,6 +356,9 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
         nodes=solution.nodes,
         dual_warm_start=solution.dual_warm_start,
         final_state_error=solution.verification.final_state_error if solution.success else math.nan,
+        # the direct solve's own time (build or load, IPOPT, packing, re-simulation) and IPOPT's
+        direct_s=solution.timings.get("total_s", math.nan),
+        ipopt_s=solution.timings.get("ipopt_s", math.nan),
     )
     if solution.success and indirect:
         from .indirect import solve_indirect

@@ -193,6 +193,19 @@ class Sail:
         law = "power" if self.law is None else repr(self.law)
         return f"esail law={law} radial={self.alpha_max == 0.0}"
 
+    #: Whether the direct solver first solves a relaxed (convex) control set and then polishes
+    #: on the exact one: not for an E-sail, whose control set is convex already.
+    relaxed_first = False
+
+    def relaxation_is_exact(self, u) -> bool:
+        """Whether a relaxed solution's controls ``u`` lie in the exact set (always, here)."""
+        return True
+
+    #: Flight-time stretches of a mission's spiral guess tried besides its own first guess
+    #: (:meth:`esail_ocp.Rendezvous.extra_first_guesses`): none, an E-sail's minimum-time
+    #: problems having shown no local optima that another start escapes.
+    guess_stretches = ()
+
     def parametric_acceleration(self, r, p):
         """:meth:`acceleration` with (a0, kappa) taken from ``p`` (:meth:`direct_parameters`)."""
         if self.law is not None:

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
+from . import cache
 from .constants import AU_M, TU_DAYS, VU_M_S
 from .dynamics import sail_dynamics, sail_dynamics_function
 from .solution import Solution
@@ -220,6 +221,12 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
     key = (sail.direct_shape(), intervals, steps)
     if key in _FLIGHTS:
         return _FLIGHTS[key]
+    # A new process loads it from the solver cache rather than building it again.
+    cache_key = f"resimulation rk4 | {key[0]} | intervals={intervals} | steps={steps}"
+    stored = cache.load(cache_key)
+    if stored is not None and "flight" in stored[0]:
+        _FLIGHTS[key] = stored[0]["flight"]
+        return _FLIGHTS[key]
     f = sail_dynamics_function(sail)
     x0 = ca.SX.sym("x0", 4)
     c = ca.SX.sym("c", 6)
@@ -247,6 +254,7 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
     if len(_FLIGHTS) > 64:
         _FLIGHTS.pop(next(iter(_FLIGHTS)))
     _FLIGHTS[key] = flight
+    cache.store(cache_key, {"flight": flight}, {})
     return flight
 
 

@@ -10,6 +10,9 @@ os.environ.setdefault("MPLBACKEND", "Agg")  # end-to-end tests draw figures; no 
 # own (inherited by the notebooks and command-line runs it starts). The cache's own tests use
 # temporary directories of their own.
 os.environ["ESAIL_OCP_CACHE_DIR"] = tempfile.mkdtemp(prefix="esail_ocp-test-cache-")
+# Notebooks with a quick variant (notebooks/02_rendezvous.ipynb) run it; the whole notebook runs
+# under -m slow (tests/test_end_to_end.py::test_notebook_executes_in_full).
+os.environ.setdefault("ESAIL_OCP_QUICK", "1")
 
 import pytest
 

@@ -51,9 +51,14 @@ def test_a_sweep_reuses_the_built_problem_and_gets_the_fresh_answer(cache_dir, m
         assert reused.tf_days == fresh.tf_days and reused.iterations == fresh.iterations
 
 
+def _solver_entries():
+    """The cache's entries of built plain problems (it holds compiled re-simulations too)."""
+    return [(path, key) for path, key in cache.entries() if key.startswith("plain |")]
+
+
 def test_a_new_process_loads_the_solver_from_disk(cache_dir):
     built = solve(MARS, PAPER)
-    entries = list(cache_dir.glob("*.casadi"))
+    entries = _solver_entries()
     assert len(entries) == 1
     core.clear_memory()  # as a new process: nothing in memory
     loaded = solve(MARS, PAPER)
@@ -63,7 +68,7 @@ def test_a_new_process_loads_the_solver_from_disk(cache_dir):
 
 def test_a_corrupt_or_truncated_entry_is_rebuilt(cache_dir):
     built = solve(MARS, PAPER)
-    ((entry, key),) = cache.entries()
+    ((entry, key),) = _solver_entries()
     whole = entry.read_bytes()
     for damaged in (whole[: len(whole) // 2], b"not a cache entry", whole[:40] + b"\x00" * 100 + whole[140:]):
         entry.write_bytes(damaged)
@@ -77,7 +82,7 @@ def test_a_corrupt_or_truncated_entry_is_rebuilt(cache_dir):
 
 def test_an_entry_of_another_version_is_never_read(cache_dir, monkeypatch):
     solve(MARS, PAPER)
-    ((entry, key),) = cache.entries()
+    ((entry, key),) = _solver_entries()
     assert cache.path_for(key) == entry
     monkeypatch.setattr(cache, "__version__", "0.0.0-other")
     assert cache.path_for(key) != entry  # another version: another file name ...
@@ -139,3 +144,17 @@ def test_compiled_resimulation_matches_dop853():
     assert check.integrator == "rk4" and 0.0 < check.integration_error < 1e-9
     reference = _dop853_flight(solution, 1e-11, 1e-12)
     assert np.max(np.abs(reference - check.x_integrated)) < 1e-8
+
+
+def test_solve_indirect_takes_mission_and_sail_from_the_guess():
+    from esail_ocp import RefinedSolution, solve_indirect
+
+    direct = solve(Rendezvous.to_target("venus"), PAPER)
+    short = solve_indirect(direct)
+    named = solve_indirect(direct.mission, direct.sail, direct)
+    assert short.success and short.tf_days == named.tf_days
+    with pytest.raises(ValueError, match="carries no mission and sail"):
+        solve_indirect(object())
+    with pytest.raises(ValueError, match="takes \\(guess\\) or \\(mission, sail, guess\\)"):
+        solve_indirect(direct.mission, direct.sail)
+    assert issubclass(RefinedSolution, type(direct))  # what solve(..., refine=True) returns, exported

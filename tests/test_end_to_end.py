@@ -67,6 +67,17 @@ def test_notebook_executes(path):
     nbclient.NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(ROOT)}}).execute()
 
 
+#: Notebooks with a quick variant, run in full only under -m slow.
+QUICK_NOTEBOOKS = ("02_rendezvous",)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", QUICK_NOTEBOOKS)
+def test_notebook_executes_in_full(name, monkeypatch):
+    monkeypatch.setenv("ESAIL_OCP_QUICK", "0")
+    test_notebook_executes(ROOT / "notebooks" / f"{name}.ipynb")
+
+
 def test_readme_python_examples(tmp_path, monkeypatch):
     """Every ```python block of the README runs as written."""
     blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
@@ -90,6 +101,9 @@ def test_benchmark_quick():
     assert result["esail_ocp_tf_days"] == pytest.approx(587.0, abs=1.0)  # paper value, as above
     assert result["esail_ocp_tf_rel_error"] < 1e-4  # issue 2's mesh-convergence criterion
     assert result["speedup_vs_rockit"] is None
+    # measured and reported (the targets are judged on the full run: one quick run is too noisy)
+    assert result["ipopt_iterations"] > 0 and result["cold_overhead_ratio"] > 1.0
+    assert result["cold_overhead_breakdown"]["solver_origin"] == "disk"  # the earlier process filled the cache
 
 
 def test_ci_runs_the_readme_test_command():
@@ -153,9 +167,10 @@ def test_fig13_script_quick(tmp_path):
 
 
 def test_sweep_benchmark_quick():
-    """Small, always-run version of benchmarks/bench_sweep.py (12 points, four ways)."""
+    """Small, always-run version of benchmarks/bench_sweep.py (6 points in two chains, four ways)."""
     result = _run_benchmark("bench_sweep.py", "--quick")
-    assert result["points"] == 12 and result["failed"] == 0 and result["not_confirmed"] == 0
+    assert result["points"] == 6 and result["failed"] == 0 and result["not_confirmed"] == 0
     assert result["iterations_warm"] < result["iterations_cold"]  # continuation saves iterations
     assert result["max_rel_difference_serial_parallel"] == 0.0  # the same chains, the same numbers
     assert result["max_rel_difference_serial_dask"] == 0.0
+    assert result["warm_overhead_ratio"] >= 1.0  # measured and reported; the target is judged on the full run

@@ -47,3 +47,21 @@ def test_no_import_cycle():
             if imported != "esail_ocp" and graph.chain_exists(importer=imported, imported=module):
                 cycles.append(f"{module} <-> {imported}")
     assert not cycles, cycles
+
+
+IMPORT_PLOTTING = """
+import matplotlib
+matplotlib.use("svg")
+import matplotlib.pyplot as plt
+fig = plt.figure()
+import esail_ocp.plotting as plotting
+plotting.check_figure_path("path", "figure.png")
+assert matplotlib.get_backend().lower() == "svg", matplotlib.get_backend()
+assert plt.fignum_exists(fig.number), "the user's figure was closed"
+print("ok")
+"""
+
+
+def test_importing_plotting_keeps_the_users_backend_and_figures(tmp_path):
+    proc = subprocess.run([sys.executable, "-c", IMPORT_PLOTTING], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stdout + proc.stderr
