@@ -1,4 +1,4 @@
-"""Benchmark: direct against indirect over the rendezvous design grid of issue 3.
+"""Benchmark: direct against indirect over the rendezvous design grid.
 
 For each case (a0 in {0.2, 1, 6} mm/s^2 x alpha_max in {20, 35} deg, plus a0 = 3 mm/s^2 at
 27.5 deg, Mars and Venus; with ``--quick`` only the paper's two cases) the direct solution on
@@ -7,7 +7,7 @@ difference, the collocation error estimate 2 |tf(N) - tf(2N - 1)| of the direct 
 shooting residual, Newton iterations, max |H - 1| and the wall times. The last line is one JSON
 object.
 
-Acceptance (issue 3): every shooting converges with residual < 1e-9, |relative difference|
+Acceptance (docs/method.md, section 10): every shooting converges with residual < 1e-9, |relative difference|
 <= 1e-4, |H - 1| <= 1e-8.
 
     python benchmarks/bench_indirect.py           # paper cases + the 14-case grid (about 25 s on 2 cores)

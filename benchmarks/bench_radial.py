@@ -1,4 +1,4 @@
-"""Benchmark: the radial-thrust missions of issue 5, both checks, with wall times.
+"""Benchmark: the radial-thrust missions (docs/method.md, section 9), both checks, with wall times.
 
 Part 1, minimum a0 with radial thrust and one jettison: the closed form (esail_ocp.radial)
 against the two-phase collocation (esail_ocp.radial_direct), at kappa = 1 and 7/6.
@@ -8,7 +8,7 @@ distances 1.524, 5.2 and 0.723 AU, resonances 3:2, 3 and 2:3 at 1.5 mm/s^2 and 2
 elliptic start (e0 = 0.3, theta0 = 270 deg) at 0 and 20 deg, and radial-only sails.
 The last line is one JSON object.
 
-Acceptance (issue 5): |relative difference| <= 1e-5 for the attained minima, <= 1e-4 for the
+Acceptance (docs/method.md, section 10): |relative difference| <= 1e-5 for the attained minima, <= 1e-4 for the
 steered minimum times.
 
     python benchmarks/bench_radial.py           # everything (about 30 s on 2 cores)

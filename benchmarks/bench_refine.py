@@ -1,6 +1,6 @@
 """Benchmark: what refinement costs and what it buys, against the plain solve and the indirect one.
 
-For the paper's two cases and the 12-case grid of the indirect issue (Mars and Venus, a0 in
+For the paper's two cases and the 12-case grid of tests/test_indirect.py (Mars and Venus, a0 in
 {0.2, 1, 6} mm/s^2, alpha_max in {20, 35} deg) it runs, in one process:
 
 * the plain direct solve (default mesh) and its time;
@@ -13,7 +13,7 @@ final-state error, the nodes and the wall times. A second table compares a conti
 (a0 -> 1.1 a0 on the same mesh) warm-started with the neighbour's trajectory only and with its
 multipliers too. The last line is one JSON object.
 
-Acceptance (issue 6): refined vs indirect |relative tf difference| <= 1e-7, thrust switch times
+Acceptance (docs/method.md, section 10): refined vs indirect |relative tf difference| <= 1e-7, thrust switch times
 within 1e-3 days, re-simulated final-state error <= 1e-6 (canonical).
 
     python benchmarks/bench_refine.py                       # 14 cases, about 1 minute on 2 cores

@@ -31,8 +31,8 @@ else follows from F:
   target orbit has the parking orbit's semilatus rectum, so it is the horizontal segment E~ = E~_k
   between its perihelion and aphelion x_a. If x_a <= x_t the cheapest energy line ends on the well
   at x_a (Eqs. (28), (32), (39)); otherwise the slope cannot go below b*, and that value is an
-  infimum, approached as the flight time grows without bound (Eqs. (29), (33), (40); DESIGN.md
-  point 4);
+  infimum, approached as the flight time grows without bound (Eqs. (29), (33), (40);
+  docs/method.md, section 9);
 * flight times follow by quadrature of dt = dr / v_r with v_r = sqrt(2 F / r0).
 
 Everything here is plain numpy/scipy: no CasADi, no plotting.
@@ -477,7 +477,7 @@ def escape_beta_for_time(tf_days: float, orbit: ParkingOrbit, kappa: float = KAP
 
     The thrust-on time to escape falls monotonically from infinity at beta* as beta grows, so
     this is the root of time(beta) = tf_days (Brent's method on the quadrature). It tends to
-    beta* from above as tf_days grows: the infimum of DESIGN.md point 4.
+    beta* from above as tf_days grows: the infimum of docs/method.md, section 9.
     """
     tf_days = _validate.positive("tf_days", tf_days)
     tan = tangency(orbit, kappa)

@@ -1,6 +1,6 @@
 """Direct (collocation) formulations of the radial-thrust minimum-acceleration missions.
 
-Each mission is posed as Mengali, Quarta & Aliasi 2012 pose it (DESIGN.md point 4): the thrust is
+Each mission is posed as Mengali, Quarta & Aliasi 2012 pose it (docs/method.md, section 9): the thrust is
 radial (alpha = 0) and on at full throttle from switch-on until one jettison, after which the
 spacecraft coasts on a Keplerian orbit. The decision variables are the characteristic
 acceleration beta (the objective), the two phase durations and the collocated states; the
@@ -469,7 +469,7 @@ def solve_escape(
 ) -> RadialDirectSolution:
     """Minimum beta to reach the energy V_inf^2 / 2 within ``max_powered_days``.
 
-    The unbounded-time minimum beta* is an infimum (DESIGN.md point 4); this bounded problem's
+    The unbounded-time minimum beta* is an infimum (docs/method.md, section 9); this bounded problem's
     answer lies above it and approaches it as the bound grows.
     """
     orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)

@@ -1,6 +1,6 @@
 """Switching-structure and mesh refinement of a direct solution.
 
-Collocation converges only at first order across a thrust switch (DESIGN.md, point 2): on one
+Collocation converges only at first order across a thrust switch (docs/method.md, section 7): on one
 mesh the switch falls inside an interval, and the flight time agrees with the indirect one to
 about 1e-5 and no better. Refinement removes that limit in three steps, repeated until nothing
 changes:

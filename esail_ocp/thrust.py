@@ -11,7 +11,7 @@ The control is the throttled unit vector u = tau (cos alpha, sin alpha) in the l
     |u| <= 1,    |u_theta| <= u_r tan(alpha_max)
 
 is convex and smooth almost everywhere, which is what an interior-point solver wants; alpha and
-tau are recovered afterwards and alpha is simply undefined when tau = 0 (DESIGN.md, point 1).
+tau are recovered afterwards and alpha is simply undefined when tau = 0 (docs/method.md, section 3).
 
 The thrust law and the control-set constraints accept floats, numpy arrays and CasADi symbols
 alike, so the direct solver, the indirect solver and re-simulation all use this single definition;

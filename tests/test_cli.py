@@ -84,19 +84,19 @@ def test_demo_main_job(tmp_path, capsys):
     mars = float(lines["Earth-Mars"].split("tf =")[1].split()[0])
     venus = float(lines["Earth-Venus"].split("tf =")[1].split()[0])
     assert mars == pytest.approx(587.0, abs=1.0) and venus == pytest.approx(327.0, abs=1.0)
-    # each answer is followed by its indirect check; issue 3: agreement to 1e-4 relative
+    # each answer is followed by its indirect check: agreement to 1e-4 relative (docs/method.md, section 10)
     checks = [ln for ln in out.splitlines() if "indirect check" in ln]
     assert len(checks) == 2
     for line in checks:
         assert abs(float(line.split("relative difference")[1].split(",")[0])) <= 1e-4
-    # and by its refinement; issue 6: refined and indirect agree to 1e-7 relative
+    # and by its refinement: refined and indirect agree to 1e-7 relative (docs/method.md, section 10)
     refined = [ln for ln in out.splitlines() if "refined (switches" in ln]
     assert len(refined) == 2
     for line in refined:
         assert abs(float(line.split("relative difference to the indirect")[1])) <= 1e-7
     assert (tmp_path / "earth_mars_rendezvous.png").read_bytes()[:4] == b"\x89PNG"
     assert len(pd.read_csv(tmp_path / "earth_mars_rendezvous.csv")) > 100
-    # the radial part: closed form against collocation, each to 1e-5 (issue 5), and the paper's
+    # the radial part: closed form against collocation, each to 1e-5 (docs/method.md, section 10), and the paper's
     # kappa = 1 values (Mengali et al. 2012, section 4.1 and Table 1, printed digits)
     radial = [ln for ln in out.splitlines() if "closed form beta_min" in ln]
     assert len(radial) == 4

@@ -1,4 +1,4 @@
-"""The default guess over the design space of issue 2 (slow: run with ``-m slow``).
+"""The default guess over the design space below (slow: run with ``-m slow``).
 
 a0 in [0.05, 6] mm/s^2, alpha_max in [5, 60] deg, r_f in [0.3, 5] AU: every case either converges
 or fails with a message that names what to change. No reference values here: the checks are

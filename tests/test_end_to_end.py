@@ -99,7 +99,7 @@ def test_benchmark_quick():
     result = _run_benchmark("bench_rendezvous.py", "--quick", "--no-rockit")
     assert result["esail_ocp_s"] > 0
     assert result["esail_ocp_tf_days"] == pytest.approx(587.0, abs=1.0)  # paper value, as above
-    assert result["esail_ocp_tf_rel_error"] < 1e-4  # issue 2's mesh-convergence criterion
+    assert result["esail_ocp_tf_rel_error"] < 1e-4  # the mesh-convergence criterion (docs/method.md, section 10)
     assert result["speedup_vs_rockit"] is None
     # measured and reported (the targets are judged on the full run: one quick run is too noisy)
     assert result["ipopt_iterations"] > 0 and result["cold_overhead_ratio"] > 1.0
@@ -118,7 +118,7 @@ def test_ci_runs_the_readme_test_command():
 def test_indirect_benchmark_quick():
     """Small, always-run version of benchmarks/bench_indirect.py (the paper's two cases)."""
     result = _run_benchmark("bench_indirect.py", "--quick")
-    # issue 3's acceptance criteria
+    # the indirect benchmark's acceptance criteria (docs/method.md, section 10)
     assert result["cases"] == result["converged"] == 2
     assert result["max_abs_relative_difference_tf"] <= 1e-4
     assert result["max_residual"] < 1e-9
@@ -128,7 +128,7 @@ def test_indirect_benchmark_quick():
 def test_radial_benchmark_quick():
     """Small, always-run version of benchmarks/bench_radial.py."""
     result = _run_benchmark("bench_radial.py", "--quick")
-    # issue 5's acceptance criteria
+    # the radial benchmark's acceptance criteria (docs/method.md, section 10)
     assert result["minima"] == result["minima_converged"] == 4
     assert result["max_abs_relative_difference_beta"] <= 1e-5
     assert result["steered"] == result["steered_converged"] == 2
@@ -138,7 +138,7 @@ def test_radial_benchmark_quick():
 def test_refine_benchmark_quick():
     """Small, always-run version of benchmarks/bench_refine.py (the paper's two cases)."""
     result = _run_benchmark("bench_refine.py", "--quick")
-    # issue 6's acceptance criteria, against the indirect extremal
+    # the refinement's acceptance criteria (docs/method.md, section 10), against the indirect extremal
     assert result["cases"] == result["refined_and_confirmed"] == 2
     assert result["max_abs_rel_tf_refined"] <= 1e-7
     assert result["max_switch_diff_days"] <= 1e-3
@@ -150,7 +150,7 @@ def test_refine_benchmark_quick():
 def test_fig13_script_quick(tmp_path):
     """The Fig. 13 procedure of problems/rendezvous_fig13.py on 2.6-2.8 AU, where the plain solve
     stops being the fastest (no published numbers: every point is confirmed by the indirect
-    solver to issue 6's 1e-7, and the flight time must increase with r_f)."""
+    solver to the refined-indirect 1e-7 (docs/method.md, section 10), and the flight time must increase with r_f)."""
     module = _load(ROOT / "problems" / "rendezvous_fig13.py")
     result = module.main(str(tmp_path / "fig13.png"), rf_values=(2.6, 2.7, 2.8))
     assert result.success, result.to_dataframe()

@@ -1,5 +1,5 @@
 """``esail-ocp reproduce``: every figure of the papers is written, looks like the paper's, and
-passes its independent checks (issue 7, item 3).
+passes its independent checks.
 
 Reference values and tolerances (each typed from the paper's text):
   * Mengali, Quarta & Janhunen 2008 (MQJ), "Numerical Simulations": 587 days to Mars at
@@ -11,7 +11,7 @@ Reference values and tolerances (each typed from the paper's text):
   * Mengali, Quarta & Aliasi 2012: beta* = 0.203632 (Eq. (20), six printed decimals, tolerance
     1e-6); r_a ~ 2.06 r0 at 0.9 beta* (Fig. 5 text, tolerance 0.005); beta*_min at theta0 = 0
     (text after Fig. 7); Table 1 (four printed decimals).
-  * Direct against indirect: issue 3's 1e-4 on the default mesh, issue 6's 1e-7 refined.
+  * Direct against indirect (docs/method.md, section 10): 1e-4 on the default mesh, 1e-7 refined.
 """
 
 from __future__ import annotations

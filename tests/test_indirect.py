@@ -3,12 +3,12 @@
 Reference values and tolerances:
   * Mengali, Quarta & Janhunen 2008, "Numerical Simulations": 587 days to Mars and 327 days to
     Venus at a0 = 0.5 mm/s^2, alpha_max = 20 deg (whole days; tolerance 1 day).
-  * Issue 3's acceptance criteria: shooting residual < 1e-9; direct and indirect flight times
+  * The acceptance criteria of docs/method.md, section 10: shooting residual < 1e-9; direct and indirect flight times
     within 1e-4 relative at the default mesh; |H - 1| <= 1e-8 along the extremal (H(tf) = 1
     normalisation and H constant for an autonomous system); lambda_theta = 0 (free final polar
     angle, Eqs. (22) and (25)).
   * Collocation error: across a thrust switch Hermite-Simpson converges at first order
-    (DESIGN.md point 2), so the error of tf on N nodes is estimated as 2 |tf(N) - tf(2N - 1)|.
+    (docs/method.md, section 7), so the error of tf on N nodes is estimated as 2 |tf(N) - tf(2N - 1)|.
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ GRID = list(itertools.product(["mars", "venus"], [0.2, 1.0, 6.0], [20.0, 35.0]))
 
 @pytest.mark.parametrize("target, a0, alpha_max", GRID, ids=lambda v: str(v))
 def test_design_grid_direct_and_indirect_agree(target, a0, alpha_max):
-    """Issue 3: >= 12 cases over a0 in [0.2, 6] mm/s^2, alpha_max in [20, 35] deg, Mars and Venus."""
+    """The design grid: >= 12 cases over a0 in [0.2, 6] mm/s^2, alpha_max in [20, 35] deg, Mars and Venus."""
     mission, sail = Rendezvous.to_target(target), Sail(a0, alpha_max)
     direct = solve(mission, sail)
     assert direct.success, direct.message
@@ -204,7 +204,7 @@ def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect):
 def test_multiple_shooting_rescues_a_long_spiral():
     """1 AU -> 2.5 AU at a0 = 0.1 mm/s^2, alpha_max = 35 deg (11 years, 3 coast arcs): the single
     shot from the direct estimate diverges; multiple shooting converges and its lambda(0) then
-    converges as a single shot. Agreement with the direct tf: issue 3's 1e-4."""
+    converges as a single shot. Agreement with the direct tf: 1e-4 (docs/method.md, section 10)."""
     mission, sail = Rendezvous(rf_au=2.5), Sail(0.1, 35.0)
     direct = solve(mission, sail)
     indirect = solve_indirect(mission, sail, direct)
@@ -285,8 +285,8 @@ def test_cli_indirect_not_attempted_after_direct_failure(capsys):
 def test_multiple_shooting_extremal_is_adopted_when_the_single_shot_fails():
     """Fig. 13 range of Mengali et al. 2008 at r_f = 3.9 AU (a0 = 0.5 mm/s^2, alpha_max = 30 deg,
     1.8 revolutions, two coast arcs): single shots from lambda(0) diverge, multiple shooting
-    converges and is adopted. Checks: issue 3's residual < 1e-9 and |H - 1| <= 1e-8; the
-    refined direct flight time within issue 6's 1e-7."""
+    converges and is adopted. Checks (docs/method.md, section 10): residual < 1e-9 and |H - 1| <= 1e-8; the
+    refined direct flight time within 1e-7."""
     mission, sail = Rendezvous(rf_au=3.9), Sail(0.5, 30.0)
     refined = solve(mission, sail, refine=True)
     assert refined.success, refined.hint

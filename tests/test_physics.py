@@ -179,7 +179,7 @@ def test_continuation_keeps_the_thrust_law():
 
 def test_full_physics_law_drives_the_indirect_solver_too():
     """The same Sail(law=...) goes through CasADi's AD in the indirect solver: direct and
-    indirect agree (issue 3's 1e-4) with the full-physics law as with the 7/6 law."""
+    indirect agree (to 1e-4, docs/method.md, section 10) with the full-physics law as with the 7/6 law."""
     from esail_ocp import solve_indirect
 
     sail = P.SailDesign(10.0, "optimal", payload_fraction=0.723).sail(20.0, full_physics=True)

@@ -127,8 +127,8 @@ def test_costate_estimate_against_the_extremal(mars_solution):
     references: the direct solution's own thrust direction (the maximum principle puts the
     thrust along the primer projected onto the cone, Eq. (26); on Earth-Mars it is alpha_max on
     both thrust arcs, Fig. 9, checked to 0.05 deg as in test_rendezvous_paper) and the shooting's
-    converged lambda(0). The estimates are first-order in the interval length h (DESIGN.md
-    point 3): 2 h / tf = 2 % on the default 100 intervals."""
+    converged lambda(0). The estimates are first-order in the interval length h (docs/method.md,
+    section 8): 2 h / tf = 2 % on the default 100 intervals."""
     est = costates_from_direct(mars_solution)
     mid = ~mars_solution.is_node
     u = mars_solution.u[:, mid]

@@ -1,4 +1,4 @@
-"""Property-based tests (hypothesis) of the public API and the command line (issue 6, item 5).
+"""Property-based tests (hypothesis) of the public API and the command line.
 
 Bad and extreme inputs must end in a ValueError naming the parameter, an explicit failed or
 unreachable status, or a finite answer: never a NaN in a result marked successful, never a hang

@@ -14,7 +14,7 @@ from esail_ocp import radial, radial_direct
 from esail_ocp.radial import ParkingOrbit
 
 KAPPAS = [1.0, 7.0 / 6.0]  # the third paper's law, and the package default (new results)
-REL = 1e-5  # the issue's acceptance threshold
+REL = 1e-5  # the acceptance threshold of docs/method.md, section 10
 
 
 @pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
@@ -50,7 +50,7 @@ def test_resonance_attained(kappa, ratio):
 
 @pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
 def test_escape_approaches_beta_star_from_above(kappa):
-    """DESIGN.md point 4: beta* is an infimum. With the thrust-on time bounded by T the direct
+    """docs/method.md, section 9: beta* is an infimum. With the thrust-on time bounded by T the direct
     answer equals the closed-form beta(T) (quadrature, radial.escape_beta_for_time) and falls
     towards beta* from above as T grows."""
     beta_star = radial.tangency(ParkingOrbit(), kappa).beta_star

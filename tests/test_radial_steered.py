@@ -2,7 +2,7 @@
 
 No paper gives these (kappa = 7/6, alpha_max > 0), so the check is the independent one the
 package is built on: the collocation answer against Pontryagin shooting, to <= 1e-4 relative
-(the issue's threshold). With alpha_max = 0 and the thrust on throughout, the minimum time to
+(the acceptance threshold of docs/method.md, section 10). With alpha_max = 0 and the thrust on throughout, the minimum time to
 reach a distance, or an energy, is the quadrature of the radial motion (Mengali et al. 2012,
 Eqs. (1) and (7)).
 """
@@ -127,7 +127,7 @@ def test_elliptic_start_with_a_coast(alpha_max_deg):
 
 
 def test_radial_thrust_below_the_targets_need_names_it():
-    """The issue's 'a0 below what the target needs': 0.5 mm/s^2 radial cannot reach 1.524 AU, which
+    """An a0 below what the target needs: 0.5 mm/s^2 radial cannot reach 1.524 AU, which
     needs beta >= 0.145275 with kappa = 7/6 (the closed form of test_radial.py's method; with
     kappa = 1 it is the paper's 0.140291). The answer says unreachable and names the need."""
     result = solve(DistanceMission(1.524), Sail(a0_mm_s2=0.5, alpha_max_deg=0.0))

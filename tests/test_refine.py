@@ -1,13 +1,13 @@
-"""Switching-structure and mesh refinement (issue 6, items 2-4 and 6).
+"""Switching-structure and mesh refinement.
 
 Reference values and tolerances:
   * The independent check is the indirect (Pontryagin shooting) extremal of the same problem,
     integrated with DOP853 at rtol = atol = 1e-12 and converged to a residual below 1e-10: its
     flight time and switch times are accurate far beyond the tolerances below.
-  * Issue 6, "What must be shown": refined direct and indirect flight times agree to <= 1e-7
+  * docs/method.md, section 10: refined direct and indirect flight times agree to <= 1e-7
     relative, thrust switch times to <= 1e-3 days, and the re-simulated final-state error
     (largest |psi_i| of the terminal constraints, canonical) is <= 1e-6 after refinement; on the
-    paper cases and the 12-case grid of the indirect issue (Mars and Venus, a0 in {0.2, 1, 6}
+    paper cases and the 12-case grid of tests/test_indirect.py (Mars and Venus, a0 in {0.2, 1, 6}
     mm/s^2, alpha_max in {20, 35} deg).
   * Mengali, Quarta & Janhunen 2008, "Numerical Simulations": 587 days to Mars and 327 days to
     Venus at a0 = 0.5 mm/s^2, alpha_max = 20 deg, a thrust-coast-thrust structure (Fig. 9 for
@@ -286,7 +286,7 @@ def test_continue_refined_input_checks(mars_solution):
     with pytest.raises(ValueError, match="guess"):
         continue_refined(refined, mars_solution.mission, guess=mars_solution)
     # the same problem again from its own refinement (on a fresh uniform mesh per arc): within
-    # issue 6's 1e-7 of the indirect extremal
+    # 1e-7 (docs/method.md, section 10) of the indirect extremal
     again = continue_refined(refined, mars_solution.mission)
     assert again.success and again.plain is None
     indirect = solve_indirect(mars_solution.mission, mars_solution.sail, refined)

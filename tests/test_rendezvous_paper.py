@@ -68,7 +68,7 @@ def test_dataframe_columns_and_units(mars_solution):
 
 
 def test_lambda_theta_multiplier_vanishes(mars_solution):
-    # DESIGN.md point 3 / Eqs. (22), (25): lambda_theta = 0 with the final polar angle free.
+    # docs/method.md, section 8 / Eqs. (22), (25): lambda_theta = 0 with the final polar angle free.
     lam = mars_solution.defect_multipliers
     assert lam.shape == (4, DEFAULT_NODES - 1)
     assert np.abs(lam[1]).max() < 1e-8 * np.abs(lam).max()

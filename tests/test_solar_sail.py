@@ -1,4 +1,4 @@
-"""Flat solar sails on the E-sail's missions (issue 8).
+"""Flat solar sails on the E-sail's missions.
 
 Reference values and tolerances:
   * McInnes 1999, *Solar Sailing*, ch. 2: the optical force model
@@ -14,7 +14,7 @@ Reference values and tolerances:
   * MQJ, text on Fig. 12: crossovers a0 ~ 0.55 mm/s^2 (alpha_max = 20 deg) and ~1.6 mm/s^2
     (30 deg), read off a plot against an optical sail whose coefficients the paper does not give:
     tolerance 0.05 and 0.1 mm/s^2.
-  * Issue 8: ideal-sail Earth-Mars and Earth-Venus, direct and indirect to <= 1e-4 relative.
+  * docs/method.md, section 10: ideal-sail Earth-Mars and Earth-Venus, direct and indirect to <= 1e-4 relative.
 """
 
 from __future__ import annotations
@@ -126,7 +126,7 @@ def test_payload_fractions_as_printed():
 @pytest.mark.parametrize("target", ["mars", "venus"])
 @pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
 def test_direct_and_indirect_agree(target, optics):
-    """Issue 8: ideal-sail minimum-time rendezvous, direct and indirect to <= 1e-4 (the optical
+    """Ideal-sail minimum-time rendezvous, direct and indirect to <= 1e-4 (docs/method.md, section 10; the optical
     sail too), the sail normal a unit vector within its cone."""
     mission, sail = Rendezvous.to_target(target), SolarSail(0.5, optics=optics)
     direct = solve(mission, sail)
@@ -144,7 +144,7 @@ def test_direct_and_indirect_agree(target, optics):
 def test_feathered_arc_of_an_optical_sail():
     """Earth-Mars at 1.5 mm/s^2: the optical sail turns edge-on (no thrust) for a while, where no
     attitude pushes along the primer; the indirect solver treats it as a coast arc, and the
-    direct solution flies alpha = -90 deg there. Issue 8's 1e-4."""
+    direct solution flies alpha = -90 deg there. The 1e-4 direct-indirect criterion (docs/method.md, section 10)."""
     mission, sail = Rendezvous.to_target("mars"), SolarSail(1.5, optics=JPL_SQUARE_SAIL)
     direct = min_time(mission, sail)
     indirect = solve_indirect(mission, sail, direct)
@@ -235,8 +235,8 @@ def test_command_line_propulsion(capsys):
 
 @pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
 def test_parking_orbit_missions_with_a_solar_sail(optics):
-    """Issue 8: the minimum-time missions of the third paper flown by a solar sail, direct and
-    indirect to <= 1e-4: a given distance (1.524 AU) and the 3:2 resonance from 1 AU."""
+    """The minimum-time missions of the third paper flown by a solar sail, direct and
+    indirect to <= 1e-4 (docs/method.md, section 10): a given distance (1.524 AU) and the 3:2 resonance from 1 AU."""
     from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
 
     sail = SolarSail(1.0, optics=optics)
@@ -252,7 +252,7 @@ def test_parking_orbit_missions_with_a_solar_sail(optics):
 
 
 def test_escape_with_an_ideal_sail():
-    """Escape from 1 AU at 2 mm/s^2 (beta = 0.34), direct and indirect to <= 1e-4 (issue 8)."""
+    """Escape from 1 AU at 2 mm/s^2 (beta = 0.34), direct and indirect to <= 1e-4 (docs/method.md, section 10)."""
     from esail_ocp.missions import EscapeMission
 
     sail = SolarSail(2.0)

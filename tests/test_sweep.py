@@ -1,4 +1,4 @@
-"""Parameter sweeps (issue 7, item 1: the serial engine, continuation, failures, resume).
+"""Parameter sweeps (the serial engine, continuation, failures, resume).
 
 Reference values and tolerances:
   * Mengali, Quarta & Janhunen 2008, "Numerical Simulations": 587 days to Mars at a0 = 0.5 mm/s^2,
@@ -55,7 +55,7 @@ def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
     table = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, -1.0, 1.0]}, indirect=True, backend="serial")
     assert list(table["status"]) == ["optimal", "invalid", "optimal"]
     assert "a0_mm_s2" in table["message"].iloc[1]
-    # issue 3's direct-indirect agreement on the default mesh
+    # the direct-indirect agreement on the default mesh (docs/method.md, section 10)
     assert table["relative_difference_tf"].dropna().abs().max() <= 1e-4
 
 
@@ -141,7 +141,7 @@ FIG8B_COARSE = {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)}
 
 def _check_reproduce_fig8b(tmp_path, capsys, points: int) -> None:
     """Mengali et al. 2008, Fig. 8b through the command line: every Earth-Venus point converged and
-    confirmed by the indirect solver (issue 3's 1e-4); the paper's 327 days at a0 = 0.5 mm/s^2,
+    confirmed by the indirect solver (to 1e-4, docs/method.md, section 10); the paper's 327 days at a0 = 0.5 mm/s^2,
     20 deg (tolerance 1 day); the minimum time cannot grow with a0 or alpha_max (a larger control
     set contains the smaller one), checked to 1e-6 relative."""
     from esail_ocp.cli import main
@@ -178,7 +178,7 @@ def test_reproduce_fig8b_full(tmp_path, capsys):
 
 
 def test_dask_local_cluster_gives_the_serial_table(tmp_path):
-    """Issue 7: the same sweep through a Dask LocalCluster (on loopback) gives the serial table."""
+    """The same sweep through a Dask LocalCluster (on loopback) gives the serial table."""
     pytest.importorskip("dask.distributed", reason="dask[distributed] is part of the [test] extra")
     serial = sweep(GRID, backend="serial")
     out = tmp_path / "dask.csv"
@@ -223,7 +223,7 @@ def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
 
 
 def test_parquet_output_resumes_and_bad_suffixes_are_refused(tmp_path):
-    """Issue 7: CSV or Parquet, written atomically; a rerun resumes from either."""
+    """CSV or Parquet, written atomically; a rerun resumes from either."""
     pytest.importorskip("pyarrow", reason="pyarrow is part of the [test] extra")
     out = tmp_path / "sweep.parquet"
     grid = {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0]}

@@ -23,12 +23,12 @@ RNG = np.random.default_rng(20080101)
 
 
 def test_canonical_time_unit():
-    # DESIGN.md: TU = sqrt(AU^3 / mu_sun) ~= 58.13 days (IAU AU and GM_sun).
+    # docs/method.md, section 0: TU = sqrt(AU^3 / mu_sun) ~= 58.13 days (IAU AU and GM_sun).
     assert c.TU_DAYS == pytest.approx(58.13, abs=0.005)
 
 
 def test_canonical_acceleration_unit():
-    # Mengali et al. 2008, text after Eq. (10): mu_sun / r_earth^2 ~= 5.93 mm/s^2; DESIGN.md 5.930.
+    # Mengali et al. 2008, text after Eq. (10): mu_sun / r_earth^2 ~= 5.93 mm/s^2; docs/method.md, section 0: 5.930.
     assert c.canonical_to_mm_s2(1.0) == pytest.approx(5.930, abs=0.0005)
 
 

@@ -1,4 +1,4 @@
-"""Every optimal direct solution carries its own re-simulation (issue 6, item 1).
+"""Every optimal direct solution carries its own re-simulation (docs/method.md, section 6).
 
 The tolerances are the first paper's boundary tolerances (Mengali et al. 2008, "Numerical
 Simulations": 100 km and 0.1 m/s), in canonical units: 100 km = 6.7e-7 AU, 0.1 m/s = 3.4e-6 AU/TU.
