@@ -36,7 +36,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, cache, core, solve
+from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, cache, core, solve, verify
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.core import IPOPT_DEFAULTS
 from esail_ocp.dynamics import polar_dynamics
@@ -57,6 +57,7 @@ def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float]:
     with tempfile.TemporaryDirectory() as empty:
         os.environ[cache.ENV_VAR] = empty
         core.clear_memory()
+        verify._FLIGHTS.clear()  # the compiled re-simulation too: nothing built in this process
         t0 = time.perf_counter()
         solution = solve(mission, sail, nodes=DEFAULT_NODES)
         elapsed = time.perf_counter() - t0

@@ -45,9 +45,6 @@ TARGET_WARM_OVERHEAD = 1.2
 NEW_PROCESS_SWEEP = """
 import json, sys, time
 from esail_ocp.sweep import sweep
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _previous_main import PREVIOUS_MAIN, compare_with_previous  # noqa: E402 -- the benchmarks' shared helper
 grid = json.loads(sys.argv[1])
 t0 = time.perf_counter()
 table = sweep(grid, indirect=True, continuation=True, backend="serial")
@@ -143,6 +140,7 @@ def main() -> dict:
         "max_rel_difference_serial_parallel": same,
         "max_rel_difference_serial_dask": same_dask,
         "target_s": 60.0,
+        "warm_overhead_points": overhead["points"],
         "warm_overhead_ratio": overhead["ratio"],
         "warm_overhead_median_point_ratio": overhead["median_point_ratio"],
         "meets_warm_overhead_target": overhead["ratio"] <= TARGET_WARM_OVERHEAD,

@@ -3,8 +3,10 @@
 A built direct problem is a few CasADi Functions (the IPOPT solver with its derivative functions,
 the constraint bounds, the named outputs) plus a small description of where each variable and
 constraint sits. :func:`store` writes them as one file named by a hash of the problem's
-structural key, the esail_ocp version and the CasADi version, so another version never reads
-an entry written by this one; :func:`load` returns them or ``None``.
+structural key, the esail_ocp version, a hash of the package's own source files and the CasADi
+version, so another version -- or the same version number with edited code -- never reads an
+entry written by this one; :func:`load` returns them or ``None``. The cache keeps at most
+:data:`MAX_BYTES`; beyond that the entries used least recently are deleted.
 
 Where: ``$ESAIL_OCP_CACHE_DIR`` if set, else the platform's user cache directory
 (``$XDG_CACHE_HOME/esail_ocp`` or ``~/.cache/esail_ocp`` on Linux, ``~/Library/Caches/esail_ocp``
@@ -13,10 +15,11 @@ on macOS, ``%LOCALAPPDATA%\\esail_ocp\\Cache`` on Windows). ``ESAIL_OCP_CACHE_DI
 
 Safety: an entry is written to a temporary file in the same directory and renamed into place
 (``os.replace`` is atomic), so a reader sees a whole entry or none, and two processes writing
-the same entry at once both write whole files. An entry that cannot be read (truncated,
-corrupt, written by another format) or whose recorded key differs from the one asked for is
-ignored and replaced by the next :func:`store`; a cache directory that cannot be written is
-ignored too: the cache only ever saves time, it never changes an answer or fails a solve.
+the same entry at once both write whole files. An entry that cannot be read (truncated, a
+checksum that does not match, written by another format) or whose recorded key differs from the
+one asked for is ignored and replaced by the next :func:`store`; a cache directory that cannot
+be written, or a function that cannot be serialised, is ignored too: the cache only ever saves
+time, it never changes an answer or fails a solve.
 """
 
 from __future__ import annotations
@@ -37,8 +40,23 @@ ENV_VAR = "ESAIL_OCP_CACHE_DIR"
 #: Values of :data:`ENV_VAR` that switch the cache off.
 OFF_VALUES = ("", "0", "off", "none", "false", "no")
 #: Bumped whenever the entry layout changes.
-FORMAT = 1
+FORMAT = 2
+#: Largest total size of the cache directory's entries, bytes.
+MAX_BYTES = 1 << 30
 _MAGIC = b"esail_ocp-solver-cache\n"
+_SOURCE_HASH: str | None = None
+
+
+def source_hash() -> str:
+    """A hash of every Python source file of the installed package (computed once per process)."""
+    global _SOURCE_HASH
+    if _SOURCE_HASH is None:
+        root = Path(__file__).resolve().parent
+        digest = hashlib.sha256()
+        for path in sorted(root.rglob("*.py")):
+            digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+        _SOURCE_HASH = digest.hexdigest()[:16]
+    return _SOURCE_HASH
 
 
 def directory() -> Path | None:
@@ -56,7 +74,7 @@ def directory() -> Path | None:
 
 def full_key(key: str) -> str:
     """The key an entry is stored under: the problem's key with both versions."""
-    return f"esail_ocp {__version__} | casadi {ca.__version__} | format {FORMAT} | {key}"
+    return f"esail_ocp {__version__} | source {source_hash()} | casadi {ca.__version__} | format {FORMAT} | {key}"
 
 
 def path_for(key: str) -> Path | None:
@@ -72,8 +90,18 @@ def store(key: str, functions: dict[str, ca.Function], meta: dict) -> bool:
     target = path_for(key)
     if target is None:
         return False
-    blobs = {name: f.serialize().encode("latin-1") for name, f in functions.items()}
-    header = json.dumps({"key": full_key(key), "meta": meta, "sizes": {name: len(b) for name, b in blobs.items()}}).encode()
+    try:
+        blobs = {name: f.serialize().encode("latin-1") for name, f in functions.items()}
+    except Exception:  # noqa: BLE001 -- e.g. a user's law built on a Python callback: not cacheable
+        return False
+    header = json.dumps(
+        {
+            "key": full_key(key),
+            "meta": meta,
+            "sizes": {name: len(b) for name, b in blobs.items()},
+            "sha256": {name: hashlib.sha256(b).hexdigest() for name, b in blobs.items()},
+        }
+    ).encode()
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=".tmp-", suffix=".casadi")
@@ -88,7 +116,26 @@ def store(key: str, functions: dict[str, ca.Function], meta: dict) -> bool:
             raise
     except OSError:
         return False  # a read-only or full cache directory costs time, not the solve
+    _evict(target.parent)
     return True
+
+
+def _entry_files(folder: Path) -> list[Path]:
+    """The entries of ``folder``: ``*.casadi`` files, not another writer's temporary ones."""
+    return [p for p in folder.glob("*.casadi") if not p.name.startswith(".")]
+
+
+def _evict(folder: Path) -> None:
+    """Delete the least recently used entries while the directory holds more than MAX_BYTES."""
+    try:
+        files = sorted(_entry_files(folder), key=lambda p: p.stat().st_mtime)  # load() touches what it reads
+        total = sum(p.stat().st_size for p in files)
+        while files and total > MAX_BYTES:
+            oldest = files.pop(0)
+            total -= oldest.stat().st_size
+            oldest.unlink(missing_ok=True)
+    except OSError:
+        pass  # another process evicted it first
 
 
 def load(key: str) -> tuple[dict[str, ca.Function], dict] | None:
@@ -112,12 +159,16 @@ def load(key: str) -> tuple[dict[str, ca.Function], dict] | None:
         functions = {}
         for name, length in header["sizes"].items():
             blob = data[offset : offset + length]
-            if len(blob) != length:
+            if len(blob) != length or hashlib.sha256(blob).hexdigest() != header["sha256"][name]:
                 return None
             functions[name] = ca.Function.deserialize(blob.decode("latin-1"))
             offset += length
         if offset != len(data):
             return None
+        try:
+            os.utime(target)  # used now: the last to be evicted
+        except OSError:
+            pass
         return functions, header["meta"]
     except Exception:  # noqa: BLE001 -- any unreadable entry is a cache miss, whatever CasADi raises
         return None
@@ -137,13 +188,13 @@ def entries() -> list[tuple[Path, str]]:
     if folder is None or not folder.is_dir():
         return []
     found = []
-    for entry in sorted(folder.glob("*.casadi")):
+    for entry in sorted(_entry_files(folder)):
         try:
             header = _header(entry.read_bytes())
         except (OSError, ValueError):
             continue
         if header is not None and isinstance(header.get("key"), str):
-            found.append((entry, header["key"].split(" | ", 3)[-1]))
+            found.append((entry, header["key"].split(" | ", 4)[-1]))
     return found
 
 
@@ -153,7 +204,7 @@ def clear() -> int:
     if folder is None or not folder.is_dir():
         return 0
     count = 0
-    for entry in folder.glob("*.casadi"):
+    for entry in _entry_files(folder):
         entry.unlink(missing_ok=True)
         count += 1
     return count

@@ -223,7 +223,9 @@ class Problem:
         self._nlp, functions = builder._functions()
         layout = builder._layout()
         if self.layout is not None and layout != self.layout:
-            raise RuntimeError(f"problem {self.key!r}: the rebuilt layout differs from the cached one (an incomplete key)")
+            # What was loaded from disk does not fit the problem built now (an entry written by
+            # other code under the same key): forget it; this process's build is the truth.
+            self._solvers.clear()
         self.layout = layout
         self._functions = functions
         self._builder = builder
@@ -235,7 +237,7 @@ class Problem:
             return self._solvers[okey], 0.0, "memory"
         t0 = time.perf_counter()
         entry_key = f"{self.key} | ipopt {okey}"
-        stored = cache.load(entry_key)
+        stored = None if UNCACHED in self.key else cache.load(entry_key)
         if stored is not None and (self.layout is None or stored[1] == self.layout):
             functions, layout = stored
             self.layout = layout
@@ -250,7 +252,8 @@ class Problem:
         except RuntimeError as exc:
             raise ValueError(f"ipopt_options = {dict(options)!r} were rejected by CasADi/IPOPT: {exc}") from None
         self._solvers[okey] = solver
-        cache.store(entry_key, {"solver": solver, **self._functions}, self.layout)
+        if UNCACHED not in self.key:
+            cache.store(entry_key, {"solver": solver, **self._functions}, self.layout)
         elapsed = time.perf_counter() - t0
         self.build_time_s += elapsed
         return solver, elapsed, "built"
@@ -413,6 +416,10 @@ class Run:
         return tr.defect_multipliers(self.multipliers(f"{phase}.{tr.costate_defect}"))
 
 
+#: A shape key containing this is never written to or read from the disk cache (a problem
+#: whose shape cannot be named reliably, e.g. a user's thrust law without a ``shape_key``).
+UNCACHED = "uncached "
+
 #: Built problems of this process, by shape key.
 _PROBLEMS: dict[str, Problem] = {}
 #: At most this many shapes are kept in memory (a sweep over meshes would otherwise grow it).
@@ -425,8 +432,9 @@ def problem(key: str, define: Callable[[Builder], None]) -> Problem:
     ``key`` must name everything that ``define`` bakes into the problem as a number or a
     structure (rather than an Opti parameter): two problems with one key are one problem.
     """
-    found = _PROBLEMS.get(key)
+    found = _PROBLEMS.pop(key, None)
     if found is not None:
+        _PROBLEMS[key] = found  # the most recently used last: evicted last
         return found
     if len(_PROBLEMS) >= MAX_PROBLEMS:
         _PROBLEMS.pop(next(iter(_PROBLEMS)))

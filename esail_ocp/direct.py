@@ -14,6 +14,7 @@ from .constants import TU_DAYS
 from .core import IPOPT_DEFAULTS
 from .dynamics import sail_dynamics_function
 from .missions import Guess, Rendezvous, Unreachable
+from .solar_sail import SolarSail
 from .solution import Solution, find_coast_arcs
 from .thrust import Sail
 from .transcriptions import get_transcription, uniform_mesh
@@ -141,6 +142,7 @@ def solve(
 
         return refine_solution(plain, tolerance=tolerance, ipopt_options=ipopt_options)
     get_transcription(method)
+    _check_interfaces(mission, sail)
     mission.check_sail(sail)
     first = _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start)
     extras = mission.extra_first_guesses(sail) if guess is None and hasattr(mission, "extra_first_guesses") else []
@@ -154,11 +156,41 @@ def solve(
         _solve_from(mission, sail, nodes, method, g, extra_options, verbose, False, dual_warm_start) for g in extras
     ]
     good = [c for c in candidates if c.success]
-    return min(good, key=lambda c: c.tf_days) if good else first
+    best = min(good, key=lambda c: c.tf_days) if good else first
+    # the time of every start, not only the kept one's
+    spent = sum(c.timings.get("total_s", 0.0) for c in candidates)
+    return replace(best, timings={**best.timings, "starts": len(candidates), "all_starts_s": spent})
 
 
 #: IPOPT iterations allowed to each extra start (:meth:`Rendezvous.extra_first_guesses`).
 EXTRA_START_MAX_ITER = 300
+#: Former name of :attr:`esail_ocp.solar_sail.SolarSail.UNIT_NORMAL_TOL`, kept for old code.
+UNIT_NORMAL_TOL = SolarSail.UNIT_NORMAL_TOL
+
+#: What the direct solver asks of a propulsion model and of a mission (docs/method.md, section 5).
+MODEL_INTERFACE = (
+    "direct_parameters",
+    "direct_shape",
+    "parametric_acceleration",
+    "direct_control_set",
+    "relaxed_first",
+    "relaxation_is_exact",
+    "guess_stretches",
+    "thrust_shape",
+    "acceleration",
+)
+MISSION_INTERFACE = ("initial_state", "terminal_constraints", "target_vector", "initial_guess", "check_sail", "radius_floor_au")
+
+
+def _check_interfaces(mission, sail) -> None:
+    """``ValueError`` naming what a user-written model or mission lacks, before anything is built."""
+    for name, obj, needed in (("sail", sail, MODEL_INTERFACE), ("mission", mission, MISSION_INTERFACE)):
+        missing = [attr for attr in needed if not hasattr(obj, attr)]
+        if missing:
+            raise ValueError(
+                f"{name} = {obj!r} is out of range: a {name} for the direct solver needs {', '.join(missing)} "
+                "(see esail_ocp.Sail and esail_ocp.Rendezvous, and docs/method.md, section 5)"
+            )
 
 
 def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start) -> Solution:
@@ -312,21 +344,16 @@ WARM_START_OPTIONS = {
 }
 
 
-def _compatible_duals(neighbour, mission, sail, nodes: int, method: str, relaxed: bool):
-    """The neighbour's multipliers if its NLP has exactly this one's shape, else None."""
+def _compatible_duals(neighbour, problem_key: str):
+    """The neighbour's multipliers if it was solved as a problem of exactly this shape, else None."""
     if neighbour is None or neighbour.duals is None:
         return None
-    same = _shape_key(neighbour.mission, neighbour.sail, neighbour.nodes, neighbour.method, relaxed) == _shape_key(
-        mission, sail, nodes, method, relaxed
-    )
-    return neighbour.duals if same else None
+    return neighbour.duals if getattr(neighbour, "problem_key", "") == problem_key else None
 
 
 def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
-    return (
-        f"plain | mission={type(mission).__name__} | {sail.direct_shape()} | method={method} | nodes={nodes} | relaxed={relaxed}"
-    )
+    return f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} | {sail.direct_shape()} | method={method} | nodes={nodes} | relaxed={relaxed}"
 
 
 def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str, relaxed: bool) -> None:
@@ -382,7 +409,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
         "model": sail.direct_parameters(),
         "flight.mesh": mesh,
     }
-    duals = _compatible_duals(neighbour, mission, sail, nodes, method, relaxed)
+    duals = _compatible_duals(neighbour, problem.key)
     if duals is not None:
         options = {**options, **{k: v for k, v in WARM_START_OPTIONS.items() if k not in (ipopt_options or {})}}
 
@@ -440,6 +467,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
         coast_arcs_days=find_coast_arcs(t * TU_DAYS, throttle) if converged else (),
         duals=run.lam_g.copy() if converged else None,
         dual_warm_start=duals is not None,
+        problem_key=problem.key,
     )
     timings["pack_s"] = time.perf_counter() - t_pack
     if not converged:

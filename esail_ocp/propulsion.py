@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from . import _validate
+from . import direct as _direct
 from .direct import solve
 from .missions import Rendezvous
 from .solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, PROPULSIONS, SolarSail
@@ -33,6 +34,13 @@ def make_sail(propulsion: str, a0_mm_s2: float, alpha_max_deg: float, kappa: flo
     if propulsion == "solar-optical":
         return SolarSail(a0_mm_s2, alpha_max_deg, JPL_SQUARE_SAIL)
     raise ValueError(f"propulsion = {propulsion!r} is not known: must be one of {list(PROPULSIONS)}")
+
+
+#: Former names, kept for code written against them: the extra starts' iteration cap
+#: (:data:`esail_ocp.direct.EXTRA_START_MAX_ITER`) and a solar sail's guess stretches
+#: (:attr:`esail_ocp.solar_sail.SolarSail.guess_stretches`).
+EXTRA_START_MAX_ITER = _direct.EXTRA_START_MAX_ITER
+SOLAR_GUESS_STRETCHES = SolarSail.guess_stretches
 
 
 def min_time(mission: Rendezvous, sail, **solve_options):

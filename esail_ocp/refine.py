@@ -436,7 +436,7 @@ class _PhaseResult:
 def _phases_key(mission, sail: Sail, phases: list) -> str:
     """Everything a multi-phase problem bakes in: the arcs' kinds and signs and mesh sizes."""
     arcs = ", ".join(f"{p.arc.kind}{p.arc.sign:+g}:{p.mesh.size - 1}" for p in phases)
-    return f"refine | mission={type(mission).__name__} | {sail.direct_shape()} | arcs=[{arcs}]"
+    return f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} | {sail.direct_shape()} | arcs=[{arcs}]"
 
 
 def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:

@@ -184,7 +184,11 @@ class Solution(TrajectoryResult):
         Where the time of the solve went, in seconds: ``solver_s`` (getting the built solver:
         0 from memory, a load from the disk cache, or the symbolic build; ``solver_origin`` says
         which), ``ipopt_s`` (IPOPT's own time), ``solve_call_s``, ``pack_s``,
-        ``resimulation_s`` and ``total_s``.
+        ``resimulation_s`` and ``total_s``; where several first guesses were tried, ``starts``
+        and ``all_starts_s`` (the time of all of them).
+    problem_key : str
+        The shape key of the built problem it was solved as (:mod:`esail_ocp.core`): a neighbour's
+        ``duals`` warm-start a solve only when the keys match.
     dual_warm_start : bool
         True when the solve started from a neighbouring Solution's multipliers as well as its
         trajectory (:func:`esail_ocp.solve`, ``guess``).
@@ -212,6 +216,7 @@ class Solution(TrajectoryResult):
     duals: np.ndarray | None = field(default=None, repr=False)
     dual_warm_start: bool = False
     timings: dict = field(default_factory=dict, repr=False, compare=False)
+    problem_key: str = field(default="", repr=False, compare=False)
 
     def as_guess(self) -> Guess:
         """This trajectory as an initial guess for a neighbouring problem (continuation).

@@ -20,7 +20,9 @@ the angle conversions are numpy helpers for post-processing.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import uuid
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,6 +88,23 @@ def control_set_constraints(u_r, u_theta, tan_alpha_max: float):
     if float(tan_alpha_max) == 0.0:
         constraints.append(-u_r)
     return constraints
+
+
+def _law_key(law) -> str:
+    """What names a thrust law in a built problem's shape key.
+
+    The power law by name; a law with a ``shape_key()`` method by it; a dataclass law (such as
+    :class:`esail_ocp.physics.FullPhysicsLaw`) by its repr, which lists every field. Anything
+    else cannot be named reliably (its repr may hold a memory address, or leave a number out), so
+    its problems are built afresh each time and never cached on disk.
+    """
+    if law is None:
+        return "power"
+    if callable(getattr(law, "shape_key", None)):
+        return f"{type(law).__module__}.{type(law).__qualname__}:{law.shape_key()}"
+    if dataclasses.is_dataclass(law) and not isinstance(law, type):
+        return f"{type(law).__module__}.{type(law).__qualname__}:{law!r}"
+    return f"uncached {uuid.uuid4().hex}"
 
 
 @dataclass(frozen=True)
@@ -190,8 +209,7 @@ class Sail:
     def direct_shape(self) -> str:
         """Everything a built direct problem bakes in: the thrust law, and whether the cone is
         degenerate (alpha_max = 0 changes the constraints, not only their numbers)."""
-        law = "power" if self.law is None else repr(self.law)
-        return f"esail law={law} radial={self.alpha_max == 0.0}"
+        return f"esail law={_law_key(self.law)} radial={self.alpha_max == 0.0}"
 
     #: Whether the direct solver first solves a relaxed (convex) control set and then polishes
     #: on the exact one: not for an E-sail, whose control set is convex already.

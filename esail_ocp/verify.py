@@ -223,7 +223,8 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
         return _FLIGHTS[key]
     # A new process loads it from the solver cache rather than building it again.
     cache_key = f"resimulation rk4 | {key[0]} | intervals={intervals} | steps={steps}"
-    stored = cache.load(cache_key)
+    cacheable = "uncached " not in cache_key
+    stored = cache.load(cache_key) if cacheable else None
     if stored is not None and "flight" in stored[0]:
         _FLIGHTS[key] = stored[0]["flight"]
         return _FLIGHTS[key]
@@ -254,7 +255,8 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
     if len(_FLIGHTS) > 64:
         _FLIGHTS.pop(next(iter(_FLIGHTS)))
     _FLIGHTS[key] = flight
-    cache.store(cache_key, {"flight": flight}, {})
+    if cacheable:
+        cache.store(cache_key, {"flight": flight}, {})
     return flight
 
 

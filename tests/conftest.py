@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
+import atexit
 import os
+import shutil
 import tempfile
 
 os.environ.setdefault("MPLBACKEND", "Agg")  # end-to-end tests draw figures; no screen here
 # The tests never read or fill the user's solver cache: each worker starts from an empty one of its
 # own (inherited by the notebooks and command-line runs it starts). The cache's own tests use
 # temporary directories of their own.
-os.environ["ESAIL_OCP_CACHE_DIR"] = tempfile.mkdtemp(prefix="esail_ocp-test-cache-")
+_CACHE = tempfile.mkdtemp(prefix="esail_ocp-test-cache-")
+os.environ["ESAIL_OCP_CACHE_DIR"] = _CACHE
+atexit.register(shutil.rmtree, _CACHE, ignore_errors=True)  # a few hundred MB: not left behind
 # Notebooks with a quick variant (notebooks/02_rendezvous.ipynb) run it; the whole notebook runs
 # under -m slow (tests/test_end_to_end.py::test_notebook_executes_in_full).
 os.environ.setdefault("ESAIL_OCP_QUICK", "1")
 
-import pytest
+import pytest  # noqa: E402 -- after the environment above is set
 
-from esail_ocp import Rendezvous, Sail, solve
+from esail_ocp import Rendezvous, Sail, solve  # noqa: E402
 
 PAPER_SAIL = dict(a0_mm_s2=0.5, alpha_max_deg=20.0)
 

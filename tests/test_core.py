@@ -158,3 +158,80 @@ def test_solve_indirect_takes_mission_and_sail_from_the_guess():
     with pytest.raises(ValueError, match="takes \\(guess\\) or \\(mission, sail, guess\\)"):
         solve_indirect(direct.mission, direct.sail)
     assert issubclass(RefinedSolution, type(direct))  # what solve(..., refine=True) returns, exported
+
+
+def test_former_names_still_work_and_say_so():
+    from esail_ocp import direct, propulsion, solve_indirect
+    from esail_ocp.solar_sail import SolarSail
+
+    direct_solution = solve(Rendezvous.to_target("venus"), PAPER)
+    with pytest.warns(DeprecationWarning, match="max_iterations"):
+        old = solve_indirect(direct_solution.mission, direct_solution.sail, direct_solution, max_iter=1)
+    new = solve_indirect(direct_solution, max_iterations=1)
+    assert old.residual == new.residual  # the same solve under either name
+    with pytest.warns(DeprecationWarning, match="tolerance"):
+        solve_indirect(direct_solution, tol=1e-6)
+    assert propulsion.SOLAR_GUESS_STRETCHES == SolarSail.guess_stretches
+    assert propulsion.EXTRA_START_MAX_ITER == direct.EXTRA_START_MAX_ITER
+    assert direct.UNIT_NORMAL_TOL == SolarSail.UNIT_NORMAL_TOL
+
+
+def test_a_model_or_mission_without_the_interface_is_refused_by_name():
+    class OldMission:  # written against the former interface: no target_vector
+        def initial_state(self):
+            return MARS.initial_state()
+
+        def terminal_constraints(self, xf):
+            return MARS.terminal_constraints(xf)
+
+    with pytest.raises(ValueError, match="target_vector"):
+        solve(OldMission(), PAPER)
+    with pytest.raises(ValueError, match="direct_parameters"):
+        solve(MARS, object())
+
+
+def test_the_shape_key_names_what_a_build_bakes_in_and_only_that():
+    from esail_ocp.direct import _shape_key
+    from esail_ocp.missions import DistanceMission
+    from esail_ocp.physics import FullPhysicsLaw
+    from esail_ocp.solar_sail import JPL_SQUARE_SAIL, SolarSail
+
+    def key(mission=MARS, sail=PAPER, nodes=101, relaxed=False):
+        return _shape_key(mission, sail, nodes, "hermite-simpson", relaxed)
+
+    # numbers that are parameters: one key
+    assert key() == key(sail=Sail(3.0, 35.0, kappa=1.0)) == key(mission=Rendezvous(2.2))
+    # what is baked in: another key each
+    others = [
+        key(mission=DistanceMission(1.524)),
+        key(sail=Sail(0.5, 0.0)),  # a degenerate cone: other constraints
+        key(sail=Sail(0.5, 20.0, law=FullPhysicsLaw(20e3, 10e-6))),
+        key(sail=SolarSail(0.5)),
+        key(sail=SolarSail(0.5, optics=JPL_SQUARE_SAIL)),
+        key(sail=SolarSail(0.5, alpha_max_deg=60.0)),
+        key(nodes=121),
+        key(relaxed=True),
+    ]
+    assert len({key(), *others}) == len(others) + 1
+    law = FullPhysicsLaw(20e3, 10e-6)
+    assert key(sail=Sail(0.5, 20.0, law=law)) == key(sail=Sail(0.6, 25.0, law=law))
+    assert key(sail=Sail(0.5, 20.0, law=law)) != key(sail=Sail(0.5, 20.0, law=FullPhysicsLaw(25e3, 10e-6)))
+
+
+class _UnnamedLaw:
+    """A user's law with neither a shape_key() nor a dataclass repr."""
+
+    def __init__(self, exponent):
+        self.exponent = exponent
+
+    def ratio(self, r):
+        return r ** (-self.exponent)
+
+
+def test_a_law_that_cannot_be_named_is_never_reused_or_cached(cache_dir):
+    first = solve(MARS, Sail(0.5, 20.0, law=_UnnamedLaw(7 / 6)))
+    other = solve(MARS, Sail(0.5, 20.0, law=_UnnamedLaw(1.0)))
+    assert first.success and other.success
+    assert first.timings["solver_origin"] == other.timings["solver_origin"] == "built"
+    assert other.tf_days != first.tf_days  # another law, another answer: nothing was reused
+    assert not [key for _, key in cache.entries() if "uncached" in key]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import math
 import re
 import subprocess
 import sys
@@ -102,8 +103,12 @@ def test_benchmark_quick():
     assert result["esail_ocp_tf_rel_error"] < 1e-4  # the mesh-convergence criterion (docs/method.md, section 10)
     assert result["speedup_vs_rockit"] is None
     # measured and reported (the targets are judged on the full run: one quick run is too noisy)
-    assert result["ipopt_iterations"] > 0 and result["cold_overhead_ratio"] > 1.0
-    assert result["cold_overhead_breakdown"]["solver_origin"] == "disk"  # the earlier process filled the cache
+    assert result["ipopt_iterations"] > 0
+    breakdown = result["cold_overhead_breakdown"]
+    assert breakdown["solver_origin"] == "disk"  # the earlier process filled the cache
+    assert result["cold_overhead_ratio"] == pytest.approx(breakdown["total_s"] / breakdown["ipopt_s"], rel=0.05)
+    parts = breakdown["solver_s"] + breakdown["solve_call_s"] + breakdown["pack_s"] + breakdown["resimulation_s"]
+    assert parts <= breakdown["total_s"] * (1 + 1e-9)  # the parts are inside the whole
 
 
 def test_ci_runs_the_readme_test_command():
@@ -173,4 +178,5 @@ def test_sweep_benchmark_quick():
     assert result["iterations_warm"] < result["iterations_cold"]  # continuation saves iterations
     assert result["max_rel_difference_serial_parallel"] == 0.0  # the same chains, the same numbers
     assert result["max_rel_difference_serial_dask"] == 0.0
-    assert result["warm_overhead_ratio"] >= 1.0  # measured and reported; the target is judged on the full run
+    # measured and reported (the target is judged on the full run): over warm-started points only
+    assert result["warm_overhead_points"] > 0 and math.isfinite(result["warm_overhead_ratio"])

@@ -106,13 +106,13 @@ def test_comparison_table(mars_solution, mars_indirect):
 def test_comparison_rejects_failed_or_mismatched(mars_solution, venus_solution, mars_indirect):
     with pytest.raises(ValueError, match="different problems"):
         compare(venus_solution, mars_indirect)
-    failed = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, max_iter=1)
+    failed = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, max_iterations=1)
     with pytest.raises(ValueError, match="indirect.status"):
         compare(mars_solution, failed)
 
 
 def test_non_converged_shooting_is_reported_not_a_number(mars_solution):
-    result = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, max_iter=1)
+    result = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, max_iterations=1)
     assert result.status == "failed" and result.tf_days is None
     assert math.isfinite(result.residual) and result.residual > 1e-10
     assert "Newton" in result.message and result.hint
@@ -152,8 +152,8 @@ def test_stalled_continuation_keeps_the_single_shot_result(mars_solution, mars_i
     single shot's, with its own residual, not an intermediate sail's."""
     mission, sail = mars_solution.mission, Sail(1.0, 25.0)
     bad = ShootingGuess(lam0=[0.0, 0.0, -1.0, 0.1], tf=10.0, nu=[0.0, 0.0, 0.0])
-    alone = solve_indirect(mission, sail, bad, max_iter=1)
-    result = solve_indirect(mission, sail, bad, neighbour=mars_indirect, max_iter=1)
+    alone = solve_indirect(mission, sail, bad, max_iterations=1)
+    result = solve_indirect(mission, sail, bad, neighbour=mars_indirect, max_iterations=1)
     assert result.status == "failed" and result.tf_days is None
     assert "stalled" in result.attempts[-1]
     assert result.residual == alone.residual
@@ -229,9 +229,9 @@ def test_singular_arc_is_named_in_the_hint():
 def test_bad_arguments(mars_solution, mars_indirect):
     mission, sail = mars_solution.mission, mars_solution.sail
     with pytest.raises(ValueError, match="tol"):
-        solve_indirect(mission, sail, mars_solution, tol=0.0)
+        solve_indirect(mission, sail, mars_solution, tolerance=0.0)
     with pytest.raises(ValueError, match="max_iter"):
-        solve_indirect(mission, sail, mars_solution, max_iter=0)
+        solve_indirect(mission, sail, mars_solution, max_iterations=0)
     with pytest.raises(ValueError, match="guess"):
         solve_indirect(mission, sail, "mars")
     with pytest.raises(ValueError, match="nu"):

@@ -146,7 +146,7 @@ def test_costate_estimate_against_the_extremal(mars_solution):
 def test_zero_primer_vector_fails_instead_of_hanging(mars_solution):
     """lambda_v = 0: no thrust direction exists; the shot must end, not integrate NaNs for ever."""
     guess = ShootingGuess(lam0=[1.0, 0.0, 0.0, 0.0], tf=10.0, nu=[0.0, 0.0, 0.0])
-    result = solve_indirect(mars_solution.mission, mars_solution.sail, guess, max_iter=3)
+    result = solve_indirect(mars_solution.mission, mars_solution.sail, guess, max_iterations=3)
     assert result.status == "failed" and result.tf_days is None
 
 
