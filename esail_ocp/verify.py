@@ -7,7 +7,8 @@ is from a trajectory the sail could actually fly with that control history.
 
 Two integrators, one answer. A plain Hermite-Simpson solution (one phase, the control the
 quadratic through node, midpoint and node of each interval) is flown by classical fourth-order
-Runge-Kutta with ``RK_SUBSTEPS`` steps per mesh interval, the steps aligned with the intervals so
+Runge-Kutta with ``RK_SUBSTEPS`` steps per mesh interval (doubled, up to ``RK_MAX_SUBSTEPS``,
+while the error estimate below exceeds its limit), the steps aligned with the intervals so
 that the control is smooth inside every step, compiled as one CasADi Function over the whole
 mesh: some ten milliseconds where scipy's DOP853 takes a few hundred. Its error is measured, not
 assumed: the same flight with half the steps gives the Richardson estimate
@@ -32,8 +33,9 @@ from .dynamics import sail_dynamics, sail_dynamics_function
 from .solution import Solution
 
 #: Runge-Kutta steps per mesh interval of the compiled re-simulation (and half as many for its
-#: error estimate).
+#: error estimate), doubled while the estimate exceeds RK_ERROR_LIMIT, up to RK_MAX_SUBSTEPS.
 RK_SUBSTEPS = 8
+RK_MAX_SUBSTEPS = 64
 #: Largest Richardson error estimate (canonical state units) accepted from the compiled
 #: re-simulation; above it the flight is integrated by DOP853. 1e-9 AU is 150 m, a thousandth of
 #: the paper's 100 km boundary tolerance.
@@ -68,8 +70,8 @@ class Resimulation:
         ``"rk4"`` (the compiled fixed-step flight) or ``"DOP853"``.
     integration_error : float or None
         For ``"rk4"``: the Richardson estimate of the integration error (canonical), the largest
-        state difference between the flight with ``RK_SUBSTEPS`` and with half as many steps per
-        interval over 15. None for DOP853, whose error is controlled by its tolerances.
+        state difference between the flight kept and the one with half as many steps per
+        interval, over 15. None for DOP853, whose error is controlled by its tolerances.
     """
 
     t: np.ndarray
@@ -275,15 +277,22 @@ def _compiled_flight(solution: Solution):
     coefficients = np.vstack([u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]])
     lengths = np.diff(t[0::2])[None, :]
     p = solution.sail.direct_parameters()
-    runs = []
-    for steps in (RK_SUBSTEPS, RK_SUBSTEPS // 2):
+
+    def fly(steps: int) -> np.ndarray:
         ends, mids = _flight_function(solution.sail, intervals, steps)(solution.x[:, 0], coefficients, lengths, p)
         x = np.empty((4, t.size))
         x[:, 0] = solution.x[:, 0]
         x[:, 2::2] = np.asarray(ends, dtype=float)
         x[:, 1::2] = np.asarray(mids, dtype=float)
-        runs.append(x)
+        return x
+
     # Richardson: for a fourth-order method the error of the finer run is about the difference
-    # over 2^4 - 1.
-    error = float(np.max(np.abs(runs[0] - runs[1]))) / 15.0
-    return runs[0], error if np.all(np.isfinite(runs[0])) else float("inf")
+    # over 2^4 - 1. Steps are doubled until the estimate meets RK_ERROR_LIMIT (fast flights near
+    # the Sun need more), up to RK_MAX_SUBSTEPS.
+    steps, coarse = RK_SUBSTEPS, fly(RK_SUBSTEPS // 2)
+    while True:
+        fine = fly(steps)
+        error = float(np.max(np.abs(fine - coarse))) / 15.0 if np.all(np.isfinite(fine)) else float("inf")
+        if error <= RK_ERROR_LIMIT or steps >= RK_MAX_SUBSTEPS:
+            return fine, error
+        steps, coarse = 2 * steps, fine
