@@ -265,7 +265,7 @@ class Problem:
         p = np.zeros(sum(size for _, size in self.layout["parameters"].values()))
         missing = set(self.layout["parameters"]) - set(values)
         if missing:
-            raise KeyError(f"parameters without a value: {sorted(missing)}")
+            raise ValueError(f"parameters = {sorted(values)!r} is incomplete: {sorted(missing)} have no value")
         for name, (offset, size) in self.layout["parameters"].items():
             v = np.asarray(values[name], dtype=float).ravel(order="F")
             if v.size == 1 and size > 1:
@@ -303,7 +303,7 @@ class Problem:
         for slot in self.layout["phases"]:
             if slot["name"] == phase:
                 return PhaseSlot(**slot)
-        raise KeyError(phase)
+        raise ValueError(f"phase = {phase!r} is not known: must be one of {[p['name'] for p in self.layout['phases']]}")
 
     @property
     def ng(self) -> int:

@@ -235,3 +235,16 @@ def test_a_law_that_cannot_be_named_is_never_reused_or_cached(cache_dir):
     assert first.timings["solver_origin"] == other.timings["solver_origin"] == "built"
     assert other.tf_days != first.tf_days  # another law, another answer: nothing was reused
     assert not [key for _, key in cache.entries() if "uncached" in key]
+
+
+def test_a_built_problem_refuses_missing_parameters_and_unknown_phases(cache_dir):
+    from esail_ocp.direct import plain_problem
+
+    problem = plain_problem(MARS, PAPER, 101)
+    problem.solver(dict(core.IPOPT_DEFAULTS))
+    with pytest.raises(ValueError, match="no value"):
+        problem.parameter_vector({"t_scale": 1.0})
+    with pytest.raises(ValueError, match="phase = 'coast' is not known"):
+        problem.phase_initial("coast", np.linspace(0, 1, 101), None, None)
+    with pytest.raises(ValueError, match="mesh"):
+        problem.parameter_vector({**dict.fromkeys(problem.layout["parameters"], 0.0), "flight.mesh": np.zeros(101)})
