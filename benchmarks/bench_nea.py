@@ -1,8 +1,8 @@
 """Benchmark: the vectorised nodal-flyby study against a per-body loop, in one run.
 
 The study (Mengali, Quarta & Aliasi 2012, section 6) of the same bodies two ways:
-``esail_ocp.nea.nodal_study`` (one numpy pass per q) and ``esail_ocp.nea.nodal_study_per_body``
-(one call of the package's resonance analysis, ``esail_ocp.radial.resonance``, per body and q).
+``esail_ocp.studies.nea.nodal_study`` (one numpy pass per q) and ``esail_ocp.studies.nea.nodal_study_per_body``
+(one call of the package's resonance analysis, ``esail_ocp.analytic.radial.resonance``, per body and q).
 Both run on the same sample of the MPC population, at the same q and kappa, in this process, one
 after the other; the figure of merit is the ratio of their times (the machines are shared, so an
 absolute time is not a result), and the two tables must agree. Then the vectorised study runs on
@@ -25,8 +25,8 @@ import time
 
 import numpy as np
 
-from esail_ocp.catalogues import read_catalogue
-from esail_ocp.nea import nodal_study, nodal_study_per_body
+from esail_ocp.data.catalogues import read_catalogue
+from esail_ocp.studies.nea import nodal_study, nodal_study_per_body
 
 Q = ("1", "3:2", "2")
 KAPPA = 7.0 / 6.0

@@ -1,7 +1,7 @@
 """Benchmark: the radial-thrust missions (docs/method.md, section 9), both checks, with wall times.
 
-Part 1, minimum a0 with radial thrust and one jettison: the closed form (esail_ocp.radial)
-against the two-phase collocation (esail_ocp.radial_direct), at kappa = 1 and 7/6.
+Part 1, minimum a0 with radial thrust and one jettison: the closed form (esail_ocp.analytic.radial)
+against the two-phase collocation (esail_ocp.direct.radial), at kappa = 1 and 7/6.
 Part 2, steered minimum time at a given a0 (kappa = 7/6): collocation (esail_ocp.solve) against
 Pontryagin shooting (esail_ocp.solve_indirect), over 16 cases: escape (V_inf 0 and 5 km/s),
 distances 1.524, 5.2 and 0.723 AU, resonances 3:2, 3 and 2:3 at 1.5 mm/s^2 and 20 deg, an
@@ -23,17 +23,9 @@ import time
 
 import pandas as pd
 
-from esail_ocp import (
-    DistanceMission,
-    EscapeMission,
-    ParkingOrbit,
-    ResonanceMission,
-    Sail,
-    radial,
-    radial_direct,
-    solve,
-    solve_indirect,
-)
+from esail_ocp import DistanceMission, EscapeMission, ParkingOrbit, ResonanceMission, Sail, solve, solve_indirect
+from esail_ocp.analytic import radial
+from esail_ocp.direct import radial as radial_direct
 
 MINIMA = [
     ("distance", 1.524),

@@ -4,7 +4,7 @@ For the paper's two cases and the 12-case grid of tests/test_indirect.py (Mars a
 {0.2, 1, 6} mm/s^2, alpha_max in {20, 35} deg) it runs, in one process:
 
 * the plain direct solve (default mesh) and its time;
-* the refinement of that solution (:func:`esail_ocp.refine.refine`, default tolerance) and its time;
+* the refinement of that solution (:func:`esail_ocp.direct.refine.refine`, default tolerance) and its time;
 * the indirect extremal seeded by the plain solution;
 
 and prints, per case, the relative flight-time difference of each direct answer to the indirect
@@ -34,8 +34,8 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import Rendezvous, Sail, solve, solve_indirect
+from esail_ocp.direct.refine import refine
 from esail_ocp.io import write_atomic
-from esail_ocp.refine import refine
 
 PAPER = [("mars", 0.5, 20.0), ("venus", 0.5, 20.0)]
 GRID = list(itertools.product(["mars", "venus"], [0.2, 1.0, 6.0], [20.0, 35.0]))

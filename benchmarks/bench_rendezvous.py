@@ -36,11 +36,13 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, cache, core, solve, verify
+from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, cache, solve
 from esail_ocp.constants import TU_DAYS
-from esail_ocp.core import IPOPT_DEFAULTS
-from esail_ocp.dynamics import polar_dynamics
-from esail_ocp.thrust import control_set_constraints
+from esail_ocp.direct import core
+from esail_ocp.direct.core import IPOPT_DEFAULTS
+from esail_ocp.models.esail import control_set_constraints
+from esail_ocp.models.polar import polar_dynamics
+from esail_ocp.verification import resimulation as verify
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _previous_main import PREVIOUS_MAIN, compare_with_previous  # noqa: E402 -- the benchmarks' shared helper

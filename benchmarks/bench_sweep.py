@@ -33,8 +33,8 @@ import time
 from pathlib import Path
 
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
-from esail_ocp.figures import FIG8_A0_MM_S2, FIG8_ALPHA_MAX_DEG
-from esail_ocp.sweep import sweep
+from esail_ocp.studies.figures import FIG8_A0_MM_S2, FIG8_ALPHA_MAX_DEG
+from esail_ocp.studies.sweep import sweep
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _previous_main import PREVIOUS_MAIN, compare_with_previous  # noqa: E402 -- the benchmarks' shared helper
@@ -44,7 +44,7 @@ TARGET_WARM_OVERHEAD = 1.2
 #: Run in a new process: the serial warm sweep with indirect checks; prints its wall time.
 NEW_PROCESS_SWEEP = """
 import json, sys, time
-from esail_ocp.sweep import sweep
+from esail_ocp.studies.sweep import sweep
 grid = json.loads(sys.argv[1])
 t0 = time.perf_counter()
 table = sweep(grid, indirect=True, continuation=True, backend="serial")

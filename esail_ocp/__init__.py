@@ -19,12 +19,15 @@ Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, 
 0.1402915593...
 """
 
-from ._version import __version__ as __version__
-from .compare import Comparison, compare
-from .constants import AU_M, GM_SUN_M3_S2, TU_DAYS
-from .direct import DEFAULT_NODES, solve
-from .indirect import IndirectSolution, ShootingGuess, solve_indirect
-from .missions import (
+from esail_ocp import _moved
+from esail_ocp._version import __version__ as __version__
+from esail_ocp.analytic.radial import ParkingOrbit, RadialResult
+from esail_ocp.constants import AU_M, GM_SUN_M3_S2, TU_DAYS
+from esail_ocp.direct import DEFAULT_NODES, solve
+from esail_ocp.direct.radial import RadialDirectSolution
+from esail_ocp.direct.refine import RefinedSolution
+from esail_ocp.indirect import IndirectSolution, ShootingGuess, solve_indirect
+from esail_ocp.missions import (
     TARGETS_AU,
     DistanceMission,
     EscapeMission,
@@ -34,11 +37,9 @@ from .missions import (
     ResonanceMission,
     Unreachable,
 )
-from .radial import ParkingOrbit, RadialResult
-from .radial_direct import RadialDirectSolution
-from .refine import RefinedSolution
-from .solution import Solution
-from .thrust import KAPPA_DEFAULT, Sail
+from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
+from esail_ocp.solution import Solution
+from esail_ocp.verification.comparison import Comparison, compare
 
 __all__ = [
     "AU_M",
@@ -67,3 +68,5 @@ __all__ = [
     "solve",
     "solve_indirect",
 ]
+
+_moved.install()  # the module paths before the subpackages (esail_ocp.thrust, ...) still import

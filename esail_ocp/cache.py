@@ -33,7 +33,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from ._version import __version__
+from esail_ocp._version import __version__
 
 #: Environment variable naming the cache directory, or switching the cache off.
 ENV_VAR = "ESAIL_OCP_CACHE_DIR"

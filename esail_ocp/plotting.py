@@ -14,9 +14,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from .constants import TU_DAYS
-from .io import check_output_path, write_atomic
-from .solution import Solution
+from esail_ocp.constants import TU_DAYS
+from esail_ocp.io import check_output_path, write_atomic
+from esail_ocp.solution import Solution
 
 
 def _axes(ax, figsize: tuple):
@@ -117,7 +117,7 @@ def plot_comparison(comparison):
 
     Parameters
     ----------
-    comparison : esail_ocp.compare.Comparison
+    comparison : esail_ocp.verification.comparison.Comparison
 
     Returns
     -------
@@ -180,8 +180,8 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
 
     Parameters
     ----------
-    result : esail_ocp.radial.RadialResult
-        An analytic radial-mission result (:func:`esail_ocp.radial.escape`, ``distance`` or
+    result : esail_ocp.analytic.radial.RadialResult
+        An analytic radial-mission result (:func:`esail_ocp.analytic.radial.escape`, ``distance`` or
         ``resonance``); its parking orbit, kappa and tangency are drawn.
     beta : float, optional
         Slope of the energy line to draw; by default the result's ``beta_min``.
@@ -195,7 +195,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         exist, the target orbit's segment Pp-Pa, the jettison point Pj and the points Pa, Pb where
         a line below beta* meets the well.
     """
-    from . import radial
+    from esail_ocp.analytic import radial
 
     orbit, kappa, tan = result.orbit, result.kappa, result.tangency
     fig, ax = _axes(ax, (7, 5))
@@ -311,7 +311,7 @@ def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
     ----------
     table : pandas.DataFrame
         One row per candidate with columns ``x``, ``tf_days``, ``coast_arcs``, ``confirmed`` and
-        ``best`` (e.g. ``esail_ocp.families.FamilyCurve.to_dataframe()``).
+        ``best`` (e.g. ``esail_ocp.studies.families.FamilyCurve.to_dataframe()``).
     x : str
         The column swept.
     ax : matplotlib Axes, optional
@@ -622,7 +622,7 @@ def plot_cumulative_curves(table, y: str, *, ylabel: str, title: str = "", ax=No
     -------
     matplotlib Figure
     """
-    from .radial import ratio_label
+    from esail_ocp.analytic.radial import ratio_label
 
     fig, ax = _axes(ax, (6.5, 4.5))
     styles = ("-k", "--k", "-.k", ":k", "-C0", "--C0", "-.C0", ":C0")

@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from .constants import TU_DAYS, canonical_to_km_s, canonical_to_mm_s2, rate_canonical_to_deg_day
-from .missions import Guess, Rendezvous
-from .thrust import Sail, angles_from_control
+from esail_ocp.constants import TU_DAYS, canonical_to_km_s, canonical_to_mm_s2, rate_canonical_to_deg_day
+from esail_ocp.missions import Guess, Rendezvous
+from esail_ocp.models.esail import Sail, angles_from_control
 
 #: Throttle below which a sample counts as coasting when coast arcs are located.
 COAST_THRESHOLD = 0.5
@@ -174,8 +174,8 @@ class Solution(TrajectoryResult):
     attempts : tuple of str
         When the first IPOPT solve failed: each attempt of the retry policy and its outcome
         (:data:`esail_ocp.direct.RETRY_POLICY`); empty when the first solve succeeded.
-    verification : esail_ocp.verify.Resimulation or None
-        The control history re-integrated with DOP853 (:func:`esail_ocp.verify.resimulate`):
+    verification : esail_ocp.verification.resimulation.Resimulation or None
+        The control history re-integrated with DOP853 (:func:`esail_ocp.verification.resimulation.resimulate`):
         boundary-condition error and largest state deviation. Set on every optimal solve.
     duals : ndarray or None
         Every constraint multiplier of the converged NLP (``opti.lam_g``): what a neighbouring
@@ -187,7 +187,7 @@ class Solution(TrajectoryResult):
         ``resimulation_s`` and ``total_s``; where several first guesses were tried, ``starts``
         and ``all_starts_s`` (the time of all of them).
     problem_key : str
-        The shape key of the built problem it was solved as (:mod:`esail_ocp.core`): a neighbour's
+        The shape key of the built problem it was solved as (:mod:`esail_ocp.direct.core`): a neighbour's
         ``duals`` warm-start a solve only when the keys match.
     dual_warm_start : bool
         True when the solve started from a neighbouring Solution's multipliers as well as its
@@ -271,10 +271,10 @@ class Solution(TrajectoryResult):
         """The control history as the transcription represents it: [(t_start, t_end, u(t))].
 
         One segment here (the transcription's interpolant over the whole flight); a refined
-        solution has one per phase. Re-simulation (:func:`esail_ocp.verify.resimulate`)
+        solution has one per phase. Re-simulation (:func:`esail_ocp.verification.resimulation.resimulate`)
         integrates segment by segment.
         """
-        from .transcriptions import get_transcription
+        from esail_ocp.transcriptions import get_transcription
 
         interpolate = get_transcription(self.method).interpolate_controls
         t, u = self.t, self.u

@@ -5,7 +5,7 @@ coast. R = 1.524 AU lies inside the tangency radius r_t, so the cheapest energy 
 potential well at R (section 4.1, case a): the spacecraft reaches R at the aphelion of the
 transfer and the sail is jettisoned there. Eq. (28) gives beta_min = 0.140291 (a0 = 0.832 mm/s^2)
 for the paper's law a0 (1 AU / r) (kappa = 1). The direct two-phase problem
-(:func:`esail_ocp.radial_direct.solve_distance`) is solved independently and compared; the
+(:func:`esail_ocp.direct.radial.solve_distance`) is solved independently and compared; the
 package-default kappa = 7/6 counterpart is printed as well (no published value).
 
 Run: ``python problems/distance_radial.py [figure.png]``
@@ -17,10 +17,10 @@ import sys
 
 import numpy as np
 
-from esail_ocp import radial
-from esail_ocp.radial import ParkingOrbit
-from esail_ocp.radial_direct import RadialDirectSolution, solve_distance
-from esail_ocp.thrust import KAPPA_DEFAULT
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.direct.radial import RadialDirectSolution, solve_distance
+from esail_ocp.models.esail import KAPPA_DEFAULT
 
 #: The paper's minimum dimensionless acceleration to reach R = 1.524 AU from 1 AU.
 REFERENCE = {"value": 0.140291, "rel_tol": 1e-5, "source": "Mengali et al. 2012, Eq. (28) and section 4.1"}

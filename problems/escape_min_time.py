@@ -6,7 +6,7 @@ a0 = 1.0 mm/s^2, the thrust vector free inside the cone alpha <= alpha_max = 20 
 package-default thrust law a0 (1 AU / r)^(7/6) (Mengali, Quarta & Janhunen 2008, Eq. (9)).
 No published flight time exists for this case, so the check is between two independent
 solvers: direct collocation (:func:`esail_ocp.solve`) and Pontryagin shooting
-(:func:`esail_ocp.solve_indirect`), compared with :func:`esail_ocp.compare`.
+(:func:`esail_ocp.solve_indirect`), compared with :func:`esail_ocp.verification.comparison`.
 
 Run: ``python problems/escape_min_time.py [figure.png]``
 """

@@ -6,7 +6,7 @@ to the potential well, beta* = 0.203632 (Eq. (20)), r_t = 3.512862 r0 (Eq. (21))
 infimum: at beta* the spacecraft creeps towards the unstable circular orbit r_t for ever, so the
 direct (collocation) problem bounds the powered time and its answer falls towards beta* from
 above as the bound grows. The closed-form analysis gives that bounded answer too
-(:func:`esail_ocp.radial.escape_beta_for_time`, a quadrature), so each bound is checked.
+(:func:`esail_ocp.analytic.radial.escape_beta_for_time`, a quadrature), so each bound is checked.
 
 Run: ``python problems/escape_radial.py [figure.png]``
 """
@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import sys
 
-from esail_ocp import radial
-from esail_ocp.radial import ParkingOrbit
-from esail_ocp.radial_direct import RadialDirectSolution, solve_escape
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.direct.radial import RadialDirectSolution, solve_escape
 
 #: The paper's minimum dimensionless acceleration to escape from a circular orbit of 1 AU.
 REFERENCE = {"value": 0.203632, "rel_tol": 1e-3, "source": "Mengali et al. 2012, Eq. (20)"}

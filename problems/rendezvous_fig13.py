@@ -4,7 +4,7 @@ Circle-to-circle rendezvous from 1 AU to r_f in [1.1, 4] AU with a0 = 0.5 mm/s^2
 alpha_max = 30 deg (kappa = 7/6). The paper gives the curve only as a figure, so every point is
 checked by the indirect (Pontryagin) solution instead, and the curve must increase with r_f.
 
-The problem has several local optima here; :func:`esail_ocp.families.follow_families` carries
+The problem has several local optima here; :func:`esail_ocp.studies.families.follow_families` carries
 every family from one radius to the next and keeps the fastest confirmed one (the same procedure
 is ``esail-ocp reproduce fig13``).
 
@@ -17,7 +17,7 @@ from __future__ import annotations
 import sys
 
 from esail_ocp import Sail
-from esail_ocp.families import FamilyCurve, follow_families
+from esail_ocp.studies.families import FamilyCurve, follow_families
 
 #: Target radii [AU]: the paper's range in steps of 0.1 AU.
 RF_AU = tuple(round(1.1 + 0.1 * k, 1) for k in range(30))

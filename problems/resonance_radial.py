@@ -6,7 +6,7 @@ the parking orbit's semilatus rectum: a_k = (3/2)^(2/3) r0 (Eq. (37)), aphelion 
 (Eq. (36)). Its aphelion lies inside the tangency radius r_t, so the cheapest energy line ends on
 the potential well at r_a and the sail is jettisoned there (case a, Eq. (39)): Table 1 prints
 beta_min = 0.1776 for the paper's law a0 (1 AU / r) (kappa = 1). The direct two-phase problem
-(:func:`esail_ocp.radial_direct.solve_resonance`) is solved independently and compared; the
+(:func:`esail_ocp.direct.radial.solve_resonance`) is solved independently and compared; the
 package-default kappa = 7/6 counterpart is printed as well (no published value).
 
 Run: ``python problems/resonance_radial.py [figure.png]``
@@ -18,10 +18,10 @@ import sys
 
 import numpy as np
 
-from esail_ocp import radial
-from esail_ocp.radial import ParkingOrbit
-from esail_ocp.radial_direct import RadialDirectSolution, solve_resonance
-from esail_ocp.thrust import KAPPA_DEFAULT
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.direct.radial import RadialDirectSolution, solve_resonance
+from esail_ocp.models.esail import KAPPA_DEFAULT
 
 #: Table 1's minimum dimensionless acceleration for the 3:2 resonance (printed to 4 digits).
 REFERENCE = {"value": 0.1776, "rel_tol": 5e-4, "source": "Mengali et al. 2012, Table 1"}

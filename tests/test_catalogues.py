@@ -1,5 +1,5 @@
 """NEA catalogue readers: the shipped GTOC5 and MPC files read whole, spot values against the files'
-own text, the designation rule, and malformed input (esail_ocp.catalogues).
+own text, the designation rule, and malformed input (esail_ocp.data.catalogues).
 
 The counts are those of esail_ocp/data/README.md: GTOC5 7075 bodies (5656 at MJD 55400, the oldest
 at MJD 44222); MPC 40874 records of which 3 are Orbit_type "Distant Object" (not NEAs) and 40813
@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from esail_ocp.catalogues import (
+from esail_ocp.data.catalogues import (
     COLUMNS,
     MPC_ACKNOWLEDGEMENT,
     SHIPPED,

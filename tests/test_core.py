@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from esail_ocp import Rendezvous, Sail, cache, core, solve
-from esail_ocp.verify import _dop853_flight
+from esail_ocp import Rendezvous, Sail, cache, solve
+from esail_ocp.direct import core
+from esail_ocp.verification.resimulation import _dop853_flight
 
 ROOT = Path(__file__).resolve().parents[1]
 MARS = Rendezvous.to_target("mars")
@@ -161,8 +162,9 @@ def test_solve_indirect_takes_mission_and_sail_from_the_guess():
 
 
 def test_former_names_still_work_and_say_so():
-    from esail_ocp import direct, propulsion, solve_indirect
-    from esail_ocp.solar_sail import SolarSail
+    from esail_ocp import direct, solve_indirect
+    from esail_ocp.models.solar_sail import SolarSail
+    from esail_ocp.studies import propulsion
 
     direct_solution = solve(Rendezvous.to_target("venus"), PAPER)
     with pytest.warns(DeprecationWarning, match="max_iterations"):
@@ -191,10 +193,10 @@ def test_a_model_or_mission_without_the_interface_is_refused_by_name():
 
 
 def test_the_shape_key_names_what_a_build_bakes_in_and_only_that():
-    from esail_ocp.direct import _shape_key
+    from esail_ocp.direct.solver import _shape_key
     from esail_ocp.missions import DistanceMission
-    from esail_ocp.physics import FullPhysicsLaw
-    from esail_ocp.solar_sail import JPL_SQUARE_SAIL, SolarSail
+    from esail_ocp.models.physics import FullPhysicsLaw
+    from esail_ocp.models.solar_sail import JPL_SQUARE_SAIL, SolarSail
 
     def key(mission=MARS, sail=PAPER, nodes=101, relaxed=False):
         return _shape_key(mission, sail, nodes, "hermite-simpson", relaxed)

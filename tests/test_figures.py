@@ -24,7 +24,7 @@ import pandas as pd
 import pytest
 
 from esail_ocp.cli import main
-from esail_ocp.figures import FIGURES, reproduce
+from esail_ocp.studies.figures import FIGURES, reproduce
 
 #: Figures cheap enough to reproduce at full size in the default run (a few seconds each).
 QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7", "mqa2012-fig8", "mqa2012-table1")
@@ -187,7 +187,7 @@ def test_reproduce_refuses_bad_options(tmp_path):
 
 def test_a_sweep_figure_whose_points_all_fail_is_reported_not_raised(tmp_path):
     """A sweep in which no point solved has no indirect columns; the summary must still be made."""
-    from esail_ocp import figures
+    from esail_ocp.studies import figures
 
     failed = pd.DataFrame(
         {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5], "status": ["maxiter"], "message": ["x"], "tf_days": [float("nan")]}
@@ -201,7 +201,7 @@ def test_a_sweep_figure_whose_points_all_fail_is_reported_not_raised(tmp_path):
 
 def test_follow_families_checks_its_input():
     from esail_ocp import Sail
-    from esail_ocp.families import follow_families
+    from esail_ocp.studies.families import follow_families
 
     with pytest.raises(ValueError, match="sail"):
         follow_families([1.5], "0.5 mm/s^2")

@@ -22,9 +22,9 @@ import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
 from esail_ocp.cli import main
-from esail_ocp.compare import COMPARISON_COLUMNS, compare
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.indirect import INDIRECT_COLUMNS, ShootingGuess, costates_from_direct, solve_indirect
+from esail_ocp.verification.comparison import COMPARISON_COLUMNS, compare
 
 RESIDUAL_MAX = 1e-9
 REL_TF_MAX = 1e-4
@@ -175,7 +175,7 @@ def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect):
     """Multiple shooting (4 arcs) from the direct solution: its Jacobian against central
     differences (as the single-shooting one in test_pmp), and the same extremal as the single
     shot (the two solve the same equations; tf to 1e-9 relative)."""
-    from esail_ocp.indirect import Shooting, _multiple_then_single
+    from esail_ocp.indirect.shooting import Shooting, _multiple_then_single
 
     shooting = Shooting(mars_solution.mission, mars_solution.sail)
     est = costates_from_direct(mars_solution)

@@ -5,7 +5,7 @@ against Table 1), the vectorised study against the package's per-body resonance 
 independent search: radial.resonance bracket-and-polishes the energy-line slope on a grid), and
 the paper's printed numbers on the GTOC5 list. The populations differ (the paper: NEODyS,
 January 2011, "7600 bodies"; GTOC5: 7075, mostly mid-2010), so the printed counts are compared
-through esail_ocp.figures_nea.population_check, whose tolerance is the binomial spread of a
+through esail_ocp.studies.figures_nea.population_check, whose tolerance is the binomial spread of a
 6.9 % thinning of the paper's population (3 sigma) plus one body for the elements' epochs; that
 module's docstring gives the reasoning.
 """
@@ -21,11 +21,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from esail_ocp import Sail, compare, radial, solve, solve_indirect
-from esail_ocp.catalogues import read_catalogue
+from esail_ocp import Sail, compare, solve, solve_indirect
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
 from esail_ocp.cli import main
-from esail_ocp.figures import FIGURES, reproduce
-from esail_ocp.figures_nea import (
+from esail_ocp.data.catalogues import read_catalogue
+from esail_ocp.missions import NodalFlybyMission, Unreachable
+from esail_ocp.studies.figures import FIGURES, reproduce
+from esail_ocp.studies.figures_nea import (
     PAPER_BOTH_NODES_INSIDE_HALF_AU,
     PAPER_POPULATION,
     PAPER_UNREACHABLE,
@@ -33,8 +36,7 @@ from esail_ocp.figures_nea import (
     TABLE_2_Q,
     population_check,
 )
-from esail_ocp.missions import NodalFlybyMission, Unreachable
-from esail_ocp.nea import (
+from esail_ocp.studies.nea import (
     STUDY_COLUMNS,
     nodal_study,
     nodal_study_per_body,
@@ -43,7 +45,6 @@ from esail_ocp.nea import (
     steered_flyby,
     unreachable_counts,
 )
-from esail_ocp.radial import ParkingOrbit
 
 
 @pytest.fixture(scope="module")

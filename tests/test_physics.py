@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
-from esail_ocp import physics as P
+from esail_ocp.models import physics as P
 
 WIND = P.SolarWind()  # n = 7.3 cm^-3, T_e = 12 eV, v = 400 km/s (J&S Fig. 1, MQJ Eqs. 2-3)
 N0 = WIND.density_m3()

@@ -1,4 +1,4 @@
-"""Unit tests of the necessary conditions (esail_ocp.pmp) against Mengali et al. 2008.
+"""Unit tests of the necessary conditions (esail_ocp.indirect.pmp) against Mengali et al. 2008.
 
 The Hamiltonian and the Euler-Lagrange equations below are typed from the paper (Eqs. 20-24,
 canonical units, mu_sun = 1, r_earth = 1); the package generates its own by automatic
@@ -12,8 +12,8 @@ import pytest
 
 from esail_ocp import Rendezvous, Sail, ShootingGuess, solve, solve_indirect
 from esail_ocp.constants import TU_DAYS
-from esail_ocp.indirect import Shooting, _law_violation, _Propagation, costates_from_direct
-from esail_ocp.pmp import ArcMode, PMPSystem, hamiltonian, optimal_control
+from esail_ocp.indirect.pmp import ArcMode, PMPSystem, hamiltonian, optimal_control
+from esail_ocp.indirect.shooting import Shooting, _law_violation, _Propagation, costates_from_direct
 
 RNG = np.random.default_rng(20081)
 

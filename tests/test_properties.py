@@ -20,7 +20,8 @@ hypothesis = pytest.importorskip("hypothesis")
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from esail_ocp import DistanceMission, EscapeMission, ParkingOrbit, Rendezvous, ResonanceMission, Sail, radial, solve  # noqa: E402
+from esail_ocp import DistanceMission, EscapeMission, ParkingOrbit, Rendezvous, ResonanceMission, Sail, solve  # noqa: E402
+from esail_ocp.analytic import radial  # noqa: E402
 from esail_ocp.cli import main  # noqa: E402
 
 FAST = settings(derandomize=True, deadline=None, max_examples=150)

@@ -13,9 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from esail_ocp import radial
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
 from esail_ocp.constants import ACC_UNIT_M_S2
-from esail_ocp.radial import ParkingOrbit
 
 CIRCLE = ParkingOrbit()
 EARTH = ParkingOrbit(1.0, 0.0167102)  # paper section 3.2

@@ -1,6 +1,6 @@
 """Direct (two-phase collocation) radial minimum-acceleration answers against the closed form.
 
-The closed form (esail_ocp.radial) is itself checked against the paper in test_radial.py; here
+The closed form (esail_ocp.analytic.radial) is itself checked against the paper in test_radial.py; here
 the direct formulations, which never call it, must agree with it: beta_min to <= 1e-5 relative
 where the minimum is attained, and, where it is an infimum, direct values that lie above it and
 fall towards it as the flight-time bound grows.
@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import pytest
 
-from esail_ocp import radial, radial_direct
-from esail_ocp.radial import ParkingOrbit
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.direct import radial as radial_direct
 
 KAPPAS = [1.0, 7.0 / 6.0]  # the third paper's law, and the package default (new results)
 REL = 1e-5  # the acceptance threshold of docs/method.md, section 10

@@ -13,9 +13,10 @@ import math
 
 import pytest
 
-from esail_ocp import Sail, compare, radial, solve, solve_indirect
+from esail_ocp import Sail, compare, solve, solve_indirect
+from esail_ocp.analytic import radial
+from esail_ocp.analytic.radial import ParkingOrbit
 from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
-from esail_ocp.radial import ParkingOrbit
 
 MISSIONS = {
     "escape": EscapeMission(),

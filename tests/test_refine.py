@@ -28,10 +28,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from esail_ocp import Rendezvous, Sail, compare, core, solve, solve_indirect
+from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
 from esail_ocp.cli import main
+from esail_ocp.direct import core
+from esail_ocp.direct.refine import Arc, RefinedSolution, detect_structure, refine
 from esail_ocp.missions import DistanceMission
-from esail_ocp.refine import Arc, RefinedSolution, detect_structure, refine
 from esail_ocp.transcriptions import check_mesh
 
 REL_TF_MAX = 1e-7
@@ -260,7 +261,7 @@ def test_cli_refine_text_and_bad_tolerance(capsys):
 
 
 def test_cli_refine_failure_exit_status(capsys, monkeypatch):
-    import esail_ocp.cli_refine as cli_refine
+    import esail_ocp.cli.refine as cli_refine
 
     # one multi-phase solve cannot both settle the structure and meet 1e-11
     monkeypatch.setattr(cli_refine, "refine", lambda solution, tolerance: refine(solution, tolerance=1e-11, max_iterations=1))
@@ -276,7 +277,7 @@ def test_arc_labels():
 
 
 def test_continue_refined_input_checks(mars_solution):
-    from esail_ocp.refine import continue_refined
+    from esail_ocp.direct.refine import continue_refined
 
     refined = refine(mars_solution)
     with pytest.raises(ValueError, match="previous"):

@@ -121,7 +121,7 @@ def test_resimulation_meets_paper_tolerance(target, mars_solution, venus_solutio
     """Integrating the collocated control with DOP853 reaches the target orbit within the
     paper's own boundary tolerances: 100 km and 0.1 m/s (Mengali et al. 2008, "Numerical
     Simulations")."""
-    from esail_ocp.verify import resimulate
+    from esail_ocp.verification.resimulation import resimulate
 
     check = resimulate(mars_solution if target == "mars" else venus_solution)
     assert check.terminal_radius_error_km < 100.0
@@ -132,7 +132,7 @@ def test_resimulation_meets_paper_tolerance(target, mars_solution, venus_solutio
 
 
 def test_resimulation_refuses_failed_solution():
-    from esail_ocp.verify import resimulate
+    from esail_ocp.verification.resimulation import resimulate
 
     failed = solve(Rendezvous.to_target("mars"), Sail(0.5, 20), ipopt_options={"max_iter": 3})
     with pytest.raises(ValueError, match="status = 'failed'"):

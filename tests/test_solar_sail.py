@@ -28,10 +28,10 @@ from scipy.optimize import minimize_scalar
 
 from esail_ocp import Rendezvous, Sail, solve, solve_indirect
 from esail_ocp.cli import main
-from esail_ocp.pmp import pmp_system
-from esail_ocp.propulsion import crossover_acceleration, make_sail, min_time, payload_comparison
-from esail_ocp.refine import refine
-from esail_ocp.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, SailOptics, SolarSail, solar_payload_fraction
+from esail_ocp.direct.refine import refine
+from esail_ocp.indirect.pmp import pmp_system
+from esail_ocp.models.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, SailOptics, SolarSail, solar_payload_fraction
+from esail_ocp.studies.propulsion import crossover_acceleration, make_sail, min_time, payload_comparison
 
 ALPHA = np.radians(np.linspace(-89.0, 89.0, 37))
 

@@ -19,7 +19,7 @@ import pandas as pd
 import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
-from esail_ocp.sweep import chains, snake_order, sweep
+from esail_ocp.studies.sweep import chains, snake_order, sweep
 
 GRID = {"alpha_max_deg": [20.0, 30.0], "a0_mm_s2": [0.5, 0.75, 1.0]}
 
@@ -78,7 +78,7 @@ def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path, backend):
     With the processes back-end (the default) the killed parent's workers are orphaned; the rows
     the parent had recorded are what counts."""
     out = tmp_path / "sweep.csv"
-    code = f"from esail_ocp.sweep import sweep; sweep({GRID!r}, out={str(out)!r}, backend={backend!r})"
+    code = f"from esail_ocp.studies.sweep import sweep; sweep({GRID!r}, out={str(out)!r}, backend={backend!r})"
     proc = subprocess.Popen([sys.executable, "-c", code])
     seen = 0
     deadline = time.monotonic() + 120
@@ -165,7 +165,7 @@ def test_reproduce_fig8b(tmp_path, capsys, monkeypatch):
     """Fig. 8b on a coarse grid (the figure's defaults swapped for FIG8B_COARSE), all checks."""
     from dataclasses import replace
 
-    from esail_ocp.figures import FIGURES
+    from esail_ocp.studies.figures import FIGURES
 
     monkeypatch.setitem(FIGURES, "fig8b", replace(FIGURES["fig8b"], parameters={**FIGURES["fig8b"].parameters, **FIG8B_COARSE}))
     _check_reproduce_fig8b(tmp_path, capsys, points=6)

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from esail_ocp import constants as c
-from esail_ocp.dynamics import circular_state, polar_dynamics
-from esail_ocp.thrust import (
+from esail_ocp.models.esail import (
     KAPPA_DEFAULT,
     Sail,
     angles_from_control,
@@ -18,6 +17,7 @@ from esail_ocp.thrust import (
     control_set_constraints,
     power_law_acceleration,
 )
+from esail_ocp.models.polar import circular_state, polar_dynamics
 
 RNG = np.random.default_rng(20080101)
 

@@ -10,7 +10,7 @@ import math
 
 from esail_ocp import DistanceMission, Rendezvous, Sail, solve
 from esail_ocp.constants import AU_M, VU_M_S
-from esail_ocp.verify import resimulate
+from esail_ocp.verification.resimulation import resimulate
 
 
 def test_optimal_solution_carries_its_verification():

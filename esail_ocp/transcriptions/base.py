@@ -3,7 +3,7 @@
 A transcription turns x' = f(x, u, p) on t in [0, tf] into decision variables and equality
 constraints (defects) of a CasADi Opti problem, and says how its control samples are joined
 between them. Everything else (the Opti problem, the initial values, the IPOPT run, reading the
-numbers back) belongs to the phase core, :mod:`esail_ocp.core`, so adding a method means adding
+numbers back) belongs to the phase core, :mod:`esail_ocp.direct.core`, so adding a method means adding
 one module and one registry entry (the layout of scipy's ``integrate._ivp``).
 """
 

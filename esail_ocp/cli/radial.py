@@ -1,0 +1,291 @@
+"""Command line of the radial-thrust missions: ``esail-ocp escape | distance | resonance``.
+
+Every run prints the closed-form potential-well answer (Mengali, Quarta & Aliasi 2012, any kappa):
+the minimum characteristic acceleration with the thrust radial and on until one jettison.
+``--direct`` adds the two-phase collocation answer to the same question and its difference.
+``--a0-mm-s2`` (with ``--alpha-max-deg``, 20 by default) adds the minimum-time version for that
+sail, solved by collocation and checked by Pontryagin shooting; ``--refine`` refines that
+collocation solution (:mod:`esail_ocp.direct.refine`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from esail_ocp.analytic import radial
+from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, run_refinement
+from esail_ocp.direct import radial as radial_direct
+from esail_ocp.direct import solve
+from esail_ocp.indirect import solve_indirect
+from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission, Unreachable
+from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
+from esail_ocp.verification.comparison import compare
+
+EXIT_OK, EXIT_FAILED = 0, 1
+
+
+def add_parsers(sub) -> None:
+    """Add the three sub-commands to an argparse sub-parser collection."""
+
+    helps = {
+        "escape": "minimum acceleration (radial thrust) and minimum time (steered) to escape from the Sun",
+        "distance": "minimum acceleration (radial thrust) and minimum time (steered) to reach a Sun distance",
+        "resonance": "minimum acceleration (radial thrust) and minimum time (steered) to reach an orbit of given period ratio",
+    }
+    for name, text in helps.items():
+        p = sub.add_parser(name, help=text)
+        p.add_argument(
+            "--kappa", type=float, default=KAPPA_DEFAULT, help="thrust-law exponent (7/6; 1 reproduces Mengali et al. 2012)"
+        )
+        p.add_argument("--a-au", type=float, default=1.0, help="parking-orbit semimajor axis [AU] (1)")
+        p.add_argument("--e0", type=float, default=0.0, help="parking-orbit eccentricity (0; escape only)")
+        p.add_argument("--theta0-deg", type=float, default=0.0, help="switch-on polar angle from perihelion [deg] (0)")
+        if name == "escape":
+            p.add_argument("--v-inf-km-s", type=float, default=0.0, help="hyperbolic excess speed [km/s] (0)")
+        elif name == "distance":
+            p.add_argument("--distance-au", type=float, required=True, help="target Sun distance [AU]")
+        else:
+            p.add_argument("--ratio", type=str, required=True, help="period ratio T/T0, e.g. 3:2 or 1.5")
+        p.add_argument("--direct", action="store_true", help="also solve the minimum-acceleration problem by collocation")
+        p.add_argument(
+            "--max-powered-days",
+            type=float,
+            default=radial_direct.DEFAULT_MAX_POWERED_DAYS,
+            help="bound on the thrust-on time of --direct [days] (3652.5)",
+        )
+        p.add_argument(
+            "--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version"
+        )
+        p.add_argument(
+            "--alpha-max-deg", type=float, default=20.0, help="thrust-cone half-angle of the minimum-time version [deg] (20)"
+        )
+        add_refine_arguments(p)
+        p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+        p.add_argument("--plot", type=Path, help="write the energy plane (and the trajectory) to this figure")
+
+
+def _analysis(args, orbit):
+    if args.command == "escape":
+        return radial.escape(orbit, args.kappa, args.v_inf_km_s)
+    if args.command == "distance":
+        return radial.distance(args.distance_au, orbit, args.kappa)
+    return radial.resonance(args.ratio, orbit, args.kappa)
+
+
+def _direct(args, orbit):
+    common = {"kappa": args.kappa, "max_powered_days": args.max_powered_days}
+    if args.command == "escape":
+        return radial_direct.solve_escape(orbit, v_inf_km_s=args.v_inf_km_s, **common)
+    if args.command == "distance":
+        return radial_direct.solve_distance(args.distance_au, orbit, **common)
+    return radial_direct.solve_resonance(args.ratio, orbit, **common)
+
+
+def _mission(args, orbit):
+    if args.command == "escape":
+        return EscapeMission(orbit, args.v_inf_km_s)
+    if args.command == "distance":
+        return DistanceMission(args.distance_au, orbit)
+    return ResonanceMission(args.ratio, orbit)
+
+
+def _finite(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _clean(value):
+    """The JSON-ready copy of ``value``: every non-finite float becomes null (JSON has no inf)."""
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return _finite(float(value)) if isinstance(value, (float, np.floating)) else value
+
+
+def _min_time(args, orbit) -> tuple[dict, int]:
+
+    sail = Sail(args.a0_mm_s2, args.alpha_max_deg, kappa=args.kappa)
+    try:
+        mission = _mission(args, orbit)
+    except Unreachable as exc:
+        return {"status": "unreachable", "reason": str(exc)}, EXIT_FAILED
+    direct = solve(mission, sail)
+    out = {
+        "a0_mm_s2": sail.a0_mm_s2,
+        "alpha_max_deg": sail.alpha_max_deg,
+        "direct": {
+            "status": direct.status,
+            "message": direct.message,
+            "hint": direct.hint,
+            "tf_days": direct.tf_days,
+            "coast_arcs_days": [list(a) for a in direct.coast_arcs_days],
+            "nodes": direct.nodes,
+            "iterations": direct.iterations,
+            "verification": None if direct.verification is None else direct.verification.to_dict(),
+        },
+    }
+    if direct.status == "unreachable":
+        out["status"] = "unreachable"
+        out["reason"] = direct.hint
+        return out, EXIT_FAILED
+    if not direct.success:
+        out["status"] = "failed"
+        out["indirect"] = {"status": "not_attempted"}
+        return out, EXIT_FAILED
+    indirect = solve_indirect(mission, sail, direct)
+    out["indirect"] = {
+        "status": indirect.status,
+        "message": indirect.message,
+        "tf_days": indirect.tf_days,
+        "residual": _finite(indirect.residual),
+        "switch_times_days": list(indirect.switch_times_days),
+    }
+    if not indirect.success:
+        out["status"] = "failed"
+        return out, EXIT_FAILED
+    cmp = compare(direct, indirect)
+    out["status"] = "optimal"
+    out["relative_difference_tf"] = cmp.relative_difference_tf
+    refined = run_refinement(args, direct)
+    if refined is not None:
+        out["refinement"] = refined.refinement_dict()
+        if not refined.success:
+            out["status"] = "failed"
+            return out, EXIT_FAILED
+        out["refinement"]["relative_difference_tf"] = (indirect.tf_days - refined.tf_days) / refined.tf_days
+    return out, EXIT_OK
+
+
+def run(args) -> int:
+    """Run ``escape``, ``distance`` or ``resonance``; returns the exit status."""
+
+    check_refine_arguments(args)
+    if args.refine and args.a0_mm_s2 is None:
+        raise ValueError("--refine refines the minimum-time solve: it needs --a0-mm-s2 (the closed form needs no refinement)")
+    orbit = radial.ParkingOrbit(args.a_au, args.e0, args.theta0_deg)
+    result = _analysis(args, orbit)
+    out = {"case": result.case, **result.to_dict()}
+    status = EXIT_OK if result.reachable else EXIT_FAILED
+    direct = None
+    if args.direct:
+        if not result.reachable:
+            out["direct"] = {"status": "not_attempted", "reason": result.reason}
+        else:
+            direct = _direct(args, orbit)
+            d = direct.to_dict()
+            if direct.success:
+                d["relative_difference_beta"] = (direct.beta - result.beta_min) / result.beta_min
+            out["direct"] = d
+            if not direct.success:
+                status = EXIT_FAILED
+    if args.a0_mm_s2 is not None:
+        out["min_time"], code = _min_time(args, orbit)
+        status = max(status, code)
+    if args.plot is not None:
+        _plot(args.plot, result, direct)
+        out["figure"] = str(args.plot)
+    if args.json:
+        print(json.dumps(_clean(out), allow_nan=False))
+    else:
+        _print_text(out, result, direct)
+    return status
+
+
+def _plot(path: Path, result, direct) -> None:
+    from esail_ocp.plotting import check_figure_path, plot_energy_plane, plot_radial_trajectory, save_figure, subplots
+
+    path = check_figure_path("--plot", path)
+    with_direct = direct is not None and direct.success
+    fig, axes = subplots(1, 2 if with_direct else 1, figsize=(13, 5.5))
+    axes = list(axes) if with_direct else [axes]
+    plot_energy_plane(result, ax=axes[0])
+    if with_direct:
+        plot_radial_trajectory(direct, ax=axes[1], label=f"direct, beta = {direct.beta:.6f}")
+    save_figure(fig, path)
+
+
+def _print_text(out: dict, result, direct) -> None:
+    target = {k: v for k, v in result.target.items() if k != "ratio_label"}
+    print(f"{result.mission} {target} from {result.orbit.to_dict()}, kappa = {result.kappa:g}")
+    if not result.reachable:
+        print(f"  {result.reason}")
+    else:
+        kind = "minimum (attained)" if result.attained else "infimum (approached, never attained)"
+        print(f"  case {result.case}: beta_min = {result.beta_min:.6g} ({result.a0_min_mm_s2:.6g} mm/s^2), {kind}")
+        if result.jettison_au is not None:
+            r_t = (
+                "none (the supremum is reached as r -> infinity)"
+                if result.tangency.r_t_au is None
+                else f"{result.tangency.r_t_au:.6g} AU"
+            )
+            print(f"  jettison at r = {result.jettison_au:.6g} AU; beta* = {result.tangency.beta_star:.6g}, r_t = {r_t}")
+        if result.flight_days is not None:
+            print(
+                f"  flight time {result.flight_days:.2f} days (thrust {result.powered_days:.2f}, coast {result.coast_days or 0.0:.2f})"
+            )
+    if "direct" in out:
+        d = out["direct"]
+        if d.get("status") == "optimal":
+            bound = " (powered-time bound active: the infimum is approached from above)" if d["bound_active"] else ""
+            print(f"  direct: beta = {d['beta']:.8f}, relative difference {d['relative_difference_beta']:+.2e}{bound}")
+        else:
+            print(f"  direct: {d.get('status')} {d.get('message', d.get('reason', ''))}")
+    if "min_time" in out:
+        m = out["min_time"]
+        if m.get("status") == "optimal":
+            print(
+                f"  minimum time at a0 = {m['a0_mm_s2']:g} mm/s^2, alpha_max = {m['alpha_max_deg']:g} deg: direct "
+                f"{m['direct']['tf_days']:.4f} days, indirect {m['indirect']['tf_days']:.4f} days "
+                f"(relative difference {m['relative_difference_tf']:+.1e})"
+            )
+            if "refinement" in m:
+                r = m["refinement"]
+                print(
+                    f"  refined: tf = {r['tf_days']:.6f} days, relative difference to the indirect "
+                    f"{r['relative_difference_tf']:+.1e}, switches [days]: "
+                    f"{', '.join(f'{t:.4f}' for t in r['switch_times_days']) or 'none'}"
+                )
+        else:
+            print(
+                f"  minimum time: {m.get('status')}: {m.get('reason') or m.get('direct', {}).get('hint') or m.get('indirect', {}).get('message')}"
+            )
+    if "figure" in out:
+        print(f"  figure: {out['figure']}")
+
+
+def demo() -> int:
+    """The radial part of ``esail-ocp demo``: closed form against collocation, kappa = 1 and 7/6."""
+    print("Radial thrust, minimum a0 with one jettison (Mengali, Quarta & Aliasi 2012, kappa = 1; 7/6 is new)")
+    status = EXIT_OK
+    cases = (
+        ("distance 1.524 AU", radial.distance, radial_direct.solve_distance, 1.524, "0.140291"),
+        ("resonance 3:2", radial.resonance, radial_direct.solve_resonance, "3:2", "0.1776"),
+    )
+    for label, analytic_fn, direct_fn, target, paper in cases:
+        for kappa in (1.0, 7.0 / 6.0):
+            analytic = analytic_fn(target, kappa=kappa)
+            direct = direct_fn(target, kappa=kappa)
+            published = f" (paper {paper})" if kappa == 1.0 else ""
+            if not direct.success:
+                print(
+                    f"  {label}, kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.6f}{published}; direct FAILED ({direct.message})"
+                )
+                status = EXIT_FAILED
+                continue
+            print(
+                f"  {label + ',':18s} kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.7f}{published}, "
+                f"direct {direct.beta:.7f} (relative difference {(direct.beta - analytic.beta_min) / analytic.beta_min:+.1e}), "
+                f"jettison at {direct.jettison_au:.4f} AU"
+            )
+    tan = radial.tangency(radial.ParkingOrbit(), 1.0)
+    print(
+        f"  escape from 1 AU: beta* = {tan.beta_star:.6f} (paper 0.203632), an infimum: never attained, approached "
+        "as the flight time grows"
+    )
+    return status

@@ -1,0 +1,2 @@
+"""The shipped NEA catalogues (see ``README.md`` here for their provenance and credits) and their reader,
+:mod:`esail_ocp.data.catalogues`."""

@@ -1,0 +1,44 @@
+"""The direct solution: one phase-based Opti core and the problems posed on it.
+
+- :mod:`esail_ocp.direct.core`: phases (dynamics, mesh, transcription, duration) and boundary
+  conditions built once into an Opti problem, cached, and solved many times with IPOPT;
+- :mod:`esail_ocp.direct.solver`: the minimum-time missions (:func:`solve`), one phase;
+- :mod:`esail_ocp.direct.refine`: the switching-structure refinement, one phase per arc;
+- :mod:`esail_ocp.direct.radial`: the radial-thrust missions, two phases.
+
+The solver module's public names are re-exported here.
+"""
+
+from esail_ocp.direct.solver import (
+    AUTO_INTERVALS_PER_REV,
+    DEFAULT_NODES,
+    EXTRA_START_MAX_ITER,
+    MAX_AUTO_NODES,
+    MIN_INTERVALS_PER_REV,
+    MIN_NODES,
+    MISSION_INTERFACE,
+    MODEL_INTERFACE,
+    OBJECTIVE_SCALE,
+    RETRY_POLICY,
+    UNIT_NORMAL_TOL,
+    WARM_START_OPTIONS,
+    plain_problem,
+    solve,
+)
+
+__all__ = [
+    "AUTO_INTERVALS_PER_REV",
+    "DEFAULT_NODES",
+    "EXTRA_START_MAX_ITER",
+    "MAX_AUTO_NODES",
+    "MIN_INTERVALS_PER_REV",
+    "MIN_NODES",
+    "MISSION_INTERFACE",
+    "MODEL_INTERFACE",
+    "OBJECTIVE_SCALE",
+    "RETRY_POLICY",
+    "UNIT_NORMAL_TOL",
+    "WARM_START_OPTIONS",
+    "plain_problem",
+    "solve",
+]

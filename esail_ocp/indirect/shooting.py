@@ -1,0 +1,1085 @@
+"""Indirect (Pontryagin) solution of minimum-time problems by shooting.
+
+Mengali, Quarta & Janhunen 2008, Eqs. (20)-(28). The unknowns are the initial costates
+lambda(0), the flight time tf and one multiplier nu_i per terminal constraint psi_i(x(tf)) = 0;
+the shooting equations are
+
+    psi(x(tf)) = 0                               (terminal constraints, e.g. Eq. (25))
+    lambda(tf) - (dpsi/dx)^T nu = 0              (transversality; lambda_theta(tf) = 0 when
+                                                  psi does not involve theta)
+    H(tf) - 1 = 0                                (free final time, normalised as in the paper)
+
+which works for any mission that supplies ``initial_state()`` and ``terminal_constraints(xf)``
+(rendezvous now; escape, given distance and resonant orbit later). The state-costate system is
+integrated arc by arc with scipy's DOP853 (rtol = atol = 1e-12); every change of branch of the
+control law (thrust on/off, steering free/saturated) is located as an event, and the
+variational equations with the saltation matrix at each switch give the exact Jacobian for a
+damped Newton iteration.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field, replace
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from esail_ocp import _validate
+from esail_ocp.constants import TU_DAYS
+from esail_ocp.indirect.pmp import COSTATE_NAMES, ArcMode, pmp_system
+from esail_ocp.models.esail import Sail
+from esail_ocp.models.polar import sail_dynamics
+from esail_ocp.solution import Solution, TrajectoryResult
+
+#: Integration tolerances (relative and absolute, canonical units).
+RTOL = 1e-12
+ATOL = 1e-12
+#: Shooting converges when the largest residual component is below this.
+DEFAULT_TOL = 1e-10
+#: Newton iterations per shooting attempt.
+DEFAULT_MAX_ITER = 40
+#: More control-law events than this along one trajectory is reported as a failure (chattering).
+MAX_EVENTS = 400
+#: Outside these Sun distances [AU] a shot is abandoned (a diverging costate guess).
+R_LIMITS = (0.02, 100.0)
+#: Longest flight time accepted in a guess [canonical, ~ 318 years]; beyond it an integration
+#: would take minutes and no E-sail mission of interest lasts that long.
+MAX_TF = 2000.0
+#: Newton never tries a flight time above this multiple of its starting one.
+TF_GROWTH_LIMIT = 5.0
+
+_EVENT_KINDS = ("switch", "saturation", "sign")
+
+#: Columns of :meth:`IndirectSolution.to_dataframe`, in order.
+INDIRECT_COLUMNS = (
+    "t_days",
+    "r_au",
+    "theta_deg",
+    "vr_km_s",
+    "vtheta_km_s",
+    "alpha_deg",
+    "throttle",
+    *COSTATE_NAMES,
+    "switching_function",
+    "hamiltonian",
+)
+
+
+@dataclass(frozen=True)
+class ShootingGuess:
+    """Initial guess of the shooting unknowns (canonical units).
+
+    Attributes
+    ----------
+    lam0 : ndarray (4,)
+        Costates (lambda_r, lambda_theta, lambda_vr, lambda_vtheta) at t = 0.
+    tf : float
+        Flight time.
+    nu : ndarray (q,)
+        Multipliers of the terminal constraints.
+    source : str
+        Where the guess came from (reported in ``IndirectSolution.attempts``).
+    """
+
+    lam0: np.ndarray
+    tf: float
+    nu: np.ndarray
+    source: str = "guess"
+
+    def __post_init__(self) -> None:
+        lam0 = np.asarray(self.lam0, dtype=float).reshape(-1)
+        nu = np.asarray(self.nu, dtype=float).reshape(-1)
+        if lam0.shape != (4,) or not np.all(np.isfinite(lam0)):
+            raise ValueError(f"lam0 = {self.lam0!r} is out of range: must be 4 finite numbers")
+        if not np.all(np.isfinite(nu)):
+            raise ValueError(f"nu = {self.nu!r} is out of range: must be finite numbers")
+        object.__setattr__(self, "lam0", lam0)
+        object.__setattr__(self, "nu", nu)
+        tf = _validate.positive("tf", self.tf)
+        if tf > MAX_TF:
+            raise ValueError(f"tf = {self.tf!r} is out of range: must be in (0, {MAX_TF:g}] (canonical time units)")
+        object.__setattr__(self, "tf", tf)
+
+    def unknowns(self) -> np.ndarray:
+        return np.concatenate([self.lam0, [self.tf], self.nu])
+
+
+@dataclass(frozen=True)
+class CostateEstimate:
+    """Costates estimated from a direct solution's collocation-defect multipliers.
+
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Canonical times of the estimates (the interval midpoints).
+    lam : ndarray (4, n)
+        Estimated costates, scaled and signed so that H = lambda . f = 1 (median over the
+        trajectory), the normalisation of the paper's transversality condition.
+    scale : float
+        Factor applied to the raw multipliers (its sign is the transcription's sign convention).
+    guess : ShootingGuess
+        lambda(0), tf and nu extrapolated from the estimates.
+    """
+
+    t: np.ndarray
+    lam: np.ndarray
+    scale: float
+    guess: ShootingGuess
+
+
+def costates_from_direct(solution: Solution) -> CostateEstimate:
+    """Estimate the costates from the multipliers of the direct solution's defect constraints.
+
+    The multiplier nu_k of the Simpson defect of interval k approximates lambda at the interval
+    midpoint times a constant (the objective's scale, 1 / t_scale here, and the sign convention
+    of the NLP Lagrangian). Stationarity of the Lagrangian with respect to tf gives
+    sum_k nu_k . f_k dt = 1 / t_scale, the discrete counterpart of H = 1, so the constant is
+    recovered by normalising H = nu . f(x, u) to 1 along the trajectory; the sign comes with it.
+
+    Parameters
+    ----------
+    solution : Solution
+        A successful direct solution.
+
+    Returns
+    -------
+    CostateEstimate
+    """
+    if not solution.success:
+        raise ValueError(
+            f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to estimate costates"
+        )
+    raw = np.asarray(solution.defect_multipliers, dtype=float)
+    # State and control at the interval midpoints (samples interleave node, midpoint, node ...;
+    # a refined solution does so phase by phase), one multiplier column per interval.
+    mid = np.flatnonzero(~solution.is_node)
+    if raw.ndim != 2 or raw.shape != (4, mid.size) or raw.shape[1] < 2:
+        raise ValueError(
+            f"solution.defect_multipliers has shape {raw.shape}: must be (4, intervals) = (4, {mid.size}) with >= 2 intervals"
+        )
+    t_mid = solution.t[mid]
+    t_nodes = solution.t[[0, -1]]
+    f_mid = sail_dynamics(solution.x[:, mid], solution.u[:, mid], solution.sail)
+    h_raw = np.sum(raw * f_mid, axis=0)
+    h_median = float(np.median(h_raw))
+    if not math.isfinite(h_median) or h_median == 0.0:
+        raise ValueError(f"solution.defect_multipliers give H = {h_median!r}: must be finite and nonzero to normalise to H = 1")
+    scale = 1.0 / h_median
+    lam = scale * raw
+    # Linear extrapolation from the first and last two midpoints to t = 0 and t = tf.
+    lam0 = lam[:, 0] + (lam[:, 0] - lam[:, 1]) * (t_mid[0] - t_nodes[0]) / (t_mid[1] - t_mid[0])
+    lamf = lam[:, -1] + (lam[:, -1] - lam[:, -2]) * (t_nodes[-1] - t_mid[-1]) / (t_mid[-1] - t_mid[-2])
+    tf = float(t_nodes[-1])
+    psi_x = _terminal_jacobian(solution.mission, solution.x[:, -1])
+    nu, *_ = np.linalg.lstsq(psi_x.T, lamf, rcond=None)
+    guess = ShootingGuess(
+        lam0=lam0, tf=tf, nu=nu, source=f"direct solution's defect multipliers ({solution.method}, {solution.nodes} nodes)"
+    )
+    return CostateEstimate(t=t_mid, lam=lam, scale=scale, guess=guess)
+
+
+def _terminal_jacobian(mission, xf: np.ndarray) -> np.ndarray:
+    x = ca.SX.sym("x", 4)
+    psi = ca.vertcat(*mission.terminal_constraints(x))
+    return np.asarray(ca.Function("psi_x", [x], [ca.jacobian(psi, x)])(xf), dtype=float)
+
+
+class _NonFinite(Exception):
+    """Raised inside the integrator when the right-hand side is not finite."""
+
+
+@dataclass(frozen=True)
+class _Propagation:
+    """One integration of the state-costate system from t = 0 to tf."""
+
+    ok: bool
+    message: str
+    zf: np.ndarray
+    mode_f: ArcMode
+    phi_f: np.ndarray | None
+    events: tuple  # ((t, kind, mode_after), ...)
+    segments: tuple  # ((t0, t1, mode, OdeSolution or None), ...)
+
+
+class Shooting:
+    """Shooting function of a minimum-time mission for one sail.
+
+    Parameters
+    ----------
+    mission
+        Provides ``initial_state()`` and ``terminal_constraints(xf)`` (CasADi-compatible).
+    sail : Sail
+        Thrust law and cone half-angle.
+    """
+
+    def __init__(self, mission, sail: Sail) -> None:
+        self.mission = mission
+        self.sail = sail
+        self.system = pmp_system(sail)
+        self.x0 = np.asarray(mission.initial_state(), dtype=float)
+        self._build_functions()
+
+    def _build_functions(self) -> None:
+        y = ca.SX.sym("y", 72)
+        mode = ca.SX.sym("mode", 3)
+        z_dot, phi_dot = self.system.rhs_stm(y[:8], ca.reshape(y[8:], 8, 8), mode)
+        self._f_stm = ca.Function("f_stm", [y, mode], [ca.vertcat(z_dot, ca.vec(phi_dot))])
+        self._f = self.system.rhs
+
+        zf = ca.SX.sym("zf", 8)
+        xf, lamf = zf[:4], zf[4:]
+        psi = ca.vertcat(*self.mission.terminal_constraints(xf))
+        self.q = int(psi.numel())
+        nu = ca.SX.sym("nu", self.q)
+        H, _ = self.system.hamiltonian_mode(zf, mode)
+        residual = ca.vertcat(psi, lamf - ca.mtimes(ca.jacobian(psi, xf).T, nu), H - 1.0)
+        self._terminal = ca.Function("terminal", [zf, nu, mode], [residual, ca.jacobian(residual, zf), ca.jacobian(residual, nu)])
+
+    # -- integration -------------------------------------------------------------------------
+    def propagate(self, lam0: np.ndarray, tf: float, *, stm: bool = False, dense: bool = False) -> _Propagation:
+        """Integrate from (x0, lam0) over [0, tf], switching arc modes at every event."""
+        return self.propagate_from(np.concatenate([self.x0, lam0]), tf, stm=stm, dense=dense)
+
+    def propagate_from(self, z0: np.ndarray, duration: float, *, stm: bool = False, dense: bool = False) -> _Propagation:
+        """Integrate the state-costate z0 (8,) over [0, duration] (the system is autonomous)."""
+        tf = duration
+        z = np.asarray(z0, dtype=float)
+        mode = self.system.mode_of(z[4:8])
+        phi = np.eye(8) if stm else None
+        t = 0.0
+        events: list = []
+        segments: list = []
+        while True:
+            mvec = mode.as_vector()
+            f = self._f_stm if stm else self._f
+
+            def fun(_t, y, f=f, mvec=mvec):
+                value = np.asarray(f(y, mvec)).ravel()
+                if not np.all(np.isfinite(value)):
+                    # DOP853 would shrink its step for ever on a NaN right-hand side
+                    raise _NonFinite
+                return value
+
+            y0 = np.concatenate([z, phi.ravel(order="F")]) if stm else z
+            if not np.all(np.isfinite(y0)):
+                # e.g. a saltation matrix that overflowed at a nearly grazing switch
+                return self._failed(f"non-finite state-costate or variational state at t = {t:.6g}", z, mode, events, segments)
+            event_fns = self._event_functions(mode)
+            try:
+                sol = solve_ivp(fun, (t, tf), y0, method="DOP853", rtol=RTOL, atol=ATOL, events=event_fns, dense_output=dense)
+            except _NonFinite:
+                return self._failed(
+                    f"non-finite state-costate derivative after t = {t:.6g} (e.g. a zero primer vector)",
+                    z,
+                    mode,
+                    events,
+                    segments,
+                )
+            if sol.status == -1:
+                return self._failed(f"integration failed at t = {t:.6g}: {sol.message}", z, mode, events, segments)
+            fired = [(sol.t_events[i][0], i) for i in range(len(event_fns)) if sol.t_events[i].size]
+            if not fired:
+                segments.append((t, tf, mode, sol.sol))
+                y_end = sol.y[:, -1]
+                z = y_end[:8]
+                if stm:
+                    phi = y_end[8:].reshape(8, 8, order="F")
+                return _Propagation(True, "", z, mode, phi, tuple(events), tuple(segments))
+            t_event, index = min(fired)
+            y_event = sol.y_events[index][0]
+            kind = event_fns[index].kind
+            segments.append((t, t_event, mode, sol.sol))
+            if kind == "limit":
+                return self._failed(
+                    f"trajectory left {R_LIMITS[0]} < r < {R_LIMITS[1]} AU at t = {t_event:.6g}",
+                    y_event[:8],
+                    mode,
+                    events,
+                    segments,
+                )
+            new_mode = self.system.next_mode(mode, kind, y_event[4:8])
+            z = y_event[:8]
+            if stm:
+                phi = self._saltation(z, mode, new_mode, kind, y_event[8:].reshape(8, 8, order="F"))
+                if phi is None:
+                    return self._failed(
+                        f"the switching function grazes zero at t = {t_event:.6g} (no transversal switch)",
+                        z,
+                        new_mode,
+                        events,
+                        segments,
+                    )
+            events.append((t_event, kind, new_mode))
+            if len(events) > MAX_EVENTS:
+                return self._failed(f"more than {MAX_EVENTS} control switches (chattering)", z, new_mode, events, segments)
+            t, mode = t_event, new_mode
+
+    def _failed(self, message, z, mode, events, segments) -> _Propagation:
+        return _Propagation(False, message, np.asarray(z)[:8], mode, None, tuple(events), tuple(segments))
+
+    def _event_functions(self, mode: ArcMode) -> list:
+        """Terminal event functions active on arc ``mode``, each with the direction that ends it."""
+        sys_ = self.system
+        fns = []
+
+        def make(which, direction, kind):
+            def g(_t, y):
+                return sys_.event_values(y[4:8], mode)[which]
+
+            g.terminal, g.direction, g.kind = True, direction, kind
+            return g
+
+        for which, direction, kind in sys_.events(mode):
+            fns.append(make(which, direction, kind))
+
+        def low(_t, y):
+            return y[0] - R_LIMITS[0]
+
+        def high(_t, y):
+            return R_LIMITS[1] - y[0]
+
+        for g in (low, high):
+            g.terminal, g.direction, g.kind = True, -1.0, "limit"
+            fns.append(g)
+        return fns
+
+    def _saltation(self, z, mode, new_mode, kind, phi) -> np.ndarray:
+        """Variational state across a switch: phi+ = phi- + (f+ - f-) (g_z phi-) / (g_z . f-).
+
+        Only where the right-hand side jumps (thrust on/off; a change of cone edge); at a
+        saturation event the control, hence f, is continuous and phi passes unchanged.
+        """
+        if kind == "saturation":
+            return phi
+        f_minus = np.asarray(self._f(z, mode.as_vector())).ravel()
+        f_plus = np.asarray(self._f(z, new_mode.as_vector())).ravel()
+        jump = f_plus - f_minus
+        if not np.any(jump):
+            return phi
+        g_z = self.system.event_gradient(z[4:8], mode, _EVENT_KINDS.index(kind))
+        rate = float(g_z @ f_minus)  # dg/dt at the event
+        if abs(rate) <= 1e-14 * max(1.0, float(np.max(np.abs(g_z)) * np.max(np.abs(f_minus)))):
+            return None
+        return phi + np.outer(jump, g_z @ phi) / rate
+
+    # -- shooting equations --------------------------------------------------------------------
+    def residual(self, p: np.ndarray, *, jacobian: bool = False, tf_max: float = MAX_TF):
+        """Shooting residual R(p), and its Jacobian when asked.
+
+        Parameters
+        ----------
+        p : ndarray (5 + q,)
+            Unknowns (lambda(0) (4), tf, nu (q)), canonical.
+        jacobian : bool
+            Also integrate the variational equations and return dR/dp.
+        tf_max : float
+            Largest flight time tried.
+
+        Returns
+        -------
+        R : ndarray (5 + q,)
+            (psi(x(tf)), lambda(tf) - (dpsi/dx)^T nu, H(tf) - 1); all ``inf`` when the shot
+            cannot be completed (tf outside (0, tf_max], the trajectory leaving the admissible
+            distances, a grazing switch, a non-finite derivative).
+        J : ndarray (5 + q, 5 + q) or None
+            Only with ``jacobian=True``; None when R is infinite.
+        """
+        lam0, tf, nu = p[:4], float(p[4]), p[5:]
+        infeasible = np.full(5 + self.q, np.inf)
+        if not (np.all(np.isfinite(p)) and 0 < tf <= tf_max):
+            return (infeasible, None) if jacobian else infeasible
+        prop = self.propagate(lam0, tf, stm=jacobian)
+        if not prop.ok:
+            return (infeasible, None) if jacobian else infeasible
+        mvec = prop.mode_f.as_vector()
+        res, j_z, j_nu = (np.asarray(v, dtype=float) for v in self._terminal(prop.zf, nu, mvec))
+        res = res.ravel()
+        if not np.all(np.isfinite(res)):
+            res = infeasible
+        if not jacobian:
+            return res
+        dz_dlam0 = prop.phi_f[:, 4:8]
+        dz_dtf = np.asarray(self._f(prop.zf, mvec)).ravel()
+        jac = np.hstack([j_z @ dz_dlam0, (j_z @ dz_dtf)[:, None], j_nu])
+        if not np.all(np.isfinite(jac)):
+            return infeasible, None
+        return res, jac
+
+    def newton(self, p0: np.ndarray, *, tol: float = DEFAULT_TOL, max_iter: int = DEFAULT_MAX_ITER):
+        """Damped Newton iteration on the single-shooting equations R(p) = 0 (see :func:`_newton`).
+
+        Returns
+        -------
+        (p, max |R(p)|, iterations, message)
+        """
+        return _newton(self.residual, p0, 4, tol, max_iter)
+
+    # -- multiple shooting -------------------------------------------------------------------
+    def multiple_residual(self, P: np.ndarray, fractions: np.ndarray, *, jacobian: bool = False, tf_max: float = MAX_TF):
+        """Multiple-shooting residual: the same equations with the trajectory cut into arcs.
+
+        The flight is cut at t_k = fractions[k] * tf (k = 1 .. K-1); the state-costate z_k at each
+        cut is an unknown, and continuity z(t_k^-) = z_k joins the arcs. Unknowns
+        P = (lambda(0) (4), z_1 .. z_K-1 (8 each), tf, nu (q)). Each arc is integrated as in
+        single shooting, so a long coast no longer amplifies an error in lambda(0) before the
+        switch that ends it.
+
+        Returns
+        -------
+        R, or (R, J) with ``jacobian=True`` (J None when R is infinite).
+        """
+        K = len(fractions) - 1
+        n_cut = 8 * (K - 1)
+        lam0, cuts = P[:4], P[4 : 4 + n_cut].reshape(K - 1, 8)
+        tf, nu = float(P[4 + n_cut]), P[5 + n_cut :]
+        size = n_cut + 5 + self.q
+        infeasible = np.full(size, np.inf)
+        if not (np.all(np.isfinite(P)) and 0 < tf <= tf_max):
+            return (infeasible, None) if jacobian else infeasible
+        starts = [np.concatenate([self.x0, lam0]), *cuts]
+        res = np.empty(size)
+        jac = np.zeros((size, size)) if jacobian else None
+        col_tf = 4 + n_cut
+        for k in range(K):
+            share = float(fractions[k + 1] - fractions[k])
+            prop = self.propagate_from(starts[k], share * tf, stm=jacobian)
+            if not prop.ok:
+                return (infeasible, None) if jacobian else infeasible
+            mvec = prop.mode_f.as_vector()
+            rows = slice(8 * k, 8 * k + 8) if k < K - 1 else slice(n_cut, size)
+            if k < K - 1:
+                res[rows] = prop.zf - cuts[k]
+                outer = np.eye(8)
+            else:
+                terminal, j_z, j_nu = (np.asarray(v, dtype=float) for v in self._terminal(prop.zf, nu, mvec))
+                res[rows] = terminal.ravel()
+                outer = j_z
+            if not jacobian:
+                continue
+            d_start = outer @ prop.phi_f
+            if k == 0:
+                jac[rows, 0:4] = d_start[:, 4:8]  # x(0) is fixed, lambda(0) is not
+            else:
+                jac[rows, 4 + 8 * (k - 1) : 4 + 8 * k] = d_start
+            jac[rows, col_tf] = outer @ (np.asarray(self._f(prop.zf, mvec)).ravel() * share)
+            if k < K - 1:
+                jac[rows, 4 + 8 * k : 4 + 8 * (k + 1)] = -np.eye(8)
+            else:
+                jac[rows, col_tf + 1 :] = j_nu
+        if not np.all(np.isfinite(res)):
+            return (infeasible, None) if jacobian else infeasible
+        if not jacobian:
+            return res
+        if not np.all(np.isfinite(jac)):
+            return infeasible, None
+        return res, jac
+
+    def multiple_newton(
+        self, P0: np.ndarray, fractions: np.ndarray, *, tol: float = DEFAULT_TOL, max_iter: int = DEFAULT_MAX_ITER
+    ):
+        """Damped Newton iteration on the multiple-shooting equations; as :meth:`newton`."""
+
+        def residual(P, jacobian=False, tf_max=MAX_TF):
+            return self.multiple_residual(P, fractions, jacobian=jacobian, tf_max=tf_max)
+
+        return _newton(residual, P0, 4 + 8 * (len(fractions) - 2), tol, max_iter)
+
+
+def _newton(residual, p0: np.ndarray, tf_index: int, tol: float, max_iter: int):
+    """Damped Newton iteration on residual(p) = 0 with the exact Jacobian.
+
+    Backtracking halves the step (down to 1/1024) until the squared 2-norm of the residual
+    decreases sufficiently; trial flight times p[tf_index] stay below ``TF_GROWTH_LIMIT`` times
+    the initial one.
+
+    Parameters
+    ----------
+    residual : callable
+        ``residual(p, jacobian=True, tf_max=...) -> (R, J)``, R all ``inf`` where p has no shot.
+    p0 : ndarray
+        Starting unknowns.
+    tf_index : int
+        Position of the flight time in p.
+    tol : float
+        Convergence when max |R| < tol.
+    max_iter : int
+        Newton iterations.
+
+    Returns
+    -------
+    p : ndarray
+        Last accepted unknowns.
+    norm : float
+        max |R(p)| (``inf`` if the start could not be integrated).
+    iterations : int
+    message : str
+        ``"converged"`` or why it stopped.
+    """
+    p = np.array(p0, dtype=float)
+    tf_max = min(MAX_TF, TF_GROWTH_LIMIT * float(p[tf_index]))
+    res, jac = residual(p, jacobian=True, tf_max=tf_max)
+    norm = float(np.max(np.abs(res)))
+    if not math.isfinite(norm):
+        return p, norm, 0, "the initial guess gives no trajectory (integration left the admissible region)"
+    for iteration in range(1, max_iter + 1):
+        if norm < tol:
+            return p, norm, iteration - 1, "converged"
+        step, *_ = np.linalg.lstsq(jac, -res, rcond=None)
+        # Backtracking on the 2-norm, for which the Newton step is a descent direction.
+        merit = float(res @ res)
+        damping = 1.0
+        while damping >= 1.0 / 1024:
+            trial = p + damping * step
+            # With the variational equations even for trials: the integrator's step sequence,
+            # hence the residual's last digits, then match the accepted point's exactly (a
+            # trial without them was seen to stall the line search on a long spiral).
+            res_t, jac_t = residual(trial, jacobian=True, tf_max=tf_max)
+            merit_t = float(res_t @ res_t)
+            if math.isfinite(merit_t) and merit_t < (1.0 - 1e-4 * damping) * merit:
+                break
+            damping *= 0.5
+        else:
+            return p, norm, iteration, f"line search failed (residual {norm:.3e})"
+        p, res, jac, norm = trial, res_t, jac_t, float(np.max(np.abs(res_t)))
+    if norm < tol:
+        return p, norm, max_iter, "converged"
+    return p, norm, max_iter, f"no convergence in {max_iter} Newton iterations (residual {norm:.3e})"
+
+
+@dataclass(frozen=True)
+class IndirectSolution(TrajectoryResult):
+    """Outcome of the indirect (shooting) solve.
+
+    Attributes
+    ----------
+    status : str
+        ``"optimal"`` when the shooting residual fell below ``tol``, ``"failed"`` otherwise.
+    message : str
+        What happened (for a failure: the last attempt's reason and residual).
+    mission, sail : the problem that was solved.
+    tf_days : float or None
+        Flight time of the extremal in days; ``None`` unless ``status == "optimal"``.
+    residual : float
+        Largest component of the shooting residual at the returned unknowns (canonical).
+    iterations : int
+        Newton iterations of the successful (or last) attempt.
+    solve_time_s : float
+        Wall time of all attempts.
+    lam0 : ndarray (4,)
+        Initial costates; ``nu`` the terminal-constraint multipliers.
+    t, x, lam, u : ndarray
+        Histories (canonical) arc by arc on a grid of ``samples_per_day``; each event time
+        appears twice, as the end of one arc and the start of the next, so the jump of the
+        control at a switch shows.
+    switching, hamiltonian : ndarray
+        Switching function of Eq. (28) and H along the extremal.
+    events : tuple of (t_days, kind)
+        Every control-law event ("switch": thrust on/off; "saturation": steering enters or
+        leaves the cone edge; "sign": changes cone edge).
+    switch_times_days, coast_arcs_days : tuple
+        Thrust on/off times and the coast arcs they bound.
+    attempts : tuple of str
+        Every attempt made (single shot, continuation steps) with its outcome.
+    """
+
+    status: str
+    message: str
+    mission: object
+    sail: Sail
+    tf_days: float | None
+    residual: float
+    iterations: int
+    solve_time_s: float
+    lam0: np.ndarray = field(repr=False)
+    nu: np.ndarray = field(repr=False)
+    t: np.ndarray = field(repr=False)
+    x: np.ndarray = field(repr=False)
+    lam: np.ndarray = field(repr=False)
+    u: np.ndarray = field(repr=False)
+    switching: np.ndarray = field(repr=False)
+    hamiltonian: np.ndarray = field(repr=False)
+    events: tuple = ()
+    switch_times_days: tuple = ()
+    coast_arcs_days: tuple = ()
+    attempts: tuple = ()
+    hint: str = ""
+    _dense: tuple = field(default=(), repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.tf_days is not None and not (self.status == "optimal" and math.isfinite(self.tf_days)):
+            raise ValueError(f"tf_days = {self.tf_days!r} must be None unless the status is optimal")
+
+    @property
+    def max_hamiltonian_error(self) -> float:
+        """max |H - 1| along the extremal (the free-final-time transversality, H constant)."""
+        return float(np.max(np.abs(self.hamiltonian - 1.0))) if self.hamiltonian.size else math.inf
+
+    @property
+    def max_abs_lambda_theta(self) -> float:
+        """max |lambda_theta| along the extremal (0 for a free final polar angle)."""
+        return float(np.max(np.abs(self.lam[1]))) if self.lam.size else math.inf
+
+    def state_at(self, t: np.ndarray) -> np.ndarray:
+        """State-costate z (8, n) at canonical times ``t`` in [0, tf], from the dense output."""
+        if not self._dense:
+            raise RuntimeError(f"no trajectory: the indirect solve {self.status} ({self.message})")
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.empty((8, t.size))
+        starts = np.array([seg[0] for seg in self._dense])
+        index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(self._dense) - 1)
+        for k in np.unique(index):
+            sel = index == k
+            t0, t1, _, dense = self._dense[k]
+            out[:, sel] = dense(np.clip(t[sel], t0, t1))[:8]
+        return out
+
+    def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
+        """Histories in mission units, columns :data:`INDIRECT_COLUMNS` (costates canonical)."""
+        if not self.success and not allow_failed:
+            raise RuntimeError(f"indirect solve failed ({self.message}); pass allow_failed=True to inspect the last shot")
+        data = {
+            **self._trajectory_columns(),
+            **{name: self.lam[k] for k, name in enumerate(COSTATE_NAMES)},
+            "switching_function": self.switching,
+            "hamiltonian": self.hamiltonian,
+        }
+        return pd.DataFrame(data, columns=list(INDIRECT_COLUMNS))
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary (no histories); numbers are None where they do not exist."""
+
+        def finite(v):
+            return float(v) if math.isfinite(v) else None
+
+        ok = self.success
+        return {
+            "status": self.status,
+            "message": self.message,
+            "hint": self.hint,
+            "tf_days": self.tf_days,
+            "residual": finite(self.residual),
+            "iterations": self.iterations,
+            "switch_times_days": list(self.switch_times_days),
+            "coast_arcs_days": [list(arc) for arc in self.coast_arcs_days],
+            "max_hamiltonian_error": finite(self.max_hamiltonian_error) if ok else None,
+            "max_abs_lambda_theta": finite(self.max_abs_lambda_theta) if ok else None,
+            "lambda0": [float(v) for v in self.lam0] if ok else None,
+            "solve_time_s": self.solve_time_s,
+            "attempts": list(self.attempts),
+        }
+
+
+def _as_guess(guess, shooting: Shooting) -> ShootingGuess:
+    if isinstance(guess, ShootingGuess):
+        return guess
+    if isinstance(guess, IndirectSolution):
+        if not guess.success:
+            raise ValueError(f"guess = IndirectSolution with status {guess.status!r}: must be optimal")
+        return ShootingGuess(guess.lam0, guess.tf_days / TU_DAYS, guess.nu, source="indirect solution")
+    if isinstance(guess, Solution):
+        return costates_from_direct(guess).guess
+    raise ValueError(f"guess = {type(guess).__name__} is not supported: must be a Solution, IndirectSolution or ShootingGuess")
+
+
+def solve_indirect(
+    mission,
+    sail: Sail | None = None,
+    guess=None,
+    *,
+    neighbour: IndirectSolution | None = None,
+    tolerance: float = DEFAULT_TOL,
+    max_iterations: int = DEFAULT_MAX_ITER,
+    samples_per_day: float = 2.0,
+    tol: float | None = None,
+    max_iter: int | None = None,
+) -> IndirectSolution:
+    """Solve the minimum-time problem by shooting on the necessary conditions.
+
+    ``solve_indirect(solution)`` takes the mission and the sail from a guess that carries them
+    (a direct :class:`Solution` or an :class:`IndirectSolution`); ``solve_indirect(mission, sail,
+    guess)`` names them.
+
+    Parameters
+    ----------
+    mission
+        The mission (e.g. :class:`esail_ocp.Rendezvous`), or the guess when it is the only
+        argument.
+    sail : Sail, optional
+        Thrust law and cone half-angle; by default the guess's.
+    guess : Solution, IndirectSolution or ShootingGuess
+        Initial guess; a direct :class:`Solution` is turned into costates through its defect
+        multipliers (:func:`costates_from_direct`).
+    neighbour : IndirectSolution, optional
+        A solved neighbouring problem (same mission and kappa, another a0 or alpha_max). If the
+        single shot from ``guess`` fails, the solve continues from the neighbour's sail to
+        ``sail`` in steps, halving the step on failure.
+    tolerance : float
+        Convergence threshold on the largest residual component (canonical), in (0, 1e-3]; the
+        name the refinement and ``solve`` use too.
+    max_iterations : int
+        Newton iterations per attempt (>= 1).
+    samples_per_day : float
+        Density of the returned histories (> 0); every event time is included.
+    tol, max_iter : optional
+        The former names of ``tolerance`` and ``max_iterations``, still accepted (with a
+        ``DeprecationWarning``).
+
+    Returns
+    -------
+    IndirectSolution
+        ``status == "failed"`` with ``tf_days = None`` and the final residual when no attempt
+        converged; ``attempts`` lists what was tried.
+    """
+    if guess is None and sail is None:  # solve_indirect(solution)
+        guess = mission
+        mission, sail = getattr(guess, "mission", None), getattr(guess, "sail", None)
+        if mission is None or sail is None:
+            raise ValueError(
+                f"guess = {type(guess).__name__} carries no mission and sail: call solve_indirect(mission, sail, guess)"
+            )
+    elif guess is None or sail is None:
+        raise ValueError("solve_indirect takes (guess) or (mission, sail, guess): got a mission without both sail and guess")
+    mission.check_sail(sail)
+    if tol is not None:
+        warnings.warn("solve_indirect(tol=...) is now tolerance=...", DeprecationWarning, stacklevel=2)
+        tolerance = tol
+    if max_iter is not None:
+        warnings.warn("solve_indirect(max_iter=...) is now max_iterations=...", DeprecationWarning, stacklevel=2)
+        max_iterations = max_iter
+    tol = _validate.in_range("tolerance", tolerance, 0.0, 1e-3, low_open=True)
+    max_iter = _validate.integer_at_least("max_iterations", max_iterations, 1)
+    samples_per_day = _validate.positive("samples_per_day", samples_per_day)
+    if neighbour is not None:
+        _check_neighbour(mission, sail, neighbour)
+    t_start = time.perf_counter()
+    shooting = Shooting(mission, sail)
+    start = _as_guess(guess, shooting)
+    if start.nu.size != shooting.q:
+        raise ValueError(f"guess.nu has {start.nu.size} entries: must have {shooting.q} (one per terminal constraint)")
+    attempts = []
+    p, norm, iterations, message = shooting.newton(start.unknowns(), tol=tol, max_iter=max_iter)
+    ok, message, prop = _extremal_check(shooting, p, norm, message, tol)
+    attempts.append(f"single shot from the {start.source}: {message}")
+
+    if not ok and isinstance(guess, Solution):
+        p_m, norm_m, iterations_m, message_m, steps, multiple = _multiple_then_single(shooting, guess, tol, max_iter)
+        ok_m, message_m, prop_m = _extremal_check(shooting, p_m, norm_m, message_m, tol)
+        attempts.extend(steps if ok_m or norm_m >= tol else [*steps, f"check of that extremal: {message_m}"])
+        if ok_m:
+            p, norm, iterations, message, ok, prop = p_m, norm_m, iterations_m, message_m, True, prop_m
+        elif multiple is not None:
+            # The single shot from the multiple-shooting extremal failed: over many revolutions
+            # lambda(0) alone is too sensitive. The multiple-shooting extremal itself satisfies
+            # the same necessary conditions (continuity at the cuts to tol) and is adopted,
+            # after the same check of the control law on every arc.
+            P, fractions, norm_ms, iterations_ms = multiple
+            prop_ms = _multiple_propagation(shooting, P, fractions)
+            violation = _law_violation(prop_ms, shooting.system) if prop_ms.ok else prop_ms.message
+            if violation:
+                attempts.append(f"the multiple-shooting extremal itself: {violation}")
+            else:
+                n_cut = 8 * (len(fractions) - 2)
+                p = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
+                norm, iterations, ok, prop = norm_ms, iterations_ms, True, prop_ms
+                message = f"converged (multiple shooting on {len(fractions) - 1} arcs)"
+                attempts.append(f"adopted the multiple-shooting extremal ({len(fractions) - 1} arcs, residual {norm_ms:.1e})")
+
+    if not ok and neighbour is not None:
+        p_c, norm_c, iterations_c, message_c, steps = _continuation(mission, sail, neighbour, tol, max_iter)
+        ok_c, message_c, prop_c = _extremal_check(shooting, p_c, norm_c, message_c, tol)
+        attempts.extend(steps if norm_c >= tol or ok_c else [*steps, f"check of that extremal: {message_c}"])
+        if norm_c >= tol:
+            attempts.append(message_c)
+        # Adopt only a converged continuation: a stalled one ends at another sail's problem.
+        if ok_c:
+            p, norm, iterations, message, ok, prop = p_c, norm_c, iterations_c, message_c, True, prop_c
+    elapsed = time.perf_counter() - t_start
+    return _package(
+        shooting, p, norm, iterations, message, tol, tuple(attempts), elapsed, samples_per_day, _hint(guess), ok, prop
+    )
+
+
+#: Multiple shooting cuts the flight into arcs of about this length [canonical, ~ 58 days] ...
+MULTIPLE_SHOOTING_ARC = 1.0
+#: ... and into this many arcs at least / at most.
+MULTIPLE_SHOOTING_ARCS = (4, 40)
+
+
+def _multiple_then_single(shooting: Shooting, direct: Solution, tol: float, max_iter: int):
+    """Multiple shooting from the direct solution, then a single shot from its lambda(0).
+
+    The fallback when the single shot diverges because the trajectory is too sensitive to
+    lambda(0) (typically a long coast arc ended by a slowly rising switching function). The
+    direct solution supplies the state and the costate estimate at every cut. The answer is
+    kept only if the single shot from the multiple-shooting lambda(0), tf and nu converges too,
+    so what is returned is always one integrated extremal.
+    """
+    estimate = costates_from_direct(direct)
+    tf = estimate.guess.tf
+    lo, hi = MULTIPLE_SHOOTING_ARCS
+    arcs = int(min(hi, max(lo, math.ceil(tf / MULTIPLE_SHOOTING_ARC))))
+    fractions = np.linspace(0.0, 1.0, arcs + 1)
+    t_cuts = fractions[1:-1] * tf
+    x_cuts = np.vstack([np.interp(t_cuts, direct.t, row) for row in direct.x])
+    lam_cuts = np.vstack([np.interp(t_cuts, estimate.t, row) for row in estimate.lam])
+    P0 = np.concatenate([estimate.guess.lam0, np.vstack([x_cuts, lam_cuts]).T.ravel(), [tf], estimate.guess.nu])
+    P, norm, iterations, message = shooting.multiple_newton(P0, fractions, tol=tol, max_iter=max_iter)
+    steps = [f"multiple shooting on {arcs} arcs from the direct solution: {message}"]
+    if norm >= tol:
+        return P, norm, iterations, message, steps, None
+    multiple = (P, fractions, norm, iterations)
+    n_cut = 8 * (arcs - 1)
+    p0 = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
+    p, norm, iterations_s, message = shooting.newton(p0, tol=tol, max_iter=max_iter)
+    steps.append(f"single shot from the multiple-shooting solution: {message}")
+    return p, norm, iterations + iterations_s, message, steps, multiple
+
+
+class _Shifted:
+    """A dense output of one multiple-shooting arc, called with flight times."""
+
+    def __init__(self, dense, offset: float) -> None:
+        self.dense, self.offset = dense, offset
+
+    def __call__(self, t):
+        return self.dense(np.asarray(t, dtype=float) - self.offset)
+
+
+def _multiple_propagation(shooting: Shooting, P: np.ndarray, fractions: np.ndarray) -> _Propagation:
+    """The multiple-shooting extremal as one propagation: each arc from its cut, times shifted."""
+    K = len(fractions) - 1
+    n_cut = 8 * (K - 1)
+    tf = float(P[4 + n_cut])
+    starts = [np.concatenate([shooting.x0, P[:4]]), *P[4 : 4 + n_cut].reshape(K - 1, 8)]
+    events, segments, prop = [], [], None
+    for k in range(K):
+        offset = float(fractions[k]) * tf
+        prop = shooting.propagate_from(starts[k], float(fractions[k + 1] - fractions[k]) * tf, stm=True, dense=True)
+        if not prop.ok:
+            return prop
+        events.extend((t + offset, kind, mode) for t, kind, mode in prop.events)
+        segments.extend((t0 + offset, t1 + offset, mode, _Shifted(dense, offset)) for t0, t1, mode, dense in prop.segments)
+    return _Propagation(True, "", prop.zf, prop.mode_f, None, tuple(events), tuple(segments))
+
+
+def _check_neighbour(mission, sail: Sail, neighbour) -> None:
+    if not isinstance(neighbour, IndirectSolution) or not neighbour.success:
+        raise ValueError(f"neighbour = {type(neighbour).__name__}: must be a converged IndirectSolution")
+    if neighbour.sail.kappa != sail.kappa or neighbour.sail.law != sail.law:
+        raise ValueError(
+            f"neighbour.sail = {neighbour.sail!r} is out of range: must have the thrust law of sail = {sail!r} "
+            "(continuation moves a0 and alpha_max only)"
+        )
+    if neighbour.mission != mission:
+        raise ValueError(f"neighbour.mission = {neighbour.mission!r} must be the mission being solved, {mission!r}")
+
+
+def _continuation(mission, sail: Sail, neighbour: IndirectSolution, tol: float, max_iter: int):
+    """Walk from the neighbour's sail to ``sail`` along a straight line in (a0, alpha_max).
+
+    Each step starts from a tangent predictor, p(s) + ds dp/ds with dp/ds = -J^-1 dR/ds (dR/ds
+    by a finite difference in s), then runs Newton; a failed step is halved, a successful one
+    lets the next double. Without the predictor a step as small as 2 % in a0 can move the old
+    extremal's switching structure enough (the coast arc vanishes) for Newton to fail.
+    """
+    a_from, a_to = neighbour.sail.a0_mm_s2, sail.a0_mm_s2
+    c_from, c_to = neighbour.sail.alpha_max_deg, sail.alpha_max_deg
+
+    def shooting_at(s: float) -> Shooting:
+        return Shooting(mission, replace(sail, a0_mm_s2=a_from + s * (a_to - a_from), alpha_max_deg=c_from + s * (c_to - c_from)))
+
+    p = np.concatenate([neighbour.lam0, [neighbour.tf_days / TU_DAYS], neighbour.nu])
+    s, ds, steps = 0.0, 0.25, []
+    current = shooting_at(0.0)
+    tangent = _tangent(current, shooting_at, s, p)
+    norm, iterations, message = math.inf, 0, "not started"
+    while s < 1.0:
+        s_next = min(1.0, s + ds)
+        step = shooting_at(s_next)
+        p_try, norm, iterations, message = step.newton(p + (s_next - s) * tangent, tol=tol, max_iter=max_iter)
+        steps.append(
+            f"continuation to a0 = {step.sail.a0_mm_s2:.6g} mm/s^2, alpha_max = {step.sail.alpha_max_deg:.6g} deg: {message}"
+        )
+        if norm < tol:
+            p, s, ds = p_try, s_next, 2 * ds
+            if s < 1.0:
+                tangent = _tangent(step, shooting_at, s, p)
+        else:
+            ds *= 0.5
+            if ds < 1.0 / 64:
+                return p_try, norm, iterations, f"continuation stalled at step {s:.4g} -> {s_next:.4g}: {message}", steps
+    return p, norm, iterations, message, steps
+
+
+def _tangent(shooting: Shooting, shooting_at, s: float, p: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+    """dp/ds along the continuation path at a converged point (zeros if it cannot be formed)."""
+    res, jac = shooting.residual(p, jacobian=True)
+    shifted = shooting_at(min(1.0, s + eps)).residual(p)
+    d_res = (shifted - res) / eps
+    if jac is None or not np.all(np.isfinite(d_res)):
+        return np.zeros_like(p)
+    return np.linalg.lstsq(jac, -d_res, rcond=None)[0]
+
+
+def _extremal_check(shooting: Shooting, p, norm: float, message: str, tol: float):
+    """(accepted, message, propagation): the shooting equations converged *and* the control law
+    holds on every arc; the propagation (None unless converged) is reused for the histories."""
+    if not norm < tol:
+        return False, message, None
+    prop = shooting.propagate(p[:4], float(p[4]), stm=True, dense=True)
+    if not prop.ok:
+        return False, f"re-integration failed: {prop.message}", None
+    violation = _law_violation(prop, shooting.system)
+    if violation:
+        return False, f"the shooting equations are solved, but {violation}", None
+    return True, message, prop
+
+
+def _package(
+    shooting: Shooting, p, norm, iterations, message, tol, attempts, elapsed, samples_per_day, hint, ok, prop
+) -> IndirectSolution:
+    mission, sail = shooting.mission, shooting.sail
+    converged = ok
+    tf = float(p[4])
+    # With the variational equations, as in Newton: the integrator takes the same steps, so the
+    # histories are the very trajectory whose residual was driven below tol.
+    if prop is None and math.isfinite(tf) and tf > 0:
+        prop = shooting.propagate(p[:4], tf, stm=True, dense=True)
+    if prop is None or not prop.ok or not prop.segments:
+        empty = np.zeros((0,))
+        return IndirectSolution(
+            status="failed",
+            message=message if not converged else f"re-integration failed: {prop.message if prop else 'tf <= 0'}",
+            mission=mission,
+            sail=sail,
+            tf_days=None,
+            residual=norm,
+            iterations=iterations,
+            solve_time_s=elapsed,
+            lam0=p[:4],
+            nu=p[5:],
+            t=empty,
+            x=np.zeros((4, 0)),
+            lam=np.zeros((4, 0)),
+            u=np.zeros((2, 0)),
+            switching=empty,
+            hamiltonian=empty,
+            attempts=attempts,
+            hint=hint,
+        )
+    if converged:
+        # the residual of exactly this integration
+        terminal = np.asarray(shooting._terminal(prop.zf, p[5:], prop.mode_f.as_vector())[0], dtype=float)
+        norm = float(np.max(np.abs(terminal)))
+        if not norm < tol:
+            converged = False
+            message = f"re-integration residual {norm:.3e} is above tol = {tol:g}"
+    t_parts, z_parts, u_parts = [], [], []
+    system = shooting.system
+    for t0, t1, mode, dense in prop.segments:
+        n = max(2, int(math.ceil((t1 - t0) * TU_DAYS * samples_per_day)) + 1)
+        ts = np.linspace(t0, t1, n)
+        zs = dense(ts)[:8]
+        t_parts.append(ts)
+        z_parts.append(zs)
+        u_parts.append(system.arc_control(zs[4:8], mode))
+    t = np.concatenate(t_parts)
+    z = np.hstack(z_parts)
+    u = np.hstack(u_parts)
+    x, lam = z[:4], z[4:]
+    _, _, switching = system.control(lam)
+    hamiltonian = np.sum(lam * sail_dynamics(x, u, sail), axis=0)
+    events = tuple((float(te * TU_DAYS), kind) for te, kind, _ in prop.events) if converged else ()
+    return IndirectSolution(
+        status="optimal" if converged else "failed",
+        message=message,
+        mission=mission,
+        sail=sail,
+        tf_days=tf * TU_DAYS if converged else None,
+        residual=norm,
+        iterations=iterations,
+        solve_time_s=elapsed,
+        lam0=p[:4].copy(),
+        nu=p[5:].copy(),
+        t=t,
+        x=x,
+        lam=lam,
+        u=u,
+        switching=switching,
+        hamiltonian=hamiltonian,
+        events=events,
+        switch_times_days=tuple(te for te, kind in events if kind == "switch"),
+        coast_arcs_days=_coast_arcs(prop, tf) if converged else (),
+        attempts=attempts,
+        hint="" if converged else hint,
+        _dense=tuple((t0, t1, mode, dense) for t0, t1, mode, dense in prop.segments),
+    )
+
+
+#: Samples per day at which a converged extremal is checked against the control law.
+LAW_CHECK_PER_DAY = 20.0
+
+
+def _law_violation(prop: _Propagation, system) -> str:
+    """Check every arc against Eqs. (26)-(28) between its events; '' when consistent.
+
+    Events are found from sign changes between integrator steps, so a switching function that
+    dips below zero and back within one step would go unseen; this check, on a grid of
+    ``LAW_CHECK_PER_DAY`` samples per day, catches such an arc instead of reporting it.
+    """
+    for t0, t1, mode, dense in prop.segments:
+        n = max(50, int(math.ceil((t1 - t0) * TU_DAYS * LAW_CHECK_PER_DAY)))
+        ts = np.linspace(t0, t1, n + 2)[1:-1]  # the ends are events, where g = 0
+        if ts.size == 0:
+            continue
+        bad = system.law_violation(dense(ts)[4:8], mode)
+        if np.any(bad):
+            t_bad = float(ts[np.argmax(bad)] * TU_DAYS)
+            return (
+                f"the control law (Eqs. 26-28) is violated at t = {t_bad:.3f} days on a "
+                f"{'thrust' if mode.thrust else 'coast'} arc: an event was missed within one integration step"
+            )
+    return ""
+
+
+#: Share of a direct solution's samples with throttle strictly between these values above which
+#: it is flagged as having a (nearly) singular arc.
+PARTIAL_THROTTLE = (0.05, 0.95)
+SINGULAR_SHARE = 0.05
+
+
+def _hint(guess) -> str:
+    """What to try after a failed shooting; names a probable singular arc when the guess shows one."""
+    text = (
+        "the shooting did not converge: start from a direct solution on a finer mesh (nodes=...), "
+        "or pass neighbour= a solved IndirectSolution of a nearby a0 / alpha_max for continuation"
+    )
+    if isinstance(guess, Solution) and guess.t.size:
+        lo, hi = PARTIAL_THROTTLE
+        partial = (guess.throttle > lo) & (guess.throttle < hi)
+        if partial.mean() > SINGULAR_SHARE:
+            days = guess.t_days[partial]
+            text += (
+                f". The direct solution has intermediate throttle on {partial.sum()} of {partial.size} samples "
+                f"(between {days[0]:.0f} and {days[-1]:.0f} days): probably a singular or nearly singular arc (switching "
+                "function close to 0 over a long interval), on which the bang-bang law of Eq. (28) does not fix the throttle and this "
+                "shooting, which assumes bang-bang arcs, cannot converge"
+            )
+    return text
+
+
+def _coast_arcs(prop: _Propagation, tf: float) -> tuple:
+    arcs = []
+    for t0, t1, mode, _ in prop.segments:
+        if mode.thrust:
+            continue
+        if arcs and abs(arcs[-1][1] - t0 * TU_DAYS) < 1e-12:
+            arcs[-1] = (arcs[-1][0], t1 * TU_DAYS)  # a sign/saturation event inside one coast
+        else:
+            arcs.append((t0 * TU_DAYS, t1 * TU_DAYS))
+    return tuple((float(a), float(b)) for a, b in arcs)

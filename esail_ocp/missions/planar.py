@@ -1,0 +1,779 @@
+"""Mission definitions: boundary conditions, terminal constraints and initial guesses.
+
+A mission knows where the trajectory starts, which terminal conditions psi(x(tf)) = 0 it must
+meet, and how to draw a first guess of the trajectory for a given sail. It knows nothing about
+the transcription or the solver; the direct solver (:mod:`esail_ocp.direct`) poses it as a
+minimum-time problem.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from esail_ocp import _validate
+from esail_ocp.analytic.radial import V_INF_MAX_KM_S, ParkingOrbit, parse_ratio, ratio_label, tangency
+from esail_ocp.analytic.radial import distance as radial_distance
+from esail_ocp.analytic.radial import escape as radial_escape
+from esail_ocp.analytic.radial import resonance as radial_resonance
+from esail_ocp.constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
+from esail_ocp.models.esail import Sail
+from esail_ocp.models.polar import circular_state, sail_dynamics
+
+#: The paper's target radii, Mengali et al. 2008, section "Numerical Simulations".
+TARGETS_AU = {"mars": R_MARS_AU, "venus": R_VENUS_AU}
+
+
+@dataclass(frozen=True)
+class Guess:
+    """A first guess on a normalised time grid s = t / tf in [0, 1].
+
+    Attributes
+    ----------
+    tf : float
+        Flight time, canonical units.
+    s : ndarray (n,)
+        Normalised times, increasing from 0 to 1.
+    x : ndarray (4, n)
+        States at ``s`` (canonical).
+    u : ndarray (2, n)
+        Controls (u_r, u_theta) at ``s``.
+    """
+
+    tf: float
+    s: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+
+    def __post_init__(self) -> None:
+        _validate.positive("guess.tf", self.tf)
+        s, x, u = (np.asarray(a, dtype=float) for a in (self.s, self.x, self.u))
+        n = s.shape[0] if s.ndim == 1 else -1
+        if n < 2 or x.shape != (4, n) or u.shape != (2, n):
+            raise ValueError(
+                f"guess shapes s {s.shape}, x {x.shape}, u {u.shape} are invalid: must be (n,), (4, n), (2, n) with n >= 2"
+            )
+        if not (np.all(np.isfinite(s)) and np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
+            raise ValueError("guess contains NaN or inf values: every s, x and u sample must be finite")
+        if np.any(np.diff(s) <= 0) or abs(s[0]) > 1e-9 or abs(s[-1] - 1.0) > 1e-9:
+            raise ValueError(f"guess.s = [{s[0]:g} ... {s[-1]:g}] is invalid: must increase strictly from 0 to 1")
+        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "x", x)
+        object.__setattr__(self, "u", u)
+
+    def at(self, s_new: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """States and controls linearly interpolated at normalised times ``s_new``."""
+        x = np.vstack([np.interp(s_new, self.s, row) for row in self.x])
+        u = np.vstack([np.interp(s_new, self.s, row) for row in self.u])
+        return x, u
+
+
+@dataclass(frozen=True)
+class Rendezvous:
+    """Minimum-time coplanar circle-to-circle rendezvous.
+
+    Mengali et al. 2008, Eqs. (18)-(19) and (25): start on a circular orbit of radius ``r0_au``
+    with theta(0) = 0 (a C3 = 0 Earth escape when r0 = 1 AU), end on the circular orbit of radius
+    ``rf_au`` with the final polar angle free.
+
+    Parameters
+    ----------
+    rf_au : float
+        Target orbit radius in AU, finite, > 0 and different from ``r0_au``.
+    r0_au : float
+        Departure orbit radius in AU, finite and > 0; 1 AU by default.
+    """
+
+    rf_au: float
+    r0_au: float = 1.0
+
+    #: The final polar angle is left free (Eq. (25)): lambda_theta(tf) = 0.
+    theta_free: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        r0 = _validate.positive("r0_au", self.r0_au)
+        rf = _validate.positive("rf_au", self.rf_au)
+        if abs(rf - r0) <= 1e-9 * r0:
+            raise ValueError(
+                f"rf_au = {self.rf_au!r} is out of range: must differ from r0_au = {r0!r} "
+                "(a rendezvous with the departure orbit takes no time)"
+            )
+        object.__setattr__(self, "r0_au", r0)
+        object.__setattr__(self, "rf_au", rf)
+
+    @classmethod
+    def to_target(cls, target: str, r0_au: float = 1.0) -> "Rendezvous":
+        """Rendezvous with one of the paper's targets.
+
+        Parameters
+        ----------
+        target : str
+            ``"mars"`` (1.52368 AU) or ``"venus"`` (0.723332 AU), case-insensitive.
+        r0_au : float
+            Departure orbit radius in AU.
+
+        Returns
+        -------
+        Rendezvous
+        """
+        key = str(target).lower()
+        if key not in TARGETS_AU:
+            raise ValueError(f"target = {target!r} is not known: must be one of {sorted(TARGETS_AU)}")
+        return cls(rf_au=TARGETS_AU[key], r0_au=r0_au)
+
+    @property
+    def name(self) -> str:
+        """Short description, e.g. ``"rendezvous 1 AU -> 1.52368 AU"``."""
+        return f"rendezvous {self.r0_au:g} AU -> {self.rf_au:g} AU"
+
+    def check_sail(self, sail: Sail) -> None:
+        """Raise ``ValueError`` if ``sail`` cannot fly this mission at all.
+
+        Under purely radial thrust (alpha_max = 0) the angular momentum r v_theta is conserved
+        (Eq. (17) with sin(alpha) = 0), so no circle-to-circle transfer exists.
+        """
+        if sail.alpha_max_deg <= 0.0:
+            raise ValueError(
+                f"alpha_max_deg = {sail.alpha_max_deg!r} is out of range for a rendezvous: must be > 0 "
+                "(with radial thrust only the angular momentum is conserved and no circle-to-circle "
+                "transfer exists; the radial-thrust missions are escape, distance and resonant orbit)"
+            )
+
+    @property
+    def radius_floor_au(self) -> float:
+        """Lower bound on r imposed by the direct solver: a guard against r = 0, never active."""
+        return 0.1 * min(self.r0_au, self.rf_au)
+
+    def initial_state(self) -> np.ndarray:
+        """Eq. (19): circular orbit at r0 with theta = 0, as (r, theta, v_r, v_theta), canonical."""
+        return circular_state(self.r0_au)
+
+    def target_vector(self) -> np.ndarray:
+        """The numbers of the terminal conditions: (rf, sqrt(1/rf)), canonical."""
+        return np.array([self.rf_au, math.sqrt(1.0 / self.rf_au)])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """Terminal conditions psi(x(tf)) = 0 of Eq. (25); theta(tf) is free.
+
+        Parameters
+        ----------
+        xf : sequence, ndarray or CasADi column
+            Final state (r, theta, v_r, v_theta), canonical.
+        target : sequence or CasADi column, optional
+            :meth:`target_vector`, or symbols in its place (a built direct problem takes the
+            target as a parameter).
+
+        Returns
+        -------
+        list
+            [r - rf, v_r, v_theta - sqrt(1/rf)], same element type as ``xf``.
+        """
+        rf, v_circ = self.target_vector() if target is None else (target[0], target[1])
+        return [xf[0] - rf, xf[2], xf[3] - v_circ]
+
+    def terminal_miss(self, xf) -> tuple[float, float]:
+        """How far the state ``xf`` (canonical) is from the target orbit.
+
+        Returns
+        -------
+        (radius_error_km, velocity_error_m_s) : tuple of float
+            |r - rf| in km, and the distance of (v_r, v_theta) from the circular velocity in m/s;
+            the paper solved these to 100 km and 0.1 m/s.
+        """
+        r_err, vr_err, vt_err = (float(v) for v in self.terminal_constraints(np.asarray(xf, dtype=float)))
+        return abs(r_err) * AU_M * 1e-3, math.hypot(vr_err, vt_err) * VU_M_S
+
+    def flight_time_estimate(self, sail: Sail) -> float:
+        """Rough flight time (canonical) used to scale the problem and seed the guess.
+
+        Two bounds, combined: the slow-spiral time when only the circumferential thrust
+        component a0 sin(alpha_max) (1/r)^kappa changes the orbit (Gauss' equation for a
+        circular orbit, da/dt = 2 a^(3/2) a_theta), and the time to cover |rf - r0| with
+        bang-bang radial acceleration when the thrust is large. It is only a scale, never a
+        result.
+        """
+        r0, rf, k = self.r0_au, self.rf_au, sail.kappa
+        a_theta = sail.a0 * max(sail.transverse_fraction(), math.sin(math.radians(2.0)))
+        p = k - 0.5
+        try:
+            integral = math.log(rf / r0) if abs(p) < 1e-9 else (rf**p - r0**p) / p
+            t_spiral = abs(integral) / (2.0 * a_theta)
+            t_direct = 2.0 * math.sqrt(abs(rf - r0) / sail.acceleration(0.5 * (r0 + rf)))
+            return math.hypot(t_spiral, t_direct)
+        except (OverflowError, ZeroDivisionError):
+            return math.inf
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """The first guess of the direct solver: :meth:`spiral_guess`, or for a solar sail the
+        spiral flown at its angle of largest circumferential thrust until r = rf (when it gets
+        there within ten flight-time estimates)."""
+        guess = self.spiral_guess(sail, n)
+        if not sail.can_coast:
+            # A solar sail can feather (alpha = 90 deg, no thrust), so the smoothstep guess sits
+            # among local optima with feathered arcs and extra revolutions (Earth-Mars at
+            # 0.5 mm/s^2: 675 days on 101 nodes instead of 560). The spiral flown at the angle of
+            # largest circumferential thrust is dynamically consistent and closer to the optimum.
+            t_reach, path = _fly(self.initial_state(), guess.u[:, 0], sail, lambda x: x[0] - self.rf_au, 10.0 * guess.tf)
+            if t_reach is not None:
+                return Guess(tf=t_reach, s=guess.s, x=path(guess.s * t_reach), u=guess.u)
+        return guess
+
+    def extra_first_guesses(self, sail: Sail) -> list:
+        """First guesses :func:`esail_ocp.solve` tries besides :meth:`initial_guess`, keeping the
+        fastest answer: :meth:`spiral_guess` with its flight time stretched by each of the sail's
+        ``guess_stretches`` (none for an E-sail, 1, 2 and 3 for a solar sail)."""
+        if not sail.guess_stretches:
+            return []
+        base = self.spiral_guess(sail)
+        return [Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u) for k in sail.guess_stretches]
+
+    def spiral_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """A spiral from r0 to rf, circular speed along the way, thrust on at ``sail.guess_angle()``.
+
+        The radius follows a smoothstep in normalised time, so v_r vanishes at both ends as the
+        boundary conditions require; theta integrates the local circular angular rate; the
+        flight time is :meth:`flight_time_estimate`.
+        """
+        tf = self.flight_time_estimate(sail)
+        if not math.isfinite(tf) or tf > 1e6:
+            raise ValueError(
+                f"kappa = {sail.kappa!r} with a0_mm_s2 = {sail.a0_mm_s2!r} leaves no usable thrust between "
+                f"{self.r0_au:g} and {self.rf_au:g} AU (estimated flight time {tf:.3g} TU): use a smaller kappa "
+                "or a larger a0_mm_s2"
+            )
+        s = np.linspace(0.0, 1.0, n)
+        blend = 3.0 * s**2 - 2.0 * s**3
+        r = self.r0_au + (self.rf_au - self.r0_au) * blend
+        v_r = (self.rf_au - self.r0_au) * (6.0 * s - 6.0 * s**2) / tf
+        v_theta = np.sqrt(1.0 / r)
+        rate = v_theta / r
+        theta = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(s) * tf)])
+        # Raising the orbit needs prograde circumferential thrust, lowering it retrograde.
+        alpha = math.copysign(sail.guess_angle(), self.rf_au - self.r0_au)
+        u = np.vstack([np.full(n, math.cos(alpha)), np.full(n, math.sin(alpha))])
+        return Guess(tf=tf, s=s, x=np.vstack([r, theta, v_r, v_theta]), u=u)
+
+    def to_dict(self) -> dict:
+        """The mission's parameters, JSON-ready."""
+        return {"mission": "rendezvous", "r0_au": self.r0_au, "rf_au": self.rf_au}
+
+
+class Unreachable(ValueError):
+    """The sail cannot reach the target at all; the message says why."""
+
+
+#: Longest first-guess integration for the parking-orbit missions, canonical (~64 years).
+MAX_GUESS_TU = 400.0
+
+
+def _energy(x):
+    """Specific orbital energy (canonical) of the state ``x`` (numpy or CasADi)."""
+    return 0.5 * (x[2] ** 2 + x[3] ** 2) - 1.0 / x[0]
+
+
+@dataclass(frozen=True)
+class _ParkingOrbitMission:
+    """Common part of the minimum-time missions that start from a parking orbit.
+
+    The thrust is switched on at the orbit's ``theta0_deg``; the final polar angle is free. The
+    terminal condition is one scalar psi(x(tf)) = 0 (:meth:`terminal_constraints`).
+    """
+
+    theta_free: ClassVar[bool] = True
+    #: Longest mesh interval the automatic mesh of :func:`esail_ocp.direct.solve` uses, days. Slow
+    #: radial climbs past the unstable orbit r_t need it: escape at alpha_max = 0, a0 = 1.5 mm/s^2
+    #: takes 1931 days, and on 101 nodes (19 days apart) the direct tf is 1.7e-4 too long, with a
+    #: spurious coast at the start; on 201 nodes it is within 1e-7 of the quadrature.
+    max_interval_days: ClassVar[float] = 10.0
+    #: Fewest mesh points the automatic mesh uses for these missions. From an eccentric orbit the
+    #: optimum may coast first (escape from e0 = 0.3, theta0 = 270 deg, radial thrust at 2 mm/s^2):
+    #: the switch costs collocation first-order accuracy, 1.1e-4 relative on 101 nodes, 2.3e-5 on 201.
+    min_nodes: ClassVar[int] = 201
+    #: IPOPT settings for these missions, over the direct solver's defaults. With psi = r - R the
+    #: costate of the velocity vanishes at arrival, so the last controls hardly matter and IPOPT's
+    #: monotone barrier update wanders: distance 5.2 AU at 1.5 mm/s^2, 20 deg on 201 nodes took 111
+    #: iterations and 153 s; the adaptive update takes 13 iterations and 0.6 s.
+    ipopt_options: ClassVar[dict] = {"mu_strategy": "adaptive"}
+
+    def initial_state(self) -> np.ndarray:
+        """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""
+        return self.orbit.state()
+
+    def check_sail(self, sail: Sail) -> None:
+        """Every cone, alpha_max = 0 included, is accepted; reachability is decided by the guess."""
+
+    @property
+    def r0_au(self) -> float:
+        return self.orbit.r0_au
+
+    @property
+    def radius_floor_au(self) -> float:
+        return 0.1 * min(self.orbit.r0_au, self._target_radius())
+
+    def _target_radius(self) -> float:
+        return self.orbit.r0_au
+
+    def _steering_sign(self) -> float:
+        """+1: prograde circumferential thrust (raise the energy); -1: retrograde."""
+        return 1.0
+
+    def flight_time_estimate(self, sail: Sail) -> float:
+        return self.initial_guess(sail).tf
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """Fly full thrust at the cone edge (a solar sail: at its angle of largest circumferential
+        thrust), prograde, or retrograde to fall inwards, until psi = 0, integrating the package's
+        dynamics; with a radial-only sail and an inward
+        target, thrust until the energy of an orbit through the target, then coast.
+
+        Raises
+        ------
+        Unreachable
+            If that flight never meets the target within ``MAX_GUESS_TU``.
+        """
+        x0 = self.initial_state()
+        alpha = self._steering_sign() * sail.guess_angle()  # the cone edge for an E-sail
+        u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
+        psi = lambda x: float(self.terminal_constraints(x)[0])  # noqa: E731
+        two_phase = sail.alpha_max == 0.0 and self._steering_sign() < 0 and self._psi_is_radius
+        if two_phase:
+            h = x0[0] * x0[3]
+            R = self._target_radius()
+            e_R = 0.5 * h * h / R**2 - 1.0 / R
+            if R <= 0.5 * h * h:
+                raise Unreachable(
+                    f"unreachable: with radial thrust the angular momentum is kept, and no coast orbit of the "
+                    f"parking orbit's semilatus rectum {h * h:g} AU reaches {R:g} AU (at most half of it, Mengali et al. 2012, Eq. (30))"
+                )
+            e_jet = e_R + 0.1 * (0.0 - e_R)
+            first = lambda x: _energy(x) - e_jet  # noqa: E731
+        else:
+            first = psi
+        steer = u_thrust if sail.can_coast else _energy_steering(sail, self._steering_sign())
+        t1, sol1 = _fly(x0, steer, sail, first, MAX_GUESS_TU)
+        if t1 is None:
+            raise Unreachable(self._unreachable_reason(sail))
+        if two_phase:
+            t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, psi, MAX_GUESS_TU)
+            if t2 is None:
+                raise Unreachable(self._unreachable_reason(sail))
+        else:
+            t2, sol2 = 0.0, None
+        tf = t1 + t2
+        s = np.linspace(0.0, 1.0, n)
+        t = s * tf
+        x = np.empty((4, n))
+        u = np.empty((2, n))
+        first_arc = t <= t1
+        x[:, first_arc] = sol1(t[first_arc])
+        u[:, first_arc] = u_thrust[:, None] if sail.can_coast else np.stack([steer(xk) for xk in x[:, first_arc].T], axis=1)
+        if sol2 is not None:
+            x[:, ~first_arc] = sol2(t[~first_arc] - t1)
+            u[:, ~first_arc] = 0.0
+        return Guess(tf=tf, s=s, x=x, u=u)
+
+    def _unreachable_reason(self, sail: Sail) -> str:
+        if not sail.can_coast:
+            return (
+                f"unreachable by the first guess: a {sail.propulsion} sail steered for the largest rate of change of "
+                f"energy does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years. "
+                "This is a limit of the first guess, not a proof that the target cannot be reached: a solar sail's "
+                "thrust falls as 1/r^2, and its spiral approaches the escape energy only slowly"
+            )
+        text = (
+            f"unreachable: full thrust at alpha = {self._steering_sign() * sail.alpha_max_deg:g} deg "
+            f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
+        )
+        if sail.alpha_max == 0.0 and sail.law is None:
+            try:
+                need = self._radial_analysis(sail.kappa)
+            except ValueError:  # outside the closed form's range (e.g. kappa > 3, elliptic distance)
+                need = None
+            if need is not None and need.reachable:
+                text += (
+                    f"; with radial thrust the energy line of a0 = {sail.a0_mm_s2:g} mm/s^2 (beta = {sail.a0:.6g}) meets "
+                    f"the potential well first: this target needs beta {'>=' if need.attained else '>'} {need.beta_min:.6g} ({need.a0_min_mm_s2:.6g} "
+                    f"mm/s^2, beta* = {need.tangency.beta_star:.6g}; Mengali et al. 2012, case {need.case})"
+                )
+            else:
+                tan = tangency(self.orbit, sail.kappa)
+                text += f" with radial thrust (beta* = {tan.beta_star:.6g}, {tan.a0_star_mm_s2:.6g} mm/s^2; Mengali et al. 2012, section 3)"
+        return text
+
+    def _radial_analysis(self, kappa: float):
+        """The closed-form minimum of this target with radial thrust (esail_ocp.analytic.radial)."""
+        return radial_escape(self.orbit, kappa)
+
+    def terminal_miss(self, xf) -> tuple[float, float]:
+        """(radius error [km], velocity error [m/s]) of ``xf`` against the target condition.
+
+        An energy condition is converted to the speed change |psi| / |v| that would meet it.
+        """
+        xf = np.asarray(xf, dtype=float)
+        value = abs(float(self.terminal_constraints(xf)[0]))
+        if self._psi_is_radius:
+            return value * AU_M * 1e-3, 0.0
+        return 0.0, value / math.hypot(xf[2], xf[3]) * VU_M_S
+
+
+@dataclass(frozen=True)
+class EscapeMission(_ParkingOrbitMission):
+    """Minimum-time escape from the Sun: reach the energy V_inf^2 / 2.
+
+    Parameters
+    ----------
+    orbit : ParkingOrbit
+        Where the sail is switched on.
+    v_inf_km_s : float
+        Hyperbolic excess speed, km/s, >= 0 (0: parabolic escape, Mengali et al. 2012, Eq. (24)).
+    """
+
+    orbit: ParkingOrbit = ParkingOrbit()
+    v_inf_km_s: float = 0.0
+    _psi_is_radius: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "v_inf_km_s", _validate.in_range("v_inf_km_s", self.v_inf_km_s, 0.0, V_INF_MAX_KM_S))
+
+    @property
+    def name(self) -> str:
+        return f"escape from {_orbit_label(self.orbit)} (V_inf = {self.v_inf_km_s:g} km/s)"
+
+    def _radial_analysis(self, kappa: float):
+        return radial_escape(self.orbit, kappa, self.v_inf_km_s)
+
+    def target_vector(self) -> np.ndarray:
+        """The number of the terminal condition: (V_inf^2 / 2,), canonical."""
+        v = self.v_inf_km_s * 1e3 / VU_M_S
+        return np.array([0.5 * v * v])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[E(xf) - V_inf^2 / 2] with E the specific orbital energy (canonical); ``target`` as
+        :meth:`Rendezvous.terminal_constraints`."""
+        energy = self.target_vector()[0] if target is None else target[0]
+        return [_energy(xf) - energy]
+
+    def to_dict(self) -> dict:
+        return {"mission": "escape", **self.orbit.to_dict(), "v_inf_km_s": self.v_inf_km_s}
+
+
+@dataclass(frozen=True)
+class DistanceMission(_ParkingOrbitMission):
+    """Minimum-time flight to the Sun distance R (any velocity on arrival).
+
+    Parameters
+    ----------
+    distance_au : float
+        Target distance R in AU, finite, > 0, different from the switch-on distance.
+    orbit : ParkingOrbit
+    """
+
+    distance_au: float = 1.524
+    orbit: ParkingOrbit = ParkingOrbit()
+    _psi_is_radius: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        R = _validate.positive("distance_au", self.distance_au)
+        if abs(R - self.orbit.r0_au) <= 1e-9 * R:
+            raise ValueError(
+                f"distance_au = {self.distance_au!r} is out of range: must differ from the switch-on distance {self.orbit.r0_au:g} AU"
+            )
+        object.__setattr__(self, "distance_au", R)
+
+    @property
+    def name(self) -> str:
+        return f"distance {self.orbit.r0_au:g} AU -> {self.distance_au:g} AU"
+
+    @property
+    def rf_au(self) -> float:
+        return self.distance_au
+
+    def _target_radius(self) -> float:
+        return self.distance_au
+
+    def _steering_sign(self) -> float:
+        return 1.0 if self.distance_au > self.orbit.r0_au else -1.0
+
+    def _radial_analysis(self, kappa: float):
+        return radial_distance(self.distance_au, self.orbit, kappa)
+
+    def target_vector(self) -> np.ndarray:
+        """The number of the terminal condition: (R,) [AU]."""
+        return np.array([self.distance_au])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[r(tf) - R]; ``target`` as :meth:`Rendezvous.terminal_constraints`."""
+        return [xf[0] - (self.distance_au if target is None else target[0])]
+
+    def to_dict(self) -> dict:
+        return {"mission": "distance", **self.orbit.to_dict(), "distance_au": self.distance_au}
+
+
+@dataclass(frozen=True)
+class ResonanceMission(_ParkingOrbitMission):
+    """Minimum-time flight to an orbit of period ratio T / T_0 with the parking orbit.
+
+    The target is any Keplerian orbit with that period: energy -1 / (2 a_k), a_k = ratio^(2/3) a
+    (Mengali et al. 2012, Eqs. (34), (37)); with steering its angular momentum is free.
+
+    Parameters
+    ----------
+    ratio : float or str
+        T / T_0, as a number or ``"p:q"``, positive and not 1. Below 1 the sail must lower its
+        energy by retrograde thrust, which needs alpha_max > 0.
+    orbit : ParkingOrbit
+    """
+
+    ratio: float = 1.5
+    orbit: ParkingOrbit = ParkingOrbit()
+    _psi_is_radius: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        q = parse_ratio(self.ratio)
+        if abs(q - 1.0) <= 1e-9:
+            raise ValueError(
+                f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)"
+            )
+        object.__setattr__(self, "ratio", q)
+
+    def _steering_sign(self) -> float:
+        # a shorter period needs a lower energy: retrograde thrust (a radial-only sail cannot)
+        return 1.0 if self.ratio > 1.0 else -1.0
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        if self.ratio < 1.0 and sail.alpha_max == 0.0:
+            raise Unreachable(
+                f"unreachable: ratio = {self.ratio:g} < 1 needs a lower orbital energy, and outward radial thrust "
+                "(alpha_max = 0) only raises it (Mengali et al. 2012, section 5)"
+            )
+        return super().initial_guess(sail, n)
+
+    @property
+    def a_k_au(self) -> float:
+        return self.ratio ** (2.0 / 3.0) * self.orbit.a_au
+
+    @property
+    def name(self) -> str:
+        return f"resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
+
+    def _radial_analysis(self, kappa: float):
+        return radial_resonance(self.ratio, self.orbit, kappa)
+
+    def target_vector(self) -> np.ndarray:
+        """The number of the terminal condition: (E_k,) = (-1 / (2 a_k),), canonical."""
+        return np.array([-0.5 / self.a_k_au])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[E(xf) + 1 / (2 a_k)]; ``target`` as :meth:`Rendezvous.terminal_constraints`."""
+        return [_energy(xf) - (self.target_vector()[0] if target is None else target[0])]
+
+    def to_dict(self) -> dict:
+        return {"mission": "resonance", **self.orbit.to_dict(), "ratio": self.ratio}
+
+
+@dataclass(frozen=True)
+class NodalFlybyMission(_ParkingOrbitMission):
+    """Minimum-time flight to a nodal flyby: pass the Sun distance of an asteroid's node with the
+    energy of the orbit in period resonance with it.
+
+    The steered (alpha_max > 0) counterpart of the nodal-flyby analysis of Mengali, Quarta &
+    Aliasi 2012, section 6: arrive at r = ``node_au`` (Eq. (41)) with the energy -1 / (2 a_k) of
+    the orbit of period ratio T_k / T_0 = ``ratio`` (Eqs. (34), (37)). The angular momentum and the
+    polar angle at arrival are free: with steering the coast orbit's semilatus rectum need not be
+    the parking orbit's, and the ephemeris (where the asteroid is) is neglected, as in the paper.
+
+    Parameters
+    ----------
+    ratio : float or str
+        T_k / T_0 = q T_n / T_0, the period of the coast orbit over the parking orbit's, positive
+        and not 1. Below 1 the sail must lower its energy by retrograde thrust, which needs
+        alpha_max > 0 (with radial thrust the paper calls it infeasible).
+    node_au : float
+        Sun distance of the node to be passed, AU, finite and > 0.
+    orbit : ParkingOrbit
+        The parking orbit, circular (the paper's 1 AU circle by default).
+    """
+
+    ratio: float = 1.5
+    node_au: float = 1.2
+    orbit: ParkingOrbit = ParkingOrbit()
+    _psi_is_radius: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        q = parse_ratio(self.ratio)
+        if abs(q - 1.0) <= 1e-9:
+            raise ValueError(
+                f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)"
+            )
+        object.__setattr__(self, "ratio", q)
+        object.__setattr__(self, "node_au", _validate.positive("node_au", self.node_au))
+        _require_circular_orbit(self.orbit, "nodal flyby")
+
+    @property
+    def a_k_au(self) -> float:
+        """Semimajor axis of the resonant orbit, ratio^(2/3) r0 (Eq. (37))."""
+        return self.ratio ** (2.0 / 3.0) * self.orbit.a_au
+
+    @property
+    def energy_k(self) -> float:
+        """Specific energy of the resonant orbit, canonical, -1 / (2 a_k) (Eq. (34))."""
+        return -0.5 / self.a_k_au
+
+    @property
+    def name(self) -> str:
+        return (
+            f"nodal flyby at {self.node_au:.6g} AU, resonance {ratio_label(self.ratio)} with the orbit {_orbit_label(self.orbit)}"
+        )
+
+    @property
+    def rf_au(self) -> float:
+        return self.node_au
+
+    def _target_radius(self) -> float:
+        return self.node_au
+
+    def _radial_analysis(self, kappa: float):
+        return radial_resonance(self.ratio, self.orbit, kappa)
+
+    def target_vector(self) -> np.ndarray:
+        """The numbers of the terminal conditions: (r_node [AU], E_k canonical)."""
+        return np.array([self.node_au, self.energy_k])
+
+    def terminal_constraints(self, xf, target=None) -> list:
+        """[r(tf) - r_node, E(xf) + 1 / (2 a_k)]; ``target`` as :meth:`Rendezvous.terminal_constraints`."""
+        node, energy = (self.node_au, self.energy_k) if target is None else (target[0], target[1])
+        return [xf[0] - node, _energy(xf) - energy]
+
+    def terminal_miss(self, xf) -> tuple[float, float]:
+        """(radius error [km], speed change [m/s] that would meet the energy) of ``xf``."""
+        xf = np.asarray(xf, dtype=float)
+        r_err, e_err = (abs(float(v)) for v in self.terminal_constraints(xf))
+        return r_err * AU_M * 1e-3, e_err / math.hypot(xf[2], xf[3]) * VU_M_S
+
+    def _steering_sign(self) -> float:
+        # a shorter period needs a lower energy: retrograde thrust (a radial-only sail cannot)
+        return 1.0 if self.ratio > 1.0 else -1.0
+
+    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
+        """Thrust until the energy of the resonant orbit, then coast to the node.
+
+        Two thrust arcs are tried, full thrust at the cone edge (prograde, or retrograde for a
+        ratio below 1) and, for a ratio above 1, radial thrust (which keeps the parking orbit's
+        angular momentum, so the coast orbit is the paper's, with perihelion r_p and aphelion r_a,
+        Eqs. (35)-(36)); the faster one that meets the node within one coast period is the guess.
+
+        Raises
+        ------
+        Unreachable
+            If neither reaches the node.
+        """
+        if not sail.can_coast:
+            raise ValueError(f"sail = {sail!r} is out of range: the nodal flyby is posed for an E-sail (a sail that can coast)")
+        if self.ratio < 1.0 and sail.alpha_max == 0.0:
+            raise Unreachable(
+                f"unreachable: ratio = {self.ratio:g} < 1 needs a lower orbital energy, and outward radial thrust "
+                "(alpha_max = 0) only raises it: infeasible (Mengali et al. 2012, section 6)"
+            )
+        x0 = self.initial_state()
+        energy = lambda x: _energy(x) - self.energy_k  # noqa: E731
+        radius = lambda x: x[0] - self.node_au  # noqa: E731
+        coast_max = 2.0 * math.pi * self.a_k_au**1.5
+        best = None
+        angles = (sail.guess_angle(), 0.0) if self.ratio > 1.0 else (-sail.guess_angle(),)
+        for alpha in dict.fromkeys(angles):
+            u_thrust = np.array([math.cos(alpha), math.sin(alpha)])
+            t1, sol1 = _fly(x0, u_thrust, sail, energy, MAX_GUESS_TU)
+            if t1 is None:
+                continue
+            t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, radius, coast_max)
+            if t2 is not None and (best is None or t1 + t2 < best[0] + best[2]):
+                best = (t1, sol1, t2, sol2, u_thrust)
+        if best is None:
+            raise Unreachable(
+                f"unreachable by the first guess: neither full thrust at the cone edge nor radial thrust, up to the energy of "
+                f"the {ratio_label(self.ratio)} resonant orbit and then a coast, passes {self.node_au:g} AU (a limit of "
+                "the first guess, not a proof)" + self._radial_hint(sail)
+            )
+        t1, sol1, t2, sol2, u_thrust = best
+        tf = t1 + t2
+        s = np.linspace(0.0, 1.0, n)
+        t = s * tf
+        on = t <= t1
+        x = np.empty((4, n))
+        u = np.zeros((2, n))
+        x[:, on] = sol1(t[on])
+        x[:, ~on] = sol2(t[~on] - t1)
+        u[:, on] = u_thrust[:, None]
+        return Guess(tf=tf, s=s, x=x, u=u)
+
+    def _radial_hint(self, sail: Sail) -> str:
+        need = self._radial_analysis(sail.kappa)
+        if not need.reachable:
+            return f" ({need.reason})"
+        r_p, r_a = need.target_apsides_au
+        where = "inside" if r_p <= self.node_au <= r_a else "outside"
+        return (
+            f"; with radial thrust it needs beta {'>=' if need.attained else '>'} {need.beta_min:.6g} "
+            f"({need.a0_min_mm_s2:.6g} mm/s^2; this sail has {sail.a0_mm_s2:g}), and the node is {where} the "
+            f"radial-thrust coast orbit's [r_p, r_a] = [{r_p:.4g}, {r_a:.4g}] AU (Mengali et al. 2012, Eqs. (35)-(39))"
+        )
+
+    def to_dict(self) -> dict:
+        return {"mission": "nodal_flyby", **self.orbit.to_dict(), "ratio": self.ratio, "node_au": self.node_au}
+
+
+def _require_circular_orbit(orbit: ParkingOrbit, mission: str) -> None:
+    if not orbit.is_circular:
+        raise ValueError(
+            f"e0 = {orbit.e0!r} is out of range for a {mission} mission: must be 0 (Mengali et al. 2012, section 6, "
+            "starts from a circular parking orbit)"
+        )
+
+
+def _orbit_label(orbit: ParkingOrbit) -> str:
+    if orbit.is_circular:
+        return f"{orbit.a_au:g} AU"
+    return f"a = {orbit.a_au:g} AU, e0 = {orbit.e0:g}, theta0 = {orbit.theta0_deg:g} deg"
+
+
+def _energy_steering(sail, sign: float):
+    """The solar sail's attitude law of a first guess: the ideal sail's best attitude for the
+    primer along +-v (the largest rate of change of energy), clipped to the cone.
+
+    A constant attitude does not do: the constant-pitch logarithmic spiral of a 1/r^2 thrust
+    approaches the escape energy only as r grows without bound.
+    """
+
+    from esail_ocp.models.solar_sail import ideal_cone_angle
+
+    def steer(x):
+        alpha = ideal_cone_angle(sign * x[2], sign * x[3])
+        alpha = max(-sail.alpha_max, min(sail.alpha_max, alpha))
+        return np.array([math.cos(alpha), math.sin(alpha)])
+
+    return steer
+
+
+def _fly(x0, u, sail: Sail, event, t_max):
+    """Integrate with the control ``u`` (fixed, or a function of the state) until ``event(x)``
+    changes sign, or ``t_max``."""
+    from scipy.integrate import solve_ivp
+
+    def rhs(_t, x):
+        return sail_dynamics(x, u(x) if callable(u) else u, sail)
+
+    def ev(_t, x):
+        return event(x)
+
+    def fell(_t, x):  # a spiral into the Sun is not a guess
+        return x[0] - 0.02
+
+    ev.terminal = True
+    fell.terminal = True
+    out = solve_ivp(rhs, (0.0, t_max), x0, method="DOP853", rtol=1e-10, atol=1e-12, events=[ev, fell], dense_output=True)
+    if out.status != 1 or out.t_events[0].size == 0:
+        return None, None
+    return float(out.t_events[0][0]), out.sol

@@ -1,0 +1,232 @@
+"""E-sail against solar sail on the same mission: Mengali, Quarta & Janhunen 2008, Figs. 12-13.
+
+:func:`make_sail` builds either propulsion system from the names of the command line;
+:func:`min_time` solves a minimum-time rendezvous from several first guesses and keeps the
+fastest converged one (a solar sail that may feather has many local optima);
+:func:`crossover_acceleration` finds, by root finding on the flight-time difference, the
+characteristic acceleration beyond which the solar sail is the faster of the two.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from esail_ocp import _validate
+from esail_ocp import direct as _direct
+from esail_ocp.direct import solve
+from esail_ocp.missions import Rendezvous
+from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
+from esail_ocp.models.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, PROPULSIONS, SolarSail
+
+
+def make_sail(propulsion: str, a0_mm_s2: float, alpha_max_deg: float, kappa: float = KAPPA_DEFAULT):
+    """The sail of ``propulsion``: ``"esail"``, ``"solar-ideal"`` or ``"solar-optical"``.
+
+    ``a0_mm_s2`` is the E-sail's acceleration at 1 AU or the solar sail's characteristic
+    acceleration; ``alpha_max_deg`` bounds the thrust cone of the E-sail ([0, 90)) or the sail
+    normal's cone angle ([0, 90]); ``kappa`` applies to the E-sail only (a solar sail's thrust
+    falls as 1/r^2).
+    """
+    if propulsion == "esail":
+        return Sail(a0_mm_s2, alpha_max_deg, kappa=kappa)
+    if propulsion == "solar-ideal":
+        return SolarSail(a0_mm_s2, alpha_max_deg, IDEAL_OPTICS)
+    if propulsion == "solar-optical":
+        return SolarSail(a0_mm_s2, alpha_max_deg, JPL_SQUARE_SAIL)
+    raise ValueError(f"propulsion = {propulsion!r} is not known: must be one of {list(PROPULSIONS)}")
+
+
+#: Former names, kept for code written against them: the extra starts' iteration cap
+#: (:data:`esail_ocp.direct.EXTRA_START_MAX_ITER`) and a solar sail's guess stretches
+#: (:attr:`esail_ocp.models.solar_sail.SolarSail.guess_stretches`).
+EXTRA_START_MAX_ITER = _direct.EXTRA_START_MAX_ITER
+SOLAR_GUESS_STRETCHES = SolarSail.guess_stretches
+
+
+def min_time(mission: Rendezvous, sail, **solve_options):
+    """The fastest converged direct solution over several first guesses: :func:`esail_ocp.solve`.
+
+    ``solve`` itself now tries the mission's extra first guesses for a solar sail
+    (:meth:`esail_ocp.Rendezvous.extra_first_guesses`) and keeps the fastest; this name is kept
+    so that code written for it goes on working.
+    """
+    return solve(mission, sail, **solve_options)
+
+
+@dataclass(frozen=True)
+class Crossover:
+    """The characteristic acceleration where an E-sail and a solar sail fly a mission equally fast.
+
+    Attributes
+    ----------
+    a0_mm_s2 : float or None
+        The crossover (None when the bracket holds none); beyond it the solar sail is faster.
+    tf_days : float or None
+        The common flight time there.
+    esail_alpha_max_deg, solar_alpha_max_deg : float
+    solar : str
+        ``"solar-ideal"`` or ``"solar-optical"``.
+    evaluations : tuple of (a0_mm_s2, tf_esail_days, tf_solar_days)
+        Every point the root finder tried.
+    message : str
+    """
+
+    a0_mm_s2: float | None
+    tf_days: float | None
+    esail_alpha_max_deg: float
+    solar_alpha_max_deg: float
+    solar: str
+    evaluations: tuple
+    message: str
+
+    def to_dataframe(self):
+        """One row per evaluation: a0, both flight times and their difference."""
+        import pandas as pd
+
+        rows = [{"a0_mm_s2": a, "tf_esail_days": e, "tf_solar_days": s, "difference_days": e - s} for a, e, s in self.evaluations]
+        return pd.DataFrame(rows).sort_values("a0_mm_s2").reset_index(drop=True)
+
+
+def crossover_acceleration(
+    mission: Rendezvous,
+    esail_alpha_max_deg: float,
+    *,
+    solar: str = "solar-optical",
+    solar_alpha_max_deg: float = 90.0,
+    bracket: tuple[float, float] = (0.3, 3.0),
+    xtol_mm_s2: float = 1e-3,
+    kappa: float = KAPPA_DEFAULT,
+) -> Crossover:
+    """Root of tf_esail(a0) - tf_solar(a0) in ``bracket`` (Brent's method, scipy.optimize.brentq).
+
+    Mengali et al. 2008 read 0.55 mm/s^2 (alpha_max = 20 deg) and 1.6 mm/s^2 (30 deg) off their
+    Fig. 12 for Earth-Mars, against a solar sail with an optical force model free to orient its
+    thrust (hence ``solar_alpha_max_deg = 90``).
+
+    Parameters
+    ----------
+    mission : Rendezvous
+    esail_alpha_max_deg : float
+        The E-sail's cone half-angle [deg], in (0, 90).
+    solar : str
+        ``"solar-ideal"`` or ``"solar-optical"``.
+    solar_alpha_max_deg : float
+        The solar sail's cone bound [deg], in (0, 90].
+    bracket : (float, float)
+        a0 range [mm/s^2] in which to look; the difference must change sign across it.
+    xtol_mm_s2 : float
+        Absolute tolerance of the root [mm/s^2], > 0.
+
+    Returns
+    -------
+    Crossover
+        ``a0_mm_s2`` is None, with the reason in ``message``, when a solve fails or the
+        difference has one sign over the bracket.
+    """
+    from scipy.optimize import brentq
+
+    if not isinstance(mission, Rendezvous):
+        raise ValueError(f"mission = {mission!r} is out of range: must be a Rendezvous")
+    if solar not in ("solar-ideal", "solar-optical"):
+        raise ValueError(f"solar = {solar!r} is not known: must be 'solar-ideal' or 'solar-optical'")
+    esail_alpha_max_deg = _validate.in_range("esail_alpha_max_deg", esail_alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)
+    solar_alpha_max_deg = _validate.in_range("solar_alpha_max_deg", solar_alpha_max_deg, 0.0, 90.0, low_open=True)
+    lo, hi = (_validate.positive("bracket", b) for b in bracket)
+    if not lo < hi:
+        raise ValueError(f"bracket = {tuple(bracket)!r} is out of range: must be (low, high) with 0 < low < high")
+    xtol_mm_s2 = _validate.positive("xtol_mm_s2", xtol_mm_s2)
+    evaluations: list = []
+    seen: dict = {}  # brentq evaluates the bracket's ends again
+
+    class _Failed(Exception):
+        pass
+
+    def difference(a0: float) -> float:
+        if a0 in seen:
+            return seen[a0]
+        e = min_time(mission, make_sail("esail", a0, esail_alpha_max_deg, kappa))
+        s = min_time(mission, make_sail(solar, a0, solar_alpha_max_deg))
+        if not (e.success and s.success):
+            failed = e if not e.success else s
+            raise _Failed(f"the solve at a0 = {a0:.6g} mm/s^2 failed: {failed.status} ({failed.message})")
+        evaluations.append((a0, e.tf_days, s.tf_days))
+        seen[a0] = e.tf_days - s.tf_days
+        return seen[a0]
+
+    common = dict(esail_alpha_max_deg=esail_alpha_max_deg, solar_alpha_max_deg=solar_alpha_max_deg, solar=solar)
+    try:
+        f_lo, f_hi = difference(lo), difference(hi)
+        if f_lo * f_hi > 0:
+            faster = "the E-sail" if f_lo < 0 else "the solar sail"
+            return Crossover(
+                None,
+                None,
+                evaluations=tuple(evaluations),
+                message=(f"no crossover in a0 = [{lo:g}, {hi:g}] mm/s^2: {faster} is faster at both ends"),
+                **common,
+            )
+        root = brentq(difference, lo, hi, xtol=xtol_mm_s2)
+    except _Failed as exc:
+        return Crossover(None, None, evaluations=tuple(evaluations), message=str(exc), **common)
+    tf = next((e for a, e, _ in evaluations if a == root), None)
+    return Crossover(
+        float(root),
+        tf,
+        evaluations=tuple(evaluations),
+        message=f"crossover at a0 = {root:.4f} mm/s^2 (Brent, xtol {xtol_mm_s2:g})",
+        **common,
+    )
+
+
+@dataclass(frozen=True)
+class PayloadComparison:
+    """Payload mass fractions of an E-sail and a solar sail of the same characteristic acceleration.
+
+    Mengali et al. 2008 (text after Eq. (13)): 72.3 % for an E-sail with r_w = 10 um at
+    0.5 mm/s^2 (their Eq. (12)), 45.2 % for a perfectly reflecting square solar sail with a sail
+    assembly loading of 10 g/m^2, "a percentage decrease of 37.5 %". The solar sail's mass
+    breakdown model (their Ref. 14) is not in the text; :func:`esail_ocp.models.solar_sail.solar_payload_fraction`
+    is the simplest model with the same inputs (total loading from a_c, assembly loading given).
+    """
+
+    a0_mm_s2: float
+    rw_um: float
+    sail_loading_g_m2: float
+    esail: float
+    solar: float
+
+    @property
+    def relative_decrease(self) -> float:
+        """(eta_esail - eta_solar) / eta_esail."""
+        return (self.esail - self.solar) / self.esail
+
+    def to_dataframe(self):
+        """One row: the inputs, both fractions and the decrease."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            [
+                {
+                    "a0_mm_s2": self.a0_mm_s2,
+                    "rw_um": self.rw_um,
+                    "sail_loading_g_m2": self.sail_loading_g_m2,
+                    "eta_esail": self.esail,
+                    "eta_solar": self.solar,
+                    "relative_decrease": self.relative_decrease,
+                }
+            ]
+        )
+
+
+def payload_comparison(a0_mm_s2: float = 0.5, rw_um: float = 10.0, sail_loading_g_m2: float = 10.0) -> PayloadComparison:
+    """The paper's payload comparison at ``a0_mm_s2`` (defaults: its 0.5 mm/s^2, 10 um, 10 g/m^2)."""
+    from esail_ocp.models.physics import payload_fraction_fit
+    from esail_ocp.models.solar_sail import solar_payload_fraction
+
+    return PayloadComparison(
+        a0_mm_s2,
+        rw_um,
+        sail_loading_g_m2,
+        payload_fraction_fit(rw_um, a0_mm_s2),
+        solar_payload_fraction(a0_mm_s2, sail_loading_g_m2),
+    )
