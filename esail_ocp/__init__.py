@@ -12,10 +12,11 @@ The public API:
 
 Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, any kappa:
 
->>> from esail_ocp import radial, radial_direct
+>>> from esail_ocp.analytic import radial
+>>> from esail_ocp.direct import radial as radial_direct
 >>> round(radial.distance(1.524, kappa=1.0).beta_min, 6)
 0.140292
->>> radial_direct.solve_distance(1.524, kappa=1.0).beta  # doctest: +SKIP
+>>> radial_direct.solve_distance(1.524, kappa=1.0).beta_min  # doctest: +SKIP
 0.1402915593...
 """
 

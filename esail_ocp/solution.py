@@ -129,12 +129,6 @@ class TrajectoryResult:
         }
 
 
-def _thrust_law_label(sail) -> str:
-    if not sail.can_coast:
-        return f"solar sail, {sail.propulsion[6:]} force model, a_c (1 AU / r)^2"
-    return "power law (1 AU / r)^kappa" if sail.law is None else repr(sail.law)
-
-
 @dataclass(frozen=True)
 class Solution(TrajectoryResult):
     """Outcome of one optimal-control solve.
@@ -298,7 +292,7 @@ class Solution(TrajectoryResult):
             "a0_mm_s2": self.sail.a0_mm_s2,
             "alpha_max_deg": self.sail.alpha_max_deg,
             "kappa": self.sail.kappa,
-            "thrust_law": _thrust_law_label(self.sail),
+            "thrust_law": self.sail.thrust_law_label(),
             "verification": None if self.verification is None else self.verification.to_dict(),
             "attempts": list(self.attempts),
             "dual_warm_start": self.dual_warm_start,

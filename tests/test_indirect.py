@@ -265,7 +265,7 @@ def test_cli_indirect(capsys):
 
 
 def test_cli_indirect_failure_is_reported(capsys):
-    code = main(["rendezvous", "--target", "mars", "--json", "--indirect", "--indirect-max-iter", "1"])
+    code = main(["rendezvous", "--target", "mars", "--json", "--indirect", "--indirect-max-iterations", "1"])
     assert code == 1
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "optimal"  # the direct solve itself succeeded

@@ -28,14 +28,14 @@ def test_distance_attained(kappa, R):
     direct = radial_direct.solve_distance(R, kappa=kappa)
     assert direct.success, direct.message
     assert not direct.bound_active
-    assert direct.beta == pytest.approx(analytic.beta_min, rel=REL)
+    assert direct.beta_min == pytest.approx(analytic.beta_min, rel=REL)
     assert direct.jettison_au == pytest.approx(analytic.jettison_au, rel=REL)
     assert direct.powered_days == pytest.approx(analytic.powered_days, rel=1e-3)  # the time is second order
     assert direct.coast_days == pytest.approx(analytic.coast_days, abs=0.5)
     # re-integrating the solved beta over the solved phases retraces the collocated flight
     # (to 1e-5 of the distance flown; near r_t, R = 3 AU, the motion is sensitive: ~800 km)
-    assert direct.max_position_deviation_km < 1e-5 * max(R, 1.0) * 1.495978707e8
-    assert direct.max_velocity_deviation_m_s < 0.1
+    assert direct.max_position_error_km < 1e-5 * max(R, 1.0) * 1.495978707e8
+    assert direct.max_velocity_error_m_s < 0.1
 
 
 @pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
@@ -45,7 +45,7 @@ def test_resonance_attained(kappa, ratio):
     assert analytic.attained
     direct = radial_direct.solve_resonance(ratio, kappa=kappa)
     assert direct.success, direct.message
-    assert direct.beta == pytest.approx(analytic.beta_min, rel=REL)
+    assert direct.beta_min == pytest.approx(analytic.beta_min, rel=REL)
     assert direct.jettison_au == pytest.approx(analytic.jettison_au, rel=REL)
 
 
@@ -59,9 +59,9 @@ def test_escape_approaches_beta_star_from_above(kappa):
     for T in (730.0, 1461.0, 2922.0):
         direct = radial_direct.solve_escape(kappa=kappa, max_powered_days=T, nodes=201)
         assert direct.success and direct.bound_active
-        assert direct.beta == pytest.approx(radial.escape_beta_for_time(T, ParkingOrbit(), kappa), rel=REL)
-        assert beta_star < direct.beta < previous
-        previous = direct.beta
+        assert direct.beta_min == pytest.approx(radial.escape_beta_for_time(T, ParkingOrbit(), kappa), rel=REL)
+        assert beta_star < direct.beta_min < previous
+        previous = direct.beta_min
     assert (previous - beta_star) / beta_star < 0.06
 
 
@@ -73,9 +73,9 @@ def test_elliptic_escape_approaches_beta_star(kappa):
     for T, nodes in ((300.0, 201), (600.0, 301)):  # Mercury's orbit winds fast: a finer mesh
         direct = radial_direct.solve_escape(orbit, kappa, max_powered_days=T, nodes=nodes)
         assert direct.success, direct.message
-        assert direct.beta == pytest.approx(radial.escape_beta_for_time(T, orbit, kappa), rel=REL)
-        assert beta_star < direct.beta < previous
-        previous = direct.beta
+        assert direct.beta_min == pytest.approx(radial.escape_beta_for_time(T, orbit, kappa), rel=REL)
+        assert beta_star < direct.beta_min < previous
+        previous = direct.beta_min
 
 
 @pytest.mark.parametrize(
@@ -90,7 +90,7 @@ def test_infimum_cases_approach_beta_star(solve, arg):
         direct = solve(arg, kappa=1.0, max_powered_days=T, nodes=201)
         assert direct.success, direct.message
         assert direct.bound_active
-        betas.append(direct.beta)
+        betas.append(direct.beta_min)
     assert betas[0] > betas[1] > betas[2] > beta_star
     assert (betas[2] - beta_star) / beta_star < 2e-3
 
@@ -108,9 +108,9 @@ def test_direct_rejects_bad_input():
 
 def test_direct_failure_is_reported():
     direct = radial_direct.solve_distance(1.524, kappa=1.0, ipopt_options={"max_iter": 2})
-    assert not direct.success and direct.beta is None
+    assert not direct.success and direct.beta_min is None
     assert direct.message == "Maximum_Iterations_Exceeded"
-    assert direct.to_dict()["beta"] is None
+    assert direct.to_dict()["beta_min"] is None
 
 
 def test_a_wrong_converged_answer_is_not_reported_as_optimal():
@@ -121,6 +121,6 @@ def test_a_wrong_converged_answer_is_not_reported_as_optimal():
     beta_star = radial.tangency(ParkingOrbit(), 1.0).beta_star
     direct = radial_direct.solve_distance(0.52, kappa=1.0)
     if direct.success:
-        assert beta_star < direct.beta < 1.01 * beta_star
+        assert beta_star < direct.beta_min < 1.01 * beta_star
     else:
-        assert direct.beta is None and direct.hint
+        assert direct.beta_min is None and direct.hint

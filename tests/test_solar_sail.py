@@ -169,7 +169,7 @@ def test_crossover_at_20_deg(tmp_path):
     """MQJ Fig. 12: beyond ~0.55 mm/s^2 the optical solar sail beats the E-sail at alpha_max = 20 deg."""
     # Brent to 1e-2 mm/s^2, five times inside the 0.05 read off the plot: one evaluation (an E-sail
     # and four solar-sail solves) fewer than 5e-3
-    c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.45, 0.65), xtol_mm_s2=1e-2)
+    c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket_mm_s2=(0.45, 0.65), xtol_mm_s2=1e-2)
     assert c.a0_mm_s2 == pytest.approx(0.55, abs=0.05), c.message
     table = c.to_dataframe()
     below, above = table[table["a0_mm_s2"] < c.a0_mm_s2], table[table["a0_mm_s2"] > c.a0_mm_s2]
@@ -178,7 +178,7 @@ def test_crossover_at_20_deg(tmp_path):
 
 @pytest.mark.slow
 def test_crossover_at_30_deg():
-    c = crossover_acceleration(Rendezvous.to_target("mars"), 30.0, bracket=(1.2, 2.0), xtol_mm_s2=5e-3)
+    c = crossover_acceleration(Rendezvous.to_target("mars"), 30.0, bracket_mm_s2=(1.2, 2.0), xtol_mm_s2=5e-3)
     assert c.a0_mm_s2 == pytest.approx(1.6, abs=0.1), c.message
 
 
@@ -205,7 +205,7 @@ def test_bad_input_is_refused():
     with pytest.raises(ValueError, match="propulsion"):
         make_sail("ion", 0.5, 20.0)
     with pytest.raises(ValueError, match="bracket"):
-        crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))
+        crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket_mm_s2=(0.6, 0.5))
     with pytest.raises(ValueError, match="Rendezvous"):
         crossover_acceleration("mars", 20.0)
     with pytest.raises(ValueError, match="esail_alpha_max_deg"):

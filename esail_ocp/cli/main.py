@@ -19,7 +19,7 @@ from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, r
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
 from esail_ocp.direct import solve
 from esail_ocp.direct.refine import refine
-from esail_ocp.indirect import DEFAULT_MAX_ITER, solve_indirect
+from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
 from esail_ocp.io import check_output_path, check_table_path, write_csv
 from esail_ocp.missions import TARGETS_AU, Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
@@ -74,10 +74,12 @@ def _build_parser() -> argparse.ArgumentParser:
         "--indirect", action="store_true", help="also solve by shooting on Pontryagin's conditions, seeded by the direct costates"
     )
     ren.add_argument(
-        "--indirect-max-iter",
+        "--indirect-max-iterations",
+        "--indirect-max-iter",  # its former name
+        dest="indirect_max_iterations",
         type=_positive_int,
-        default=DEFAULT_MAX_ITER,
-        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITER})",
+        default=DEFAULT_MAX_ITERATIONS,
+        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS}); --indirect-max-iter is its former name",
     )
     add_refine_arguments(ren)
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -240,7 +242,7 @@ def _rendezvous(args) -> int:
             save_figure(plot_rendezvous(best), args.plot)
     indirect = None
     if args.indirect:
-        indirect = _indirect(best, args.indirect_max_iter)
+        indirect = _indirect(best, args.indirect_max_iterations)
         report["indirect"] = (
             indirect.to_dict()
             if indirect
@@ -336,7 +338,7 @@ def _demo(args) -> int:
             f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s; re-simulation misses the "
             f"target orbit by {check.terminal_radius_error_km:.1f} km, {check.terminal_velocity_error_m_s * 1e3:.1f} mm/s"
         )
-        indirect = _indirect(solution, DEFAULT_MAX_ITER)
+        indirect = _indirect(solution, DEFAULT_MAX_ITERATIONS)
         if indirect.success:
             print(
                 f"               indirect check (Pontryagin shooting): tf = {indirect.tf_days:8.3f} days, relative "

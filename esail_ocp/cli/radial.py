@@ -180,7 +180,7 @@ def run(args) -> int:
             direct = _direct(args, orbit)
             d = direct.to_dict()
             if direct.success:
-                d["relative_difference_beta"] = (direct.beta - result.beta_min) / result.beta_min
+                d["relative_difference_beta"] = (direct.beta_min - result.beta_min) / result.beta_min
             out["direct"] = d
             if not direct.success:
                 status = EXIT_FAILED
@@ -206,7 +206,7 @@ def _plot(path: Path, result, direct) -> None:
     axes = list(axes) if with_direct else [axes]
     plot_energy_plane(result, ax=axes[0])
     if with_direct:
-        plot_radial_trajectory(direct, ax=axes[1], label=f"direct, beta = {direct.beta:.6f}")
+        plot_radial_trajectory(direct, ax=axes[1], label=f"direct, beta = {direct.beta_min:.6f}")
     save_figure(fig, path)
 
 
@@ -233,7 +233,7 @@ def _print_text(out: dict, result, direct) -> None:
         d = out["direct"]
         if d.get("status") == "optimal":
             bound = " (powered-time bound active: the infimum is approached from above)" if d["bound_active"] else ""
-            print(f"  direct: beta = {d['beta']:.8f}, relative difference {d['relative_difference_beta']:+.2e}{bound}")
+            print(f"  direct: beta = {d['beta_min']:.8f}, relative difference {d['relative_difference_beta']:+.2e}{bound}")
         else:
             print(f"  direct: {d.get('status')} {d.get('message', d.get('reason', ''))}")
     if "min_time" in out:
@@ -280,7 +280,7 @@ def demo() -> int:
                 continue
             print(
                 f"  {label + ',':18s} kappa = {kappa:.4g}: closed form beta_min = {analytic.beta_min:.7f}{published}, "
-                f"direct {direct.beta:.7f} (relative difference {(direct.beta - analytic.beta_min) / analytic.beta_min:+.1e}), "
+                f"direct {direct.beta_min:.7f} (relative difference {(direct.beta_min - analytic.beta_min) / analytic.beta_min:+.1e}), "
                 f"jettison at {direct.jettison_au:.4f} AU"
             )
     tan = radial.tangency(radial.ParkingOrbit(), 1.0)

@@ -81,8 +81,9 @@ class RadialDirectSolution:
     ----------
     status : str
         ``"optimal"`` or ``"failed"``; ``message`` holds IPOPT's return status.
-    beta : float or None
-        Minimum dimensionless characteristic acceleration (None unless optimal).
+    beta_min : float or None
+        Minimum dimensionless characteristic acceleration (None unless optimal), the closed
+        form's :attr:`esail_ocp.analytic.radial.RadialResult.beta_min`; ``beta`` is its old name.
     jettison_au : float or None
         Sun distance at the end of the powered phase.
     powered_days, coast_days : float or None
@@ -93,7 +94,9 @@ class RadialDirectSolution:
     t_days, x, phase : ndarray
         Samples of both phases in time order: time, canonical state (4, m) and phase index
         (0 powered, 1 coast).
-    max_position_deviation_km, max_velocity_deviation_m_s : float or None
+    max_position_error_km, max_velocity_error_m_s : float or None
+        (named like :class:`esail_ocp.verification.resimulation.Resimulation`'s; formerly
+        ``max_position_deviation_km``, ``max_velocity_deviation_m_s``, still readable.)
         Largest distance between the collocated trajectory and the same beta and phase durations
         re-integrated with DOP853 (rtol 1e-12). Shown, not judged: near the unstable circular
         orbit r_t a re-integration amplifies any difference. The solve is failed instead when one
@@ -107,7 +110,7 @@ class RadialDirectSolution:
     orbit: ParkingOrbit
     status: str
     message: str
-    beta: float | None
+    beta_min: float | None
     jettison_au: float | None
     powered_days: float | None
     coast_days: float | None
@@ -119,8 +122,8 @@ class RadialDirectSolution:
     t_days: np.ndarray
     x: np.ndarray
     phase: np.ndarray
-    max_position_deviation_km: float | None = None
-    max_velocity_deviation_m_s: float | None = None
+    max_position_error_km: float | None = None
+    max_velocity_error_m_s: float | None = None
     hint: str = ""
 
     @property
@@ -128,15 +131,30 @@ class RadialDirectSolution:
         return self.status == "optimal"
 
     @property
+    def max_position_deviation_km(self) -> float | None:
+        """The old name of :attr:`max_position_error_km`."""
+        return self.max_position_error_km
+
+    @property
+    def max_velocity_deviation_m_s(self) -> float | None:
+        """The old name of :attr:`max_velocity_error_m_s`."""
+        return self.max_velocity_error_m_s
+
+    @property
+    def beta(self) -> float | None:
+        """The old name of :attr:`beta_min`."""
+        return self.beta_min
+
+    @property
     def a0_mm_s2(self) -> float | None:
-        return None if self.beta is None else float(canonical_to_mm_s2(self.beta))
+        return None if self.beta_min is None else float(canonical_to_mm_s2(self.beta_min))
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no histories)."""
         return {
             "status": self.status,
             "message": self.message,
-            "beta": self.beta,
+            "beta_min": self.beta_min,
             "a0_mm_s2": self.a0_mm_s2,
             "jettison_au": self.jettison_au,
             "powered_days": self.powered_days,
@@ -146,8 +164,8 @@ class RadialDirectSolution:
             "nodes": self.nodes,
             "iterations": self.iterations,
             "solve_time_s": self.solve_time_s,
-            "max_position_deviation_km": self.max_position_deviation_km,
-            "max_velocity_deviation_m_s": self.max_velocity_deviation_m_s,
+            "max_position_error_km": self.max_position_error_km,
+            "max_velocity_error_m_s": self.max_velocity_error_m_s,
             "hint": self.hint,
         }
 
@@ -349,7 +367,7 @@ def _solve(
         orbit=orbit,
         status="optimal" if ok else "failed",
         message=message,
-        beta=beta_v if ok else None,
+        beta_min=beta_v if ok else None,
         jettison_au=float(s1.x[0, -1]) if ok else None,
         powered_days=T1v * TU_DAYS if ok else None,
         coast_days=(T2v * TU_DAYS if ok else None),
@@ -361,8 +379,8 @@ def _solve(
         t_days=t * TU_DAYS,
         x=x,
         phase=phase,
-        max_position_deviation_km=pos_dev,
-        max_velocity_deviation_m_s=vel_dev,
+        max_position_error_km=pos_dev,
+        max_velocity_error_m_s=vel_dev,
         hint=hint,
     )
 

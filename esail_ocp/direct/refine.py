@@ -40,6 +40,7 @@ from scipy.integrate import solve_ivp
 from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
+from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.indirect.pmp import mode_of
 from esail_ocp.missions import Guess
 from esail_ocp.models.esail import Sail, angles_from_control
@@ -276,7 +277,7 @@ def _branch_of_samples(u: np.ndarray, alpha_max: float) -> list:
 
 def _require_esail(sail) -> None:
     """The arcs (coast, cone edge, free steering) are the E-sail's control law, Eqs. (26)-(28)."""
-    if not sail.can_coast:
+    if not sail.refinable:
         raise ValueError(
             f"sail.propulsion = {sail.propulsion!r} is out of range for refine: the switching-structure "
             "refinement knows the E-sail's control law only (propulsion 'esail')"
@@ -811,8 +812,8 @@ def continue_refined(
         raise ValueError(
             f"mission = {mission!r} is out of range: must be a mission with initial_state() and terminal_constraints()"
         )
-    if sail is not None and not isinstance(sail, Sail):
-        raise ValueError(f"sail = {sail!r} is out of range: must be a Sail or None")
+    if sail is not None and not getattr(sail, "refinable", False):
+        raise ValueError(f"sail = {sail!r} is out of range: must be a propulsion model the refinement knows (a Sail) or None")
     if guess is not None and not isinstance(guess, Guess):
         raise ValueError(f"guess = {type(guess).__name__} is out of range: must be a Guess or None")
     sail = previous.sail if sail is None else sail
@@ -835,7 +836,7 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
 
     tolerance = _validate.in_range("tolerance", tolerance, *TOLERANCE_RANGE)
     max_iterations = _validate.integer_at_least("max_iterations", max_iterations, 1)
-    options = {**IPOPT_DEFAULTS, **REFINE_IPOPT_OPTIONS, **getattr(mission, "ipopt_options", {}), **dict(ipopt_options or {})}
+    options = {**IPOPT_DEFAULTS, **REFINE_IPOPT_OPTIONS, **tuning_for(mission).ipopt_options, **dict(ipopt_options or {})}
     t_start = time.perf_counter()
     steps, result, errors, reason = [], None, None, ""
     visited = [_labels(phases)]

@@ -13,6 +13,7 @@ from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
+from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess, Rendezvous, Unreachable
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import sail_dynamics_function
@@ -210,11 +211,11 @@ def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, ret
 
     # Automatic mesh: enough intervals for the revolutions the guess predicts ...
     auto = _nodes_for(_revolutions(guess.x[1]))
-    # ... and, where the mission asks for it, intervals no longer than its max_interval_days.
-    max_interval_days = getattr(mission, "max_interval_days", None)
-    if max_interval_days is not None:
-        auto = max(auto, int(np.ceil(guess.tf * TU_DAYS / max_interval_days)) + 1)
-    auto = max(auto, getattr(mission, "min_nodes", DEFAULT_NODES))
+    # ... and, where the problem's structure asks for it (direct.tuning), shorter intervals and more nodes.
+    tuning = tuning_for(mission)
+    if tuning.max_interval_days is not None:
+        auto = max(auto, int(np.ceil(guess.tf * TU_DAYS / tuning.max_interval_days)) + 1)
+    auto = max(auto, tuning.min_nodes or DEFAULT_NODES)
     if auto > MAX_AUTO_NODES:
         return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
     solution = _solve_retrying(mission, sail, auto, method, guess, ipopt_options, verbose, retries, neighbour)
@@ -392,7 +393,7 @@ def plain_problem(mission, sail, nodes: int, method: str = "hermite-simpson", re
 def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None, relaxed: bool = False) -> Solution:
     """One IPOPT solve on a mesh of ``nodes`` points (the problem built once per shape)."""
     options = dict(IPOPT_DEFAULTS)
-    options.update(getattr(mission, "ipopt_options", {}))  # a mission's own settings, below the user's
+    options.update(tuning_for(mission).ipopt_options)  # the problem's own settings, below the user's
     if verbose:
         options["print_level"] = 5
     options.update(ipopt_options or {})

@@ -7,7 +7,9 @@ The shooting module's public names are re-exported here.
 from esail_ocp.indirect.shooting import (
     ATOL,
     DEFAULT_MAX_ITER,
+    DEFAULT_MAX_ITERATIONS,
     DEFAULT_TOL,
+    DEFAULT_TOLERANCE,
     INDIRECT_COLUMNS,
     LAW_CHECK_PER_DAY,
     MAX_EVENTS,
@@ -30,7 +32,9 @@ from esail_ocp.indirect.shooting import (
 __all__ = [
     "ATOL",
     "DEFAULT_MAX_ITER",
+    "DEFAULT_MAX_ITERATIONS",
     "DEFAULT_TOL",
+    "DEFAULT_TOLERANCE",
     "INDIRECT_COLUMNS",
     "LAW_CHECK_PER_DAY",
     "MAX_EVENTS",

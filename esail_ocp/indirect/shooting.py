@@ -40,9 +40,11 @@ from esail_ocp.solution import Solution, TrajectoryResult
 RTOL = 1e-12
 ATOL = 1e-12
 #: Shooting converges when the largest residual component is below this.
-DEFAULT_TOL = 1e-10
+DEFAULT_TOLERANCE = 1e-10
 #: Newton iterations per shooting attempt.
-DEFAULT_MAX_ITER = 40
+DEFAULT_MAX_ITERATIONS = 40
+#: The former names of :data:`DEFAULT_TOLERANCE` and :data:`DEFAULT_MAX_ITERATIONS`.
+DEFAULT_TOL, DEFAULT_MAX_ITER = DEFAULT_TOLERANCE, DEFAULT_MAX_ITERATIONS
 #: More control-law events than this along one trajectory is reported as a failure (chattering).
 MAX_EVENTS = 400
 #: Outside these Sun distances [AU] a shot is abandoned (a diverging costate guess).
@@ -79,7 +81,7 @@ class ShootingGuess:
     lam0 : ndarray (4,)
         Costates (lambda_r, lambda_theta, lambda_vr, lambda_vtheta) at t = 0.
     tf : float
-        Flight time.
+        Flight time [TU].
     nu : ndarray (q,)
         Multipliers of the terminal constraints.
     source : str
@@ -410,14 +412,26 @@ class Shooting:
             return infeasible, None
         return res, jac
 
-    def newton(self, p0: np.ndarray, *, tol: float = DEFAULT_TOL, max_iter: int = DEFAULT_MAX_ITER):
+    def newton(
+        self,
+        p0: np.ndarray,
+        *,
+        tolerance: float = DEFAULT_TOLERANCE,
+        max_iterations: int = DEFAULT_MAX_ITERATIONS,
+        tol: float | None = None,
+        max_iter: int | None = None,
+    ):
         """Damped Newton iteration on the single-shooting equations R(p) = 0 (see :func:`_newton`).
+
+        ``tol`` and ``max_iter`` are the former names of ``tolerance`` and ``max_iterations``
+        (still accepted, with a ``DeprecationWarning``).
 
         Returns
         -------
         (p, max |R(p)|, iterations, message)
         """
-        return _newton(self.residual, p0, 4, tol, max_iter)
+        tolerance, max_iterations = _renamed("Shooting.newton", tolerance, max_iterations, tol, max_iter)
+        return _newton(self.residual, p0, 4, tolerance, max_iterations)
 
     # -- multiple shooting -------------------------------------------------------------------
     def multiple_residual(self, P: np.ndarray, fractions: np.ndarray, *, jacobian: bool = False, tf_max: float = MAX_TF):
@@ -480,14 +494,33 @@ class Shooting:
         return res, jac
 
     def multiple_newton(
-        self, P0: np.ndarray, fractions: np.ndarray, *, tol: float = DEFAULT_TOL, max_iter: int = DEFAULT_MAX_ITER
+        self,
+        P0: np.ndarray,
+        fractions: np.ndarray,
+        *,
+        tolerance: float = DEFAULT_TOLERANCE,
+        max_iterations: int = DEFAULT_MAX_ITERATIONS,
+        tol: float | None = None,
+        max_iter: int | None = None,
     ):
         """Damped Newton iteration on the multiple-shooting equations; as :meth:`newton`."""
+        tolerance, max_iterations = _renamed("Shooting.multiple_newton", tolerance, max_iterations, tol, max_iter)
 
         def residual(P, jacobian=False, tf_max=MAX_TF):
             return self.multiple_residual(P, fractions, jacobian=jacobian, tf_max=tf_max)
 
-        return _newton(residual, P0, 4 + 8 * (len(fractions) - 2), tol, max_iter)
+        return _newton(residual, P0, 4 + 8 * (len(fractions) - 2), tolerance, max_iterations)
+
+
+def _renamed(where: str, tolerance, max_iterations, tol, max_iter) -> tuple:
+    """``tolerance`` and ``max_iterations``, or the values passed under their former names."""
+    if tol is not None:
+        warnings.warn(f"{where}(tol=...) is now tolerance=...", DeprecationWarning, stacklevel=3)
+        tolerance = tol
+    if max_iter is not None:
+        warnings.warn(f"{where}(max_iter=...) is now max_iterations=...", DeprecationWarning, stacklevel=3)
+        max_iterations = max_iter
+    return tolerance, max_iterations
 
 
 def _newton(residual, p0: np.ndarray, tf_index: int, tol: float, max_iter: int):
@@ -558,7 +591,7 @@ class IndirectSolution(TrajectoryResult):
     Attributes
     ----------
     status : str
-        ``"optimal"`` when the shooting residual fell below ``tol``, ``"failed"`` otherwise.
+        ``"optimal"`` when the shooting residual fell below ``tolerance``, ``"failed"`` otherwise.
     message : str
         What happened (for a failure: the last attempt's reason and residual).
     mission, sail : the problem that was solved.
@@ -692,8 +725,8 @@ def solve_indirect(
     guess=None,
     *,
     neighbour: IndirectSolution | None = None,
-    tolerance: float = DEFAULT_TOL,
-    max_iterations: int = DEFAULT_MAX_ITER,
+    tolerance: float = DEFAULT_TOLERANCE,
+    max_iterations: int = DEFAULT_MAX_ITERATIONS,
     samples_per_day: float = 2.0,
     tol: float | None = None,
     max_iter: int | None = None,
@@ -745,12 +778,7 @@ def solve_indirect(
     elif guess is None or sail is None:
         raise ValueError("solve_indirect takes (guess) or (mission, sail, guess): got a mission without both sail and guess")
     mission.check_sail(sail)
-    if tol is not None:
-        warnings.warn("solve_indirect(tol=...) is now tolerance=...", DeprecationWarning, stacklevel=2)
-        tolerance = tol
-    if max_iter is not None:
-        warnings.warn("solve_indirect(max_iter=...) is now max_iterations=...", DeprecationWarning, stacklevel=2)
-        max_iterations = max_iter
+    tolerance, max_iterations = _renamed("solve_indirect", tolerance, max_iterations, tol, max_iter)
     tol = _validate.in_range("tolerance", tolerance, 0.0, 1e-3, low_open=True)
     max_iter = _validate.integer_at_least("max_iterations", max_iterations, 1)
     samples_per_day = _validate.positive("samples_per_day", samples_per_day)
@@ -762,7 +790,7 @@ def solve_indirect(
     if start.nu.size != shooting.q:
         raise ValueError(f"guess.nu has {start.nu.size} entries: must have {shooting.q} (one per terminal constraint)")
     attempts = []
-    p, norm, iterations, message = shooting.newton(start.unknowns(), tol=tol, max_iter=max_iter)
+    p, norm, iterations, message = shooting.newton(start.unknowns(), tolerance=tol, max_iterations=max_iter)
     ok, message, prop = _extremal_check(shooting, p, norm, message, tol)
     attempts.append(f"single shot from the {start.source}: {message}")
 
@@ -828,14 +856,14 @@ def _multiple_then_single(shooting: Shooting, direct: Solution, tol: float, max_
     x_cuts = np.vstack([np.interp(t_cuts, direct.t, row) for row in direct.x])
     lam_cuts = np.vstack([np.interp(t_cuts, estimate.t, row) for row in estimate.lam])
     P0 = np.concatenate([estimate.guess.lam0, np.vstack([x_cuts, lam_cuts]).T.ravel(), [tf], estimate.guess.nu])
-    P, norm, iterations, message = shooting.multiple_newton(P0, fractions, tol=tol, max_iter=max_iter)
+    P, norm, iterations, message = shooting.multiple_newton(P0, fractions, tolerance=tol, max_iterations=max_iter)
     steps = [f"multiple shooting on {arcs} arcs from the direct solution: {message}"]
     if norm >= tol:
         return P, norm, iterations, message, steps, None
     multiple = (P, fractions, norm, iterations)
     n_cut = 8 * (arcs - 1)
     p0 = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
-    p, norm, iterations_s, message = shooting.newton(p0, tol=tol, max_iter=max_iter)
+    p, norm, iterations_s, message = shooting.newton(p0, tolerance=tol, max_iterations=max_iter)
     steps.append(f"single shot from the multiple-shooting solution: {message}")
     return p, norm, iterations + iterations_s, message, steps, multiple
 
@@ -901,7 +929,7 @@ def _continuation(mission, sail: Sail, neighbour: IndirectSolution, tol: float, 
     while s < 1.0:
         s_next = min(1.0, s + ds)
         step = shooting_at(s_next)
-        p_try, norm, iterations, message = step.newton(p + (s_next - s) * tangent, tol=tol, max_iter=max_iter)
+        p_try, norm, iterations, message = step.newton(p + (s_next - s) * tangent, tolerance=tol, max_iterations=max_iter)
         steps.append(
             f"continuation to a0 = {step.sail.a0_mm_s2:.6g} mm/s^2, alpha_max = {step.sail.alpha_max_deg:.6g} deg: {message}"
         )

@@ -211,11 +211,9 @@ class Rendezvous:
         spiral flown at its angle of largest circumferential thrust until r = rf (when it gets
         there within ten flight-time estimates)."""
         guess = self.spiral_guess(sail, n)
-        if not sail.can_coast:
-            # A solar sail can feather (alpha = 90 deg, no thrust), so the smoothstep guess sits
-            # among local optima with feathered arcs and extra revolutions (Earth-Mars at
-            # 0.5 mm/s^2: 675 days on 101 nodes instead of 560). The spiral flown at the angle of
-            # largest circumferential thrust is dynamically consistent and closer to the optimum.
+        if sail.guess_is_flown:
+            # The spiral flown at the angle of largest circumferential thrust is dynamically
+            # consistent and, for a sail with many local optima, closer to the optimum.
             t_reach, path = _fly(self.initial_state(), guess.u[:, 0], sail, lambda x: x[0] - self.rf_au, 10.0 * guess.tf)
             if t_reach is not None:
                 return Guess(tf=t_reach, s=guess.s, x=path(guess.s * t_reach), u=guess.u)
@@ -283,20 +281,6 @@ class _ParkingOrbitMission:
     """
 
     theta_free: ClassVar[bool] = True
-    #: Longest mesh interval the automatic mesh of :func:`esail_ocp.direct.solve` uses, days. Slow
-    #: radial climbs past the unstable orbit r_t need it: escape at alpha_max = 0, a0 = 1.5 mm/s^2
-    #: takes 1931 days, and on 101 nodes (19 days apart) the direct tf is 1.7e-4 too long, with a
-    #: spurious coast at the start; on 201 nodes it is within 1e-7 of the quadrature.
-    max_interval_days: ClassVar[float] = 10.0
-    #: Fewest mesh points the automatic mesh uses for these missions. From an eccentric orbit the
-    #: optimum may coast first (escape from e0 = 0.3, theta0 = 270 deg, radial thrust at 2 mm/s^2):
-    #: the switch costs collocation first-order accuracy, 1.1e-4 relative on 101 nodes, 2.3e-5 on 201.
-    min_nodes: ClassVar[int] = 201
-    #: IPOPT settings for these missions, over the direct solver's defaults. With psi = r - R the
-    #: costate of the velocity vanishes at arrival, so the last controls hardly matter and IPOPT's
-    #: monotone barrier update wanders: distance 5.2 AU at 1.5 mm/s^2, 20 deg on 201 nodes took 111
-    #: iterations and 153 s; the adaptive update takes 13 iterations and 0.6 s.
-    ipopt_options: ClassVar[dict] = {"mu_strategy": "adaptive"}
 
     def initial_state(self) -> np.ndarray:
         """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""
@@ -352,14 +336,14 @@ class _ParkingOrbitMission:
             first = lambda x: _energy(x) - e_jet  # noqa: E731
         else:
             first = psi
-        steer = u_thrust if sail.can_coast else _energy_steering(sail, self._steering_sign())
+        steer = sail.guess_steering(u_thrust, self._steering_sign())
         t1, sol1 = _fly(x0, steer, sail, first, MAX_GUESS_TU)
         if t1 is None:
-            raise Unreachable(self._unreachable_reason(sail))
+            raise Unreachable(self._unreachable_reason(sail, u_thrust))
         if two_phase:
             t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, psi, MAX_GUESS_TU)
             if t2 is None:
-                raise Unreachable(self._unreachable_reason(sail))
+                raise Unreachable(self._unreachable_reason(sail, u_thrust))
         else:
             t2, sol2 = 0.0, None
         tf = t1 + t2
@@ -369,24 +353,21 @@ class _ParkingOrbitMission:
         u = np.empty((2, n))
         first_arc = t <= t1
         x[:, first_arc] = sol1(t[first_arc])
-        u[:, first_arc] = u_thrust[:, None] if sail.can_coast else np.stack([steer(xk) for xk in x[:, first_arc].T], axis=1)
+        u[:, first_arc] = np.stack([steer(xk) for xk in x[:, first_arc].T], axis=1) if callable(steer) else steer[:, None]
         if sol2 is not None:
             x[:, ~first_arc] = sol2(t[~first_arc] - t1)
             u[:, ~first_arc] = 0.0
         return Guess(tf=tf, s=s, x=x, u=u)
 
-    def _unreachable_reason(self, sail: Sail) -> str:
-        if not sail.can_coast:
+    def _unreachable_reason(self, sail: Sail, u_thrust: np.ndarray) -> str:
+        within = f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
+        if callable(sail.guess_steering(u_thrust, self._steering_sign())):
+            # a steered guess (a solar sail's): its failure says nothing about the optimum
             return (
-                f"unreachable by the first guess: a {sail.propulsion} sail steered for the largest rate of change of "
-                f"energy does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years. "
-                "This is a limit of the first guess, not a proof that the target cannot be reached: a solar sail's "
-                "thrust falls as 1/r^2, and its spiral approaches the escape energy only slowly"
+                f"unreachable by the first guess: {sail.guess_steering_label(u_thrust)} {within}. This is a "
+                "limit of the first guess, not a proof that the target cannot be reached"
             )
-        text = (
-            f"unreachable: full thrust at alpha = {self._steering_sign() * sail.alpha_max_deg:g} deg "
-            f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
-        )
+        text = f"unreachable: {sail.guess_steering_label(u_thrust)} {within}"
         if sail.alpha_max == 0.0 and sail.law is None:
             try:
                 need = self._radial_analysis(sail.kappa)
@@ -737,24 +718,6 @@ def _orbit_label(orbit: ParkingOrbit) -> str:
     if orbit.is_circular:
         return f"{orbit.a_au:g} AU"
     return f"a = {orbit.a_au:g} AU, e0 = {orbit.e0:g}, theta0 = {orbit.theta0_deg:g} deg"
-
-
-def _energy_steering(sail, sign: float):
-    """The solar sail's attitude law of a first guess: the ideal sail's best attitude for the
-    primer along +-v (the largest rate of change of energy), clipped to the cone.
-
-    A constant attitude does not do: the constant-pitch logarithmic spiral of a 1/r^2 thrust
-    approaches the escape energy only as r grows without bound.
-    """
-
-    from esail_ocp.models.solar_sail import ideal_cone_angle
-
-    def steer(x):
-        alpha = ideal_cone_angle(sign * x[2], sign * x[3])
-        alpha = max(-sail.alpha_max, min(sail.alpha_max, alpha))
-        return np.array([math.cos(alpha), math.sin(alpha)])
-
-    return steer
 
 
 def _fly(x0, u, sail: Sail, event, t_max):

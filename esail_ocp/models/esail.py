@@ -25,10 +25,12 @@ import math
 import uuid
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
+from esail_ocp.models.control_law import ArcMode
 
 #: Default thrust-law exponent, Mengali et al. 2008, Eq. (4).
 KAPPA_DEFAULT: float = 7.0 / 6.0
@@ -126,6 +128,13 @@ class Sail:
         :class:`esail_ocp.models.physics.FullPhysicsLaw` (Mengali et al. 2008, Eq. (1)). It replaces the
         power law; ``kappa`` then only names its approximate exponent (used for scales).
 
+    Attributes
+    ----------
+    a0 : float
+        ``a0_mm_s2`` in canonical units (mu_sun / AU^2), derived.
+    alpha_max : float
+        ``alpha_max_deg`` in radians, derived.
+
     Examples
     --------
     >>> sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
@@ -158,6 +167,9 @@ class Sail:
 
     #: Whether the thrust can be switched off (coasting): an E-sail switches its electron gun off.
     can_coast = True
+    #: Whether the switching-structure refinement (:mod:`esail_ocp.direct.refine`) knows this
+    #: model's arcs: coast, cone edge and free steering, Eqs. (26)-(28).
+    refinable = True
     #: The propulsion system's name (:data:`esail_ocp.models.solar_sail.PROPULSIONS`).
     propulsion = "esail"
 
@@ -172,6 +184,23 @@ class Sail:
     def guess_angle(self) -> float:
         """Thrust angle [rad] of a first guess: the cone edge, the largest circumferential thrust."""
         return self.alpha_max
+
+    def guess_steering(self, u_thrust: np.ndarray, sign: float):
+        """The control of a flown first guess's thrust arc: ``u_thrust`` itself, the fixed
+        direction the mission chose (a callable ``x -> u`` where the model steers)."""
+        return u_thrust
+
+    def guess_steering_label(self, u_thrust: np.ndarray) -> str:
+        """What :meth:`guess_steering` flies, for messages."""
+        return f"full thrust at alpha = {math.degrees(math.atan2(u_thrust[1], u_thrust[0])):g} deg"
+
+    def thrust_law_label(self) -> str:
+        """The thrust law in words (for tables and plots)."""
+        return "power law (1 AU / r)^kappa" if self.law is None else repr(self.law)
+
+    def control_law(self) -> ConeLaw:
+        """The PMP control law (Mengali et al. 2008, Eqs. (26)-(28)) as a function of the primer vector."""
+        return ConeLaw(self.alpha_max)
 
     def transverse_fraction(self) -> float:
         """The largest circumferential acceleration over a(r): sin(alpha_max) (for flight-time scales)."""
@@ -223,6 +252,9 @@ class Sail:
     #: (:meth:`esail_ocp.Rendezvous.extra_first_guesses`): none, an E-sail's minimum-time
     #: problems having shown no local optima that another start escapes.
     guess_stretches = ()
+    #: Whether a rendezvous's first guess is the spiral flown at :meth:`guess_angle` rather than
+    #: the smoothstep spiral: no, an E-sail's smoothstep guess converges to the optimum.
+    guess_is_flown = False
 
     def parametric_acceleration(self, r, p):
         """:meth:`acceleration` with (a0, kappa) taken from ``p`` (:meth:`direct_parameters`)."""
@@ -242,3 +274,155 @@ class Sail:
             return [u_theta == 0, (0.0 <= u_r) <= 1.0]  # what Opti.bounded(0, u_r, 1) writes
         tan_max = p[2]
         return [u_r**2 + u_theta**2 - 1.0 <= 0, u_theta - u_r * tan_max <= 0, -u_theta - u_r * tan_max <= 0]
+
+
+# -- the PMP control law (docs/method.md, section 11)
+
+
+def optimal_control(lam_vr, lam_vtheta, alpha_max: float):
+    """Closed-form maximiser of lambda_v . u over the control set, Mengali et al. 2008, Eqs. (26)-(28).
+
+    Parameters
+    ----------
+    lam_vr, lam_vtheta : float or ndarray
+        Primer-vector components.
+    alpha_max : float
+        Cone half-angle [rad].
+
+    Returns
+    -------
+    alpha : ndarray
+        Thrust angle [rad], Eq. (26) with alpha_lambda from Eq. (27).
+    tau : ndarray
+        Throttle, 0 or 1, Eq. (28).
+    switching : ndarray
+        Switching function S = lambda_vr cos(alpha) + lambda_vtheta sin(alpha).
+    """
+    lam_vr = np.asarray(lam_vr, dtype=float)
+    lam_vtheta = np.asarray(lam_vtheta, dtype=float)
+    norm = np.hypot(lam_vr, lam_vtheta)
+    alpha_lambda = np.arccos(np.clip(lam_vr / np.where(norm > 0, norm, 1.0), -1.0, 1.0))  # Eq. (27)
+    sign = np.where(lam_vtheta >= 0, 1.0, -1.0)
+    alpha = sign * np.minimum(alpha_lambda, alpha_max)  # Eq. (26)
+    switching = lam_vr * np.cos(alpha) + lam_vtheta * np.sin(alpha)
+    tau = np.where(switching > 0, 1.0, 0.0)  # Eq. (28)
+    return alpha, tau, switching
+
+
+def saturation_margin(lam_vr, lam_vtheta, alpha_max: float):
+    """lambda_vr - |lambda_v| cos(alpha_max): >= 0 iff alpha_lambda <= alpha_max (free steering)."""
+    norm = ca.sqrt(lam_vr**2 + lam_vtheta**2) if isinstance(lam_vr, (ca.SX, ca.MX)) else np.hypot(lam_vr, lam_vtheta)
+    return lam_vr - norm * np.cos(alpha_max)
+
+
+class ConeLaw:
+    """The E-sail's PMP control law on the primer vector p = (lambda_vr, lambda_vtheta).
+
+    Mengali et al. 2008, Eqs. (26)-(28): p projected onto the cone of half-angle ``alpha_max``,
+    full throttle where the switching function S = p . (cos a, sin a) is positive, coasting
+    otherwise. Its three branches (thrust on or off, steering free or on the cone edge, the edge's
+    side) change only where S, the saturation margin or lambda_vtheta crosses zero: the events of
+    the interface in :mod:`esail_ocp.models.control_law`.
+    """
+
+    def __init__(self, alpha_max: float) -> None:
+        self.alpha_max = alpha_max
+
+    def symbolic(self, p, mode):
+        """u(p) on the arc mode ``mode`` = (tau, saturated, sign), CasADi symbols.
+
+        ``if_else`` (not a product with 0/1 flags) so that the free-steering direction p / |p|,
+        undefined at p = 0, and its derivatives never enter a coast or saturated arc: 0 * NaN
+        would be NaN.
+        """
+        tau, saturated, sign = mode[0], mode[1], mode[2]
+        free = p / ca.norm_2(p)
+        edge = ca.vertcat(np.cos(self.alpha_max), sign * np.sin(self.alpha_max))
+        return ca.if_else(tau > 0.5, ca.if_else(saturated > 0.5, edge, free), ca.DM.zeros(2))
+
+    def events(self, mode: ArcMode) -> list:
+        """(which event value, direction that ends the arc, kind) watched on arc ``mode``."""
+        if not mode.saturated:
+            return [(1, -1.0, "saturation")]  # primer leaves the cone
+        out = [(0, -1.0 if mode.thrust else 1.0, "switch")]
+        if mode.thrust:
+            out.append((1, 1.0, "saturation"))  # primer re-enters the cone
+        return out + [(2, -float(mode.sign), "sign")]
+
+    def next_mode(self, mode: ArcMode, kind: str, p: np.ndarray) -> ArcMode:
+        """The arc mode after an event of ``kind``: the branch whose event fired is flipped
+        (instead of re-evaluating signs at g ~ 0)."""
+        if kind == "switch":
+            return dataclasses.replace(mode, thrust=not mode.thrust)
+        if kind == "saturation":
+            return dataclasses.replace(mode, saturated=not mode.saturated, sign=1 if p[1] >= 0 else -1)
+        return dataclasses.replace(mode, sign=-mode.sign)
+
+    def mode_of(self, p: np.ndarray) -> ArcMode:
+        """The branch of the control law that Eqs. (26)-(28) select at primer ``p`` (2,)."""
+        lam_vr, lam_vtheta = float(p[0]), float(p[1])
+        _, tau, _ = optimal_control(lam_vr, lam_vtheta, self.alpha_max)
+        sign = 1 if lam_vtheta >= 0 else -1
+        if tau == 0:
+            # S <= 0 puts the primer more than 90 deg outside the cone: a coast arc is always
+            # "saturated", and its event watches the cone edge for the switch back on.
+            return ArcMode(thrust=False, saturated=True, sign=sign)
+        saturated = saturation_margin(lam_vr, lam_vtheta, self.alpha_max) < 0.0
+        return ArcMode(thrust=True, saturated=bool(saturated), sign=sign)
+
+    def arc_control(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """u (2, n) on arc ``mode`` for primers ``p`` (2, n), numpy: the law of :meth:`symbolic`."""
+        n = p.shape[1]
+        if not mode.thrust:
+            return np.zeros((2, n))
+        if mode.saturated:
+            a = mode.sign * self.alpha_max
+            return np.vstack([np.full(n, np.cos(a)), np.full(n, np.sin(a))])
+        return p / np.hypot(p[0], p[1])
+
+    def law_violation(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """Where the primers ``p`` (2, n) inside an arc of ``mode`` ask for another branch (bool, n)."""
+        alpha_max = self.alpha_max
+        eps = 1e-9 * float(np.max(np.hypot(p[0], p[1])))
+        margin = saturation_margin(p[0], p[1], alpha_max)
+        edge = p[0] * np.cos(alpha_max) + mode.sign * p[1] * np.sin(alpha_max)
+        if mode.thrust:
+            bad = edge < -eps if mode.saturated else margin < -eps
+            if mode.saturated:
+                bad |= (margin > eps) | (mode.sign * p[1] < -eps)  # re-entered the cone, or crossed it, unseen
+            return bad
+        _, _, switching = optimal_control(p[0], p[1], alpha_max)
+        return switching > eps
+
+    def control(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(alpha, tau, S) from Eqs. (26)-(28) for primers ``p`` (2,) or (2, n)."""
+        p = np.asarray(p, dtype=float)
+        return optimal_control(p[0], p[1], self.alpha_max)
+
+    def event_values(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """Event functions on arc ``mode``: switching function, saturation margin, lambda_vtheta.
+
+        The switching function uses the mode's direction, which equals the law's inside the
+        arc; each crosses zero exactly where the law changes branch.
+        """
+        lam_vr, lam_vtheta = float(p[0]), float(p[1])
+        if mode.saturated:
+            a = mode.sign * self.alpha_max
+            switching = lam_vr * np.cos(a) + lam_vtheta * np.sin(a)
+        else:
+            switching = float(np.hypot(lam_vr, lam_vtheta))  # p . p / |p|
+        return np.array([switching, saturation_margin(lam_vr, lam_vtheta, self.alpha_max), lam_vtheta])
+
+    def event_gradient(self, p: np.ndarray, mode: ArcMode, which: int) -> np.ndarray:
+        """Gradient (2,) with respect to p of event function ``which`` (0, 1, 2) on arc ``mode``."""
+        lam_vr, lam_vtheta = float(p[0]), float(p[1])
+        norm = float(np.hypot(lam_vr, lam_vtheta))
+        if which == 0:
+            if mode.saturated:
+                a = mode.sign * self.alpha_max
+                return np.array([np.cos(a), np.sin(a)])
+            return np.array([lam_vr / norm, lam_vtheta / norm])
+        if which == 1:
+            c = np.cos(self.alpha_max)
+            return np.array([1.0 - c * lam_vr / norm, -c * lam_vtheta / norm])
+        return np.array([0.0, 1.0])

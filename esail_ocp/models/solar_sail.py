@@ -36,11 +36,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
-from esail_ocp.models.esail import power_law_acceleration
+from esail_ocp.models.control_law import ArcMode
+from esail_ocp.models.esail import ConeLaw, power_law_acceleration
 
 #: Solar radiation pressure on a perfect absorber at 1 AU [N/m^2]: W / c with the solar
 #: constant W = 1368 W/m^2 (McInnes 1999, ch. 2: P = 4.563e-6 N/m^2).
@@ -124,6 +126,13 @@ class SolarSail:
     optics : SailOptics
         :data:`IDEAL_OPTICS` (default) or e.g. :data:`JPL_SQUARE_SAIL`.
 
+    Attributes
+    ----------
+    a0 : float
+        ``a0_mm_s2`` in canonical units (mu_sun / AU^2), derived.
+    alpha_max : float
+        ``alpha_max_deg`` in radians, derived.
+
     Examples
     --------
     >>> sail = SolarSail(1.0)
@@ -141,6 +150,13 @@ class SolarSail:
 
     #: Whether the thrust can be switched off (a solar sail can only feather).
     can_coast = False
+    #: The switching-structure refinement knows the E-sail's arcs only.
+    refinable = False
+    #: Whether a rendezvous's first guess is the spiral flown at :meth:`guess_angle` rather than
+    #: the smoothstep spiral: yes, a sail that may feather has local optima with feathered arcs
+    #: and extra revolutions near the smoothstep guess (Earth-Mars at 0.5 mm/s^2: 675 days on 101
+    #: nodes instead of 560).
+    guess_is_flown = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "a0_mm_s2", _validate.positive("a0_mm_s2", self.a0_mm_s2))
@@ -258,6 +274,37 @@ class SolarSail:
         a = self.guess_angle()
         return float(self.thrust_shape([math.cos(a), math.sin(a)])[1])
 
+    def guess_steering(self, u_thrust: np.ndarray, sign: float):
+        """The attitude law of a flown first guess: the ideal sail's best attitude for the primer
+        along ``sign`` v (the largest rate of change of energy), clipped to the cone; ``u_thrust``
+        is not used.
+
+        A constant attitude does not do: the constant-pitch logarithmic spiral of a 1/r^2 thrust
+        approaches the escape energy only as r grows without bound.
+        """
+
+        def steer(x):
+            alpha = ideal_cone_angle(sign * x[2], sign * x[3])
+            alpha = max(-self.alpha_max, min(self.alpha_max, alpha))
+            return np.array([math.cos(alpha), math.sin(alpha)])
+
+        return steer
+
+    def guess_steering_label(self, u_thrust: np.ndarray) -> str:
+        """What :meth:`guess_steering` flies, for messages."""
+        return (
+            f"a {self.propulsion} sail steered for the largest rate of change of energy (its thrust falls as "
+            "1/r^2, and the spiral approaches the escape energy only slowly)"
+        )
+
+    def thrust_law_label(self) -> str:
+        """The thrust law in words (for tables and plots)."""
+        return f"solar sail, {self.propulsion[6:]} force model, a_c (1 AU / r)^2"
+
+    def control_law(self) -> SolarLaw:
+        """The PMP control law: the best attitude for the primer vector, feathering where it pays."""
+        return SolarLaw(self)
+
     def to_dict(self) -> dict:
         """The sail's parameters, JSON-ready."""
         o = self.optics
@@ -317,3 +364,167 @@ def solar_payload_fraction(a0_mm_s2: float, sail_loading_g_m2: float, optics: Sa
     sigma_s = _validate.positive("sail_loading_g_m2", sail_loading_g_m2) * 1e-3
     sigma = sum(optics.coefficients) * P_EARTH_N_M2 / a_c  # total loading [kg/m^2]
     return 1.0 - sigma_s / sigma
+
+
+# -- the PMP control law (docs/method.md, section 11)
+
+#: Newton steps that take the best grid angle to the optical sail's optimum.
+OPTICAL_NEWTON_STEPS = 6
+
+
+def solar_sail_angle(lam_vr, lam_vtheta, coefficients: tuple[float, float, float]):
+    """The sail cone angle that maximises h = lambda_v . g(alpha) over (-90, 90) deg (CasADi symbols).
+
+    For an ideal sail (b1 = b3 = 0) the closed form :func:`ideal_cone_angle`. For the optical
+    model Newton's method on dh/dalpha = 0, :data:`OPTICAL_NEWTON_STEPS` steps from the best of
+    that closed form and a 5-degree grid (h is concave near its peak). Where the peak value is
+    negative the sail does better edge-on (h = 0 at 90 deg): :class:`SolarLaw` feathers there.
+    """
+    b1, b2, b3 = coefficients
+    alpha = ideal_cone_angle(lam_vr, lam_vtheta, atan2=ca.atan2, sqrt=ca.sqrt)
+    if b1 == 0.0 and b3 == 0.0:
+        return alpha
+    a = ca.SX.sym("a")
+    lr, lt = ca.SX.sym("lr"), ca.SX.sym("lt")
+    h = ca.cos(a) * (b1 * lr + (b2 * ca.cos(a) + b3) * (lr * ca.cos(a) + lt * ca.sin(a)))
+    dh = ca.gradient(h, a)
+    step = ca.Function("newton", [a, lr, lt], [ca.fmin(ca.fmax(a - dh / ca.gradient(dh, a), -np.pi / 2), np.pi / 2)])
+    value = ca.Function("h", [a, lr, lt], [h])
+    # Start from the best of a 5-degree grid: far from the Sun line the ideal closed form can sit
+    # nearer another stationary point of the optical sail's h.
+    best = value(alpha, lam_vr, lam_vtheta)
+    for a_k in np.radians(np.arange(-87.5, 88.0, 5.0)):
+        h_k = value(a_k, lam_vr, lam_vtheta)
+        alpha, best = ca.if_else(h_k > best, a_k, alpha), ca.fmax(h_k, best)
+    for _ in range(OPTICAL_NEWTON_STEPS):
+        alpha = step(alpha, lam_vr, lam_vtheta)
+    return alpha
+
+
+class SolarLaw(ConeLaw):
+    """The PMP control law of a flat solar sail on the primer vector p = (lambda_vr, lambda_vtheta).
+
+    The control is the sail normal n = (cos alpha, sin alpha). The best attitude maximises
+    h = p . g(alpha) (:func:`solar_sail_angle`), clipped to the cone |alpha| <= alpha_max
+    (h is unimodal in alpha: beyond alpha_max the edge on the side of lambda_vtheta is best).
+    Where even that best h is negative (the primer turned far sunward, possible for a non-ideal
+    sail) the sail feathers, edge-on, with no thrust: the solar sail's counterpart of an E-sail's
+    coast arc. Feathering needs alpha_max = 90 deg; inside a narrower cone the sail thrusts
+    throughout, at the best admissible attitude even where h < 0. So the arc modes are the
+    E-sail's: ``thrust`` (False: feathered), ``saturated`` and ``sign``; the switching function
+    is the best admissible h, and the saturation margin is alpha_max^2 - alpha*^2 (>= 0 iff the
+    steering is free).
+    """
+
+    def __init__(self, sail: SolarSail) -> None:
+        super().__init__(sail.alpha_max)
+        self.sail = sail
+        lam_vr, lam_vt = ca.SX.sym("lam_vr"), ca.SX.sym("lam_vt")
+        alpha = solar_sail_angle(lam_vr, lam_vt, sail.normalised_coefficients)
+        clipped = ca.fmin(ca.fmax(alpha, -sail.alpha_max), sail.alpha_max)
+        g = sail.thrust_shape([ca.cos(clipped), ca.sin(clipped)])
+        best = lam_vr * g[0] + lam_vt * g[1]
+        # (alpha*, alpha_max^2 - alpha*^2 and its gradient, the best admissible h and its
+        # gradient, g at that attitude by the envelope theorem)
+        self._fns = ca.Function(
+            "solar_law",
+            [lam_vr, lam_vt],
+            [
+                alpha,
+                sail.alpha_max**2 - alpha**2,
+                ca.gradient(sail.alpha_max**2 - alpha**2, ca.vertcat(lam_vr, lam_vt)),
+                best,
+                ca.vertcat(g[0], g[1]),
+            ],
+        )
+        self.can_feather = sail.alpha_max_deg == 90.0
+
+    def _law(self, p: np.ndarray):
+        """(alpha*, margin, d margin / d p, best h, g) at primers ``p`` (2, n), numpy."""
+        p = np.asarray(p, dtype=float).reshape(2, -1)
+        out = self._fns(p[0][None, :], p[1][None, :])
+        return tuple(np.asarray(o, dtype=float) for o in out)
+
+    def symbolic(self, p, mode):
+        tau, saturated, sign = mode[0], mode[1], mode[2]
+        alpha = solar_sail_angle(p[0], p[1], self.sail.normalised_coefficients)
+        free = ca.vertcat(ca.cos(alpha), ca.sin(alpha))
+        edge = ca.vertcat(np.cos(self.alpha_max), sign * np.sin(self.alpha_max))
+        feathered = ca.vertcat(0.0, sign)  # edge-on: g = 0
+        return ca.if_else(tau > 0.5, ca.if_else(saturated > 0.5, edge, free), feathered)
+
+    def events(self, mode: ArcMode) -> list:
+        if not mode.thrust:
+            return [(0, 1.0, "switch")]  # some attitude pushes along the primer again
+        out = [(0, -1.0, "switch")] if self.can_feather else []
+        if mode.saturated:
+            return out + [(1, 1.0, "saturation"), (2, -float(mode.sign), "sign")]
+        return out + [(1, -1.0, "saturation")]
+
+    def next_mode(self, mode: ArcMode, kind: str, p: np.ndarray) -> ArcMode:
+        if kind == "switch" and not mode.thrust:  # unfeathering: the attitude the law asks for
+            return ArcMode(thrust=True, saturated=bool(self._law(p)[1][0, 0] < 0.0), sign=1 if p[1] >= 0 else -1)
+        return super().next_mode(mode, kind, p)
+
+    def mode_of(self, p: np.ndarray) -> ArcMode:
+        _, margin, _, best, _ = self._law(p)
+        sign = 1 if p[1] >= 0 else -1
+        return ArcMode(thrust=bool(best[0, 0] > 0.0 or not self.can_feather), saturated=bool(margin[0, 0] < 0.0), sign=sign)
+
+    def arc_control(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        n = p.shape[1]
+        if not mode.thrust:
+            return np.vstack([np.zeros(n), np.full(n, float(mode.sign))])
+        if mode.saturated:
+            a = mode.sign * self.alpha_max
+            return np.vstack([np.full(n, np.cos(a)), np.full(n, np.sin(a))])
+        alpha = self._law(p)[0].ravel()
+        return np.vstack([np.cos(alpha), np.sin(alpha)])
+
+    def _switching(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """h on the arc's own attitude (thrust arcs), or the best admissible h (feathered arcs)."""
+        if mode.thrust:
+            g = self.sail.thrust_shape(self.arc_control(p, mode))
+            return p[0] * g[0] + p[1] * g[1]
+        return self._law(p)[3].ravel()
+
+    def law_violation(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        _, margin, _, best, _ = self._law(p)
+        margin, best = margin.ravel(), best.ravel()
+        eps = 1e-9 * max(1.0, float(np.max(np.hypot(p[0], p[1]))))
+        if not mode.thrust:
+            return best > eps
+        bad = (self._switching(p, mode) < -eps) & self.can_feather
+        if mode.saturated:
+            return bad | (margin > 1e-9) | (mode.sign * p[1] < -eps)
+        return bad | (margin < -1e-9)
+
+    def control(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(alpha, tau, best admissible h) for primers ``p`` (2,) or (2, n); tau = 0 and
+        alpha = +-90 deg where the sail feathers."""
+        p = np.asarray(p, dtype=float)
+        alpha, _, _, best, _ = self._law(p)
+        alpha, best = alpha.ravel(), best.ravel()
+        lam_vt = np.atleast_1d(p[1])
+        alpha = np.clip(alpha, -self.alpha_max, self.alpha_max)
+        tau = ((best > 0.0) | (not self.can_feather)).astype(float)
+        alpha = np.where(tau > 0, alpha, np.where(lam_vt >= 0, np.pi / 2, -np.pi / 2))
+        if p.ndim == 1:
+            return float(alpha[0]), float(tau[0]), float(best[0])
+        return alpha, tau, best
+
+    def event_values(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
+        """(switching function, saturation margin, lambda_vtheta) on arc ``mode``."""
+        p = np.asarray(p, dtype=float)
+        switching = float(self._switching(p.reshape(2, 1), mode)[0])
+        return np.array([switching, float(self._law(p)[1][0, 0]), float(p[1])])
+
+    def event_gradient(self, p: np.ndarray, mode: ArcMode, which: int) -> np.ndarray:
+        p = np.asarray(p, dtype=float)
+        if which == 0:  # d h / d p = g at the attitude (the envelope theorem on free arcs)
+            if not mode.thrust:
+                return self._law(p)[4].ravel()
+            return np.ravel(self.sail.thrust_shape(self.arc_control(p.reshape(2, 1), mode)))
+        if which == 1:
+            return self._law(p)[2].ravel()
+        return np.array([0.0, 1.0])

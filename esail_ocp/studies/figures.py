@@ -275,7 +275,7 @@ def _fig12_table(p, backend, workers, progress=False):
             Rendezvous(rf_au=R_MARS_AU),
             float(alpha),
             solar_alpha_max_deg=p["solar_alpha_max_deg"],
-            bracket=change[0],
+            bracket_mm_s2=change[0],
             xtol_mm_s2=1e-3,
         )
         ok = ok and c.a0_mm_s2 is not None

@@ -572,7 +572,7 @@ class NodeAttempt:
     indirect_status : str or None
         ``"optimal"`` or ``"failed"``; None when the indirect check was not run.
     relative_difference_tf : float or None
-        (direct - indirect) / indirect flight time.
+        (indirect - direct) / direct flight time, as :attr:`esail_ocp.Comparison.relative_difference_tf`.
     final_state_error : float or None
         Largest terminal-constraint residual of the re-simulated direct control (canonical).
     hint : str

@@ -9,6 +9,7 @@ characteristic acceleration beyond which the solar sail is the faster of the two
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 from esail_ocp import _validate
@@ -93,11 +94,12 @@ def crossover_acceleration(
     *,
     solar: str = "solar-optical",
     solar_alpha_max_deg: float = 90.0,
-    bracket: tuple[float, float] = (0.3, 3.0),
+    bracket_mm_s2: tuple[float, float] = (0.3, 3.0),
     xtol_mm_s2: float = 1e-3,
     kappa: float = KAPPA_DEFAULT,
+    bracket: tuple[float, float] | None = None,
 ) -> Crossover:
-    """Root of tf_esail(a0) - tf_solar(a0) in ``bracket`` (Brent's method, scipy.optimize.brentq).
+    """Root of tf_esail(a0) - tf_solar(a0) in ``bracket_mm_s2`` (Brent's method, scipy.optimize.brentq).
 
     Mengali et al. 2008 read 0.55 mm/s^2 (alpha_max = 20 deg) and 1.6 mm/s^2 (30 deg) off their
     Fig. 12 for Earth-Mars, against a solar sail with an optical force model free to orient its
@@ -112,10 +114,14 @@ def crossover_acceleration(
         ``"solar-ideal"`` or ``"solar-optical"``.
     solar_alpha_max_deg : float
         The solar sail's cone bound [deg], in (0, 90].
-    bracket : (float, float)
+    bracket_mm_s2 : (float, float)
         a0 range [mm/s^2] in which to look; the difference must change sign across it.
     xtol_mm_s2 : float
         Absolute tolerance of the root [mm/s^2], > 0.
+    kappa : float
+        The E-sail's thrust-law exponent.
+    bracket : (float, float), optional
+        The former name of ``bracket_mm_s2``, still accepted (with a ``DeprecationWarning``).
 
     Returns
     -------
@@ -131,9 +137,12 @@ def crossover_acceleration(
         raise ValueError(f"solar = {solar!r} is not known: must be 'solar-ideal' or 'solar-optical'")
     esail_alpha_max_deg = _validate.in_range("esail_alpha_max_deg", esail_alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)
     solar_alpha_max_deg = _validate.in_range("solar_alpha_max_deg", solar_alpha_max_deg, 0.0, 90.0, low_open=True)
-    lo, hi = (_validate.positive("bracket", b) for b in bracket)
+    if bracket is not None:
+        warnings.warn("crossover_acceleration(bracket=...) is now bracket_mm_s2=...", DeprecationWarning, stacklevel=2)
+        bracket_mm_s2 = bracket
+    lo, hi = (_validate.positive("bracket_mm_s2", b) for b in bracket_mm_s2)
     if not lo < hi:
-        raise ValueError(f"bracket = {tuple(bracket)!r} is out of range: must be (low, high) with 0 < low < high")
+        raise ValueError(f"bracket_mm_s2 = {tuple(bracket_mm_s2)!r} is out of range: must be (low, high) with 0 < low < high")
     xtol_mm_s2 = _validate.positive("xtol_mm_s2", xtol_mm_s2)
     evaluations: list = []
     seen: dict = {}  # brentq evaluates the bracket's ends again
