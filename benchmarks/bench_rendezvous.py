@@ -42,7 +42,7 @@ from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
 from esail_ocp.models.esail import control_set_constraints
 from esail_ocp.models.polar import polar_dynamics
-from esail_ocp.verification import resimulation as verify
+from esail_ocp.verification import resimulation
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _previous_main import PREVIOUS_MAIN, compare_with_previous  # noqa: E402 -- the benchmarks' shared helper
@@ -54,18 +54,22 @@ TARGET_COLD_OVERHEAD = 1.5
 TARGET_ITERATIONS = 30
 
 
-def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float]:
-    """One cold solve (an empty solver cache, nothing built in this process); (seconds, tf_days)."""
+def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float, float]:
+    """One cold solve (an empty solver cache, nothing built in this process); (seconds, tf_days,
+    seconds of writing the cache entries it queued, which a process does when it ends)."""
     with tempfile.TemporaryDirectory() as empty:
         os.environ[cache.ENV_VAR] = empty
         core.clear_memory()
-        verify._FLIGHTS.clear()  # the compiled re-simulation too: nothing built in this process
+        resimulation._FLIGHTS.clear()  # the compiled re-simulation too: nothing built in this process
         t0 = time.perf_counter()
         solution = solve(mission, sail, nodes=DEFAULT_NODES)
         elapsed = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        cache.flush()
+        write_s = time.perf_counter() - t1
     if not solution.success:
         raise RuntimeError(f"esail_ocp failed: {solution.message}")
-    return elapsed, solution.tf_days
+    return elapsed, solution.tf_days, write_s
 
 
 #: Run in a new process: import, then one solve of Earth-Mars; prints its timings as JSON.
@@ -141,6 +145,12 @@ def median_run(run, repeats: int) -> tuple[float, float]:
     return statistics.median(r[0] for r in results), results[-1][1]
 
 
+def median_cold_run(run, repeats: int) -> tuple[float, float, float]:
+    """(median seconds, tf_days, median seconds of the queued cache write) of ``repeats`` cold solves."""
+    results = [run() for _ in range(repeats)]
+    return statistics.median(r[0] for r in results), results[-1][1], statistics.median(r[2] for r in results)
+
+
 def main() -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
@@ -156,10 +166,11 @@ def main() -> dict:
     print(f"Earth-Mars, a0 = 0.5 mm/s^2, alpha_max = 20 deg, {intervals} intervals, medians of {repeats} runs")
     esail_run = lambda: esail_ocp_run(mission, sail)  # noqa: E731
     # The first solve in a process also loads CasADi's IPOPT plugin; it is reported, not counted.
-    first_s, _ = esail_run()
-    esail_s, esail_tf = median_run(esail_run, repeats)
+    first_s, _, _ = esail_run()
+    esail_s, esail_tf, write_s = median_cold_run(esail_run, repeats)
     print(f"  (first solve in this process, including loading the IPOPT plugin: {first_s:.3f} s)")
     print(f"  esail_ocp Hermite-Simpson, cold (empty cache): {esail_s:7.3f} s   tf = {esail_tf:.4f} days")
+    print(f"    and writing the solver cache entries it queued (done when a process ends; not in the above): {write_s:.3f} s")
     if saved_cache is None:
         os.environ.pop(cache.ENV_VAR, None)
     else:
@@ -177,6 +188,7 @@ def main() -> dict:
         "esail_ocp_s": esail_s,
         "esail_ocp_tf_days": esail_tf,
         "esail_ocp_first_solve_s": first_s,
+        "esail_ocp_cache_write_s": write_s,
         "reference_tf_days": ref_tf,
         "esail_ocp_tf_rel_error": error(esail_tf),
         "intervals": intervals,
@@ -219,7 +231,9 @@ def main() -> dict:
         ms_s, ms_tf = median_run(lambda: rockit_run(mission, sail, "ms", intervals), repeats)
         print(f"  rockit MultipleShooting   : {ms_s:7.3f} s   tf = {ms_tf:.4f} days")
         speedup = min(dc_s, ms_s) / esail_s
+        with_write = min(dc_s, ms_s) / (esail_s + write_s)
         print(f"  speed-up vs the faster rockit method: {speedup:.1f}x (target >= {TARGET_SPEEDUP:g}x)")
+        print(f"    counting the queued cache write too: {with_write:.1f}x")
         print(
             f"  tf relative error vs reference: esail_ocp {error(esail_tf):.1e}, "
             f"rockit DC {error(dc_tf):.1e}, rockit MS {error(ms_tf):.1e}"
@@ -232,6 +246,7 @@ def main() -> dict:
             rockit_dc_tf_rel_error=error(dc_tf),
             rockit_ms_tf_rel_error=error(ms_tf),
             speedup_vs_rockit=speedup,
+            speedup_vs_rockit_with_cache_write=with_write,
             # the speed-up counts only at equal or better accuracy in tf
             meets_speedup_target=speedup >= TARGET_SPEEDUP and error(esail_tf) <= min(error(dc_tf), error(ms_tf)),
         )

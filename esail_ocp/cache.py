@@ -5,7 +5,9 @@ the constraint bounds, the named outputs) plus a small description of where each
 constraint sits. :func:`store` writes them as one file named by a hash of the problem's
 structural key, the esail_ocp version, a hash of the package's own source files and the CasADi
 version, so another version -- or the same version number with edited code -- never reads an
-entry written by this one; :func:`load` returns them or ``None``. The cache keeps at most
+entry written by this one; :func:`load` returns them or ``None``. The solvers queue their entries
+(:func:`store_later`) and the process writes them when it ends (:func:`flush`), so a solve does
+not wait for the write. The cache keeps at most
 :data:`MAX_BYTES`; beyond that the entries used least recently are deleted.
 
 Where: ``$ESAIL_OCP_CACHE_DIR`` if set, else the platform's user cache directory
@@ -86,10 +88,69 @@ def path_for(key: str) -> Path | None:
 
 
 def store(key: str, functions: dict[str, ca.Function], meta: dict) -> bool:
-    """Write an entry whole, or not at all; True when it was written."""
+    """Write an entry whole, or not at all, now; True when it was written."""
     target = path_for(key)
     if target is None:
         return False
+    _PENDING.pop(target, None)
+    return _write(target, key, functions, meta)
+
+
+def store_later(key: str, functions: dict[str, ca.Function], meta: dict) -> bool:
+    """Queue an entry for :func:`flush`, which writes it (whole or not at all) at the latest when
+    the process ends; True when it was queued.
+
+    Serialising a built solver takes about as long as IPOPT's whole solve of Earth-Mars, so the
+    solve that built it does not wait for the write. The process writes its queue when it exits
+    normally (``atexit``; a ``multiprocessing`` worker through its finalizers), and
+    :func:`entries` and :func:`flush` write it on demand; a killed process loses its queue, which
+    costs the next process a build, never an answer.
+    """
+    target = path_for(key)
+    if target is None:
+        return False
+    _register_flush()
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    _PENDING[target] = (key, functions, meta)
+    return True
+
+
+def flush() -> int:
+    """Write every queued entry (:func:`store_later`) whose directory still exists; returns how
+    many were written."""
+    written = 0
+    while _PENDING:
+        target, (key, functions, meta) = _PENDING.popitem()
+        if target.parent.is_dir():  # e.g. a temporary cache directory removed since
+            written += _write(target, key, functions, meta)
+    return written
+
+
+#: Entries queued by store_later(): file -> (key, functions, meta); and the process that owns them.
+_PENDING: dict[Path, tuple[str, dict, dict]] = {}
+_FLUSH_PID: int | None = None
+
+
+def _register_flush() -> None:
+    """Make sure this process writes its queue when it ends (once per process: a forked child
+    inherits the queue and the flag, but not the parent's exit handlers)."""
+    global _FLUSH_PID
+    if _FLUSH_PID == os.getpid():
+        return
+    if _FLUSH_PID is not None:
+        _PENDING.clear()  # the parent's entries: the parent writes them
+    _FLUSH_PID = os.getpid()
+    import atexit
+    import multiprocessing.util
+
+    atexit.register(flush)
+    multiprocessing.util.Finalize(None, flush, exitpriority=0)  # run by a multiprocessing worker's exit
+
+
+def _write(target: Path, key: str, functions: dict[str, ca.Function], meta: dict) -> bool:
     try:
         blobs = {name: f.serialize().encode("latin-1") for name, f in functions.items()}
     except Exception:  # noqa: BLE001 -- e.g. a user's law built on a Python callback: not cacheable
@@ -183,7 +244,9 @@ def _header(data: bytes) -> dict | None:
 
 
 def entries() -> list[tuple[Path, str]]:
-    """The readable entries of the cache directory: (file, the key it was stored under)."""
+    """The readable entries of the cache directory: (file, the key it was stored under), after
+    writing this process's queue (:func:`flush`)."""
+    flush()
     folder = directory()
     if folder is None or not folder.is_dir():
         return []
@@ -199,7 +262,9 @@ def entries() -> list[tuple[Path, str]]:
 
 
 def clear() -> int:
-    """Delete every entry in the cache directory; returns how many were deleted."""
+    """Delete every entry in the cache directory, and this process's queue; returns how many
+    files were deleted."""
+    _PENDING.clear()
     folder = directory()
     if folder is None or not folder.is_dir():
         return 0

@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -78,6 +79,7 @@ def test_a_corrupt_or_truncated_entry_is_rebuilt(cache_dir):
         again = solve(MARS, PAPER)
         assert again.success and again.timings["solver_origin"] == "built"
         assert again.tf_days == built.tf_days
+        cache.flush()  # the entry was queued (cache.store_later): write it now
         assert cache.load(key) is not None  # written whole again
 
 
@@ -134,6 +136,52 @@ def test_concurrent_writers_leave_a_whole_entry(tmp_path):
     assert k in (1, 2, 3)
     assert float(functions["solver"](0.5)) == pytest.approx(np.sin(0.5) * k, rel=1e-15)  # one writer's whole entry
     assert not list(tmp_path.glob(".tmp-*"))  # no temporary file left behind
+
+
+QUEUED = """
+import concurrent.futures
+import casadi as ca
+from esail_ocp import cache
+
+
+def job(k):
+    x = ca.SX.sym("x")
+    return cache.store_later(f"queued {k}", {"solver": ca.Function("f", [x], [x * k])}, {"writer": k})
+
+
+if __name__ == "__main__":
+    with concurrent.futures.ProcessPoolExecutor(2) as pool:
+        assert all(pool.map(job, [1, 2]))
+    assert job(3)  # the main process's own queue
+"""
+
+
+def test_queued_entries_are_written_when_a_process_or_a_worker_ends(tmp_path):
+    """A solve queues its solver (cache.store_later) instead of waiting for the write; the main
+    process and every multiprocessing worker write their queues when they end."""
+    script = tmp_path / "queued_writers.py"
+    script.write_text(QUEUED)
+    folder = tmp_path / "cache"
+    proc = subprocess.run(
+        [sys.executable, str(script)], env={**os.environ, cache.ENV_VAR: str(folder)}, capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr
+    os.environ[cache.ENV_VAR], saved = str(folder), os.environ.get(cache.ENV_VAR)
+    try:
+        for k in (1, 2, 3):
+            functions, meta = cache.load(f"queued {k}")
+            assert meta == {"writer": k} and float(functions["solver"](2.0)) == 2.0 * k
+    finally:
+        os.environ[cache.ENV_VAR] = saved
+
+
+def test_a_queued_entry_is_dropped_when_its_directory_is_gone(tmp_path, monkeypatch):
+    folder = tmp_path / "cache"
+    monkeypatch.setenv(cache.ENV_VAR, str(folder))
+    x = ca.SX.sym("x")
+    assert cache.store_later("gone", {"solver": ca.Function("f", [x], [x])}, {})
+    folder.rmdir()  # e.g. a temporary cache directory removed before the process ends
+    assert cache.flush() == 0 and not folder.exists()
 
 
 def test_compiled_resimulation_matches_dop853():

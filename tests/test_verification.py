@@ -41,18 +41,19 @@ def test_parking_orbit_missions_are_verified_too():
 
 
 def test_retry_policy_rescues_a_failed_solve_and_says_so():
-    """Earth-Mars needs 41 IPOPT iterations with the monotone barrier update and 33 with the
-    adaptive one (measured). Capped at 36 the first solve fails; the retry policy's next try, the
-    adaptive update with the caller's cap kept, converges, and the Solution lists both tries."""
+    """Earth-Mars needs 30 IPOPT iterations with the monotone barrier update and 19 with the
+    adaptive one (measured, objective scale 10). Capped at 26 the first solve fails; the retry
+    policy's next try, the adaptive update with the caller's cap kept, converges, and the Solution
+    lists both tries."""
     sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
     mission = Rendezvous.to_target("mars")
-    assert not solve(mission, sail, ipopt_options={"max_iter": 36}, retries=False).success
-    rescued = solve(mission, sail, ipopt_options={"max_iter": 36})
+    assert not solve(mission, sail, ipopt_options={"max_iter": 26}, retries=False).success
+    rescued = solve(mission, sail, ipopt_options={"max_iter": 26})
     assert rescued.success and len(rescued.attempts) == 2
     assert "Maximum_Iterations_Exceeded" in rescued.attempts[0] and "adaptive" in rescued.attempts[1]
     assert rescued.to_dict()["attempts"] == list(rescued.attempts)
     # the policy is deterministic: the same inputs give the same answer, bit for bit
-    again = solve(mission, sail, ipopt_options={"max_iter": 36})
+    again = solve(mission, sail, ipopt_options={"max_iter": 26})
     assert again.tf_days == rescued.tf_days and again.attempts == rescued.attempts
 
 

@@ -89,6 +89,8 @@ class Builder:
         self._outputs: dict[str, object] = {}
         self._objective = None
         self.phases: list[PhaseSlot] = []
+        # Rows of g so far: Opti.ng re-bakes the problem (2-3 ms each), so it is read once per constraint.
+        self._ng = 0
 
     def variable(self, name: str, rows: int = 1, cols: int = 1) -> ca.MX:
         """A decision variable block of shape (rows, cols)."""
@@ -106,9 +108,10 @@ class Builder:
         """Add ``constraint`` (an Opti constraint expression) under ``name``."""
         if name in self._constraints:
             raise ValueError(f"constraint name {name!r} is used twice")
-        start = self.opti.ng
+        start = self._ng
         self.opti.subject_to(constraint)
-        self._constraints[name] = (start, self.opti.ng)
+        self._ng = int(self.opti.ng)
+        self._constraints[name] = (start, self._ng)
 
     def output(self, name: str, expression) -> None:
         """An expression of the variables and parameters to evaluate after every solve."""
@@ -253,7 +256,7 @@ class Problem:
             raise ValueError(f"ipopt_options = {dict(options)!r} were rejected by CasADi/IPOPT: {exc}") from None
         self._solvers[okey] = solver
         if UNCACHED not in self.key:
-            cache.store(entry_key, {"solver": solver, **self._functions}, self.layout)
+            cache.store_later(entry_key, {"solver": solver, **self._functions}, self.layout)
         elapsed = time.perf_counter() - t0
         self.build_time_s += elapsed
         return solver, elapsed, "built"

@@ -30,11 +30,13 @@ AUTO_INTERVALS_PER_REV = 40
 #: Below this many intervals per revolution a converged NLP is not trusted (reported as failed).
 MIN_INTERVALS_PER_REV = 20
 #: The objective is OBJECTIVE_SCALE * tf / t_scale (the same minimiser for any scale). Measured with
-#: IPOPT's default settings at tol 1e-10 (docs/method.md, section 4), scale 1 / 3 / 10: Earth-Mars
-#: 41 / 35 / 30 iterations, Earth-Venus 42 / 38 / 36, a solar-sail escape 23 / 14 / 14, the 1.524 AU
-#: distance mission 18 / 15 / 14. It stays 1: at 10 a warm and a cold solve of one problem agree
-#: only to 2.7e-9 in tf instead of 1e-9, i.e. the same tol no longer fixes the answer as tightly.
-OBJECTIVE_SCALE = 1.0
+#: IPOPT's default settings at tol 1e-10 (docs/method.md, section 4), scale 1 / 10: Earth-Mars
+#: 41 / 30 iterations, Earth-Venus 42 / 36, Mars at 0.2 mm/s^2 53 / 47, Venus at 0.3 mm/s^2 and
+#: 30 deg 67 / 50, a solar sail to Mars 39 / 30; never more. At scale 1 the barrier term of the
+#: 705 control-set inequalities outweighs the objective's pull on each control sample for longer
+#: (IPOPT's mu is absolute), and the last barrier value is reached in a state where tf is off
+#: the NLP's exact optimum by 3.8e-9 (relative); at scale 10 by 3.8e-10.
+OBJECTIVE_SCALE = 10.0
 #: Largest mesh chosen automatically; longer spirals need an explicit ``nodes``.
 MAX_AUTO_NODES = 2001
 
@@ -335,14 +337,15 @@ def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: s
 #: neighbour's point and multipliers almost where they are, and a small initial barrier
 #: parameter (small against the objective's scale, OBJECTIVE_SCALE) does not throw them back to
 #: the centre of the feasible region. Measured on
-#: Earth-Mars, a0 0.5 -> 0.51 / 0.55 / 0.7 mm/s^2: 23 / 23 / 24 iterations, against 40 / 40 / 32
-#: from the neighbour's trajectory alone and 43 / 54 / 33 from the mission's own guess
-#: (benchmarks/bench_refine.py prints the comparison).
+#: Earth-Mars, a0 0.5 -> 0.51 / 0.55 / 0.7 mm/s^2: 19 / 19 / 30 iterations, against 32 / 25 / 31
+#: from the neighbour's trajectory alone (benchmarks/bench_refine.py prints the comparison).
+#: mu_init 3e-4: 1e-4 gives 19 / 25 / 32, 1e-5 15 / 23 / 43; 1e-3 ends on a larger last
+#: barrier value, 3e-9 from the cold answer in tf.
 WARM_START_OPTIONS = {
     "warm_start_init_point": "yes",
     "warm_start_bound_push": 1e-6,
     "warm_start_mult_bound_push": 1e-6,
-    "mu_init": 1e-4,
+    "mu_init": 3e-4,
 }
 
 

@@ -231,25 +231,31 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
         _FLIGHTS[key] = stored[0]["flight"]
         return _FLIGHTS[key]
     f = sail_dynamics_function(sail)
+    n_p = sail.direct_parameters().size
+    # One classical RK4 step as a Function (the controls at its start, middle and end given), so
+    # that the interval below is a chain of `steps` calls rather than 4 * steps copies of its graph.
+    x, u_a, u_h, u_b, dt = ca.SX.sym("x", 4), ca.SX.sym("u_a", 2), ca.SX.sym("u_h", 2), ca.SX.sym("u_b", 2), ca.SX.sym("dt")
+    p = ca.SX.sym("p", n_p)
+    k1 = f(x, u_a, p)
+    k2 = f(x + 0.5 * dt * k1, u_h, p)
+    k3 = f(x + 0.5 * dt * k2, u_h, p)
+    k4 = f(x + dt * k3, u_b, p)
+    step = ca.Function("rk4_step", [x, u_a, u_h, u_b, dt, p], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+
     x0 = ca.SX.sym("x0", 4)
     c = ca.SX.sym("c", 6)
     h = ca.SX.sym("h")
-    p = ca.SX.sym("p", sail.direct_parameters().size)
+    c_k, c_m, c_next = c[0:2], c[2:4], c[4:6]
 
     def control(xi):  # Lagrange basis on xi = 0, 1/2, 1, as HermiteSimpson.interpolate_controls
-        return c[0:2] * (2 * xi - 1) * (xi - 1) + c[2:4] * 4 * xi * (1 - xi) + c[4:6] * xi * (2 * xi - 1)
-
-    def rate(x, xi):  # d x / d xi, with xi = (t - t_k) / h the local time of the interval
-        return h * f(x, control(xi), p)
+        return ((2 * xi - 1) * (xi - 1)) * c_k + (4 * xi * (1 - xi)) * c_m + (xi * (2 * xi - 1)) * c_next
 
     x, d, mid = x0, 1.0 / steps, None
+    u_start = control(0.0)
     for j in range(steps):
-        xi = j * d
-        k1 = rate(x, xi)
-        k2 = rate(x + 0.5 * d * k1, xi + 0.5 * d)
-        k3 = rate(x + 0.5 * d * k2, xi + 0.5 * d)
-        k4 = rate(x + d * k3, xi + d)
-        x = x + d / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        u_end = control((j + 1) * d)
+        x = step(x, u_start, control((j + 0.5) * d), u_end, d * h, p)
+        u_start = u_end
         if 2 * (j + 1) == steps:
             mid = x
     one = ca.Function("interval", [x0, c, h, p], [x, mid])
@@ -258,7 +264,7 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
         _FLIGHTS.pop(next(iter(_FLIGHTS)))
     _FLIGHTS[key] = flight
     if cacheable:
-        cache.store(cache_key, {"flight": flight}, {})
+        cache.store_later(cache_key, {"flight": flight}, {})
     return flight
 
 
