@@ -61,13 +61,13 @@ def minimum_row(kind: str, target, kappa: float) -> dict:
     t0 = time.perf_counter()
     direct = (radial_direct.solve_distance if kind == "distance" else radial_direct.solve_resonance)(target, kappa=kappa)
     elapsed = time.perf_counter() - t0
-    rel = (direct.beta - analytic.beta_min) / analytic.beta_min if direct.success else None
+    rel = (direct.beta_min - analytic.beta_min) / analytic.beta_min if direct.success else None
     return {
         "mission": f"{kind} {target}",
         "kappa": round(kappa, 4),
         "case": analytic.case,
         "beta_closed_form": analytic.beta_min,
-        "beta_direct": direct.beta,
+        "beta_direct": direct.beta_min,
         "relative_difference": rel,
         "direct_s": elapsed,
     }

@@ -64,6 +64,14 @@ class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
 
 
 def install() -> None:
-    """Put the finder on ``sys.meta_path`` (once)."""
+    """Put the finder on ``sys.meta_path`` (once), and register ``esail_ocp.compare``.
+
+    ``esail_ocp.compare`` is also the name of the function :func:`esail_ocp.compare`; loading a
+    module under that name would make the import system overwrite the function with it. So the
+    old module path is entered in ``sys.modules`` directly (``import esail_ocp.compare`` and
+    ``from esail_ocp.compare import compare`` keep working, without a warning), and the package's
+    attribute stays the function. Old paths are for imports; ``python -m`` takes the new ones.
+    """
     if not any(isinstance(f, _Alias) for f in sys.meta_path):
         sys.meta_path.append(_Alias())
+    sys.modules.setdefault("esail_ocp.compare", importlib.import_module("esail_ocp.verification.comparison"))

@@ -103,8 +103,9 @@ def store_later(key: str, functions: dict[str, ca.Function], meta: dict) -> bool
     Serialising a built solver takes about as long as IPOPT's whole solve of Earth-Mars, so the
     solve that built it does not wait for the write. The process writes its queue when it exits
     normally (``atexit``; a ``multiprocessing`` worker through its finalizers), and
-    :func:`entries` and :func:`flush` write it on demand; a killed process loses its queue, which
-    costs the next process a build, never an answer.
+    :func:`entries`, :func:`load` and :func:`flush` write it on demand. A killed process, or a
+    pool worker ended by ``terminate()`` (a ``multiprocessing.Pool`` left by its ``with``
+    block), loses its queue, which costs the next process a build, never an answer.
     """
     target = path_for(key)
     if target is None:
@@ -135,8 +136,10 @@ _FLUSH_PID: int | None = None
 
 
 def _register_flush() -> None:
-    """Make sure this process writes its queue when it ends (once per process: a forked child
-    inherits the queue and the flag, but not the parent's exit handlers)."""
+    """Make sure this process writes its queue when it ends, once per process. A child forked by
+    multiprocessing inherits the queue and the flag but runs none of the parent's exit handlers
+    (it clears their finalizers and ends with ``os._exit``): it drops the inherited queue, which
+    the parent writes, and registers its own."""
     global _FLUSH_PID
     if _FLUSH_PID == os.getpid():
         return
@@ -204,6 +207,9 @@ def load(key: str) -> tuple[dict[str, ca.Function], dict] | None:
     target = path_for(key)
     if target is None:
         return None
+    if target in _PENDING:  # queued by this process: write it first, then read it as any entry
+        queued_key, functions, meta = _PENDING.pop(target)
+        _write(target, queued_key, functions, meta)
     try:
         data = target.read_bytes()
     except OSError:
@@ -264,8 +270,9 @@ def entries() -> list[tuple[Path, str]]:
 def clear() -> int:
     """Delete every entry in the cache directory, and this process's queue; returns how many
     files were deleted."""
-    _PENDING.clear()
     folder = directory()
+    for target in [t for t in _PENDING if t.parent == folder]:
+        del _PENDING[target]
     if folder is None or not folder.is_dir():
         return 0
     count = 0

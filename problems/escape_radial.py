@@ -35,7 +35,7 @@ def setup() -> dict:
 
 def figure_of_merit(result: RadialDirectSolution) -> float:
     """The direct minimum beta at the longest bound, compared with beta* of Eq. (20)."""
-    return float(result.beta)
+    return float(result.beta_min)
 
 
 def main(figure_path: str | None = None) -> RadialDirectSolution:
@@ -57,12 +57,12 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
             raise RuntimeError(f"direct escape solve failed for the {bound:g}-day bound: {solution.message}")
         exact = radial.escape_beta_for_time(bound, orbit, kappa)
         print(
-            f"  {bound:9.0f} {solution.beta:12.8f} {exact:17.8f} {(solution.beta - exact) / exact:10.2e} "
-            f"{solution.beta - tan.beta_star:13.3e}"
+            f"  {bound:9.0f} {solution.beta_min:12.8f} {exact:17.8f} {(solution.beta_min - exact) / exact:10.2e} "
+            f"{solution.beta_min - tan.beta_star:13.3e}"
         )
     rel = (figure_of_merit(solution) - REFERENCE["value"]) / REFERENCE["value"]
     print(
-        f"  longest bound: direct beta = {solution.beta:.6f} vs paper beta* = {REFERENCE['value']} "
+        f"  longest bound: direct beta = {solution.beta_min:.6f} vs paper beta* = {REFERENCE['value']} "
         f"(relative difference {rel:.2e}; the bound is active: {solution.bound_active})"
     )
     if figure_path:
@@ -79,7 +79,7 @@ def plot(solution: RadialDirectSolution, path: str) -> None:
     fig, (ax_e, ax_t) = plt.subplots(1, 2, figsize=(13, 5.5), layout="constrained")
     plot_energy_plane(radial.escape(solution.orbit, kappa=solution.kappa), ax=ax_e)
     plot_radial_trajectory(
-        solution, ax=ax_t, label=f"direct, beta = {solution.beta:.6f}, {solution.max_powered_days:g}-day bound"
+        solution, ax=ax_t, label=f"direct, beta = {solution.beta_min:.6f}, {solution.max_powered_days:g}-day bound"
     )
     ax_t.set_title("escape trajectory, thrust always on")
     ax_t.legend(loc="lower left", fontsize=8)

@@ -34,7 +34,7 @@ def setup() -> dict:
 
 def figure_of_merit(result: RadialDirectSolution) -> float:
     """The direct minimum beta, compared with Table 1."""
-    return float(result.beta)
+    return float(result.beta_min)
 
 
 def _solve_and_report(ratio, orbit: ParkingOrbit, kappa: float) -> RadialDirectSolution:
@@ -43,8 +43,8 @@ def _solve_and_report(ratio, orbit: ParkingOrbit, kappa: float) -> RadialDirectS
         raise RuntimeError(f"direct resonance solve failed for kappa = {kappa:g}: {direct.message}")
     exact = radial.resonance(ratio, orbit, kappa=kappa)
     print(
-        f"  kappa = {kappa:.6g}: case {exact.case}; beta_min direct {direct.beta:.8f}, analytic {exact.beta_min:.8f} "
-        f"(rel. diff {(direct.beta - exact.beta_min) / exact.beta_min:.1e}); a0 = {direct.a0_mm_s2:.4f} mm/s^2; "
+        f"  kappa = {kappa:.6g}: case {exact.case}; beta_min direct {direct.beta_min:.8f}, analytic {exact.beta_min:.8f} "
+        f"(rel. diff {(direct.beta_min - exact.beta_min) / exact.beta_min:.1e}); a0 = {direct.a0_mm_s2:.4f} mm/s^2; "
         f"jettison at {direct.jettison_au:.6f} AU (analytic {exact.jettison_au:.6f}); "
         f"powered {direct.powered_days:.2f} d (quadrature {exact.powered_days:.2f} d)"
     )
@@ -79,7 +79,7 @@ def plot(solution: RadialDirectSolution, path: str) -> None:
     fig, (ax_e, ax_t) = plt.subplots(1, 2, figsize=(13, 5.5), layout="constrained")
     ratio = solution.target["ratio"]
     plot_energy_plane(radial.resonance(ratio, solution.orbit, kappa=solution.kappa), ax=ax_e)
-    plot_radial_trajectory(solution, ax=ax_t, label=f"thrust on, beta = {solution.beta:.6f}")
+    plot_radial_trajectory(solution, ax=ax_t, label=f"thrust on, beta = {solution.beta_min:.6f}")
     jet = solution.x[:, np.flatnonzero(solution.phase == 0)[-1]]
     ax_t.plot(
         *radial.keplerian_orbit_xy(jet), color="C1", lw=1.0, ls="--", label=f"target orbit, T/T0 = {radial.ratio_label(ratio)}"

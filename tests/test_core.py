@@ -178,6 +178,7 @@ def test_queued_entries_are_written_when_a_process_or_a_worker_ends(tmp_path):
 def test_a_queued_entry_is_dropped_when_its_directory_is_gone(tmp_path, monkeypatch):
     folder = tmp_path / "cache"
     monkeypatch.setenv(cache.ENV_VAR, str(folder))
+    cache.flush()  # what earlier tests queued: only this entry is left in the queue
     x = ca.SX.sym("x")
     assert cache.store_later("gone", {"solver": ca.Function("f", [x], [x])}, {})
     folder.rmdir()  # e.g. a temporary cache directory removed before the process ends
@@ -221,6 +222,12 @@ def test_former_names_still_work_and_say_so():
     assert old.residual == new.residual  # the same solve under either name
     with pytest.warns(DeprecationWarning, match="tolerance"):
         solve_indirect(direct_solution, tol=1e-6)
+    with pytest.raises(ValueError, match="tol = 1e-06 and tolerance = 1e-08 both given"):
+        solve_indirect(direct_solution, tol=1e-6, tolerance=1e-8)  # an old and a new name at once: which?
+    with pytest.raises(ValueError, match="bracket_mm_s2"):
+        propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.5, 0.6), bracket_mm_s2=(0.4, 0.6))
+    with pytest.warns(DeprecationWarning, match="bracket_mm_s2"), pytest.raises(ValueError, match="bracket_mm_s2"):
+        propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))  # read under the old name
     assert propulsion.SOLAR_GUESS_STRETCHES == SolarSail.guess_stretches
     assert propulsion.EXTRA_START_MAX_ITER == direct.EXTRA_START_MAX_ITER
     assert direct.UNIT_NORMAL_TOL == SolarSail.UNIT_NORMAL_TOL
@@ -298,3 +305,14 @@ def test_a_built_problem_refuses_missing_parameters_and_unknown_phases(cache_dir
         problem.phase_initial("coast", np.linspace(0, 1, 101), None, None)
     with pytest.raises(ValueError, match="mesh"):
         problem.parameter_vector({**dict.fromkeys(problem.layout["parameters"], 0.0), "flight.mesh": np.zeros(101)})
+
+
+def test_the_solver_tuning_follows_the_problem_not_the_mission_class():
+    """The settings the parking-orbit missions had as class variables (their reasons in
+    esail_ocp.direct.tuning) come from the structure of the problem: a free final velocity."""
+    from esail_ocp import DistanceMission, EscapeMission, NodalFlybyMission, ResonanceMission
+    from esail_ocp.direct.tuning import Tuning, tuning_for
+
+    for mission in (EscapeMission(), DistanceMission(1.524), ResonanceMission("3:2"), NodalFlybyMission()):
+        assert tuning_for(mission) == Tuning(10.0, 201, {"mu_strategy": "adaptive"}), mission
+    assert tuning_for(MARS) == Tuning()

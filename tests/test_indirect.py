@@ -126,10 +126,21 @@ def test_non_converged_shooting_is_reported_not_a_number(mars_solution):
     assert tuple(result.to_dataframe(allow_failed=True).columns) == INDIRECT_COLUMNS
 
 
+GARBAGE = dict(lam0=[0.0, 0.0, -1.0, 0.1], tf=10.0, nu=[0.0, 0.0, 0.0])  # the primer points at the Sun: the sail coasts
+
+
 def test_garbage_guess_fails_cleanly(mars_solution):
-    # primer vector pointing at the Sun: the sail coasts, nothing can be matched
-    guess = ShootingGuess(lam0=[0.0, 0.0, -1.0, 0.1], tf=10.0, nu=[0.0, 0.0, 0.0])
-    result = solve_indirect(mars_solution.mission, mars_solution.sail, guess)
+    """Nothing can be matched from a guess that coasts: a failed status, not a number. Two Newton
+    iterations (the small variant: the default 40 take half a minute of failing line searches)."""
+    result = solve_indirect(mars_solution.mission, mars_solution.sail, ShootingGuess(**GARBAGE), max_iterations=2)
+    assert result.status == "failed" and result.tf_days is None
+    assert result.residual > 1e-3
+    assert result.attempts and "single shot" in result.attempts[0]
+
+
+@pytest.mark.slow
+def test_garbage_guess_fails_cleanly_with_every_iteration(mars_solution):
+    result = solve_indirect(mars_solution.mission, mars_solution.sail, ShootingGuess(**GARBAGE))
     assert result.status == "failed" and result.tf_days is None
     assert result.residual > 1e-3
     assert result.attempts and "single shot" in result.attempts[0]
@@ -213,15 +224,17 @@ def test_multiple_shooting_rescues_a_long_spiral():
     check_extremal(direct, indirect)
 
 
-def test_singular_arc_is_named_in_the_hint():
+@pytest.mark.parametrize("max_iterations", [pytest.param(40, marks=pytest.mark.slow), 3])
+def test_singular_arc_is_named_in_the_hint(max_iterations):
     """1 AU -> 2 AU at a0 = 3 mm/s^2, alpha_max = 20 deg: the direct solution throttles partially
     over most of a 600-day 'coast' (a singular or nearly singular arc, which the bang-bang law of
-    Eq. (28) does not cover); the shooting fails and says why, instead of returning a number."""
+    Eq. (28) does not cover); the shooting fails and says why, instead of returning a number.
+    The default 40 Newton iterations take most of a minute; 3 always run."""
     mission, sail = Rendezvous(rf_au=2.0), Sail(3.0, 20.0)
     direct = solve(mission, sail)
     partial = (direct.throttle > 0.05) & (direct.throttle < 0.95)
     assert partial.mean() > 0.2  # the direct solution itself is not bang-bang here
-    result = solve_indirect(mission, sail, direct)
+    result = solve_indirect(mission, sail, direct, max_iterations=max_iterations)
     assert result.status == "failed" and result.tf_days is None
     assert "singular" in result.hint
 
@@ -282,6 +295,26 @@ def test_cli_indirect_not_attempted_after_direct_failure(capsys):
     assert out["relative_difference_tf"] is None
 
 
+def test_multiple_shooting_extremal_is_adopted_when_every_single_shot_fails(mars_solution, mars_indirect, monkeypatch):
+    """The small variant of the next test (which takes minutes): Earth-Mars with every single shot
+    made to fail, so the multiple-shooting extremal from the direct solution must be adopted after
+    its own check of the control law. It is the single shot's extremal: tf within 1e-9 of it (the
+    two solve the same equations), and the same acceptance criteria (docs/method.md, section 10)."""
+    from esail_ocp.indirect.shooting import Shooting
+
+    def failing_single_shot(self, p0, **_):
+        return np.asarray(p0, dtype=float), math.inf, 1, "diverged (made to fail by the test)"
+
+    monkeypatch.setattr(Shooting, "newton", failing_single_shot)
+    result = solve_indirect(mars_solution)
+    assert result.success, result.attempts
+    assert result.attempts[0].startswith("single shot") and "made to fail" in result.attempts[0]
+    assert result.attempts[-1].startswith("adopted the multiple-shooting extremal")
+    assert result.residual < RESIDUAL_MAX and result.max_hamiltonian_error <= H_ERROR_MAX
+    assert result.tf_days == pytest.approx(mars_indirect.tf_days, rel=1e-9)
+
+
+@pytest.mark.slow
 def test_multiple_shooting_extremal_is_adopted_when_the_single_shot_fails():
     """Fig. 13 range of Mengali et al. 2008 at r_f = 3.9 AU (a0 = 0.5 mm/s^2, alpha_max = 30 deg,
     1.8 revolutions, two coast arcs): single shots from lambda(0) diverge, multiple shooting

@@ -150,17 +150,23 @@ def _finite_if_optimal(solution):
         assert solution.tf_days is None and solution.message
 
 
-@SOLVES
-@given(
+RENDEZVOUS_CASES = dict(
     a0=st.floats(min_value=0.3, max_value=6.0),
     alpha=st.floats(min_value=5.0, max_value=60.0),
     kappa=st.floats(min_value=0.5, max_value=2.0),
     rf=st.floats(min_value=0.5, max_value=3.0),
 )
-def test_rendezvous_solve_is_finite_or_failed(a0, alpha, kappa, rf):
+
+
+def _rendezvous_case(a0, alpha, kappa, rf):
     if abs(rf - 1.0) < 0.05:
         rf += 0.1
     _finite_if_optimal(solve(Rendezvous(rf_au=rf), Sail(a0, alpha, kappa=kappa), ipopt_options={"max_iter": 500}))
+
+
+# The small variant: 3 derandomised examples always; the 8 of the slow one take a minute.
+test_rendezvous_solve_is_finite_or_failed = settings(SOLVES, max_examples=3)(given(**RENDEZVOUS_CASES)(_rendezvous_case))
+test_rendezvous_solve_is_finite_or_failed_more_cases = pytest.mark.slow(SOLVES(given(**RENDEZVOUS_CASES)(_rendezvous_case)))
 
 
 @SOLVES

@@ -165,8 +165,12 @@ def test_a_bounded_cone_is_respected():
     assert indirect.success and abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
 
 
+@pytest.mark.slow
 def test_crossover_at_20_deg(tmp_path):
-    """MQJ Fig. 12: beyond ~0.55 mm/s^2 the optical solar sail beats the E-sail at alpha_max = 20 deg."""
+    """MQJ Fig. 12: beyond ~0.55 mm/s^2 the optical solar sail beats the E-sail at alpha_max = 20 deg.
+    Slow: the same crossover, against the same reading, is found by the always-run
+    tests/test_figures.py::test_sweep_figures_on_a_coarse_grid[fig12]; this one adds the signs of
+    the difference on each side."""
     # Brent to 1e-2 mm/s^2, five times inside the 0.05 read off the plot: one evaluation (an E-sail
     # and four solar-sail solves) fewer than 5e-3
     c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket_mm_s2=(0.45, 0.65), xtol_mm_s2=1e-2)

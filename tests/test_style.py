@@ -80,6 +80,9 @@ for old, new in MOVED.items():
 from esail_ocp.refine import refine
 from esail_ocp.direct.refine import refine as new_refine
 assert refine is new_refine
+import esail_ocp.compare  # the old module, whose name is also the function's: the function stays
+from esail_ocp.compare import compare as function
+assert callable(esail_ocp.compare) and function is esail_ocp.compare and esail_ocp.compare.__module__ == "esail_ocp.verification.comparison"
 print("ok", len(MOVED))
 """
 

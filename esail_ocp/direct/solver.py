@@ -180,6 +180,10 @@ MODEL_INTERFACE = (
     "relaxed_first",
     "relaxation_is_exact",
     "guess_stretches",
+    "guess_is_flown",
+    "guess_steering",
+    "guess_steering_label",
+    "thrust_law_label",
     "thrust_shape",
     "acceleration",
 )

@@ -94,8 +94,8 @@ class PMPSystem:
 
     Attributes
     ----------
-    law : object
-        The sail's control law.
+    control_law : object
+        The sail's control law (``sail.control_law()``).
     hamiltonian_fn : casadi.Function
         (x, lam, u) -> H, Eq. (20).
     costate_fn : casadi.Function
@@ -110,7 +110,7 @@ class PMPSystem:
 
     def __init__(self, sail) -> None:
         self.sail = sail
-        self.law = sail.control_law()
+        self.control_law = sail.control_law()
         x = ca.SX.sym("x", 4)
         lam = ca.SX.sym("lam", 4)
         u = ca.SX.sym("u", 2)
@@ -122,7 +122,7 @@ class PMPSystem:
         self.costate_fn = ca.Function("lam_dot", [x, lam, u], [costate], ["x", "lam", "u"], ["lam_dot"])
 
         z = ca.vertcat(x, lam)
-        u_law = self.law.symbolic(lam[2:4], mode)
+        u_law = self.control_law.symbolic(lam[2:4], mode)
         z_dot = ca.substitute(ca.vertcat(f, costate), u, u_law)
         self.rhs = ca.Function("z_dot", [z, mode], [z_dot], ["z", "mode"], ["z_dot"])
         phi = ca.SX.sym("phi", 8, 8)
@@ -133,37 +133,37 @@ class PMPSystem:
 
     def events(self, mode: ArcMode) -> list:
         """(which event value, direction that ends the arc, kind) watched on arc ``mode``."""
-        return self.law.events(mode)
+        return self.control_law.events(mode)
 
     def next_mode(self, mode: ArcMode, kind: str, lam: np.ndarray) -> ArcMode:
         """The arc mode after an event of ``kind`` at costate ``lam`` (4,)."""
-        return self.law.next_mode(mode, kind, np.asarray(lam)[2:4])
+        return self.control_law.next_mode(mode, kind, np.asarray(lam)[2:4])
 
     def mode_of(self, lam: np.ndarray) -> ArcMode:
         """The branch of the control law at costate ``lam`` (4,)."""
-        return self.law.mode_of(np.asarray(lam)[2:4])
+        return self.control_law.mode_of(np.asarray(lam)[2:4])
 
     def arc_control(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
         """u (2, n) on arc ``mode`` for costates ``lam`` (4, n)."""
-        return self.law.arc_control(np.asarray(lam)[2:4], mode)
+        return self.control_law.arc_control(np.asarray(lam)[2:4], mode)
 
     def law_violation(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
         """Where the costates ``lam`` (4, n) inside an arc of ``mode`` ask for another branch (bool, n)."""
-        return self.law.law_violation(np.asarray(lam)[2:4], mode)
+        return self.control_law.law_violation(np.asarray(lam)[2:4], mode)
 
     def control(self, lam: np.ndarray):
         """(alpha, tau, switching function) of the law for costates ``lam`` (4,) or (4, n)."""
-        return self.law.control(np.asarray(lam, dtype=float)[2:4])
+        return self.control_law.control(np.asarray(lam, dtype=float)[2:4])
 
     def event_values(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
         """Event functions on arc ``mode``: switching function, saturation margin, lambda_vtheta."""
-        return self.law.event_values(np.asarray(lam, dtype=float)[2:4], mode)
+        return self.control_law.event_values(np.asarray(lam, dtype=float)[2:4], mode)
 
     def event_gradient(self, lam: np.ndarray, mode: ArcMode, which: int) -> np.ndarray:
         """Gradient dg/dz (8,) of event function ``which`` (0, 1, 2) on arc ``mode``: the law's
         gradient with respect to the primer, placed at lambda_v's slots of z."""
         grad = np.zeros(8)
-        grad[6:8] = self.law.event_gradient(np.asarray(lam, dtype=float)[2:4], mode, which)
+        grad[6:8] = self.control_law.event_gradient(np.asarray(lam, dtype=float)[2:4], mode, which)
         return grad
 
 

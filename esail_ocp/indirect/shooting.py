@@ -138,9 +138,9 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     """Estimate the costates from the multipliers of the direct solution's defect constraints.
 
     The multiplier nu_k of the Simpson defect of interval k approximates lambda at the interval
-    midpoint times a constant (the objective's scale, 1 / t_scale here, and the sign convention
+    midpoint times a constant (the objective's scale, OBJECTIVE_SCALE / t_scale here, and the sign convention
     of the NLP Lagrangian). Stationarity of the Lagrangian with respect to tf gives
-    sum_k nu_k . f_k dt = 1 / t_scale, the discrete counterpart of H = 1, so the constant is
+    sum_k nu_k . f_k dt = OBJECTIVE_SCALE / t_scale, the discrete counterpart of H = 1, so the constant is
     recovered by normalising H = nu . f(x, u) to 1 along the trajectory; the sign comes with it.
 
     Parameters
@@ -514,6 +514,15 @@ class Shooting:
 
 def _renamed(where: str, tolerance, max_iterations, tol, max_iter) -> tuple:
     """``tolerance`` and ``max_iterations``, or the values passed under their former names."""
+    if tol is not None and tolerance != DEFAULT_TOLERANCE:
+        raise ValueError(
+            f"tol = {tol!r} and tolerance = {tolerance!r} both given to {where}: tol is the former name, pass only tolerance"
+        )
+    if max_iter is not None and max_iterations != DEFAULT_MAX_ITERATIONS:
+        raise ValueError(
+            f"max_iter = {max_iter!r} and max_iterations = {max_iterations!r} both given to {where}: max_iter is the former "
+            "name, pass only max_iterations"
+        )
     if tol is not None:
         warnings.warn(f"{where}(tol=...) is now tolerance=...", DeprecationWarning, stacklevel=3)
         tolerance = tol

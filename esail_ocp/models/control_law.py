@@ -8,14 +8,14 @@ Along an extremal the law is smooth within an *arc mode* (:class:`ArcMode`) and 
 only at isolated events, which the shooting locates (docs/method.md, section 11).
 
 A control law (the E-sail's :class:`esail_ocp.models.esail.ConeLaw`, the solar sail's
-:class:`esail_ocp.models.solar_sail.SolarLaw`) has, for p of shape (2,) or (2, n):
+:class:`esail_ocp.models.solar_sail.SolarLaw`) has:
 
-- ``symbolic(p, mode)``: u(p) on arc ``mode`` (CasADi symbols; ``mode`` a 3-vector);
-- ``mode_of(p)``, ``arc_control(p, mode)``, ``control(p)`` (the angle, throttle and switching
-  function), ``law_violation(p, mode)``;
-- ``events(mode)`` (which event value ends the arc, in which direction, of which kind),
-  ``next_mode(mode, kind, p)``, ``event_values(p, mode)`` and ``event_gradient(p, mode, which)``
-  (its gradient with respect to p).
+- ``symbolic(p, mode)``: u(p) on arc ``mode`` (CasADi symbols: p a 2-vector, ``mode`` a 3-vector);
+- for one primer p (2,): ``mode_of(p)``, ``next_mode(mode, kind, p)``, ``event_values(p, mode)``
+  and ``event_gradient(p, mode, which)`` (the gradient with respect to p);
+- for primers p (2, n) along an arc: ``arc_control(p, mode)`` (2, n) and ``law_violation(p, mode)``;
+- ``control(p)`` for p (2,) or (2, n): the angle, throttle and switching function;
+- ``events(mode)``: which event value ends the arc, in which direction, of which kind.
 """
 
 from __future__ import annotations

@@ -13,6 +13,9 @@ The control is the throttled unit vector u = tau (cos alpha, sin alpha) in the l
 is convex and smooth almost everywhere, which is what an interior-point solver wants; alpha and
 tau are recovered afterwards and alpha is simply undefined when tau = 0 (docs/method.md, section 3).
 
+:class:`ConeLaw` is the model's PMP control law (Eqs. (26)-(28)) on the primer vector, the
+interface of :mod:`esail_ocp.models.control_law`.
+
 The thrust law and the control-set constraints accept floats, numpy arrays and CasADi symbols
 alike, so the direct solver, the indirect solver and re-simulation all use this single definition;
 the angle conversions are numpy helpers for post-processing.

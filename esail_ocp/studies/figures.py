@@ -276,7 +276,7 @@ def _fig12_table(p, backend, workers, progress=False):
             float(alpha),
             solar_alpha_max_deg=p["solar_alpha_max_deg"],
             bracket_mm_s2=change[0],
-            xtol_mm_s2=1e-3,
+            xtol_mm_s2=p["crossover_xtol_mm_s2"],
         )
         ok = ok and c.a0_mm_s2 is not None
         table.loc[(table["propulsion"] == "esail") & (table["alpha_max_deg"] == alpha), "crossover_a0_mm_s2"] = c.a0_mm_s2
@@ -654,7 +654,13 @@ FIGURES: dict[str, FigureSpec] = {
         FigureSpec(
             "fig12",
             f"{_MQJ}, Fig. 12: Earth-Mars minimum time for small a0, E-sail and optical solar sail",
-            {"alpha_max_deg": FIG12_ALPHA_MAX_DEG, "a0_mm_s2": FIG12_A0_MM_S2, "solar_alpha_max_deg": 90.0},
+            {
+                "alpha_max_deg": FIG12_ALPHA_MAX_DEG,
+                "a0_mm_s2": FIG12_A0_MM_S2,
+                "solar_alpha_max_deg": 90.0,
+                # how closely Brent's method pins the crossover down [mm/s^2]; the paper reads it to 0.05
+                "crossover_xtol_mm_s2": 1e-3,
+            },
             _fig12_table,
             _draw_fig12,
             note="a0 range 0.1-2 mm/s^2 chosen (not in the text); solar sail: optical model, JPL coefficients",
@@ -761,6 +767,7 @@ PARAMETER_RANGES = {
     "solar_alpha_max_deg": (0.0, 90.0, True, False),
     "solar_rf_au": (0.0, math.inf, True, False),
     "a0_max_mm_s2": (0.0, math.inf, True, False),
+    "crossover_xtol_mm_s2": (0.0, math.inf, True, False),
 }
 
 

@@ -137,6 +137,10 @@ def crossover_acceleration(
         raise ValueError(f"solar = {solar!r} is not known: must be 'solar-ideal' or 'solar-optical'")
     esail_alpha_max_deg = _validate.in_range("esail_alpha_max_deg", esail_alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)
     solar_alpha_max_deg = _validate.in_range("solar_alpha_max_deg", solar_alpha_max_deg, 0.0, 90.0, low_open=True)
+    if bracket is not None and bracket_mm_s2 != (0.3, 3.0):
+        raise ValueError(
+            f"bracket = {bracket!r} and bracket_mm_s2 = {bracket_mm_s2!r} both given: bracket is the former name, pass only bracket_mm_s2"
+        )
     if bracket is not None:
         warnings.warn("crossover_acceleration(bracket=...) is now bracket_mm_s2=...", DeprecationWarning, stacklevel=2)
         bracket_mm_s2 = bracket

@@ -232,8 +232,10 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
         return _FLIGHTS[key]
     f = sail_dynamics_function(sail)
     n_p = sail.direct_parameters().size
-    # One classical RK4 step as a Function (the controls at its start, middle and end given), so
-    # that the interval below is a chain of `steps` calls rather than 4 * steps copies of its graph.
+    # One classical RK4 step as a Function (the controls at its start, middle and end given):
+    # calling it on SX symbols inlines it, so the interval's graph is the same, but CasADi copies
+    # it `steps` times instead of Python building each of the 4 * steps stages op by op (the build
+    # went from about 0.08 s to 0.01 s for 8 steps).
     x, u_a, u_h, u_b, dt = ca.SX.sym("x", 4), ca.SX.sym("u_a", 2), ca.SX.sym("u_h", 2), ca.SX.sym("u_b", 2), ca.SX.sym("dt")
     p = ca.SX.sym("p", n_p)
     k1 = f(x, u_a, p)
