@@ -20,7 +20,7 @@ else:
     os.environ["ESAIL_OCP_TEST_CACHE"] = _CACHE
     atexit.register(shutil.rmtree, _CACHE, ignore_errors=True)  # a few hundred MB: not left behind
 os.environ["ESAIL_OCP_CACHE_DIR"] = _CACHE
-# Notebooks with a quick variant (notebooks/02_rendezvous.ipynb) run it; the whole notebook runs
+# Notebooks with a quick variant (notebooks/02_rendezvous.ipynb, 03_radial_missions.ipynb) run it; the whole notebook runs
 # under -m slow (tests/test_end_to_end.py::test_notebook_executes_in_full).
 os.environ.setdefault("ESAIL_OCP_QUICK", "1")
 

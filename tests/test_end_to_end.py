@@ -69,7 +69,7 @@ def test_notebook_executes(path):
 
 
 #: Notebooks with a quick variant, run in full only under -m slow.
-QUICK_NOTEBOOKS = ("02_rendezvous",)
+QUICK_NOTEBOOKS = ("02_rendezvous", "03_radial_missions")
 
 
 @pytest.mark.slow

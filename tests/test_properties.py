@@ -158,14 +158,19 @@ RENDEZVOUS_CASES = dict(
 )
 
 
-def _rendezvous_case(a0, alpha, kappa, rf):
+def _rendezvous_case(a0, alpha, kappa, rf, max_iter=500):
     if abs(rf - 1.0) < 0.05:
         rf += 0.1
-    _finite_if_optimal(solve(Rendezvous(rf_au=rf), Sail(a0, alpha, kappa=kappa), ipopt_options={"max_iter": 500}))
+    _finite_if_optimal(solve(Rendezvous(rf_au=rf), Sail(a0, alpha, kappa=kappa), ipopt_options={"max_iter": max_iter}))
 
 
-# The small variant: 3 derandomised examples always; the 8 of the slow one take a minute.
-test_rendezvous_solve_is_finite_or_failed = settings(SOLVES, max_examples=3)(given(**RENDEZVOUS_CASES)(_rendezvous_case))
+def _rendezvous_case_capped(a0, alpha, kappa, rf):
+    _rendezvous_case(a0, alpha, kappa, rf, max_iter=20)
+
+
+# The small variant: 3 derandomised examples with at most 20 IPOPT iterations per try (a case that
+# fails then fails sooner, through the same retries); the slow one: 8 examples, 500 iterations.
+test_rendezvous_solve_is_finite_or_failed = settings(SOLVES, max_examples=3)(given(**RENDEZVOUS_CASES)(_rendezvous_case_capped))
 test_rendezvous_solve_is_finite_or_failed_more_cases = pytest.mark.slow(SOLVES(given(**RENDEZVOUS_CASES)(_rendezvous_case)))
 
 
