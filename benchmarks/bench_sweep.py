@@ -18,7 +18,7 @@ Targets: <= 60 s for the whole sweep with indirect checks on the project's 2-cor
 warm overhead ratio <= 1.2; faster than the previous main.
 
     python benchmarks/bench_sweep.py            # the 96-point sweep, four ways, and the previous main
-    python benchmarks/bench_sweep.py --quick    # 2 x 1 x 3 points, for the test suite
+    python benchmarks/bench_sweep.py --quick    # 2 x 1 x 3 points, serial only, for the test suite
 """
 
 from __future__ import annotations
@@ -98,7 +98,9 @@ def run(grid: dict, label: str, **kwargs) -> dict:
 
 def main() -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="2 x 1 x 3 points, no previous-main comparison")
+    parser.add_argument(
+        "--quick", action="store_true", help="2 x 1 x 3 points, serial cold and warm only, no previous-main comparison"
+    )
     parser.add_argument("--previous", default=PREVIOUS_MAIN, help="the commit to compare with (default %(default)s)")
     parser.add_argument("--repeats", type=int, default=1, help="runs of each version in the comparison")
     args = parser.parse_args()
@@ -110,31 +112,35 @@ def main() -> dict:
     rows = [
         run(grid, "serial, cold", continuation=False, backend="serial"),
         run(grid, "serial, warm", continuation=True, backend="serial"),
-        run(grid, "processes, warm", continuation=True, backend="processes"),
-        run(grid, "dask, warm", continuation=True, backend="dask", workers=os.cpu_count()),
     ]
+    if not args.quick:  # the quick run leaves the parallel backends to tests/test_sweep.py, which compares their tables
+        rows += [
+            run(grid, "processes, warm", continuation=True, backend="processes"),
+            run(grid, "dask, warm", continuation=True, backend="dask", workers=os.cpu_count()),
+        ]
     for r in rows:
         print(
             f"{r['mode']:16s} {r['points']:4d} points, {r['failed']} failed, {r['not_confirmed']} not confirmed, "
             f"{r['ipopt_iterations']:6d} IPOPT iterations, {r['wall_s']:6.1f} s"
         )
-    cold, warm, parallel, dask = rows
+    cold, warm = rows[:2]
+    parallel, dask = rows[2:] if len(rows) == 4 else (None, None)
     overhead = warm_overhead(warm["table"])
     print(
         f"warm serial: {overhead['points']} warm-started direct solves took {overhead['direct_s']:.2f} s, IPOPT's own "
         f"{overhead['ipopt_s']:.2f} s: ratio {overhead['ratio']:.3f} (median per point {overhead['median_point_ratio']:.3f}; "
         f"target <= {TARGET_WARM_OVERHEAD})"
     )
-    same = max(abs(a - b) / b for a, b in zip(warm["tf_days"], parallel["tf_days"]))
-    same_dask = max(abs(a - b) / b for a, b in zip(warm["tf_days"], dask["tf_days"]))
+    same = None if parallel is None else max(abs(a - b) / b for a, b in zip(warm["tf_days"], parallel["tf_days"]))
+    same_dask = None if dask is None else max(abs(a - b) / b for a, b in zip(warm["tf_days"], dask["tf_days"]))
     result = {
         "points": warm["points"],
         "failed": max(r["failed"] for r in rows),
         "not_confirmed": max(r["not_confirmed"] for r in rows),
         "cold_serial_s": cold["wall_s"],
         "warm_serial_s": warm["wall_s"],
-        "warm_parallel_s": parallel["wall_s"],
-        "warm_dask_s": dask["wall_s"],
+        "warm_parallel_s": None if parallel is None else parallel["wall_s"],
+        "warm_dask_s": None if dask is None else dask["wall_s"],
         "iterations_cold": cold["ipopt_iterations"],
         "iterations_warm": warm["ipopt_iterations"],
         "max_rel_difference_serial_parallel": same,

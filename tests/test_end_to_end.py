@@ -172,11 +172,11 @@ def test_fig13_script_quick(tmp_path):
 
 
 def test_sweep_benchmark_quick():
-    """Small, always-run version of benchmarks/bench_sweep.py (6 points in two chains, four ways)."""
+    """Small, always-run version of benchmarks/bench_sweep.py (6 points in two chains, serial cold
+    and warm; the parallel backends' tables are compared with the serial one in tests/test_sweep.py)."""
     result = _run_benchmark("bench_sweep.py", "--quick")
     assert result["points"] == 6 and result["failed"] == 0 and result["not_confirmed"] == 0
     assert result["iterations_warm"] < result["iterations_cold"]  # continuation saves iterations
-    assert result["max_rel_difference_serial_parallel"] == 0.0  # the same chains, the same numbers
-    assert result["max_rel_difference_serial_dask"] == 0.0
+    assert result["max_rel_difference_serial_parallel"] is None and result["max_rel_difference_serial_dask"] is None
     # measured and reported (the target is judged on the full run): over warm-started points only
     assert result["warm_overhead_points"] > 0 and math.isfinite(result["warm_overhead_ratio"])
