@@ -44,7 +44,10 @@ TARGET_WARM_OVERHEAD = 1.2
 #: Run in a new process: the serial warm sweep with indirect checks; prints its wall time.
 NEW_PROCESS_SWEEP = """
 import json, sys, time
-from esail_ocp.studies.sweep import sweep
+try:
+    from esail_ocp.studies.sweep import sweep
+except ImportError:  # the previous main's flat layout
+    from esail_ocp.sweep import sweep
 grid = json.loads(sys.argv[1])
 t0 = time.perf_counter()
 table = sweep(grid, indirect=True, continuation=True, backend="serial")
