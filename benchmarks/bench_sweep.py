@@ -44,9 +44,13 @@ TARGET_WARM_OVERHEAD = 1.2
 #: Run in a new process: the serial warm sweep with indirect checks; prints its wall time.
 NEW_PROCESS_SWEEP = """
 import json, sys, time
-try:
+from pathlib import Path
+import esail_ocp
+# The tree's own layout (an editable install may resolve a subpackage missing from an older tree
+# to this one, so the tree is asked, not the import system).
+if (Path(esail_ocp.__file__).parent / "studies").is_dir():
     from esail_ocp.studies.sweep import sweep
-except ImportError:  # the previous main's flat layout
+else:  # the previous main's flat layout
     from esail_ocp.sweep import sweep
 grid = json.loads(sys.argv[1])
 t0 = time.perf_counter()
