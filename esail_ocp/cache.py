@@ -209,7 +209,8 @@ def load(key: str) -> tuple[dict[str, ca.Function], dict] | None:
         return None
     if target in _PENDING:  # queued by this process: write it first, then read it as any entry
         queued_key, functions, meta = _PENDING.pop(target)
-        _write(target, queued_key, functions, meta)
+        if target.parent.is_dir():  # as flush(): a removed cache directory is not made again
+            _write(target, queued_key, functions, meta)
     try:
         data = target.read_bytes()
     except OSError:

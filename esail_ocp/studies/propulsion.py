@@ -88,13 +88,17 @@ class Crossover:
         return pd.DataFrame(rows).sort_values("a0_mm_s2").reset_index(drop=True)
 
 
+#: Where :func:`crossover_acceleration` looks by default, a0 [mm/s^2].
+DEFAULT_BRACKET_MM_S2 = (0.3, 3.0)
+
+
 def crossover_acceleration(
     mission: Rendezvous,
     esail_alpha_max_deg: float,
     *,
     solar: str = "solar-optical",
     solar_alpha_max_deg: float = 90.0,
-    bracket_mm_s2: tuple[float, float] = (0.3, 3.0),
+    bracket_mm_s2: tuple[float, float] = DEFAULT_BRACKET_MM_S2,
     xtol_mm_s2: float = 1e-3,
     kappa: float = KAPPA_DEFAULT,
     bracket: tuple[float, float] | None = None,
@@ -137,7 +141,7 @@ def crossover_acceleration(
         raise ValueError(f"solar = {solar!r} is not known: must be 'solar-ideal' or 'solar-optical'")
     esail_alpha_max_deg = _validate.in_range("esail_alpha_max_deg", esail_alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)
     solar_alpha_max_deg = _validate.in_range("solar_alpha_max_deg", solar_alpha_max_deg, 0.0, 90.0, low_open=True)
-    if bracket is not None and bracket_mm_s2 != (0.3, 3.0):
+    if bracket is not None and tuple(bracket_mm_s2) != DEFAULT_BRACKET_MM_S2:
         raise ValueError(
             f"bracket = {bracket!r} and bracket_mm_s2 = {bracket_mm_s2!r} both given: bracket is the former name, pass only bracket_mm_s2"
         )
