@@ -8,16 +8,18 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from esail_ocp.constants import TU_DAYS, canonical_to_km_s, canonical_to_mm_s2, rate_canonical_to_deg_day
+from esail_ocp.constants import TU_DAYS, canonical_to_mm_s2, rate_canonical_to_deg_day
 from esail_ocp.missions import Guess, Rendezvous
 from esail_ocp.models.esail import Sail, angles_from_control
+from esail_ocp.models.state_model import state_model_of
 
 #: Throttle below which a sample counts as coasting when coast arcs are located.
 COAST_THRESHOLD = 0.5
 #: Throttle below which the thrust angle has no meaning and is reported as NaN.
 ALPHA_UNDEFINED_BELOW = 1e-2
 
-#: Columns of :meth:`Solution.to_dataframe`, in order.
+#: Columns of :meth:`Solution.to_dataframe`, in order, for the planar polar state model (another
+#: state model has its own state columns, ``state_model.columns``, in place of r_au ... vtheta_km_s).
 DATAFRAME_COLUMNS = (
     "t_days",
     "r_au",
@@ -116,14 +118,11 @@ class TrajectoryResult:
         return np.hypot(self.u[0], self.u[1])
 
     def _trajectory_columns(self) -> dict:
-        """The state and control columns shared by every ``to_dataframe``, in mission units."""
-        r, theta, v_r, v_theta = self.x
+        """The state and control columns shared by every ``to_dataframe``, in mission units (the
+        state's as the mission's state model names them)."""
         return {
             "t_days": self.t_days,
-            "r_au": r,
-            "theta_deg": np.degrees(theta),
-            "vr_km_s": canonical_to_km_s(v_r),
-            "vtheta_km_s": canonical_to_km_s(v_theta),
+            **state_model_of(self.mission).columns(self.x),
             "alpha_deg": np.degrees(self.alpha),
             "throttle": self.throttle,
         }
@@ -246,7 +245,7 @@ class Solution(TrajectoryResult):
         """
         if not self.success and not allow_failed:
             raise RuntimeError(f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate")
-        accel = self.sail.acceleration(self.x[0])
+        accel = self.sail.acceleration(state_model_of(self.mission).radius(self.x))
         shape = self.sail.thrust_shape(self.u)  # the control itself for an E-sail; a solar sail's force model
         data = {
             **self._trajectory_columns(),
@@ -255,7 +254,7 @@ class Solution(TrajectoryResult):
             "sail_rate_deg_day": rate_canonical_to_deg_day(self._sail_rate()),
             "is_node": self.is_node,
         }
-        return pd.DataFrame(data, columns=list(DATAFRAME_COLUMNS))
+        return pd.DataFrame(data)
 
     def _sail_rate(self) -> np.ndarray:
         """d(theta + alpha)/dt [canonical] at every sample."""

@@ -41,10 +41,10 @@ from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.tuning import tuning_for
-from esail_ocp.indirect.pmp import mode_of
 from esail_ocp.missions import Guess
-from esail_ocp.models.esail import Sail, angles_from_control
-from esail_ocp.models.polar import polar_dynamics
+from esail_ocp.models.esail import ConeLaw, Sail, angles_from_control
+from esail_ocp.models.polar import PLANAR_POLAR
+from esail_ocp.models.state_model import state_model_of
 from esail_ocp.solution import COAST_THRESHOLD, Solution, sail_inertial_rate
 from esail_ocp.transcriptions import HermiteSimpson
 
@@ -275,12 +275,19 @@ def _branch_of_samples(u: np.ndarray, alpha_max: float) -> list:
     return out
 
 
-def _require_esail(sail) -> None:
-    """The arcs (coast, cone edge, free steering) are the E-sail's control law, Eqs. (26)-(28)."""
+def _require_esail(sail, mission=None) -> None:
+    """The arcs (coast, cone edge, free steering) are the E-sail's control law, Eqs. (26)-(28),
+    with the steering angle measured in the orbit plane from the Sun-spacecraft line."""
     if not sail.refinable:
         raise ValueError(
             f"sail.propulsion = {sail.propulsion!r} is out of range for refine: the switching-structure "
             "refinement knows the E-sail's control law only (propulsion 'esail')"
+        )
+    state = state_model_of(mission)
+    if mission is not None and not getattr(state, "in_plane_steering", False):
+        raise ValueError(
+            f"mission.state_model = {state!r} is out of range for refine: the refinement steers by the in-plane angle "
+            "alpha from the Sun-spacecraft line, which needs a state model with in_plane_steering (planar polar)"
         )
 
 
@@ -344,9 +351,9 @@ def detect_structure(solution: Solution) -> tuple:
     return tuple(arcs)
 
 
-def _law_branch(lam: np.ndarray, alpha_max: float) -> tuple:
-    """(kind, sign) that Eqs. (26)-(28) select at costate ``lam`` (4,)."""
-    mode = mode_of(lam, alpha_max)
+def _law_branch(primer: np.ndarray, alpha_max: float) -> tuple:
+    """(kind, sign) that Eqs. (26)-(28) select for the primer vector ``primer`` (2,)."""
+    mode = ConeLaw(alpha_max).mode_of(primer)
     if not mode.thrust:
         return ("coast", 0)
     if mode.saturated or alpha_max == 0.0:
@@ -368,10 +375,11 @@ class _Phase:
     mesh: np.ndarray  # normalised node times on the phase, 0 ... 1
 
 
-def _phase_dynamics(sail: Sail, kind: str, sign: float) -> ca.Function:
-    """x' = f(x, w, p) on one phase: w = (alpha,) on a free arc, empty on a coast or edge arc;
-    p = (sail.direct_parameters(), alpha_max), so one built problem serves every sail."""
-    x = ca.SX.sym("x", 4)
+def _phase_dynamics(sail: Sail, kind: str, sign: float, state) -> ca.Function:
+    """x' = f(x, w, p) on one phase of the state model ``state``: w = (alpha,) on a free arc, empty
+    on a coast or edge arc; p = (sail.direct_parameters(), alpha_max), so one built problem serves
+    every sail."""
+    x = ca.SX.sym("x", state.n_states)
     n_sail = sail.direct_parameters().size
     p = ca.SX.sym("p", n_sail + 1)
     if kind == "free":
@@ -381,7 +389,7 @@ def _phase_dynamics(sail: Sail, kind: str, sign: float) -> ca.Function:
         w = ca.SX.sym("w", 0)
         alpha_max = p[n_sail]
         u = ca.DM.zeros(2) if kind == "coast" else ca.vertcat(ca.cos(alpha_max), sign * ca.sin(alpha_max))
-    xdot = polar_dynamics(x, u, lambda r: sail.parametric_acceleration(r, p[:n_sail]))
+    xdot = state.dynamics(x, u, lambda r: sail.parametric_acceleration(r, p[:n_sail]))
     return ca.Function("f", [x, w, p], [xdot], ["x", "w", "p"], ["xdot"])
 
 
@@ -430,7 +438,7 @@ class _PhaseResult:
     is_node: np.ndarray
     phase: np.ndarray
     durations: np.ndarray
-    multipliers: list  # per phase (4, n_p)
+    multipliers: list  # per phase (n_states, n_p)
     meshes: list
     arcs: tuple
 
@@ -438,13 +446,18 @@ class _PhaseResult:
 def _phases_key(mission, sail: Sail, phases: list) -> str:
     """Everything a multi-phase problem bakes in: the arcs' kinds and signs and mesh sizes."""
     arcs = ", ".join(f"{p.arc.kind}{p.arc.sign:+g}:{p.mesh.size - 1}" for p in phases)
-    return f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} | {sail.direct_shape()} | arcs=[{arcs}]"
+    state = state_model_of(mission).shape_key()
+    return (
+        f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state} | {sail.direct_shape()} "
+        f"| arcs=[{arcs}]"
+    )
 
 
 def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
     """One multi-phase problem: durations free, the control of each phase its arc's law."""
+    state = state_model_of(mission)
     t_scale = b.parameter("t_scale")
-    x0 = b.parameter("x0", 4)
+    x0 = b.parameter("x0", state.n_states)
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size + 1)  # the sail's numbers, then alpha_max
@@ -454,7 +467,9 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
     previous_end, handles = None, []
     for k, phase in enumerate(phases):
         arc = phase.arc
-        h = b.phase(f"phase{k}", _phase_dynamics(sail, arc.kind, arc.sign), phase.mesh.size - 1, t_scale * d[k], parameters=model)
+        h = b.phase(
+            f"phase{k}", _phase_dynamics(sail, arc.kind, arc.sign, state), phase.mesh.size - 1, t_scale * d[k], parameters=model
+        )
         if arc.kind == "free":
             b.subject_to(f"phase{k}.cone", ca.Opti.bounded(-alpha_max, h.u_all, alpha_max))
             # At a junction with a cone-edge arc the steering angle is continuous (the costates
@@ -463,7 +478,7 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
             for neighbour, column in ((k - 1, 0), (k + 1, h.transcription.intervals)):
                 if 0 <= neighbour < len(phases) and phases[neighbour].arc.kind == "edge":
                     b.subject_to(f"phase{k}.junction{neighbour}", h.u_nodes[0, column] == phases[neighbour].arc.sign * alpha_max)
-        b.subject_to(f"phase{k}.radius_floor", h.x_nodes[0, :] >= floor)
+        b.subject_to(f"phase{k}.radius_floor", state.radius(h.x_nodes) >= floor)
         b.subject_to(f"phase{k}.start", h.x_nodes[:, 0] == (x0 if previous_end is None else previous_end))
         previous_end = h.x_nodes[:, -1]
         handles.append(h)
@@ -543,23 +558,24 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
 # Checks: collapsed phases, the control law, the local error
 
 
-def _costates(result: _PhaseResult, sail: Sail) -> list:
-    """Per phase: (midpoint times, costates (4, n_p)) normalised to H = 1 over the whole flight."""
+def _primers(result: _PhaseResult, sail: Sail, state) -> list:
+    """Per phase: (midpoint times, primer vectors (2, n_p)) of the costates normalised to H = 1
+    over the whole flight."""
     raw_h, per_phase = [], []
     for k in range(len(result.arcs)):
         sel = np.flatnonzero(result.phase == k)
         mid = sel[~result.is_node[sel]]
-        f_mid = polar_dynamics(result.x[:, mid], result.u[:, mid], sail.acceleration)
+        f_mid = state.dynamics(result.x[:, mid], result.u[:, mid], sail.acceleration)
         raw = result.multipliers[k]
         raw_h.append(np.sum(raw * f_mid, axis=0))
-        per_phase.append((result.t[mid], raw))
+        per_phase.append((result.t[mid], result.x[:, mid], raw))
     h_median = float(np.median(np.concatenate(raw_h)))
     if not math.isfinite(h_median) or h_median == 0.0:
         return []
-    return [(t, raw / h_median) for t, raw in per_phase]
+    return [(t, np.asarray(state.primer(x, raw / h_median), dtype=float)) for t, x, raw in per_phase]
 
 
-def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory") -> tuple[list, str, "_Trajectory"]:
+def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory", state) -> tuple[list, str, "_Trajectory"]:
     """New phases if the structure must change, a description, and the guess to start them from.
 
     Returns ([], "", guess) when the structure is stable.
@@ -572,18 +588,18 @@ def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory") -> tupl
         removed = [a.label for a in arcs if a not in alive]
         return _merge(alive, result), f"removed collapsed arc(s) {', '.join(removed)}", guess
     # 2. the control law from the costate estimates
-    costates = _costates(result, sail)
-    if not costates:
+    primers = _primers(result, sail, state)
+    if not primers:
         return [], "", guess
     new_arcs, changes, primer = [], [], []
-    for arc, (t_mid, lam) in zip(arcs, costates):
-        branches = [_law_branch(lam[:, j], sail.alpha_max) for j in range(lam.shape[1])]
+    for arc, (t_mid, p_v) in zip(arcs, primers):
+        branches = [_law_branch(p_v[:, j], sail.alpha_max) for j in range(p_v.shape[1])]
         pieces = _split_by_law(arc, t_mid * TU_DAYS, branches)
         if len(pieces) > 1:
             changes.append(
                 f"split {arc.label} [{arc.start_days:.3f}, {arc.end_days:.3f}] d into {' | '.join(p.label for p in pieces)}"
             )
-            primer.append((t_mid, lam))
+            primer.append((t_mid, p_v))
         new_arcs.extend(pieces)
     if not changes:
         return [], "", guess
@@ -600,9 +616,9 @@ def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list, alpha_max: 
     if not primer:
         return guess
     t_mid = np.concatenate([p[0] for p in primer])
-    lam = np.hstack([p[1] for p in primer])
+    p_v = np.hstack([p[1] for p in primer])
     order = np.argsort(t_mid)
-    t_mid, lam = t_mid[order], lam[:, order]
+    t_mid, p_v = t_mid[order], p_v[:, order]
     u = guess.u.copy()
     bound = 0.999 * alpha_max
     for arc in arcs:
@@ -612,7 +628,7 @@ def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list, alpha_max: 
         if not np.any(inside) or t_mid.size < 2:
             continue
         alpha = np.clip(
-            np.arctan2(np.interp(guess.t[inside], t_mid, lam[3]), np.interp(guess.t[inside], t_mid, lam[2])), -bound, bound
+            np.arctan2(np.interp(guess.t[inside], t_mid, p_v[1]), np.interp(guess.t[inside], t_mid, p_v[0])), -bound, bound
         )
         u[:, inside] = np.vstack([np.cos(alpha), np.sin(alpha)])
     return _Trajectory(guess.t, guess.x, u)
@@ -667,13 +683,16 @@ def _uniform_mesh(arc: Arc, intervals_per_day: float) -> np.ndarray:
     return np.linspace(0.0, 1.0, n + 1)
 
 
-def local_errors(result: _PhaseResult, sail: Sail, rtol: float = 1e-12, atol: float = 1e-13) -> list:
+def local_errors(result: _PhaseResult, sail: Sail, rtol: float = 1e-12, atol: float = 1e-13, state=None) -> list:
     """Per phase: the error of every interval, re-integrated from its start node.
 
     All intervals of a phase are integrated at once as one ODE in the normalised time of an
     interval (DOP853), each under the phase's control as the transcription represents it.
     Returns a list of arrays (n_p,): max over the state components of |x_int(t_k+1) - x_k+1|.
+    ``state`` is the state model (planar polar by default).
     """
+    state = PLANAR_POLAR if state is None else state
+    n_x = state.n_states
     errors = []
     for k, arc in enumerate(result.arcs):
         sel = np.flatnonzero(result.phase == k)
@@ -688,14 +707,14 @@ def local_errors(result: _PhaseResult, sail: Sail, rtol: float = 1e-12, atol: fl
         control = _phase_control(arc, t, u, sail.alpha_max)
 
         def rhs(sigma, y, t0=t_nodes[:-1], h=h, n=n, control=control):
-            xs = y.reshape(4, n)
-            return (polar_dynamics(xs, control(t0 + sigma * h), sail.acceleration) * h).ravel()
+            xs = y.reshape(n_x, n)
+            return (state.dynamics(xs, control(t0 + sigma * h), sail.acceleration) * h).ravel()
 
         out = solve_ivp(rhs, (0.0, 1.0), x_nodes[:, :-1].ravel(), method="DOP853", rtol=rtol, atol=atol)
         if not out.success:
             errors.append(np.full(n, np.inf))
             continue
-        x_end = out.y[:, -1].reshape(4, n)
+        x_end = out.y[:, -1].reshape(n_x, n)
         errors.append(np.max(np.abs(x_end - x_nodes[:, 1:]), axis=0))
     return errors
 
@@ -764,7 +783,7 @@ def refine(
         raise ValueError(
             f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine"
         )
-    _require_esail(solution.sail)
+    _require_esail(solution.sail, solution.mission)
     arcs = detect_structure(solution)
     density = (solution.nodes - 1) / solution.tf_days
     phases = [_Phase(a, _uniform_mesh(a, density)) for a in arcs]
@@ -817,6 +836,7 @@ def continue_refined(
     if guess is not None and not isinstance(guess, Guess):
         raise ValueError(f"guess = {type(guess).__name__} is out of range: must be a Guess or None")
     sail = previous.sail if sail is None else sail
+    _require_esail(sail, mission)
     guess = previous.as_guess() if guess is None else guess
     scale = guess.tf * TU_DAYS / previous.tf_days
     density = (previous.nodes - len(previous.arcs)) / previous.tf_days  # intervals per day
@@ -851,7 +871,7 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
             reason = f"the multi-phase solve of structure {structure} on {intervals} intervals stopped with {result.message}"
             break
         guess = _Trajectory(result.t, result.x, result.u)
-        new_phases, change, new_guess = _restructure(result, sail, guess)
+        new_phases, change, new_guess = _restructure(result, sail, guess, state_model_of(mission))
         # A structure met twice already would cycle: an arc far shorter than the mesh resolves
         # is split off by the law check and collapses again. The current structure is kept then.
         if new_phases and visited.count(_labels(new_phases)) < MAX_STRUCTURE_VISITS:
@@ -859,7 +879,7 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
             steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, None, change))
             phases, guess = new_phases, new_guess
             continue
-        errors = local_errors(result, sail)
+        errors = local_errors(result, sail, state=state_model_of(mission))
         worst = float(max(np.max(e) if e.size else 0.0 for e in errors))
         if worst <= tolerance:
             steps.append(RefinementStep(structure, intervals, result.message, result.iterations, tf_days, worst, "converged"))

@@ -18,6 +18,7 @@ from esail_ocp.missions import Guess, Rendezvous, Unreachable
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import sail_dynamics_function
 from esail_ocp.models.solar_sail import SolarSail
+from esail_ocp.models.state_model import state_model_of
 from esail_ocp.solution import Solution, find_coast_arcs
 from esail_ocp.transcriptions import get_transcription, uniform_mesh
 
@@ -39,10 +40,6 @@ MIN_INTERVALS_PER_REV = 20
 OBJECTIVE_SCALE = 10.0
 #: Largest mesh chosen automatically; longer spirals need an explicit ``nodes``.
 MAX_AUTO_NODES = 2001
-
-
-def _revolutions(theta) -> float:
-    return float(abs(theta[-1] - theta[0]) / (2.0 * np.pi))
 
 
 def _nodes_for(revolutions: float) -> int:
@@ -127,7 +124,7 @@ def solve(
     if refine:
         from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, _require_esail
 
-        _require_esail(sail)
+        _require_esail(sail, mission)
         tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
         plain = solve(
             mission,
@@ -212,24 +209,30 @@ def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, ret
     if isinstance(guess, Solution):
         neighbour = guess if dual_warm_start and guess.duals is not None else None
         guess = guess.as_guess()
+    state = state_model_of(mission)
+    if guess.x.shape[0] != state.n_states or guess.u.shape[0] != state.n_controls:
+        raise ValueError(
+            f"guess shapes x {guess.x.shape}, u {guess.u.shape} are out of range: the mission's state model "
+            f"({state.shape_key()}) needs ({state.n_states}, n) and ({state.n_controls}, n)"
+        )
     if nodes is not None:
         return _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour)
 
     # Automatic mesh: enough intervals for the revolutions the guess predicts ...
-    auto = _nodes_for(_revolutions(guess.x[1]))
+    auto = _nodes_for(state.revolutions(guess.x))
     # ... and, where the problem's structure asks for it (direct.tuning), shorter intervals and more nodes.
     tuning = tuning_for(mission)
     if tuning.max_interval_days is not None:
         auto = max(auto, int(np.ceil(guess.tf * TU_DAYS / tuning.max_interval_days)) + 1)
     auto = max(auto, tuning.min_nodes or DEFAULT_NODES)
     if auto > MAX_AUTO_NODES:
-        return _not_attempted(mission, sail, method, auto, _revolutions(guess.x[1]))
+        return _not_attempted(mission, sail, method, auto, state.revolutions(guess.x))
     solution = _solve_retrying(mission, sail, auto, method, guess, ipopt_options, verbose, retries, neighbour)
     # ... and once more if the optimum turned out to wind more than predicted.
     if solution.message == "Mesh_Too_Coarse":
-        auto = _nodes_for(_revolutions(solution.x[1]))
+        auto = _nodes_for(state.revolutions(solution.x))
         if auto > MAX_AUTO_NODES:
-            return _not_attempted(mission, sail, method, auto, _revolutions(solution.x[1]))
+            return _not_attempted(mission, sail, method, auto, state.revolutions(solution.x))
         solution = _solve_retrying(mission, sail, auto, method, solution.as_guess(), ipopt_options, verbose, retries)
     return solution
 
@@ -317,6 +320,7 @@ def _not_attempted(mission, sail, method, needed_nodes: int, revolutions: float)
 def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: str, hint: str) -> Solution:
     """A Solution without a trajectory: not attempted, or the target is unreachable."""
     empty = np.zeros((0,))
+    state = state_model_of(mission)
     return Solution(
         status=status,
         message=message,
@@ -330,10 +334,10 @@ def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: s
         build_time_s=0.0,
         solve_time_s=0.0,
         t=empty,
-        x=np.zeros((4, 0)),
-        u=np.zeros((2, 0)),
+        x=np.zeros((state.n_states, 0)),
+        u=np.zeros((state.n_controls, 0)),
         is_node=np.zeros((0,), dtype=bool),
-        defect_multipliers=np.zeros((4, 0)),
+        defect_multipliers=np.zeros((state.n_states, 0)),
     )
 
 
@@ -362,28 +366,33 @@ def _compatible_duals(neighbour, problem_key: str):
 
 def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
-    return f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} | {sail.direct_shape()} | method={method} | nodes={nodes} | relaxed={relaxed}"
+    state = state_model_of(mission).shape_key()
+    return (
+        f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state} | {sail.direct_shape()} "
+        f"| method={method} | nodes={nodes} | relaxed={relaxed}"
+    )
 
 
 def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str, relaxed: bool) -> None:
     """The minimum-time problem on one phase, every number a parameter."""
     b = builder
+    state = state_model_of(mission)
     t_scale = b.parameter("t_scale")
-    x0 = b.parameter("x0", 4)
+    x0 = b.parameter("x0", state.n_states)
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size)
     # Canonical scaling: the flight time is tf = t_scale * tf_ratio with tf_ratio ~ 1.
     tf_ratio = b.variable("tf_ratio")
     tf = t_scale * tf_ratio
-    flight = b.phase("flight", sail_dynamics_function(sail), nodes - 1, tf, method=method, parameters=model)
+    flight = b.phase("flight", sail_dynamics_function(sail, state), nodes - 1, tf, method=method, parameters=model)
     x, u = flight.x_nodes, flight.u_all
     b.subject_to("initial", x[:, 0] == x0)
     b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(x[:, -1], target)) == 0)
     for k, constraint in enumerate(sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed)):
         b.subject_to(f"control.{k}", constraint)
     # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
-    b.subject_to("radius_floor", x[0, :] >= floor)
+    b.subject_to("radius_floor", state.radius(x) >= floor)
     b.subject_to("tf_ratio_floor", tf_ratio >= 1e-3)
     b.minimize(OBJECTIVE_SCALE * tf_ratio)
     b.output("tf", tf)
@@ -434,15 +443,16 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     t = samples.s * tf_value
     throttle = np.hypot(samples.u[0], samples.u[1])
     hint = ""
-    intervals_per_rev = (nodes - 1) / max(_revolutions(samples.x[1]), 1e-12)
+    revolutions = state_model_of(mission).revolutions(samples.x)
+    intervals_per_rev = (nodes - 1) / max(revolutions, 1e-12)
     if converged and intervals_per_rev < MIN_INTERVALS_PER_REV:
         converged = False
         message = "Mesh_Too_Coarse"
         hint = (
-            f"IPOPT converged, but the trajectory winds {_revolutions(samples.x[1]):.1f} times "
+            f"IPOPT converged, but the trajectory winds {revolutions:.1f} times "
             f"around the Sun on {nodes - 1} intervals ({intervals_per_rev:.1f} per revolution, "
             f"fewer than {MIN_INTERVALS_PER_REV}); pass nodes >= "
-            f"{_nodes_for(_revolutions(samples.x[1]))}"
+            f"{_nodes_for(revolutions)}"
         )
     elif not converged:
         hint = (

@@ -2,7 +2,8 @@
 
 A mission states its boundary conditions; how finely to mesh it and how to drive IPOPT is the
 solver's business. The one structural fact that calls for other settings today is a *free final
-velocity*: fewer terminal conditions psi(x(tf)) = 0 than the three a rendezvous sets (r, v_r,
+velocity*: fewer terminal conditions psi(x(tf)) = 0 than fix the arrival orbit (the state model's
+``orbit_conditions``; in planar polar coordinates the three a rendezvous sets, r, v_r and
 v_theta), i.e. an escape energy, a Sun distance, a resonant energy, or a node and an energy,
 flown from a parking orbit. Its settings, and why:
 
@@ -22,6 +23,8 @@ flown from a parking orbit. Its settings, and why:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+
+from esail_ocp.models.state_model import state_model_of
 
 #: Longest mesh interval of the automatic mesh for a free final velocity, days.
 FREE_VELOCITY_MAX_INTERVAL_DAYS = 10.0
@@ -50,15 +53,12 @@ class Tuning:
     ipopt_options: dict = field(default_factory=dict)
 
 
-#: Terminal conditions that fix the arrival's radius and velocity in the planar polar state model
-#: (a rendezvous: r, v_r, v_theta; theta is free).
-FIXED_ARRIVAL_CONDITIONS = 3
-
-
 def has_free_final_velocity(mission) -> bool:
     """Whether ``mission``'s terminal conditions psi(x(tf)) = 0 leave the final velocity free
-    (fewer than :data:`FIXED_ARRIVAL_CONDITIONS`; counted by evaluating them at the initial state)."""
-    return len(mission.terminal_constraints(mission.initial_state())) < FIXED_ARRIVAL_CONDITIONS
+    (fewer than its state model's ``orbit_conditions``; counted by evaluating them at the initial
+    state)."""
+    needed = state_model_of(mission).orbit_conditions
+    return len(mission.terminal_constraints(mission.initial_state())) < needed
 
 
 def tuning_for(mission) -> Tuning:

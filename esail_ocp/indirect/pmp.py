@@ -1,8 +1,10 @@
 """Pontryagin's maximum principle for minimum-time E-sail problems.
 
 Mengali, Quarta & Janhunen 2008, Eqs. (20)-(28). The Hamiltonian is built from the package's
-single dynamics definition (:func:`esail_ocp.models.polar.polar_dynamics`) and the costate equations
-lambda' = -dH/dx are produced by CasADi's automatic differentiation, never typed by hand.
+single dynamics definition, the mission's state model (:mod:`esail_ocp.models.state_model`;
+planar polar, :func:`esail_ocp.models.polar.polar_dynamics`, for the papers' missions), and the
+costate equations lambda' = -dH/dx are produced by CasADi's automatic differentiation, never
+typed by hand.
 
 The optimal control maximises lambda_v . u over the control set {u = tau (cos a, sin a):
 tau in [0, 1], |a| <= alpha_max} (Eqs. (26)-(28)): the primer vector lambda_v = (lambda_vr,
@@ -19,7 +21,8 @@ Within one *arc mode* (tau, saturated, sign) the right-hand side is smooth, so t
 integrates arc by arc and locates every event (:mod:`esail_ocp.indirect`). The control laws
 themselves belong to the propulsion models (:class:`esail_ocp.models.esail.ConeLaw`,
 :class:`esail_ocp.models.solar_sail.SolarLaw`); this module composes them with the state model. The state-costate
-vector is z = (r, theta, v_r, v_theta, lambda_r, lambda_theta, lambda_vr, lambda_vtheta).
+vector is z = (x, lambda), 2 n_states long; planar polar: z = (r, theta, v_r, v_theta,
+lambda_r, lambda_theta, lambda_vr, lambda_vtheta).
 This module builds CasADi Functions only; it never imports Opti.
 """
 
@@ -30,7 +33,7 @@ import numpy as np
 
 from esail_ocp.models.control_law import ArcMode
 from esail_ocp.models.esail import ConeLaw, Sail, optimal_control, saturation_margin
-from esail_ocp.models.polar import sail_dynamics
+from esail_ocp.models.polar import COSTATE_NAMES, PLANAR_POLAR, sail_dynamics
 from esail_ocp.models.solar_sail import OPTICAL_NEWTON_STEPS, solar_sail_angle
 
 __all__ = [
@@ -48,27 +51,26 @@ __all__ = [
     "solar_sail_angle",
 ]
 
-#: Names of the costate components, in the order of the state (r, theta, v_r, v_theta).
-COSTATE_NAMES = ("lambda_r", "lambda_theta", "lambda_vr", "lambda_vtheta")
 
-
-def hamiltonian(x, lam, u, sail: Sail):
+def hamiltonian(x, lam, u, sail: Sail, state_model=PLANAR_POLAR):
     """The Hamiltonian of the minimum-time problem, Mengali et al. 2008, Eq. (20).
 
     Parameters
     ----------
-    x, lam : CasADi column (4,) or ndarray (4,) / (4, n)
-        State (r, theta, v_r, v_theta) and costates, canonical units.
-    u : CasADi column (2,) or ndarray (2,) / (2, n)
+    x, lam : CasADi column (n_states,) or ndarray (n_states,) / (n_states, n)
+        State and costates, canonical units (planar polar: (r, theta, v_r, v_theta)).
+    u : CasADi column (n_controls,) or ndarray (n_controls,) / (n_controls, n)
         The sail's control.
     sail : Sail or SolarSail
         The propulsion model.
+    state_model : optional
+        The state model (:mod:`esail_ocp.models.state_model`), planar polar by default.
 
     Returns
     -------
-    CasADi scalar or ndarray (n,): H = lambda . f(x, u), with f :func:`polar_dynamics`.
+    CasADi scalar or ndarray (n,): H = lambda . f(x, u), with f the state model's dynamics.
     """
-    f = sail_dynamics(x, u, sail)
+    f = sail_dynamics(x, u, sail, state_model)
     if isinstance(f, (ca.SX, ca.MX, ca.DM)):
         return ca.dot(lam, f)
     return np.sum(np.asarray(lam) * f, axis=0)
@@ -76,24 +78,30 @@ def hamiltonian(x, lam, u, sail: Sail):
 
 def mode_of(lam: np.ndarray, alpha_max: float) -> ArcMode:
     """The branch of the E-sail's control law at costate ``lam`` (4,) (:meth:`ConeLaw.mode_of`)."""
-    return ConeLaw(alpha_max).mode_of(np.asarray(lam)[2:4])
+    return ConeLaw(alpha_max).mode_of(PLANAR_POLAR.primer(None, np.asarray(lam)))
 
 
 def arc_control(lam: np.ndarray, mode: ArcMode, alpha_max: float) -> np.ndarray:
     """The E-sail's u (2, n) on arc ``mode`` for costates ``lam`` (4, n) (:meth:`ConeLaw.arc_control`)."""
-    return ConeLaw(alpha_max).arc_control(np.asarray(lam)[2:4], mode)
+    return ConeLaw(alpha_max).arc_control(PLANAR_POLAR.primer(None, np.asarray(lam)), mode)
 
 
 class PMPSystem:
     """CasADi Functions of the state-costate system of a sail (built once per sail).
 
-    The planar polar state model (:func:`esail_ocp.models.polar.sail_dynamics`) with the sail's
-    own control law (``sail.control_law()``, :mod:`esail_ocp.models.control_law`), which is a
-    function of the primer vector lambda_v = lam[2:4] alone; the costate equations come from the
-    Hamiltonian by automatic differentiation. The same class serves every propulsion model.
+    The state model (``state_model``, :mod:`esail_ocp.models.state_model`; planar polar by
+    default) with the sail's own control law (``sail.control_law()``,
+    :mod:`esail_ocp.models.control_law`), which is a function of the primer vector
+    ``state_model.primer(x, lam)`` alone; the costate equations come from the Hamiltonian by
+    automatic differentiation. The same class serves every propulsion and state model.
+
+    The numeric methods take the costates ``lam`` and, as keyword ``x``, the states: a state
+    model whose primer depends on the state needs them (the planar polar one does not).
 
     Attributes
     ----------
+    state_model : object
+        The state model; ``n`` its number of states (z has 2 n components).
     control_law : object
         The sail's control law (``sail.control_law()``).
     hamiltonian_fn : casadi.Function
@@ -108,24 +116,29 @@ class PMPSystem:
         (z, mode) -> H and its gradient dH/dz with u from the control law.
     """
 
-    def __init__(self, sail) -> None:
+    def __init__(self, sail, state_model=PLANAR_POLAR) -> None:
         self.sail = sail
+        self.state_model = state_model
         self.control_law = sail.control_law()
-        x = ca.SX.sym("x", 4)
-        lam = ca.SX.sym("lam", 4)
-        u = ca.SX.sym("u", 2)
+        self.n = n = state_model.n_states
+        x = ca.SX.sym("x", n)
+        lam = ca.SX.sym("lam", n)
+        u = ca.SX.sym("u", state_model.n_controls)
         mode = ca.SX.sym("mode", 3)
-        H = hamiltonian(x, lam, u, sail)
-        f = sail_dynamics(x, u, sail)
+        H = hamiltonian(x, lam, u, sail, state_model)
+        f = sail_dynamics(x, u, sail, state_model)
         costate = -ca.jacobian(H, x).T  # Euler-Lagrange equations, Eqs. (21)-(24); keeps sparsity
         self.hamiltonian_fn = ca.Function("H", [x, lam, u], [H], ["x", "lam", "u"], ["H"])
         self.costate_fn = ca.Function("lam_dot", [x, lam, u], [costate], ["x", "lam", "u"], ["lam_dot"])
 
         z = ca.vertcat(x, lam)
-        u_law = self.control_law.symbolic(lam[2:4], mode)
+        primer = state_model.primer(x, lam)
+        # d(primer)/dz places the law's event gradients (taken in the primer) in z's slots.
+        self._primer_jacobian = ca.Function("primer_z", [z], [ca.jacobian(primer, z)])
+        u_law = self.control_law.symbolic(primer, mode)
         z_dot = ca.substitute(ca.vertcat(f, costate), u, u_law)
         self.rhs = ca.Function("z_dot", [z, mode], [z_dot], ["z", "mode"], ["z_dot"])
-        phi = ca.SX.sym("phi", 8, 8)
+        phi = ca.SX.sym("phi", 2 * n, 2 * n)
         phi_dot = ca.mtimes(ca.jacobian(z_dot, z), phi)
         self.rhs_stm = ca.Function("z_phi_dot", [z, phi, mode], [z_dot, phi_dot], ["z", "phi", "mode"], ["z_dot", "phi_dot"])
         H_law = ca.substitute(H, u, u_law)
@@ -135,42 +148,48 @@ class PMPSystem:
         """(which event value, direction that ends the arc, kind) watched on arc ``mode``."""
         return self.control_law.events(mode)
 
-    def next_mode(self, mode: ArcMode, kind: str, lam: np.ndarray) -> ArcMode:
-        """The arc mode after an event of ``kind`` at costate ``lam`` (4,)."""
-        return self.control_law.next_mode(mode, kind, np.asarray(lam)[2:4])
+    def primer(self, lam: np.ndarray, x: np.ndarray | None = None) -> np.ndarray:
+        """The primer vector of costates ``lam`` (n_states,) or (n_states, n) at states ``x``."""
+        return np.asarray(self.state_model.primer(x, np.asarray(lam, dtype=float)), dtype=float)
 
-    def mode_of(self, lam: np.ndarray) -> ArcMode:
-        """The branch of the control law at costate ``lam`` (4,)."""
-        return self.control_law.mode_of(np.asarray(lam)[2:4])
+    def next_mode(self, mode: ArcMode, kind: str, lam: np.ndarray, x: np.ndarray | None = None) -> ArcMode:
+        """The arc mode after an event of ``kind`` at costate ``lam`` (n_states,)."""
+        return self.control_law.next_mode(mode, kind, self.primer(lam, x))
 
-    def arc_control(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
-        """u (2, n) on arc ``mode`` for costates ``lam`` (4, n)."""
-        return self.control_law.arc_control(np.asarray(lam)[2:4], mode)
+    def mode_of(self, lam: np.ndarray, x: np.ndarray | None = None) -> ArcMode:
+        """The branch of the control law at costate ``lam`` (n_states,)."""
+        return self.control_law.mode_of(self.primer(lam, x))
 
-    def law_violation(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
-        """Where the costates ``lam`` (4, n) inside an arc of ``mode`` ask for another branch (bool, n)."""
-        return self.control_law.law_violation(np.asarray(lam)[2:4], mode)
+    def arc_control(self, lam: np.ndarray, mode: ArcMode, x: np.ndarray | None = None) -> np.ndarray:
+        """u (n_controls, n) on arc ``mode`` for costates ``lam`` (n_states, n)."""
+        return self.control_law.arc_control(self.primer(lam, x), mode)
 
-    def control(self, lam: np.ndarray):
-        """(alpha, tau, switching function) of the law for costates ``lam`` (4,) or (4, n)."""
-        return self.control_law.control(np.asarray(lam, dtype=float)[2:4])
+    def law_violation(self, lam: np.ndarray, mode: ArcMode, x: np.ndarray | None = None) -> np.ndarray:
+        """Where the costates ``lam`` (n_states, n) inside an arc of ``mode`` ask for another branch (bool, n)."""
+        return self.control_law.law_violation(self.primer(lam, x), mode)
 
-    def event_values(self, lam: np.ndarray, mode: ArcMode) -> np.ndarray:
+    def control(self, lam: np.ndarray, x: np.ndarray | None = None):
+        """(alpha, tau, switching function) of the law for costates ``lam`` (n_states,) or (n_states, n)."""
+        return self.control_law.control(self.primer(lam, x))
+
+    def event_values(self, lam: np.ndarray, mode: ArcMode, x: np.ndarray | None = None) -> np.ndarray:
         """Event functions on arc ``mode``: switching function, saturation margin, lambda_vtheta."""
-        return self.control_law.event_values(np.asarray(lam, dtype=float)[2:4], mode)
+        return self.control_law.event_values(self.primer(lam, x), mode)
 
-    def event_gradient(self, lam: np.ndarray, mode: ArcMode, which: int) -> np.ndarray:
-        """Gradient dg/dz (8,) of event function ``which`` (0, 1, 2) on arc ``mode``: the law's
-        gradient with respect to the primer, placed at lambda_v's slots of z."""
-        grad = np.zeros(8)
-        grad[6:8] = self.control_law.event_gradient(np.asarray(lam, dtype=float)[2:4], mode, which)
-        return grad
+    def event_gradient(self, lam: np.ndarray, mode: ArcMode, which: int, x: np.ndarray | None = None) -> np.ndarray:
+        """Gradient dg/dz (2 n_states,) of event function ``which`` (0, 1, 2) on arc ``mode``: the
+        law's gradient with respect to the primer, times d(primer)/dz (in planar polar coordinates
+        a selection of lambda_v's slots of z)."""
+        lam = np.asarray(lam, dtype=float)
+        x = np.zeros(self.n) if x is None else np.asarray(x, dtype=float)
+        dp_dz = np.asarray(self._primer_jacobian(np.concatenate([x, lam])), dtype=float)
+        return self.control_law.event_gradient(self.primer(lam, x), mode, which) @ dp_dz
 
 
 #: The solar sail's system is the same class with the solar sail's law (the old name).
 SolarPMPSystem = PMPSystem
 
 
-def pmp_system(sail) -> PMPSystem:
-    """The state-costate system of ``sail`` with its own control law."""
-    return PMPSystem(sail)
+def pmp_system(sail, state_model=PLANAR_POLAR) -> PMPSystem:
+    """The state-costate system of ``sail`` with its own control law, in ``state_model``."""
+    return PMPSystem(sail, state_model)

@@ -34,6 +34,7 @@ from esail_ocp.constants import TU_DAYS
 from esail_ocp.indirect.pmp import COSTATE_NAMES, ArcMode, pmp_system
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import sail_dynamics
+from esail_ocp.models.state_model import state_model_of
 from esail_ocp.solution import Solution, TrajectoryResult
 
 #: Integration tolerances (relative and absolute, canonical units).
@@ -57,7 +58,8 @@ TF_GROWTH_LIMIT = 5.0
 
 _EVENT_KINDS = ("switch", "saturation", "sign")
 
-#: Columns of :meth:`IndirectSolution.to_dataframe`, in order.
+#: Columns of :meth:`IndirectSolution.to_dataframe`, in order, for the planar polar state model
+#: (another state model names its own state and costate columns).
 INDIRECT_COLUMNS = (
     "t_days",
     "r_au",
@@ -78,8 +80,9 @@ class ShootingGuess:
 
     Attributes
     ----------
-    lam0 : ndarray (4,)
-        Costates (lambda_r, lambda_theta, lambda_vr, lambda_vtheta) at t = 0.
+    lam0 : ndarray (n_states,)
+        Costates at t = 0, in the order of the mission's state (planar polar: lambda_r,
+        lambda_theta, lambda_vr, lambda_vtheta).
     tf : float
         Flight time [TU].
     nu : ndarray (q,)
@@ -96,8 +99,8 @@ class ShootingGuess:
     def __post_init__(self) -> None:
         lam0 = np.asarray(self.lam0, dtype=float).reshape(-1)
         nu = np.asarray(self.nu, dtype=float).reshape(-1)
-        if lam0.shape != (4,) or not np.all(np.isfinite(lam0)):
-            raise ValueError(f"lam0 = {self.lam0!r} is out of range: must be 4 finite numbers")
+        if lam0.size < 1 or not np.all(np.isfinite(lam0)):
+            raise ValueError(f"lam0 = {self.lam0!r} is out of range: must be finite numbers, one per state component")
         if not np.all(np.isfinite(nu)):
             raise ValueError(f"nu = {self.nu!r} is out of range: must be finite numbers")
         object.__setattr__(self, "lam0", lam0)
@@ -119,7 +122,7 @@ class CostateEstimate:
     ----------
     t : ndarray (n,)
         Canonical times of the estimates (the interval midpoints).
-    lam : ndarray (4, n)
+    lam : ndarray (n_states, n)
         Estimated costates, scaled and signed so that H = lambda . f = 1 (median over the
         trajectory), the normalisation of the paper's transversality condition.
     scale : float
@@ -160,13 +163,16 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     # State and control at the interval midpoints (samples interleave node, midpoint, node ...;
     # a refined solution does so phase by phase), one multiplier column per interval.
     mid = np.flatnonzero(~solution.is_node)
-    if raw.ndim != 2 or raw.shape != (4, mid.size) or raw.shape[1] < 2:
+    state = state_model_of(solution.mission)
+    n = state.n_states
+    if raw.ndim != 2 or raw.shape != (n, mid.size) or raw.shape[1] < 2:
         raise ValueError(
-            f"solution.defect_multipliers has shape {raw.shape}: must be (4, intervals) = (4, {mid.size}) with >= 2 intervals"
+            f"solution.defect_multipliers has shape {raw.shape}: must be (n_states, intervals) = ({n}, {mid.size}) "
+            "with >= 2 intervals"
         )
     t_mid = solution.t[mid]
     t_nodes = solution.t[[0, -1]]
-    f_mid = sail_dynamics(solution.x[:, mid], solution.u[:, mid], solution.sail)
+    f_mid = sail_dynamics(solution.x[:, mid], solution.u[:, mid], solution.sail, state)
     h_raw = np.sum(raw * f_mid, axis=0)
     h_median = float(np.median(h_raw))
     if not math.isfinite(h_median) or h_median == 0.0:
@@ -186,7 +192,7 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
 
 
 def _terminal_jacobian(mission, xf: np.ndarray) -> np.ndarray:
-    x = ca.SX.sym("x", 4)
+    x = ca.SX.sym("x", state_model_of(mission).n_states)
     psi = ca.vertcat(*mission.terminal_constraints(x))
     return np.asarray(ca.Function("psi_x", [x], [ca.jacobian(psi, x)])(xf), dtype=float)
 
@@ -222,19 +228,26 @@ class Shooting:
     def __init__(self, mission, sail: Sail) -> None:
         self.mission = mission
         self.sail = sail
-        self.system = pmp_system(sail)
+        self.state_model = state_model_of(mission)
+        #: States n; the state-costate z has 2 n components and its STM (2 n)^2.
+        self.n = self.state_model.n_states
+        self.nz = 2 * self.n
+        self.system = pmp_system(sail, self.state_model)
         self.x0 = np.asarray(mission.initial_state(), dtype=float)
+        if self.x0.shape != (self.n,):
+            raise ValueError(f"mission.initial_state() has shape {self.x0.shape}: must be ({self.n},), the mission's state model")
         self._build_functions()
 
     def _build_functions(self) -> None:
-        y = ca.SX.sym("y", 72)
+        n, nz = self.n, self.nz
+        y = ca.SX.sym("y", nz + nz * nz)
         mode = ca.SX.sym("mode", 3)
-        z_dot, phi_dot = self.system.rhs_stm(y[:8], ca.reshape(y[8:], 8, 8), mode)
+        z_dot, phi_dot = self.system.rhs_stm(y[:nz], ca.reshape(y[nz:], nz, nz), mode)
         self._f_stm = ca.Function("f_stm", [y, mode], [ca.vertcat(z_dot, ca.vec(phi_dot))])
         self._f = self.system.rhs
 
-        zf = ca.SX.sym("zf", 8)
-        xf, lamf = zf[:4], zf[4:]
+        zf = ca.SX.sym("zf", nz)
+        xf, lamf = zf[:n], zf[n:]
         psi = ca.vertcat(*self.mission.terminal_constraints(xf))
         self.q = int(psi.numel())
         nu = ca.SX.sym("nu", self.q)
@@ -248,11 +261,12 @@ class Shooting:
         return self.propagate_from(np.concatenate([self.x0, lam0]), tf, stm=stm, dense=dense)
 
     def propagate_from(self, z0: np.ndarray, duration: float, *, stm: bool = False, dense: bool = False) -> _Propagation:
-        """Integrate the state-costate z0 (8,) over [0, duration] (the system is autonomous)."""
+        """Integrate the state-costate z0 (2 n,) over [0, duration] (the system is autonomous)."""
+        n, nz = self.n, self.nz
         tf = duration
         z = np.asarray(z0, dtype=float)
-        mode = self.system.mode_of(z[4:8])
-        phi = np.eye(8) if stm else None
+        mode = self.system.mode_of(z[n:nz], z[:n])
+        phi = np.eye(nz) if stm else None
         t = 0.0
         events: list = []
         segments: list = []
@@ -288,9 +302,9 @@ class Shooting:
             if not fired:
                 segments.append((t, tf, mode, sol.sol))
                 y_end = sol.y[:, -1]
-                z = y_end[:8]
+                z = y_end[:nz]
                 if stm:
-                    phi = y_end[8:].reshape(8, 8, order="F")
+                    phi = y_end[nz:].reshape(nz, nz, order="F")
                 return _Propagation(True, "", z, mode, phi, tuple(events), tuple(segments))
             t_event, index = min(fired)
             y_event = sol.y_events[index][0]
@@ -299,15 +313,15 @@ class Shooting:
             if kind == "limit":
                 return self._failed(
                     f"trajectory left {R_LIMITS[0]} < r < {R_LIMITS[1]} AU at t = {t_event:.6g}",
-                    y_event[:8],
+                    y_event[:nz],
                     mode,
                     events,
                     segments,
                 )
-            new_mode = self.system.next_mode(mode, kind, y_event[4:8])
-            z = y_event[:8]
+            new_mode = self.system.next_mode(mode, kind, y_event[n:nz], y_event[:n])
+            z = y_event[:nz]
             if stm:
-                phi = self._saltation(z, mode, new_mode, kind, y_event[8:].reshape(8, 8, order="F"))
+                phi = self._saltation(z, mode, new_mode, kind, y_event[nz:].reshape(nz, nz, order="F"))
                 if phi is None:
                     return self._failed(
                         f"the switching function grazes zero at t = {t_event:.6g} (no transversal switch)",
@@ -322,16 +336,16 @@ class Shooting:
             t, mode = t_event, new_mode
 
     def _failed(self, message, z, mode, events, segments) -> _Propagation:
-        return _Propagation(False, message, np.asarray(z)[:8], mode, None, tuple(events), tuple(segments))
+        return _Propagation(False, message, np.asarray(z)[: self.nz], mode, None, tuple(events), tuple(segments))
 
     def _event_functions(self, mode: ArcMode) -> list:
         """Terminal event functions active on arc ``mode``, each with the direction that ends it."""
-        sys_ = self.system
+        sys_, radius, n, nz = self.system, self.state_model.radius, self.n, self.nz
         fns = []
 
         def make(which, direction, kind):
             def g(_t, y):
-                return sys_.event_values(y[4:8], mode)[which]
+                return sys_.event_values(y[n:nz], mode, y[:n])[which]
 
             g.terminal, g.direction, g.kind = True, direction, kind
             return g
@@ -340,10 +354,10 @@ class Shooting:
             fns.append(make(which, direction, kind))
 
         def low(_t, y):
-            return y[0] - R_LIMITS[0]
+            return radius(y[:n]) - R_LIMITS[0]
 
         def high(_t, y):
-            return R_LIMITS[1] - y[0]
+            return R_LIMITS[1] - radius(y[:n])
 
         for g in (low, high):
             g.terminal, g.direction, g.kind = True, -1.0, "limit"
@@ -363,7 +377,7 @@ class Shooting:
         jump = f_plus - f_minus
         if not np.any(jump):
             return phi
-        g_z = self.system.event_gradient(z[4:8], mode, _EVENT_KINDS.index(kind))
+        g_z = self.system.event_gradient(z[self.n : self.nz], mode, _EVENT_KINDS.index(kind), z[: self.n])
         rate = float(g_z @ f_minus)  # dg/dt at the event
         if abs(rate) <= 1e-14 * max(1.0, float(np.max(np.abs(g_z)) * np.max(np.abs(f_minus)))):
             return None
@@ -375,8 +389,8 @@ class Shooting:
 
         Parameters
         ----------
-        p : ndarray (5 + q,)
-            Unknowns (lambda(0) (4), tf, nu (q)), canonical.
+        p : ndarray (n + 1 + q,)
+            Unknowns (lambda(0) (n, the states' number), tf, nu (q)), canonical.
         jacobian : bool
             Also integrate the variational equations and return dR/dp.
         tf_max : float
@@ -384,15 +398,16 @@ class Shooting:
 
         Returns
         -------
-        R : ndarray (5 + q,)
+        R : ndarray (n + 1 + q,)
             (psi(x(tf)), lambda(tf) - (dpsi/dx)^T nu, H(tf) - 1); all ``inf`` when the shot
             cannot be completed (tf outside (0, tf_max], the trajectory leaving the admissible
             distances, a grazing switch, a non-finite derivative).
-        J : ndarray (5 + q, 5 + q) or None
+        J : ndarray (n + 1 + q, n + 1 + q) or None
             Only with ``jacobian=True``; None when R is infinite.
         """
-        lam0, tf, nu = p[:4], float(p[4]), p[5:]
-        infeasible = np.full(5 + self.q, np.inf)
+        n = self.n
+        lam0, tf, nu = p[:n], float(p[n]), p[n + 1 :]
+        infeasible = np.full(n + 1 + self.q, np.inf)
         if not (np.all(np.isfinite(p)) and 0 < tf <= tf_max):
             return (infeasible, None) if jacobian else infeasible
         prop = self.propagate(lam0, tf, stm=jacobian)
@@ -405,7 +420,7 @@ class Shooting:
             res = infeasible
         if not jacobian:
             return res
-        dz_dlam0 = prop.phi_f[:, 4:8]
+        dz_dlam0 = prop.phi_f[:, n : self.nz]
         dz_dtf = np.asarray(self._f(prop.zf, mvec)).ravel()
         jac = np.hstack([j_z @ dz_dlam0, (j_z @ dz_dtf)[:, None], j_nu])
         if not np.all(np.isfinite(jac)):
@@ -431,15 +446,20 @@ class Shooting:
         (p, max |R(p)|, iterations, message)
         """
         tolerance, max_iterations = _renamed("Shooting.newton", tolerance, max_iterations, tol, max_iter)
-        return _newton(self.residual, p0, 4, tolerance, max_iterations)
+        return _newton(self.residual, p0, self.n, tolerance, max_iterations)
 
     # -- multiple shooting -------------------------------------------------------------------
+    def single_unknowns(self, P: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+        """The single-shooting unknowns (lambda(0), tf, nu) of multiple-shooting unknowns ``P``."""
+        n, n_cut = self.n, self.nz * (len(fractions) - 2)
+        return np.concatenate([P[:n], [P[n + n_cut]], P[n + 1 + n_cut :]])
+
     def multiple_residual(self, P: np.ndarray, fractions: np.ndarray, *, jacobian: bool = False, tf_max: float = MAX_TF):
         """Multiple-shooting residual: the same equations with the trajectory cut into arcs.
 
         The flight is cut at t_k = fractions[k] * tf (k = 1 .. K-1); the state-costate z_k at each
         cut is an unknown, and continuity z(t_k^-) = z_k joins the arcs. Unknowns
-        P = (lambda(0) (4), z_1 .. z_K-1 (8 each), tf, nu (q)). Each arc is integrated as in
+        P = (lambda(0) (n), z_1 .. z_K-1 (2 n each), tf, nu (q)). Each arc is integrated as in
         single shooting, so a long coast no longer amplifies an error in lambda(0) before the
         switch that ends it.
 
@@ -447,28 +467,29 @@ class Shooting:
         -------
         R, or (R, J) with ``jacobian=True`` (J None when R is infinite).
         """
+        n, nz = self.n, self.nz
         K = len(fractions) - 1
-        n_cut = 8 * (K - 1)
-        lam0, cuts = P[:4], P[4 : 4 + n_cut].reshape(K - 1, 8)
-        tf, nu = float(P[4 + n_cut]), P[5 + n_cut :]
-        size = n_cut + 5 + self.q
+        n_cut = nz * (K - 1)
+        lam0, cuts = P[:n], P[n : n + n_cut].reshape(K - 1, nz)
+        tf, nu = float(P[n + n_cut]), P[n + 1 + n_cut :]
+        size = n_cut + n + 1 + self.q
         infeasible = np.full(size, np.inf)
         if not (np.all(np.isfinite(P)) and 0 < tf <= tf_max):
             return (infeasible, None) if jacobian else infeasible
         starts = [np.concatenate([self.x0, lam0]), *cuts]
         res = np.empty(size)
         jac = np.zeros((size, size)) if jacobian else None
-        col_tf = 4 + n_cut
+        col_tf = n + n_cut
         for k in range(K):
             share = float(fractions[k + 1] - fractions[k])
             prop = self.propagate_from(starts[k], share * tf, stm=jacobian)
             if not prop.ok:
                 return (infeasible, None) if jacobian else infeasible
             mvec = prop.mode_f.as_vector()
-            rows = slice(8 * k, 8 * k + 8) if k < K - 1 else slice(n_cut, size)
+            rows = slice(nz * k, nz * (k + 1)) if k < K - 1 else slice(n_cut, size)
             if k < K - 1:
                 res[rows] = prop.zf - cuts[k]
-                outer = np.eye(8)
+                outer = np.eye(nz)
             else:
                 terminal, j_z, j_nu = (np.asarray(v, dtype=float) for v in self._terminal(prop.zf, nu, mvec))
                 res[rows] = terminal.ravel()
@@ -477,12 +498,12 @@ class Shooting:
                 continue
             d_start = outer @ prop.phi_f
             if k == 0:
-                jac[rows, 0:4] = d_start[:, 4:8]  # x(0) is fixed, lambda(0) is not
+                jac[rows, 0:n] = d_start[:, n:nz]  # x(0) is fixed, lambda(0) is not
             else:
-                jac[rows, 4 + 8 * (k - 1) : 4 + 8 * k] = d_start
+                jac[rows, n + nz * (k - 1) : n + nz * k] = d_start
             jac[rows, col_tf] = outer @ (np.asarray(self._f(prop.zf, mvec)).ravel() * share)
             if k < K - 1:
-                jac[rows, 4 + 8 * k : 4 + 8 * (k + 1)] = -np.eye(8)
+                jac[rows, n + nz * k : n + nz * (k + 1)] = -np.eye(nz)
             else:
                 jac[rows, col_tf + 1 :] = j_nu
         if not np.all(np.isfinite(res)):
@@ -509,7 +530,7 @@ class Shooting:
         def residual(P, jacobian=False, tf_max=MAX_TF):
             return self.multiple_residual(P, fractions, jacobian=jacobian, tf_max=tf_max)
 
-        return _newton(residual, P0, 4 + 8 * (len(fractions) - 2), tolerance, max_iterations)
+        return _newton(residual, P0, self.n + self.nz * (len(fractions) - 2), tolerance, max_iterations)
 
 
 def _renamed(where: str, tolerance, max_iterations, tol, max_iter) -> tuple:
@@ -612,7 +633,7 @@ class IndirectSolution(TrajectoryResult):
         Newton iterations of the successful (or last) attempt.
     solve_time_s : float
         Wall time of all attempts.
-    lam0 : ndarray (4,)
+    lam0 : ndarray (n_states,)
         Initial costates; ``nu`` the terminal-constraint multipliers.
     t, x, lam, u : ndarray
         Histories (canonical) arc by arc on a grid of ``samples_per_day``; each event time
@@ -663,21 +684,26 @@ class IndirectSolution(TrajectoryResult):
 
     @property
     def max_abs_lambda_theta(self) -> float:
-        """max |lambda_theta| along the extremal (0 for a free final polar angle)."""
-        return float(np.max(np.abs(self.lam[1]))) if self.lam.size else math.inf
+        """max |lambda_theta| along the extremal (0 for a free final polar angle); NaN in a state
+        model without a polar angle."""
+        names = state_model_of(self.mission).costate_names
+        if "lambda_theta" not in names:
+            return math.nan
+        return float(np.max(np.abs(self.lam[names.index("lambda_theta")]))) if self.lam.size else math.inf
 
     def state_at(self, t: np.ndarray) -> np.ndarray:
-        """State-costate z (8, n) at canonical times ``t`` in [0, tf], from the dense output."""
+        """State-costate z (2 n_states, n) at canonical times ``t`` in [0, tf], from the dense output."""
         if not self._dense:
             raise RuntimeError(f"no trajectory: the indirect solve {self.status} ({self.message})")
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        out = np.empty((8, t.size))
+        nz = 2 * self.x.shape[0]
+        out = np.empty((nz, t.size))
         starts = np.array([seg[0] for seg in self._dense])
         index = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(self._dense) - 1)
         for k in np.unique(index):
             sel = index == k
             t0, t1, _, dense = self._dense[k]
-            out[:, sel] = dense(np.clip(t[sel], t0, t1))[:8]
+            out[:, sel] = dense(np.clip(t[sel], t0, t1))[:nz]
         return out
 
     def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
@@ -686,11 +712,11 @@ class IndirectSolution(TrajectoryResult):
             raise RuntimeError(f"indirect solve failed ({self.message}); pass allow_failed=True to inspect the last shot")
         data = {
             **self._trajectory_columns(),
-            **{name: self.lam[k] for k, name in enumerate(COSTATE_NAMES)},
+            **{name: self.lam[k] for k, name in enumerate(state_model_of(self.mission).costate_names)},
             "switching_function": self.switching,
             "hamiltonian": self.hamiltonian,
         }
-        return pd.DataFrame(data, columns=list(INDIRECT_COLUMNS))
+        return pd.DataFrame(data)
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no histories); numbers are None where they do not exist."""
@@ -798,6 +824,8 @@ def solve_indirect(
     start = _as_guess(guess, shooting)
     if start.nu.size != shooting.q:
         raise ValueError(f"guess.nu has {start.nu.size} entries: must have {shooting.q} (one per terminal constraint)")
+    if start.lam0.size != shooting.n:
+        raise ValueError(f"guess.lam0 has {start.lam0.size} entries: must have {shooting.n} (one per state component)")
     attempts = []
     p, norm, iterations, message = shooting.newton(start.unknowns(), tolerance=tol, max_iterations=max_iter)
     ok, message, prop = _extremal_check(shooting, p, norm, message, tol)
@@ -820,8 +848,7 @@ def solve_indirect(
             if violation:
                 attempts.append(f"the multiple-shooting extremal itself: {violation}")
             else:
-                n_cut = 8 * (len(fractions) - 2)
-                p = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
+                p = shooting.single_unknowns(P, fractions)
                 norm, iterations, ok, prop = norm_ms, iterations_ms, True, prop_ms
                 message = f"converged (multiple shooting on {len(fractions) - 1} arcs)"
                 attempts.append(f"adopted the multiple-shooting extremal ({len(fractions) - 1} arcs, residual {norm_ms:.1e})")
@@ -870,8 +897,7 @@ def _multiple_then_single(shooting: Shooting, direct: Solution, tol: float, max_
     if norm >= tol:
         return P, norm, iterations, message, steps, None
     multiple = (P, fractions, norm, iterations)
-    n_cut = 8 * (arcs - 1)
-    p0 = np.concatenate([P[:4], [P[4 + n_cut]], P[5 + n_cut :]])
+    p0 = shooting.single_unknowns(P, fractions)
     p, norm, iterations_s, message = shooting.newton(p0, tolerance=tol, max_iterations=max_iter)
     steps.append(f"single shot from the multiple-shooting solution: {message}")
     return p, norm, iterations + iterations_s, message, steps, multiple
@@ -889,10 +915,11 @@ class _Shifted:
 
 def _multiple_propagation(shooting: Shooting, P: np.ndarray, fractions: np.ndarray) -> _Propagation:
     """The multiple-shooting extremal as one propagation: each arc from its cut, times shifted."""
+    n, nz = shooting.n, shooting.nz
     K = len(fractions) - 1
-    n_cut = 8 * (K - 1)
-    tf = float(P[4 + n_cut])
-    starts = [np.concatenate([shooting.x0, P[:4]]), *P[4 : 4 + n_cut].reshape(K - 1, 8)]
+    n_cut = nz * (K - 1)
+    tf = float(P[n + n_cut])
+    starts = [np.concatenate([shooting.x0, P[:n]]), *P[n : n + n_cut].reshape(K - 1, nz)]
     events, segments, prop = [], [], None
     for k in range(K):
         offset = float(fractions[k]) * tf
@@ -968,7 +995,7 @@ def _extremal_check(shooting: Shooting, p, norm: float, message: str, tol: float
     holds on every arc; the propagation (None unless converged) is reused for the histories."""
     if not norm < tol:
         return False, message, None
-    prop = shooting.propagate(p[:4], float(p[4]), stm=True, dense=True)
+    prop = shooting.propagate(p[: shooting.n], float(p[shooting.n]), stm=True, dense=True)
     if not prop.ok:
         return False, f"re-integration failed: {prop.message}", None
     violation = _law_violation(prop, shooting.system)
@@ -981,12 +1008,13 @@ def _package(
     shooting: Shooting, p, norm, iterations, message, tol, attempts, elapsed, samples_per_day, hint, ok, prop
 ) -> IndirectSolution:
     mission, sail = shooting.mission, shooting.sail
+    n = shooting.n
     converged = ok
-    tf = float(p[4])
+    tf = float(p[n])
     # With the variational equations, as in Newton: the integrator takes the same steps, so the
     # histories are the very trajectory whose residual was driven below tol.
     if prop is None and math.isfinite(tf) and tf > 0:
-        prop = shooting.propagate(p[:4], tf, stm=True, dense=True)
+        prop = shooting.propagate(p[:n], tf, stm=True, dense=True)
     if prop is None or not prop.ok or not prop.segments:
         empty = np.zeros((0,))
         return IndirectSolution(
@@ -998,12 +1026,12 @@ def _package(
             residual=norm,
             iterations=iterations,
             solve_time_s=elapsed,
-            lam0=p[:4],
-            nu=p[5:],
+            lam0=p[:n],
+            nu=p[n + 1 :],
             t=empty,
-            x=np.zeros((4, 0)),
-            lam=np.zeros((4, 0)),
-            u=np.zeros((2, 0)),
+            x=np.zeros((n, 0)),
+            lam=np.zeros((n, 0)),
+            u=np.zeros((shooting.state_model.n_controls, 0)),
             switching=empty,
             hamiltonian=empty,
             attempts=attempts,
@@ -1011,7 +1039,7 @@ def _package(
         )
     if converged:
         # the residual of exactly this integration
-        terminal = np.asarray(shooting._terminal(prop.zf, p[5:], prop.mode_f.as_vector())[0], dtype=float)
+        terminal = np.asarray(shooting._terminal(prop.zf, p[n + 1 :], prop.mode_f.as_vector())[0], dtype=float)
         norm = float(np.max(np.abs(terminal)))
         if not norm < tol:
             converged = False
@@ -1019,18 +1047,18 @@ def _package(
     t_parts, z_parts, u_parts = [], [], []
     system = shooting.system
     for t0, t1, mode, dense in prop.segments:
-        n = max(2, int(math.ceil((t1 - t0) * TU_DAYS * samples_per_day)) + 1)
-        ts = np.linspace(t0, t1, n)
-        zs = dense(ts)[:8]
+        samples = max(2, int(math.ceil((t1 - t0) * TU_DAYS * samples_per_day)) + 1)
+        ts = np.linspace(t0, t1, samples)
+        zs = dense(ts)[: 2 * n]
         t_parts.append(ts)
         z_parts.append(zs)
-        u_parts.append(system.arc_control(zs[4:8], mode))
+        u_parts.append(system.arc_control(zs[n:], mode, zs[:n]))
     t = np.concatenate(t_parts)
     z = np.hstack(z_parts)
     u = np.hstack(u_parts)
-    x, lam = z[:4], z[4:]
-    _, _, switching = system.control(lam)
-    hamiltonian = np.sum(lam * sail_dynamics(x, u, sail), axis=0)
+    x, lam = z[:n], z[n:]
+    _, _, switching = system.control(lam, x)
+    hamiltonian = np.sum(lam * sail_dynamics(x, u, sail, shooting.state_model), axis=0)
     events = tuple((float(te * TU_DAYS), kind) for te, kind, _ in prop.events) if converged else ()
     return IndirectSolution(
         status="optimal" if converged else "failed",
@@ -1041,8 +1069,8 @@ def _package(
         residual=norm,
         iterations=iterations,
         solve_time_s=elapsed,
-        lam0=p[:4].copy(),
-        nu=p[5:].copy(),
+        lam0=p[:n].copy(),
+        nu=p[n + 1 :].copy(),
         t=t,
         x=x,
         lam=lam,
@@ -1074,7 +1102,8 @@ def _law_violation(prop: _Propagation, system) -> str:
         ts = np.linspace(t0, t1, n + 2)[1:-1]  # the ends are events, where g = 0
         if ts.size == 0:
             continue
-        bad = system.law_violation(dense(ts)[4:8], mode)
+        zs = dense(ts)
+        bad = system.law_violation(zs[system.n : 2 * system.n], mode, zs[: system.n])
         if np.any(bad):
             t_bad = float(ts[np.argmax(bad)] * TU_DAYS)
             return (

@@ -21,7 +21,7 @@ from esail_ocp.analytic.radial import escape as radial_escape
 from esail_ocp.analytic.radial import resonance as radial_resonance
 from esail_ocp.constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
 from esail_ocp.models.esail import Sail
-from esail_ocp.models.polar import circular_state, sail_dynamics
+from esail_ocp.models.polar import PLANAR_POLAR, PolarState, circular_state, sail_dynamics
 
 #: The paper's target radii, Mengali et al. 2008, section "Numerical Simulations".
 TARGETS_AU = {"mars": R_MARS_AU, "venus": R_VENUS_AU}
@@ -37,10 +37,10 @@ class Guess:
         Flight time, canonical units.
     s : ndarray (n,)
         Normalised times, increasing from 0 to 1.
-    x : ndarray (4, n)
-        States at ``s`` (canonical).
-    u : ndarray (2, n)
-        Controls (u_r, u_theta) at ``s``.
+    x : ndarray (n_states, n)
+        States at ``s`` (canonical), in the mission's state model (planar polar: (4, n)).
+    u : ndarray (n_controls, n)
+        Controls at ``s`` (planar polar: (u_r, u_theta), (2, n)).
     """
 
     tf: float
@@ -52,9 +52,10 @@ class Guess:
         _validate.positive("guess.tf", self.tf)
         s, x, u = (np.asarray(a, dtype=float) for a in (self.s, self.x, self.u))
         n = s.shape[0] if s.ndim == 1 else -1
-        if n < 2 or x.shape != (4, n) or u.shape != (2, n):
+        if n < 2 or x.ndim != 2 or u.ndim != 2 or x.shape[1] != n or u.shape[1] != n or min(x.shape[0], u.shape[0]) < 1:
             raise ValueError(
-                f"guess shapes s {s.shape}, x {x.shape}, u {u.shape} are invalid: must be (n,), (4, n), (2, n) with n >= 2"
+                f"guess shapes s {s.shape}, x {x.shape}, u {u.shape} are invalid: must be (n,), (n_states, n), "
+                "(n_controls, n) with n >= 2 (planar polar: (4, n) and (2, n))"
             )
         if not (np.all(np.isfinite(s)) and np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
             raise ValueError("guess contains NaN or inf values: every s, x and u sample must be finite")
@@ -92,6 +93,8 @@ class Rendezvous:
 
     #: The final polar angle is left free (Eq. (25)): lambda_theta(tf) = 0.
     theta_free: ClassVar[bool] = True
+    #: The state the mission is posed in (:mod:`esail_ocp.models.state_model`).
+    state_model: ClassVar[PolarState] = PLANAR_POLAR
 
     def __post_init__(self) -> None:
         r0 = _validate.positive("r0_au", self.r0_au)
@@ -281,6 +284,8 @@ class _ParkingOrbitMission:
     """
 
     theta_free: ClassVar[bool] = True
+    #: The state the mission is posed in (:mod:`esail_ocp.models.state_model`).
+    state_model: ClassVar[PolarState] = PLANAR_POLAR
 
     def initial_state(self) -> np.ndarray:
         """State at switch-on, Mengali et al. 2012, Eq. (6), canonical."""

@@ -15,11 +15,16 @@ import pandas as pd
 
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.indirect import CostateEstimate, IndirectSolution, costates_from_direct
-from esail_ocp.indirect.pmp import COSTATE_NAMES
+from esail_ocp.models.state_model import state_model_of
 from esail_ocp.solution import Solution
 from esail_ocp.verification.resimulation import position_difference_km, velocity_difference_m_s
 
 #: Columns of :meth:`Comparison.to_dataframe`.
+#: A costate whose largest value along the indirect extremal is below this share of the largest
+#: costate is zero there (lambda_theta with a free final polar angle: constant, and 0 at tf by
+#: transversality, so it is the shooting residual, ~1e-10): its relative difference is not formed.
+ZERO_COSTATE = 1e-6
+
 COMPARISON_COLUMNS = ("quantity", "unit", "direct", "indirect", "difference")
 
 
@@ -53,7 +58,8 @@ class Comparison:
         For lambda_r, lambda_vr, lambda_vtheta: max |estimate - extremal| / max |extremal|, the
         estimate being the direct solution's normalised defect multipliers.
     lambda_theta_estimate_max : float
-        max |lambda_theta| of the direct estimate (0 in exact arithmetic).
+        max |lambda_theta| of the direct estimate (0 in exact arithmetic); NaN in a state model
+        without a polar angle.
     switch_times_direct_days, switch_times_indirect_days : tuple
         Thrust on/off times of each.
     max_switch_time_difference_days : float or None
@@ -99,7 +105,10 @@ class Comparison:
         ]
         for name, value in self.costate_difference.items():
             rows.append((f"max {name} difference, relative", "-", nan, nan, value))
-        rows.append(("max |lambda_theta|", "canonical", self.lambda_theta_estimate_max, self.indirect.max_abs_lambda_theta, nan))
+        if math.isfinite(self.lambda_theta_estimate_max):
+            rows.append(
+                ("max |lambda_theta|", "canonical", self.lambda_theta_estimate_max, self.indirect.max_abs_lambda_theta, nan)
+            )
         n = max(len(self.switch_times_direct_days), len(self.switch_times_indirect_days))
         for k in range(n):
             d = self.switch_times_direct_days[k] if k < len(self.switch_times_direct_days) else nan
@@ -165,16 +174,19 @@ def compare(direct: Solution, indirect: IndirectSolution) -> Comparison:
 
     # Trajectories at the direct samples, within the shorter of the two flight times.
     t = np.minimum(direct.t, tf_i / TU_DAYS)
+    state = state_model_of(direct.mission)
+    n = state.n_states
     z = indirect.state_at(t)
-    dpos = position_difference_km(direct.x, z[:4])
-    dvel = velocity_difference_m_s(direct.x, z[:4])
+    dpos = position_difference_km(direct.x, z[:n], state)
+    dvel = velocity_difference_m_s(direct.x, z[:n], state)
 
     estimate = costates_from_direct(direct)
-    lam_i = indirect.state_at(estimate.t)[4:]
+    lam_i = indirect.state_at(estimate.t)[n:]
     costate_difference = {}
-    for k, name in enumerate(COSTATE_NAMES):
-        if name == "lambda_theta":
-            continue
+    scale = float(np.max(np.abs(lam_i)))
+    for k, name in enumerate(state.costate_names):
+        if np.max(np.abs(lam_i[k])) <= ZERO_COSTATE * scale:
+            continue  # a costate that vanishes along the extremal (a free angle's): no relative difference
         costate_difference[name] = float(np.max(np.abs(estimate.lam[k] - lam_i[k])) / np.max(np.abs(lam_i[k])))
 
     sw_d = switch_times_from_coast_arcs(direct.coast_arcs_days, tf_d)
@@ -193,7 +205,11 @@ def compare(direct: Solution, indirect: IndirectSolution) -> Comparison:
         max_position_difference_km=float(np.max(dpos)),
         max_velocity_difference_m_s=float(np.max(dvel)),
         costate_difference=costate_difference,
-        lambda_theta_estimate_max=float(np.max(np.abs(estimate.lam[1]))),
+        lambda_theta_estimate_max=(
+            float(np.max(np.abs(estimate.lam[state.costate_names.index("lambda_theta")])))
+            if "lambda_theta" in state.costate_names
+            else math.nan
+        ),
         switch_times_direct_days=sw_d,
         switch_times_indirect_days=tuple(sw_i),
         max_switch_time_difference_days=max_sw,

@@ -29,7 +29,8 @@ from scipy.integrate import solve_ivp
 
 from esail_ocp import cache
 from esail_ocp.constants import AU_M, TU_DAYS, VU_M_S
-from esail_ocp.models.polar import sail_dynamics, sail_dynamics_function
+from esail_ocp.models.polar import PLANAR_POLAR, sail_dynamics, sail_dynamics_function
+from esail_ocp.models.state_model import state_model_of
 from esail_ocp.solution import Solution
 
 #: Runge-Kutta steps per mesh interval of the compiled re-simulation (and half as many for its
@@ -50,7 +51,7 @@ class Resimulation:
     ----------
     t : ndarray (m,)
         Canonical times where both trajectories are compared (the collocation points).
-    x_direct, x_integrated : ndarray (4, m)
+    x_direct, x_integrated : ndarray (n_states, m)
         Collocation states and integrated states at ``t``.
     terminal_radius_error_km, terminal_velocity_error_m_s : float
         How far the integrated final state is from the target orbit
@@ -112,20 +113,14 @@ class Resimulation:
         )
 
 
-def _cartesian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    r, theta, v_r, v_theta = x
-    c, s = np.cos(theta), np.sin(theta)
-    return np.array([r * c, r * s]), np.array([v_r * c - v_theta * s, v_r * s + v_theta * c])
+def position_difference_km(a: np.ndarray, b: np.ndarray, state_model=PLANAR_POLAR) -> np.ndarray:
+    """Distance [km] between states ``a`` and ``b`` (n_states, n) of ``state_model``, sample by sample."""
+    return state_model.position_difference_km(a, b)
 
 
-def position_difference_km(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance [km] between polar states ``a`` and ``b`` (4, n), sample by sample."""
-    return np.linalg.norm(_cartesian(a)[0] - _cartesian(b)[0], axis=0) * AU_M * 1e-3
-
-
-def velocity_difference_m_s(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Speed difference [m/s] between polar states ``a`` and ``b`` (4, n), sample by sample."""
-    return np.linalg.norm(_cartesian(a)[1] - _cartesian(b)[1], axis=0) * VU_M_S
+def velocity_difference_m_s(a: np.ndarray, b: np.ndarray, state_model=PLANAR_POLAR) -> np.ndarray:
+    """Speed difference [m/s] between states ``a`` and ``b`` (n_states, n) of ``state_model``, sample by sample."""
+    return state_model.velocity_difference_m_s(a, b)
 
 
 def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> Resimulation:
@@ -162,9 +157,10 @@ def resimulate(solution: Solution, rtol: float = 1e-11, atol: float = 1e-12) -> 
     if x_int is None:
         x_int = _dop853_flight(solution, rtol, atol)
     t = solution.t
+    state = state_model_of(solution.mission)
     radius_error_km, velocity_error_m_s = solution.mission.terminal_miss(x_int[:, -1])
-    pos = position_difference_km(solution.x, x_int)
-    vel = velocity_difference_m_s(solution.x, x_int)
+    pos = position_difference_km(solution.x, x_int, state)
+    vel = velocity_difference_m_s(solution.x, x_int, state)
     psi = np.asarray([float(v) for v in solution.mission.terminal_constraints(x_int[:, -1])])
     deviation = max(float(pos.max()) * 1e3 / AU_M, float(vel.max()) / VU_M_S)
     return Resimulation(
@@ -187,6 +183,7 @@ def _dop853_flight(solution: Solution, rtol: float, atol: float) -> np.ndarray:
     """The states at the solution's samples, integrated segment by segment by DOP853."""
     t = solution.t
     sail = solution.sail
+    state = state_model_of(solution.mission)
     parts, x_start, taken = [], solution.x[:, 0], 0
     for t0, t1, control in solution.control_segments():
         # The samples not yet taken up to the segment's end. A sample at a boundary (the state is
@@ -195,7 +192,7 @@ def _dop853_flight(solution: Solution, rtol: float, atol: float) -> np.ndarray:
         taken = sel[-1] + 1 if sel.size else taken
 
         def rhs(time, x, control=control):
-            return sail_dynamics(x, control(time), sail)
+            return sail_dynamics(x, control(time), sail, state)
 
         if t1 <= t0:  # a phase of zero length (a collapsed arc kept by the refinement)
             parts.append(np.repeat(x_start[:, None], sel.size, axis=1))
@@ -204,7 +201,7 @@ def _dop853_flight(solution: Solution, rtol: float, atol: float) -> np.ndarray:
         out = solve_ivp(rhs, (t0, t1), x_start, method="DOP853", t_eval=times, rtol=rtol, atol=atol, dense_output=True)
         if not out.success:
             raise RuntimeError(f"re-simulation failed: {out.message}")
-        parts.append(out.y[:, repeat.ravel()] if sel.size else np.zeros((4, 0)))
+        parts.append(out.y[:, repeat.ravel()] if sel.size else np.zeros((state.n_states, 0)))
         x_start = out.y[:, -1] if sel.size and times[-1] == t1 else out.sol(t1)
     return np.hstack(parts)
 
@@ -213,30 +210,33 @@ def _dop853_flight(solution: Solution, rtol: float, atol: float) -> np.ndarray:
 _FLIGHTS: dict = {}
 
 
-def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
+def _flight_function(sail, intervals: int, steps: int, state=PLANAR_POLAR) -> ca.Function:
     """RK4 over every mesh interval under the Hermite-Simpson control quadratic, chained.
 
-    Inputs: the initial state, the (6, intervals) control coefficients (u_k, u_m, u_k+1), the
-    (1, intervals) interval lengths and the sail's parameters; outputs: the states at the ends and
-    at the midpoints of the intervals, (4, intervals) each.
+    Inputs: the initial state, the (3 n_controls, intervals) control coefficients (u_k, u_m,
+    u_k+1), the (1, intervals) interval lengths and the sail's parameters; outputs: the states at
+    the ends and at the midpoints of the intervals, (n_states, intervals) each, in the state model
+    ``state``.
     """
-    key = (sail.direct_shape(), intervals, steps)
+    key = (state.shape_key(), sail.direct_shape(), intervals, steps)
     if key in _FLIGHTS:
         return _FLIGHTS[key]
     # A new process loads it from the solver cache rather than building it again.
-    cache_key = f"resimulation rk4 | {key[0]} | intervals={intervals} | steps={steps}"
+    cache_key = f"resimulation rk4 | state={key[0]} | {key[1]} | intervals={intervals} | steps={steps}"
     cacheable = "uncached " not in cache_key
     stored = cache.load(cache_key) if cacheable else None
     if stored is not None and "flight" in stored[0]:
         _FLIGHTS[key] = stored[0]["flight"]
         return _FLIGHTS[key]
-    f = sail_dynamics_function(sail)
+    f = sail_dynamics_function(sail, state)
     n_p = sail.direct_parameters().size
+    n_x, n_u = state.n_states, state.n_controls
     # One classical RK4 step as a Function (the controls at its start, middle and end given):
     # calling it on SX symbols inlines it, so the interval's graph is the same, but CasADi copies
     # it `steps` times instead of Python building each of the 4 * steps stages op by op (the build
     # went from about 0.08 s to 0.01 s for 8 steps).
-    x, u_a, u_h, u_b, dt = ca.SX.sym("x", 4), ca.SX.sym("u_a", 2), ca.SX.sym("u_h", 2), ca.SX.sym("u_b", 2), ca.SX.sym("dt")
+    x, dt = ca.SX.sym("x", n_x), ca.SX.sym("dt")
+    u_a, u_h, u_b = ca.SX.sym("u_a", n_u), ca.SX.sym("u_h", n_u), ca.SX.sym("u_b", n_u)
     p = ca.SX.sym("p", n_p)
     k1 = f(x, u_a, p)
     k2 = f(x + 0.5 * dt * k1, u_h, p)
@@ -244,10 +244,10 @@ def _flight_function(sail, intervals: int, steps: int) -> ca.Function:
     k4 = f(x + dt * k3, u_b, p)
     step = ca.Function("rk4_step", [x, u_a, u_h, u_b, dt, p], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
 
-    x0 = ca.SX.sym("x0", 4)
-    c = ca.SX.sym("c", 6)
+    x0 = ca.SX.sym("x0", n_x)
+    c = ca.SX.sym("c", 3 * n_u)
     h = ca.SX.sym("h")
-    c_k, c_m, c_next = c[0:2], c[2:4], c[4:6]
+    c_k, c_m, c_next = c[0:n_u], c[n_u : 2 * n_u], c[2 * n_u : 3 * n_u]
 
     def control(xi):  # Lagrange basis on xi = 0, 1/2, 1, as HermiteSimpson.interpolate_controls
         return ((2 * xi - 1) * (xi - 1)) * c_k + (4 * xi * (1 - xi)) * c_m + (xi * (2 * xi - 1)) * c_next
@@ -285,10 +285,11 @@ def _compiled_flight(solution: Solution):
     coefficients = np.vstack([u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]])
     lengths = np.diff(t[0::2])[None, :]
     p = solution.sail.direct_parameters()
+    state = state_model_of(solution.mission)
 
     def fly(steps: int) -> np.ndarray:
-        ends, mids = _flight_function(solution.sail, intervals, steps)(solution.x[:, 0], coefficients, lengths, p)
-        x = np.empty((4, t.size))
+        ends, mids = _flight_function(solution.sail, intervals, steps, state)(solution.x[:, 0], coefficients, lengths, p)
+        x = np.empty((state.n_states, t.size))
         x[:, 0] = solution.x[:, 0]
         x[:, 2::2] = np.asarray(ends, dtype=float)
         x[:, 1::2] = np.asarray(mids, dtype=float)
