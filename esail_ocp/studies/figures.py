@@ -271,12 +271,14 @@ def _fig12_table(p, backend, workers, progress=False):
             parts.append(f"alpha_max {alpha:g} deg: no crossover on the grid{paper_text}")
             ok = ok and paper is None
             continue
+        esail_tf = curve.set_index("a0_mm_s2")["tf_days"]
         c = crossover_acceleration(
             Rendezvous(rf_au=R_MARS_AU),
             float(alpha),
             solar_alpha_max_deg=p["solar_alpha_max_deg"],
             bracket_mm_s2=change[0],
             xtol_mm_s2=p["crossover_xtol_mm_s2"],
+            known={float(a): (float(esail_tf[a]), float(solar_tf[a])) for a in change[0]},  # the sweep's own ends
         )
         ok = ok and c.a0_mm_s2 is not None
         table.loc[(table["propulsion"] == "esail") & (table["alpha_max_deg"] == alpha), "crossover_a0_mm_s2"] = c.a0_mm_s2

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import Mapping
 
 from esail_ocp import _validate
 from esail_ocp import direct as _direct
@@ -102,6 +103,7 @@ def crossover_acceleration(
     xtol_mm_s2: float = 1e-3,
     kappa: float = KAPPA_DEFAULT,
     bracket: tuple[float, float] | None = None,
+    known: Mapping[float, tuple[float, float]] | None = None,
 ) -> Crossover:
     """Root of tf_esail(a0) - tf_solar(a0) in ``bracket_mm_s2`` (Brent's method, scipy.optimize.brentq).
 
@@ -126,6 +128,10 @@ def crossover_acceleration(
         The E-sail's thrust-law exponent.
     bracket : (float, float), optional
         The former name of ``bracket_mm_s2``, still accepted (with a ``DeprecationWarning``).
+    known : mapping, optional
+        {a0 [mm/s^2]: (tf_esail_days, tf_solar_days)} already solved for this mission and these
+        sails, e.g. by the sweep whose grid interval is the bracket: those points are not solved
+        again. The flight times must be finite and positive.
 
     Returns
     -------
@@ -154,6 +160,11 @@ def crossover_acceleration(
     xtol_mm_s2 = _validate.positive("xtol_mm_s2", xtol_mm_s2)
     evaluations: list = []
     seen: dict = {}  # brentq evaluates the bracket's ends again
+    for a0, times in dict(known or {}).items():
+        tf_e, tf_s = (_validate.positive(f"known[{a0!r}]", tf) for tf in times)
+        a0 = _validate.positive("known a0_mm_s2", a0)
+        evaluations.append((a0, tf_e, tf_s))
+        seen[a0] = tf_e - tf_s
 
     class _Failed(Exception):
         pass
