@@ -18,7 +18,7 @@ Targets: <= 60 s for the whole sweep with indirect checks on the project's 2-cor
 warm overhead ratio <= 1.2; faster than the previous main.
 
     python benchmarks/bench_sweep.py            # the 96-point sweep, four ways, and the previous main
-    python benchmarks/bench_sweep.py --quick    # 2 x 1 x 3 points, serial only, for the test suite
+    python benchmarks/bench_sweep.py --quick    # 1 x 1 x 3 points (Earth-Venus), serial only, for the test suite
 """
 
 from __future__ import annotations
@@ -106,14 +106,15 @@ def run(grid: dict, label: str, **kwargs) -> dict:
 def main() -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
-        "--quick", action="store_true", help="2 x 1 x 3 points, serial cold and warm only, no previous-main comparison"
+        "--quick", action="store_true", help="1 x 1 x 3 points, serial cold and warm only, no previous-main comparison"
     )
     parser.add_argument("--previous", default=PREVIOUS_MAIN, help="the commit to compare with (default %(default)s)")
     parser.add_argument("--repeats", type=int, default=1, help="runs of each version in the comparison")
     args = parser.parse_args()
     if args.quick:
-        # three neighbouring points of Fig. 8's own a0 grid, so continuation has its real steps
-        grid = {"rf_au": [R_VENUS_AU, R_MARS_AU], "alpha_max_deg": [20.0], "a0_mm_s2": [1.0, 1.5, 2.0]}
+        # three neighbouring points of Fig. 8's own a0 grid, so continuation has its real steps (one
+        # chain, Earth-Venus, for the test suite's time; on Earth-Mars these three save no iterations)
+        grid = {"rf_au": [R_VENUS_AU], "alpha_max_deg": [20.0], "a0_mm_s2": [1.0, 1.5, 2.0]}
     else:
         grid = {"rf_au": [R_VENUS_AU, R_MARS_AU], "alpha_max_deg": list(FIG8_ALPHA_MAX_DEG), "a0_mm_s2": list(FIG8_A0_MM_S2)}
     rows = [

@@ -1,4 +1,5 @@
-"""Shared fixtures: the paper's two cases are solved once per test session (once per xdist worker)."""
+"""Shared fixtures: the paper's two cases are solved once per test session (once per xdist worker),
+directly, indirectly and refined."""
 
 from __future__ import annotations
 
@@ -20,13 +21,14 @@ else:
     os.environ["ESAIL_OCP_TEST_CACHE"] = _CACHE
     atexit.register(shutil.rmtree, _CACHE, ignore_errors=True)  # a few hundred MB: not left behind
 os.environ["ESAIL_OCP_CACHE_DIR"] = _CACHE
-# Notebooks with a quick variant (notebooks/02_rendezvous.ipynb, 03_radial_missions.ipynb) run it; the whole notebook runs
+# Notebooks with a quick variant (notebooks/02_rendezvous.ipynb, 03_radial_missions.ipynb,
+# 04_direct_vs_indirect.ipynb, 06_near_earth_asteroids.ipynb) run it; the whole notebook runs
 # under -m slow (tests/test_end_to_end.py::test_notebook_executes_in_full).
 os.environ.setdefault("ESAIL_OCP_QUICK", "1")
 
 import pytest  # noqa: E402 -- after the environment above is set
 
-from esail_ocp import Rendezvous, Sail, solve  # noqa: E402
+from esail_ocp import Rendezvous, Sail, solve, solve_indirect  # noqa: E402
 
 PAPER_SAIL = dict(a0_mm_s2=0.5, alpha_max_deg=20.0)
 
@@ -37,22 +39,22 @@ PAPER_SAIL = dict(a0_mm_s2=0.5, alpha_max_deg=20.0)
 #: long test near the end. Only the order changes: a name missing here runs in collection order, a
 #: name here that no longer exists is ignored.
 LONGEST_FIRST = (
-    "test_end_to_end.py::test_notebook_executes[02_rendezvous]",  # ~100 s
-    "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig12]",  # ~50 s
-    "test_end_to_end.py::test_sweep_benchmark_quick",  # ~45 s
-    "test_end_to_end.py::test_notebook_executes[03_radial_missions]",  # ~40 s
-    "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig13]",  # ~31 s
-    "test_end_to_end.py::test_notebook_executes[06_near_earth_asteroids]",  # ~26 s
-    "test_properties.py::test_rendezvous_solve_is_finite_or_failed",  # ~25 s
-    "test_sweep.py::test_reproduce_fig8b",  # ~23 s
-    "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig8a]",  # ~21 s
-    "test_indirect.py::test_continuation_from_a_solved_neighbour",  # ~21 s
-    "test_end_to_end.py::test_fig13_script_quick",  # ~19 s
-    "test_sweep.py::test_dask_local_cluster_gives_the_serial_table",  # ~19 s
-    "test_solar_sail.py::test_parking_orbit_missions_with_a_solar_sail[optical]",  # ~19 s
-    "test_end_to_end.py::test_notebook_executes[04_direct_vs_indirect]",  # ~18 s
-    "test_radial_steered.py::test_direct_and_indirect_agree[distance_1.524]",  # ~17 s
-    "test_sweep.py::test_stopped_sweep_resumes_without_loss_or_duplicates[processes]",  # ~17 s
+    "test_end_to_end.py::test_notebook_executes[02_rendezvous]",  # ~60 s
+    "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig12]",  # ~38 s
+    "test_end_to_end.py::test_notebook_executes[03_radial_missions]",  # ~35 s
+    "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig13]",  # ~24 s
+    "test_end_to_end.py::test_notebook_executes[06_near_earth_asteroids]",  # ~20 s
+    "test_properties.py::test_refinement_is_finite_or_failed",  # ~16 s
+    "test_end_to_end.py::test_fig13_script_quick",  # ~16 s
+    "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig8a]",  # ~16 s
+    "test_end_to_end.py::test_readme_python_examples",  # ~15 s
+    "test_end_to_end.py::test_notebook_executes[05_refinement]",  # ~15 s
+    "test_end_to_end.py::test_sweep_benchmark_quick",  # ~14 s
+    "test_sweep.py::test_stopped_sweep_resumes_without_loss_or_duplicates[processes]",  # ~14 s
+    "test_end_to_end.py::test_benchmark_quick",  # ~14 s
+    "test_sweep.py::test_dask_local_cluster_gives_the_serial_table",  # ~14 s
+    "test_sweep.py::test_reproduce_fig8b",  # ~13 s
+    "test_solar_sail.py::test_a_bounded_cone_is_respected",  # ~13 s
 )
 
 
@@ -82,3 +84,35 @@ def mars_solution():
 @pytest.fixture(scope="session")
 def venus_solution():
     return solve(Rendezvous.to_target("venus"), Sail(**PAPER_SAIL))
+
+
+# The paper cases' indirect extremals (seeded from the plain solutions) and refinements, shared by
+# tests/test_indirect.py, test_pmp.py and test_refine.py, which would otherwise each solve them again.
+@pytest.fixture(scope="session")
+def mars_indirect(mars_solution):
+    return solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution)
+
+
+@pytest.fixture(scope="session")
+def venus_indirect(venus_solution):
+    return solve_indirect(venus_solution.mission, venus_solution.sail, venus_solution)
+
+
+@pytest.fixture(scope="session")
+def mars_refined(mars_solution):
+    from esail_ocp.direct.refine import refine
+
+    return refine(mars_solution)
+
+
+@pytest.fixture(scope="session")
+def venus_refined(venus_solution):
+    from esail_ocp.direct.refine import refine
+
+    return refine(venus_solution)
+
+
+@pytest.fixture(scope="session")
+def mars_refined_indirect(mars_solution, mars_refined):
+    """The indirect extremal seeded from the refined Earth-Mars solution."""
+    return solve_indirect(mars_solution.mission, mars_solution.sail, mars_refined)

@@ -69,7 +69,7 @@ def test_notebook_executes(path):
 
 
 #: Notebooks with a quick variant, run in full only under -m slow.
-QUICK_NOTEBOOKS = ("02_rendezvous", "03_radial_missions")
+QUICK_NOTEBOOKS = ("02_rendezvous", "03_radial_missions", "04_direct_vs_indirect", "06_near_earth_asteroids")
 
 
 @pytest.mark.slow
@@ -153,16 +153,17 @@ def test_refine_benchmark_quick():
 
 
 def test_fig13_script_quick(tmp_path):
-    """The Fig. 13 procedure of problems/rendezvous_fig13.py on 2.6-2.8 AU, where the plain solve
+    """The Fig. 13 procedure of problems/rendezvous_fig13.py on 2.7 and 2.8 AU, where the plain solve
     stops being the fastest (no published numbers: every point is confirmed by the indirect
-    solver to the refined-indirect 1e-7 (docs/method.md, section 10), and the flight time must increase with r_f)."""
+    solver to the refined-indirect 1e-7 (docs/method.md, section 10), and the flight time must increase with r_f).
+    The whole curve runs under -m slow (test_problem_script[rendezvous_fig13])."""
     module = _load(ROOT / "problems" / "rendezvous_fig13.py")
-    result = module.main(str(tmp_path / "fig13.png"), rf_values=(2.6, 2.7, 2.8))
+    result = module.main(str(tmp_path / "fig13.png"), rf_values=(2.7, 2.8))
     assert result.success, result.to_dataframe()
     best = result.best()
     assert all(c.confirmed for c in best.values())
     # At 2.8 AU the plain solve lands on a slower local optimum (two coast arcs); the family
-    # carried by continuation from 2.6 AU is faster, and confirmed.
+    # carried by continuation from 2.7 AU is faster, and confirmed.
     table = result.to_dataframe()
     at = table[table["rf_au"] == 2.8]
     plain = at[at["source"] == "plain"]
@@ -172,10 +173,10 @@ def test_fig13_script_quick(tmp_path):
 
 
 def test_sweep_benchmark_quick():
-    """Small, always-run version of benchmarks/bench_sweep.py (6 points in two chains, serial cold
-    and warm; the parallel backends' tables are compared with the serial one in tests/test_sweep.py)."""
+    """Small, always-run version of benchmarks/bench_sweep.py (3 Earth-Venus points in one chain, serial
+    cold and warm; the parallel backends' tables are compared with the serial one in tests/test_sweep.py)."""
     result = _run_benchmark("bench_sweep.py", "--quick")
-    assert result["points"] == 6 and result["failed"] == 0 and result["not_confirmed"] == 0
+    assert result["points"] == 3 and result["failed"] == 0 and result["not_confirmed"] == 0
     assert result["iterations_warm"] < result["iterations_cold"]  # continuation saves iterations
     assert result["max_rel_difference_serial_parallel"] is None and result["max_rel_difference_serial_dask"] is None
     # measured and reported (the target is judged on the full run): over warm-started points only

@@ -28,6 +28,9 @@ from esail_ocp.studies.figures import FIGURES, reproduce
 
 #: Figures cheap enough to reproduce at full size in the default run (a few seconds each).
 QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7", "mqa2012-fig8", "mqa2012-table1")
+#: Of those, the ones drawn on a smaller grid in the default run, with the same checks; full size under
+#: -m slow. mqa2012-fig8: 7 of its 19 values of e0 (each point is a scan over theta0), e0 = 0 among them.
+SMALLER = {"mqa2012-fig8": {"e0": (0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)}}
 #: The rest, with a coarse grid in the default run; full size under -m slow (fig8b: in test_sweep, the same way).
 COARSE = {
     "fig8a": {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)},
@@ -66,9 +69,13 @@ def _check_looks_like_a_paper_figure(name, reproduction, tmp_path):
     assert any(ax.get_title() for ax in axes) or fig._suptitle is not None
 
 
-@pytest.mark.parametrize("name", QUICK)
-def test_quick_figures_reproduce_and_pass_their_checks(name, tmp_path):
-    result = reproduce(name, tmp_path)
+@pytest.mark.parametrize(
+    "name, parameters",
+    [pytest.param(name, SMALLER.get(name), id=name) for name in QUICK]
+    + [pytest.param(name, None, marks=pytest.mark.slow, id=f"{name}-full") for name in SMALLER],
+)
+def test_quick_figures_reproduce_and_pass_their_checks(name, parameters, tmp_path):
+    result = reproduce(name, tmp_path, parameters=parameters)
     assert result.ok, result.summary
     _check_looks_like_a_paper_figure(name, result, tmp_path)
     table = result.table

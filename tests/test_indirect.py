@@ -32,14 +32,7 @@ H_ERROR_MAX = 1e-8
 LAMBDA_THETA_MAX = 1e-12
 
 
-@pytest.fixture(scope="module")
-def mars_indirect(mars_solution):
-    return solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution)
-
-
-@pytest.fixture(scope="module")
-def venus_indirect(venus_solution):
-    return solve_indirect(venus_solution.mission, venus_solution.sail, venus_solution)
+# mars_indirect and venus_indirect: session fixtures of tests/conftest.py
 
 
 def check_extremal(direct, indirect):
@@ -68,21 +61,38 @@ def test_earth_mars_coast_length(mars_indirect):
     assert end - start == pytest.approx(85.0, abs=5.0)  # Fig. 9: "about 85 days"; see test_rendezvous_paper
 
 
+#: The design grid: >= 12 cases over a0 in [0.2, 6] mm/s^2, alpha_max in [20, 35] deg, Mars and Venus.
 GRID = list(itertools.product(["mars", "venus"], [0.2, 1.0, 6.0], [20.0, 35.0])) + [("mars", 3.0, 27.5), ("venus", 3.0, 27.5)]
+#: The points of GRID that tests/test_refine.py::test_design_grid_refined_meets_indirect refines: it
+#: solves them directly and indirectly for its own check anyway, and runs check_design_point on those
+#: same two solves, so they are not solved a second time here. The rest of GRID is checked below.
+REFINED_IN_TEST_REFINE = GRID[:12]
 
 
-@pytest.mark.parametrize("target, a0, alpha_max", GRID, ids=lambda v: str(v))
-def test_design_grid_direct_and_indirect_agree(target, a0, alpha_max):
-    """The design grid: >= 12 cases over a0 in [0.2, 6] mm/s^2, alpha_max in [20, 35] deg, Mars and Venus."""
-    mission, sail = Rendezvous.to_target(target), Sail(a0, alpha_max)
-    direct = solve(mission, sail)
-    assert direct.success, direct.message
-    indirect = solve_indirect(mission, sail, direct)
+def check_design_point(mission, sail, direct, indirect):
+    """The design grid's checks of a direct solution and the indirect one seeded from it."""
     check_extremal(direct, indirect)
     # The indirect tf is below the direct one, or above it by no more than the collocation error.
     finer = solve(mission, sail, nodes=2 * direct.nodes - 1)
     collocation_error = 2.0 * abs(direct.tf_days - finer.tf_days)
     assert indirect.tf_days <= direct.tf_days + collocation_error
+
+
+@pytest.mark.parametrize("target, a0, alpha_max", [p for p in GRID if p not in REFINED_IN_TEST_REFINE], ids=lambda v: str(v))
+def test_design_grid_direct_and_indirect_agree(target, a0, alpha_max):
+    """The design grid (GRID); its first 12 points are checked the same way in tests/test_refine.py."""
+    mission, sail = Rendezvous.to_target(target), Sail(a0, alpha_max)
+    direct = solve(mission, sail)
+    assert direct.success, direct.message
+    indirect = solve_indirect(mission, sail, direct)
+    check_design_point(mission, sail, direct, indirect)
+
+
+def test_every_design_point_is_checked():
+    """Every point of GRID is checked, here or in tests/test_refine.py (which must hold those points)."""
+    from test_refine import GRID as REFINE_GRID
+
+    assert REFINE_GRID == REFINED_IN_TEST_REFINE
 
 
 def test_comparison_table(mars_solution, mars_indirect):
@@ -146,9 +156,11 @@ def test_garbage_guess_fails_cleanly_with_every_iteration(mars_solution):
     assert result.attempts and "single shot" in result.attempts[0]
 
 
-def test_continuation_from_a_solved_neighbour(mars_solution, mars_indirect):
-    """A single shot from a bad guess fails; continuation from (0.5, 20) to (1.0, 25) succeeds."""
-    mission, sail = mars_solution.mission, Sail(1.0, 25.0)
+@pytest.mark.parametrize("a0, alpha_max", [(0.6, 20.0), pytest.param(1.0, 25.0, marks=pytest.mark.slow)])
+def test_continuation_from_a_solved_neighbour(mars_solution, mars_indirect, a0, alpha_max):
+    """A single shot from a bad guess fails; continuation from (0.5, 20) succeeds: to (0.6, 20) by
+    default (three steps), to (1.0, 25) under -m slow (about 20 s: its first step fails and is halved)."""
+    mission, sail = mars_solution.mission, Sail(a0, alpha_max)
     bad = ShootingGuess(lam0=[0.0, 0.0, -1.0, 0.1], tf=10.0, nu=[0.0, 0.0, 0.0])
     result = solve_indirect(mission, sail, bad, neighbour=mars_indirect)
     assert result.success, result.attempts
@@ -182,15 +194,17 @@ def test_plot_comparison(mars_solution, mars_indirect, tmp_path):
     assert path.stat().st_size > 10_000
 
 
-def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect):
-    """Multiple shooting (4 arcs) from the direct solution: its Jacobian against central
+@pytest.mark.parametrize("arcs", [3, pytest.param(4, marks=pytest.mark.slow)])
+def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect, arcs):
+    """Multiple shooting (3 arcs, the middle one between two cuts; 4 arcs under -m slow: the
+    central differences take 64 propagations) from the direct solution: its Jacobian against central
     differences (as the single-shooting one in test_pmp), and the same extremal as the single
     shot (the two solve the same equations; tf to 1e-9 relative)."""
     from esail_ocp.indirect.shooting import Shooting, _multiple_then_single
 
     shooting = Shooting(mars_solution.mission, mars_solution.sail)
     est = costates_from_direct(mars_solution)
-    fractions = np.linspace(0.0, 1.0, 5)
+    fractions = np.linspace(0.0, 1.0, arcs + 1)
     t_cuts = fractions[1:-1] * est.guess.tf
     cuts = np.vstack(
         [

@@ -83,15 +83,23 @@ def test_resonant_orbits_against_table_1():
     assert np.isnan(a_k).all() and np.isnan(e_k).all()
 
 
-def test_vectorised_study_equals_the_per_body_resonance_analysis(gtoc5, mpc):
+@pytest.mark.parametrize(
+    "kappas",
+    [
+        pytest.param((0.5, 7.0 / 6.0, 2.5), id="3_kappas"),
+        pytest.param((0.5, 1.0, 7.0 / 6.0, 1.5, 2.5), id="5_kappas", marks=pytest.mark.slow),
+    ],
+)
+def test_vectorised_study_equals_the_per_body_resonance_analysis(gtoc5, mpc, kappas):
     """Same statuses, cases, beta_min and r_j as a loop over radial.resonance, for several kappa
-    (the vectorised case test x_a <= x_t assumes the slope h(x) is unimodal: this checks it), on a
+    (the vectorised case test x_a <= x_t assumes the slope h(x) is unimodal: this checks it; by
+    default at the two ends of the range and the package's 7/6, all five under -m slow), on a
     spread sample of both catalogues. Both are double-precision evaluations of the same closed
     form: 1e-12 relative."""
     cases = set()
     for cat, step in ((gtoc5, 97), (mpc, 613)):
         sample = cat.elements.iloc[::step].reset_index(drop=True)
-        for kappa in (0.5, 1.0, 7.0 / 6.0, 1.5, 2.5):
+        for kappa in kappas:
             fast = nodal_study(sample, q=(1.0, "3:2", 2.0, 3.0), kappa=kappa).table
             slow = nodal_study_per_body(sample, q=(1.0, "3:2", 2.0, 3.0), kappa=kappa)
             assert (fast["status"].astype(str).to_numpy() == slow["status"].to_numpy()).all()

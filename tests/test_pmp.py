@@ -122,7 +122,7 @@ def test_shooting_jacobian_matches_finite_differences(a0, alpha_max_deg, kinds):
     assert {kind for _, kind, _ in shooting.propagate(p[:4], p[4]).events} == kinds
 
 
-def test_costate_estimate_against_the_extremal(mars_solution):
+def test_costate_estimate_against_the_extremal(mars_solution, mars_indirect):
     """The direct estimate (defect multipliers, normalised to H = 1) against two independent
     references: the direct solution's own thrust direction (the maximum principle puts the
     thrust along the primer projected onto the cone, Eq. (26); on Earth-Mars it is alpha_max on
@@ -136,7 +136,7 @@ def test_costate_estimate_against_the_extremal(mars_solution):
     alpha_law, tau_law, _ = optimal_control(est.lam[2], est.lam[3], mars_solution.sail.alpha_max)
     np.testing.assert_allclose(np.degrees(alpha_law[thrusting]), np.degrees(np.arctan2(u[1], u[0])[thrusting]), atol=0.05)
     assert np.all(tau_law[thrusting] == 1.0)
-    extremal = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution)
+    extremal = mars_indirect  # solve_indirect from mars_solution (tests/conftest.py)
     lam0 = est.guess.lam0
     for k in (0, 2, 3):
         assert lam0[k] == pytest.approx(extremal.lam0[k], rel=2e-2, abs=2e-2 * np.max(np.abs(extremal.lam0)))

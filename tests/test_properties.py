@@ -165,11 +165,13 @@ def _rendezvous_case(a0, alpha, kappa, rf, max_iter=500):
 
 
 def _rendezvous_case_capped(a0, alpha, kappa, rf):
-    _rendezvous_case(a0, alpha, kappa, rf, max_iter=20)
+    _rendezvous_case(a0, alpha, kappa, rf, max_iter=5)
 
 
-# The small variant: 3 derandomised examples with at most 20 IPOPT iterations per try (a case that
-# fails then fails sooner, through the same retries); the slow one: 8 examples, 500 iterations.
+# The small variant: 3 derandomised examples with at most 5 IPOPT iterations per try (a case that
+# fails then fails sooner, through the same retries; the three fail with 20 iterations too, and the
+# first, 0.3 mm/s^2 to 0.5 AU on 862 nodes, took a quarter of a minute with 20); the slow one: 8
+# examples, 500 iterations.
 test_rendezvous_solve_is_finite_or_failed = settings(SOLVES, max_examples=3)(given(**RENDEZVOUS_CASES)(_rendezvous_case_capped))
 test_rendezvous_solve_is_finite_or_failed_more_cases = pytest.mark.slow(SOLVES(given(**RENDEZVOUS_CASES)(_rendezvous_case)))
 

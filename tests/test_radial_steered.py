@@ -29,7 +29,12 @@ MISSIONS = {
 }
 
 
-@pytest.mark.parametrize("name", list(MISSIONS))
+#: Missions whose indirect solve takes about a quarter of a minute: run with -m slow; the distance
+#: mission is checked by default at 5.2 and 0.723 AU.
+SLOW_MISSIONS = {"distance_1.524"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_MISSIONS else n for n in MISSIONS])
 def test_direct_and_indirect_agree(name):
     mission = MISSIONS[name]
     sail = Sail(a0_mm_s2=1.5, alpha_max_deg=20.0)

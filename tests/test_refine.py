@@ -55,8 +55,8 @@ def check_against_indirect(refined: RefinedSolution, indirect) -> None:
 @pytest.mark.parametrize("case, paper_tf_days", [("mars", 587.0), ("venus", 327.0)])
 def test_paper_cases_refined(case, paper_tf_days, request):
     plain = request.getfixturevalue(f"{case}_solution")
-    refined = refine(plain)
-    indirect = solve_indirect(plain.mission, plain.sail, plain)
+    refined = request.getfixturevalue(f"{case}_refined")  # refine(plain) (tests/conftest.py)
+    indirect = request.getfixturevalue(f"{case}_indirect")  # solve_indirect from plain
     check_against_indirect(refined, indirect)
     assert refined.tf_days == pytest.approx(paper_tf_days, abs=1.0)
     # thrust - coast - thrust at the cone edge (Fig. 9)
@@ -68,18 +68,26 @@ def test_paper_cases_refined(case, paper_tf_days, request):
 
 @pytest.mark.parametrize("target, a0, alpha_max", GRID, ids=lambda v: str(v))
 def test_design_grid_refined_meets_indirect(target, a0, alpha_max):
+    """Also the design-grid checks of tests/test_indirect.py (check_design_point: the acceptance
+    criteria of the plain direct solution against the indirect one, and the collocation-error
+    bound) on the same plain solve and indirect solve, which that file does not repeat for GRID."""
+    from test_indirect import check_design_point
+
     mission, sail = Rendezvous.to_target(target), Sail(a0, alpha_max)
     refined = solve(mission, sail, refine=True)
-    indirect = solve_indirect(mission, sail, refined.plain)
+    plain = getattr(refined, "plain", refined)  # a failed plain solve is returned unrefined
+    assert plain.success, plain.message
+    indirect = solve_indirect(mission, sail, plain)
+    check_design_point(mission, sail, plain, indirect)
     check_against_indirect(refined, indirect)
     # The structure found by the direct side matches the extremal's thrust arcs.
     assert np.ravel(refined.coast_arcs_days) == pytest.approx(np.ravel(indirect.coast_arcs_days), abs=SWITCH_DAYS_MAX)
 
 
-def test_refined_costates_and_comparison(mars_solution):
+def test_refined_costates_and_comparison(mars_solution, mars_refined, mars_refined_indirect):
     """compare() and the costate estimate work on a refined solution, and are much closer."""
-    refined = refine(mars_solution)
-    indirect = solve_indirect(mars_solution.mission, mars_solution.sail, refined)
+    refined = mars_refined  # refine(mars_solution) (tests/conftest.py)
+    indirect = mars_refined_indirect  # solve_indirect seeded from it
     assert indirect.success and indirect.attempts[0].endswith("converged")
     plain_cmp = compare(mars_solution, indirect)
     refined_cmp = compare(refined, indirect)
@@ -108,19 +116,19 @@ def test_detect_structure_of_the_plain_solution(mars_solution):
     assert arcs[1].end_days == pytest.approx(coast[1], abs=h_days)
 
 
-def test_mesh_refinement_meets_each_tolerance(venus_solution):
+def test_mesh_refinement_meets_each_tolerance(venus_solution, venus_indirect):
     loose = refine(venus_solution, tolerance=1e-6)
     tight = refine(venus_solution, tolerance=1e-11)
     assert loose.success and tight.success
     assert loose.max_local_error <= 1e-6 and tight.max_local_error <= 1e-11
     assert tight.nodes > loose.nodes
-    indirect = solve_indirect(venus_solution.mission, venus_solution.sail, venus_solution)
+    indirect = venus_indirect  # solve_indirect from venus_solution (tests/conftest.py)
     assert abs(tight.tf_days - indirect.tf_days) < abs(loose.tf_days - indirect.tf_days)
     assert any("mesh refined" in step.action for step in tight.steps)
 
 
-def test_refined_solution_is_a_usable_solution(mars_solution):
-    refined = refine(mars_solution)
+def test_refined_solution_is_a_usable_solution(mars_solution, mars_refined):
+    refined = mars_refined  # refine(mars_solution) (tests/conftest.py)
     df = refined.to_dataframe()
     assert df["phase"].nunique() == 3
     assert np.all(np.isfinite(df.drop(columns=["alpha_deg", "sail_rate_deg_day"])))
@@ -276,10 +284,10 @@ def test_arc_labels():
     assert Arc("edge", -1).label == "edge -" and Arc("coast").label == "coast" and not Arc("coast").thrust
 
 
-def test_continue_refined_input_checks(mars_solution):
+def test_continue_refined_input_checks(mars_solution, mars_refined, mars_refined_indirect):
     from esail_ocp.direct.refine import continue_refined
 
-    refined = refine(mars_solution)
+    refined = mars_refined  # refine(mars_solution) (tests/conftest.py)
     with pytest.raises(ValueError, match="previous"):
         continue_refined(mars_solution, mars_solution.mission)
     with pytest.raises(ValueError, match="mission"):
@@ -290,5 +298,5 @@ def test_continue_refined_input_checks(mars_solution):
     # 1e-7 (docs/method.md, section 10) of the indirect extremal
     again = continue_refined(refined, mars_solution.mission)
     assert again.success and again.plain is None
-    indirect = solve_indirect(mars_solution.mission, mars_solution.sail, refined)
+    indirect = mars_refined_indirect  # solve_indirect seeded from refined
     assert abs(again.tf_days - indirect.tf_days) <= REL_TF_MAX * indirect.tf_days

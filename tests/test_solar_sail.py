@@ -123,11 +123,19 @@ def test_payload_fractions_as_printed():
     assert len(p.to_dataframe()) == 1
 
 
-@pytest.mark.parametrize("target", ["mars", "venus"])
-@pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
-def test_direct_and_indirect_agree(target, optics):
+@pytest.mark.parametrize(
+    "optics, target",
+    [
+        pytest.param(IDEAL_OPTICS, "mars", id="ideal-mars"),
+        pytest.param(IDEAL_OPTICS, "venus", id="ideal-venus"),
+        pytest.param(JPL_SQUARE_SAIL, "mars", id="optical-mars"),
+        # about a quarter of a minute (the other three take a few seconds): the optical sail is checked on Mars by default
+        pytest.param(JPL_SQUARE_SAIL, "venus", id="optical-venus", marks=pytest.mark.slow),
+    ],
+)
+def test_direct_and_indirect_agree(optics, target):
     """Ideal-sail minimum-time rendezvous, direct and indirect to <= 1e-4 (docs/method.md, section 10; the optical
-    sail too), the sail normal a unit vector within its cone."""
+    sail too, to Venus under -m slow), the sail normal a unit vector within its cone."""
     mission, sail = Rendezvous.to_target(target), SolarSail(0.5, optics=optics)
     direct = solve(mission, sail)
     assert direct.success, direct.message
@@ -141,11 +149,13 @@ def test_direct_and_indirect_agree(target, optics):
     assert np.max(np.abs(indirect.hamiltonian - 1.0)) <= 1e-8
 
 
-def test_feathered_arc_of_an_optical_sail():
-    """Earth-Mars at 1.5 mm/s^2: the optical sail turns edge-on (no thrust) for a while, where no
+@pytest.mark.parametrize("a0", [3.0, pytest.param(1.5, marks=pytest.mark.slow)])
+def test_feathered_arc_of_an_optical_sail(a0):
+    """Earth-Mars at 3 mm/s^2 (1.5 mm/s^2 under -m slow: its several first guesses take twice as
+    long): the optical sail turns edge-on (no thrust) for a while, where no
     attitude pushes along the primer; the indirect solver treats it as a coast arc, and the
     direct solution flies alpha = -90 deg there. The 1e-4 direct-indirect criterion (docs/method.md, section 10)."""
-    mission, sail = Rendezvous.to_target("mars"), SolarSail(1.5, optics=JPL_SQUARE_SAIL)
+    mission, sail = Rendezvous.to_target("mars"), SolarSail(a0, optics=JPL_SQUARE_SAIL)
     direct = min_time(mission, sail)
     indirect = solve_indirect(mission, sail, direct)
     assert indirect.success, indirect.message
@@ -178,6 +188,18 @@ def test_crossover_at_20_deg(tmp_path):
     table = c.to_dataframe()
     below, above = table[table["a0_mm_s2"] < c.a0_mm_s2], table[table["a0_mm_s2"] > c.a0_mm_s2]
     assert (below["difference_days"] < 0).all() and (above["difference_days"] > 0).all()
+
+
+def test_crossover_takes_known_ends_without_solving_them():
+    """Bracket ends already solved (a sweep's, as tests/test_figures.py's Fig. 12 passes them) are
+    not solved again: with both ends known and of one sign (made-up flight times, the E-sail faster
+    at both), the answer comes from them alone, without a solve."""
+    mars = Rendezvous.to_target("mars")
+    c = crossover_acceleration(mars, 20.0, bracket_mm_s2=(0.5, 0.6), known={0.5: (500.0, 600.0), 0.6: (450.0, 550.0)})
+    assert c.a0_mm_s2 is None and "the E-sail is faster at both ends" in c.message
+    assert [e[0] for e in c.evaluations] == [0.5, 0.6]
+    with pytest.raises(ValueError, match="known"):
+        crossover_acceleration(mars, 20.0, known={0.5: (math.nan, 600.0)})
 
 
 @pytest.mark.slow
@@ -238,20 +260,34 @@ def test_command_line_propulsion(capsys):
 
 
 @pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
-def test_parking_orbit_missions_with_a_solar_sail(optics):
+@pytest.mark.parametrize(
+    "mission",
+    [
+        # the distance mission's indirect solve takes about a quarter of a minute per sail: under -m slow
+        pytest.param("distance_1.524", marks=pytest.mark.slow),
+        "resonance_3:2",
+    ],
+)
+def test_parking_orbit_missions_with_a_solar_sail(mission, optics):
     """The minimum-time missions of the third paper flown by a solar sail, direct and
     indirect to <= 1e-4 (docs/method.md, section 10): a given distance (1.524 AU) and the 3:2 resonance from 1 AU."""
-    from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
+    from esail_ocp.missions import DistanceMission, ResonanceMission
 
+    mission = {"distance_1.524": DistanceMission(1.524), "resonance_3:2": ResonanceMission(1.5)}[mission]
     sail = SolarSail(1.0, optics=optics)
-    for mission in (DistanceMission(1.524), ResonanceMission(1.5)):
-        direct = solve(mission, sail)
-        assert direct.success, direct.message
-        indirect = solve_indirect(mission, sail, direct)
-        assert indirect.success, indirect.message
-        assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
-    # Escape at 1 mm/s^2: the first guess does not get there; said so, not claimed impossible.
-    escape = solve(EscapeMission(), sail)
+    direct = solve(mission, sail)
+    assert direct.success, direct.message
+    indirect = solve_indirect(mission, sail, direct)
+    assert indirect.success, indirect.message
+    assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
+
+
+@pytest.mark.parametrize("optics", [IDEAL_OPTICS, JPL_SQUARE_SAIL], ids=["ideal", "optical"])
+def test_escape_at_one_mm_s2_is_not_claimed_impossible(optics):
+    """Escape at 1 mm/s^2: the first guess does not get there; said so, not claimed impossible."""
+    from esail_ocp.missions import EscapeMission
+
+    escape = solve(EscapeMission(), SolarSail(1.0, optics=optics))
     assert escape.status == "unreachable" and "not a proof" in escape.hint + escape.message
 
 

@@ -24,6 +24,12 @@ from esail_ocp.studies.sweep import chains, snake_order, sweep
 GRID = {"alpha_max_deg": [20.0, 30.0], "a0_mm_s2": [0.5, 0.75, 1.0]}
 
 
+@pytest.fixture(scope="module")
+def serial_table():
+    """``sweep(GRID, backend="serial")``, solved once for the tests that need it (per xdist worker)."""
+    return sweep(GRID, backend="serial")
+
+
 def test_snake_order_steps_one_parameter_at_a_time():
     grid = {"a": [1, 2, 3], "b": [10, 20], "c": [0, 1, 2, 3]}
     points = snake_order(grid)
@@ -35,8 +41,8 @@ def test_snake_order_steps_one_parameter_at_a_time():
         snake_order({"a": []})
 
 
-def test_sweep_continues_from_neighbours_and_matches_cold_solves():
-    table = sweep(GRID, backend="serial")
+def test_sweep_continues_from_neighbours_and_matches_cold_solves(serial_table):
+    table = serial_table
     assert list(table["status"]) == ["optimal"] * 6
     first = table.iloc[0]
     assert (first["alpha_max_deg"], first["a0_mm_s2"]) == (20.0, 0.5)
@@ -122,9 +128,9 @@ def test_out_of_another_sweep_is_refused(tmp_path):
     assert Path(out).read_text().startswith("kappa")
 
 
-def test_process_backend_gives_the_serial_table():
+def test_process_backend_gives_the_serial_table(serial_table):
     """Chains spread over processes: the same rows, in the same (grid) order, bit for bit."""
-    serial = sweep(GRID, backend="serial")
+    serial = serial_table
     parallel = sweep(GRID, backend="processes", workers=2)
     columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
     pd.testing.assert_frame_equal(serial[columns], parallel[columns])
@@ -177,10 +183,10 @@ def test_reproduce_fig8b_full(tmp_path, capsys):
     _check_reproduce_fig8b(tmp_path, capsys, points=48)
 
 
-def test_dask_local_cluster_gives_the_serial_table(tmp_path):
+def test_dask_local_cluster_gives_the_serial_table(tmp_path, serial_table):
     """The same sweep through a Dask LocalCluster (on loopback) gives the serial table."""
     pytest.importorskip("dask.distributed", reason="dask[distributed] is part of the [test] extra")
-    serial = sweep(GRID, backend="serial")
+    serial = serial_table
     out = tmp_path / "dask.csv"
     distributed = sweep(GRID, backend="dask", workers=2, out=out)
     columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
