@@ -257,8 +257,8 @@ class Solution(TrajectoryResult):
         return pd.DataFrame(data)
 
     def _sail_rate(self) -> np.ndarray:
-        """d(theta + alpha)/dt [canonical] at every sample."""
-        return sail_inertial_rate(self.t, self.x[1], self.alpha)
+        """d(theta + alpha)/dt [canonical] at every sample, theta the state model's polar angle."""
+        return sail_inertial_rate(self.t, state_model_of(self.mission).polar_angle(self.x), self.alpha)
 
     def control_segments(self) -> list:
         """The control history as the transcription represents it: [(t_start, t_end, u(t))].

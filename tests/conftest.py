@@ -44,7 +44,7 @@ LONGEST_FIRST = (
     "test_end_to_end.py::test_notebook_executes[03_radial_missions]",  # ~35 s
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig13]",  # ~24 s
     "test_end_to_end.py::test_notebook_executes[06_near_earth_asteroids]",  # ~20 s
-    "test_properties.py::test_refinement_is_finite_or_failed",  # ~16 s
+    "test_properties.py::test_refinement_is_finite_or_failed",  # ~10 s
     "test_end_to_end.py::test_fig13_script_quick",  # ~16 s
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig8a]",  # ~16 s
     "test_end_to_end.py::test_readme_python_examples",  # ~15 s

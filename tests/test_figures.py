@@ -33,7 +33,7 @@ QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7"
 SMALLER = {"mqa2012-fig8": {"e0": (0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)}}
 #: The rest, with a coarse grid in the default run; full size under -m slow (fig8b: in test_sweep, the same way).
 COARSE = {
-    "fig8a": {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)},
+    "fig8a": {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0)},
     # spans the 20-deg crossover, found to 0.01 mm/s^2 (the check below: within the paper's 0.05)
     "fig12": {"alpha_max_deg": (20.0,), "a0_mm_s2": (0.5, 0.6), "crossover_xtol_mm_s2": 1e-2},
     "fig13": {"rf_au": (1.5, 1.6), "solar_rf_au": (1.4, 1.7)},

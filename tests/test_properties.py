@@ -222,14 +222,15 @@ def test_cli_rendezvous_never_tracebacks(a0, alpha, rf, kappa):
         assert (report["status"] == "optimal") == (code == 0)
 
 
-@settings(derandomize=True, deadline=None, max_examples=5)
-@given(
+REFINE_CASES = dict(
     a0=st.floats(min_value=0.3, max_value=6.0),
     alpha=st.floats(min_value=10.0, max_value=50.0),
     rf=st.floats(min_value=0.6, max_value=2.5),
     tolerance=st.floats(min_value=1e-11, max_value=1e-5),
 )
-def test_refinement_is_finite_or_failed(a0, alpha, rf, tolerance):
+
+
+def _refinement_case(a0, alpha, rf, tolerance):
     """A refined solution marked optimal is finite, meets its tolerance and stays near the plain one."""
     if abs(rf - 1.0) < 0.05:
         rf += 0.1
@@ -240,6 +241,15 @@ def test_refinement_is_finite_or_failed(a0, alpha, rf, tolerance):
         # the plain solve's first-order switch error is far below 1e-3 on these meshes
         assert abs(solution.tf_days - solution.plain.tf_days) <= 1e-3 * solution.plain.tf_days
         assert json.dumps(solution.to_dict(), allow_nan=False)
+
+
+# The small variant: 3 derandomised examples; the slow one: 5.
+test_refinement_is_finite_or_failed = settings(derandomize=True, deadline=None, max_examples=3)(
+    given(**REFINE_CASES)(_refinement_case)
+)
+test_refinement_is_finite_or_failed_more_cases = pytest.mark.slow(
+    settings(derandomize=True, deadline=None, max_examples=5)(given(**REFINE_CASES)(_refinement_case))
+)
 
 
 @settings(derandomize=True, deadline=None, max_examples=40)

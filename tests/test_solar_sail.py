@@ -163,6 +163,7 @@ def test_feathered_arc_of_an_optical_sail(a0):
     assert len(indirect.coast_arcs_days) == 1
     start, end = indirect.coast_arcs_days[0]
     inside = (direct.t_days > start + 2.0) & (direct.t_days < end - 2.0)
+    assert inside.sum() >= 3  # a feathered arc longer than the 2-day margins, seen on the direct mesh
     assert np.all(np.abs(np.degrees(direct.alpha[inside])) > 89.0)
 
 

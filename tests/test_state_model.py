@@ -18,13 +18,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
+from esail_ocp import Rendezvous, Sail, ShootingGuess, compare, solve, solve_indirect
 from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s
 from esail_ocp.models.polar import PLANAR_POLAR, circular_state, polar_dynamics
 from esail_ocp.models.state_model import state_model_of
-
-RNG = np.random.default_rng(11)
-
 
 # -- the planar polar model ------------------------------------------------------------------
 
@@ -58,11 +55,15 @@ def test_polar_primer_is_the_velocity_costates():
     """H = lambda . f: the control enters Eqs. (16)-(17) only, as a(r) (lambda_vr u_r + lambda_vtheta u_theta)
     (Mengali et al. 2008, Eq. (20)), so dH/du / a = (lambda_vr, lambda_vtheta)."""
     x = np.array([1.3, 0.4, 0.05, 0.8])
-    lam = RNG.normal(size=4)
+    lam = np.random.default_rng(11).normal(size=4)
     xs, us = ca.SX.sym("x", 4), ca.SX.sym("u", 2)
     a = 0.2
     dh_du = ca.Function("g", [xs, us], [ca.gradient(ca.dot(ca.DM(lam), polar_dynamics(xs, us, lambda r: a)), us)])
     np.testing.assert_allclose(np.asarray(dh_du(x, [0.3, 0.1])).ravel() / a, PLANAR_POLAR.primer(x, lam), rtol=1e-14)
+    # costates one per column, numpy and CasADi alike: rows 2 and 3 of every column
+    lams = np.random.default_rng(12).normal(size=(4, 5))
+    np.testing.assert_array_equal(PLANAR_POLAR.primer(None, lams), lams[2:4])
+    np.testing.assert_array_equal(np.asarray(PLANAR_POLAR.primer(None, ca.DM(lams))), lams[2:4])
 
 
 # -- a second state model --------------------------------------------------------------------
@@ -116,8 +117,11 @@ class CartesianState:
             return ca.sqrt(x[0, :] ** 2 + x[1, :] ** 2)
         return np.hypot(np.asarray(x)[0], np.asarray(x)[1])
 
+    def polar_angle(self, x):
+        return np.unwrap(np.arctan2(x[1], x[0]))
+
     def revolutions(self, x) -> float:
-        angle = np.unwrap(np.arctan2(x[1], x[0]))
+        angle = self.polar_angle(x)
         return float(abs(angle[-1] - angle[0]) / (2.0 * math.pi))
 
     def position_difference_km(self, a, b):
@@ -185,7 +189,7 @@ class CartesianRendezvous:
 def test_cartesian_primer_matches_the_hamiltonian():
     """The second model's primer is dH/du / a, as the interface asks (checked by automatic differentiation)."""
     x = np.array([0.9, 0.6, -0.3, 0.7])
-    lam = RNG.normal(size=4)
+    lam = np.random.default_rng(13).normal(size=4)
     xs, us = ca.SX.sym("x", 4), ca.SX.sym("u", 2)
     a = 0.2
     dh_du = ca.Function("g", [xs, us], [ca.gradient(ca.dot(ca.DM(lam), CARTESIAN.dynamics(xs, us, lambda r: a)), us)])
@@ -220,6 +224,18 @@ def test_cartesian_earth_mars_direct_reproduces_the_paper(cartesian_mars):
     assert {"x_au", "y_au", "vx_km_s", "vy_km_s"} <= set(df.columns) and "r_au" not in df.columns
     # the arrival is on Mars' orbit, 1.52368 AU (Mengali et al. 2008), to the paper's 100 km
     assert math.hypot(df["x_au"].iloc[-1], df["y_au"].iloc[-1]) == pytest.approx(1.52368, abs=100e3 / AU_M)
+    # Fig. 11: the sail's inertial rate d(polar angle + alpha)/dt stays below 1 deg/day
+    rate = df["sail_rate_deg_day"].dropna()
+    assert len(rate) > 100 and rate.abs().max() < 1.0
+
+
+def test_cartesian_and_polar_extremals_agree(cartesian_mars, mars_indirect):
+    """The same problem's extremal in two coordinate systems: both shootings are solved to a
+    residual below 1e-10 with DOP853 at 1e-12 (docs/method.md, sections 10-11), so their flight
+    times agree far inside 1e-8, and so do their switch times (to 1e-4 days)."""
+    _, _, _, indirect = cartesian_mars
+    assert indirect.tf_days == pytest.approx(mars_indirect.tf_days, rel=1e-8)
+    np.testing.assert_allclose(indirect.switch_times_days, mars_indirect.switch_times_days, atol=1e-4)
 
 
 def test_cartesian_earth_mars_indirect_checks_the_direct_answer(cartesian_mars):
@@ -245,14 +261,20 @@ def test_cartesian_earth_mars_indirect_checks_the_direct_answer(cartesian_mars):
     assert math.isnan(indirect.max_abs_lambda_theta)
 
 
-def test_refinement_and_guesses_check_the_state_model():
-    """A guess in another state's shape and a refinement the state model cannot steer are refused
-    at the boundary, naming what is wrong."""
+def test_refinement_and_guesses_check_the_state_model(mars_solution):
+    """A guess in another state's shape, a solution posed in other coordinates, costates of the
+    wrong size and a refinement the state model cannot steer are refused at the boundary, naming
+    what is wrong."""
     polar = Rendezvous.to_target("mars")
-    guess = CartesianRendezvous(polar).initial_guess(Sail(0.5, 20.0))
+    cartesian = CartesianRendezvous(polar)
+    guess = cartesian.initial_guess(Sail(0.5, 20.0))
     bad = type(guess)(tf=guess.tf, s=guess.s, x=guess.x[:3], u=guess.u)
     with pytest.raises(ValueError, match="state model"):
         solve(polar, Sail(0.5, 20.0), guess=bad)
+    with pytest.raises(ValueError, match="state model"):  # four states too, but polar ones
+        solve(cartesian, Sail(0.5, 20.0), guess=mars_solution)
+    with pytest.raises(ValueError, match="lam0"):
+        solve_indirect(polar, Sail(0.5, 20.0), ShootingGuess([1.0, 0.0, 1.0], 10.0, [0.0, 0.0, 0.0]))
 
     @dataclass(frozen=True)
     class NoInPlaneSteering(CartesianState):

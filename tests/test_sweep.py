@@ -140,9 +140,10 @@ def test_process_backend_gives_the_serial_table(serial_table):
         sweep(GRID, backend="processes", workers=0)
 
 
-#: Fig. 8b on the coarse grid of fig8a's coarse test (test_figures.py): 6 of the 48 points, the
-#: paper's 0.5 mm/s^2, 20 deg among them. The full 48 points run under -m slow.
-FIG8B_COARSE = {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0, 2.0)}
+#: Fig. 8b on the coarse grid of fig8a's coarse test (test_figures.py): 4 of the 48 points, the
+#: paper's 0.5 mm/s^2, 20 deg among them, two of each parameter for the monotonicity checks. The
+#: full 48 points run under -m slow.
+FIG8B_COARSE = {"alpha_max_deg": (20.0, 35.0), "a0_mm_s2": (0.5, 1.0)}
 
 
 def _check_reproduce_fig8b(tmp_path, capsys, points: int) -> None:
@@ -174,7 +175,7 @@ def test_reproduce_fig8b(tmp_path, capsys, monkeypatch):
     from esail_ocp.studies.figures import FIGURES
 
     monkeypatch.setitem(FIGURES, "fig8b", replace(FIGURES["fig8b"], parameters={**FIGURES["fig8b"].parameters, **FIG8B_COARSE}))
-    _check_reproduce_fig8b(tmp_path, capsys, points=6)
+    _check_reproduce_fig8b(tmp_path, capsys, points=4)
 
 
 @pytest.mark.slow

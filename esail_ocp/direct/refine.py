@@ -44,7 +44,7 @@ from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess
 from esail_ocp.models.esail import ConeLaw, Sail, angles_from_control
 from esail_ocp.models.polar import PLANAR_POLAR
-from esail_ocp.models.state_model import state_model_of
+from esail_ocp.models.state_model import require_same_state, state_model_of
 from esail_ocp.solution import COAST_THRESHOLD, Solution, sail_inertial_rate
 from esail_ocp.transcriptions import HermiteSimpson
 
@@ -219,10 +219,11 @@ class RefinedSolution(Solution):
         """d(theta + alpha)/dt, differentiated phase by phase (never across a control jump)."""
         rate = np.full(self.t.size, np.nan)
         alpha = self.alpha
+        theta = state_model_of(self.mission).polar_angle(self.x)
         for k in range(len(self.arcs)):
             sel = np.flatnonzero(self.phase == k)
             if sel.size > 1 and self.t[sel[-1]] > self.t[sel[0]]:
-                rate[sel] = sail_inertial_rate(self.t[sel], self.x[1, sel], alpha[sel])
+                rate[sel] = sail_inertial_rate(self.t[sel], theta[sel], alpha[sel])
         return rate
 
     def to_dataframe(self, allow_failed: bool = False) -> pd.DataFrame:
@@ -837,6 +838,7 @@ def continue_refined(
         raise ValueError(f"guess = {type(guess).__name__} is out of range: must be a Guess or None")
     sail = previous.sail if sail is None else sail
     _require_esail(sail, mission)
+    require_same_state(previous.mission, mission, "previous")
     guess = previous.as_guess() if guess is None else guess
     scale = guess.tf * TU_DAYS / previous.tf_days
     density = (previous.nodes - len(previous.arcs)) / previous.tf_days  # intervals per day

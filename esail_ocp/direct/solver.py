@@ -18,7 +18,7 @@ from esail_ocp.missions import Guess, Rendezvous, Unreachable
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import sail_dynamics_function
 from esail_ocp.models.solar_sail import SolarSail
-from esail_ocp.models.state_model import state_model_of
+from esail_ocp.models.state_model import require_same_state, state_model_of
 from esail_ocp.solution import Solution, find_coast_arcs
 from esail_ocp.transcriptions import get_transcription, uniform_mesh
 
@@ -206,10 +206,11 @@ def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, ret
         except Unreachable as exc:
             return _empty_failure(mission, sail, method, 0, status="unreachable", message="Unreachable", hint=str(exc))
     neighbour = None
+    state = state_model_of(mission)
     if isinstance(guess, Solution):
+        require_same_state(guess.mission, mission, "guess")
         neighbour = guess if dual_warm_start and guess.duals is not None else None
         guess = guess.as_guess()
-    state = state_model_of(mission)
     if guess.x.shape[0] != state.n_states or guess.u.shape[0] != state.n_controls:
         raise ValueError(
             f"guess shapes x {guess.x.shape}, u {guess.u.shape} are out of range: the mission's state model "

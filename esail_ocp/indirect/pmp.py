@@ -77,12 +77,12 @@ def hamiltonian(x, lam, u, sail: Sail, state_model=PLANAR_POLAR):
 
 
 def mode_of(lam: np.ndarray, alpha_max: float) -> ArcMode:
-    """The branch of the E-sail's control law at costate ``lam`` (4,) (:meth:`ConeLaw.mode_of`)."""
+    """The branch of the E-sail's control law at planar polar costate ``lam`` (4,) (:meth:`ConeLaw.mode_of`)."""
     return ConeLaw(alpha_max).mode_of(PLANAR_POLAR.primer(None, np.asarray(lam)))
 
 
 def arc_control(lam: np.ndarray, mode: ArcMode, alpha_max: float) -> np.ndarray:
-    """The E-sail's u (2, n) on arc ``mode`` for costates ``lam`` (4, n) (:meth:`ConeLaw.arc_control`)."""
+    """The E-sail's u (2, n) on arc ``mode`` for planar polar costates ``lam`` (4, n) (:meth:`ConeLaw.arc_control`)."""
     return ConeLaw(alpha_max).arc_control(PLANAR_POLAR.primer(None, np.asarray(lam)), mode)
 
 
@@ -135,6 +135,7 @@ class PMPSystem:
         primer = state_model.primer(x, lam)
         # d(primer)/dz places the law's event gradients (taken in the primer) in z's slots.
         self._primer_jacobian = ca.Function("primer_z", [z], [ca.jacobian(primer, z)])
+        self._primer_uses_x = bool(ca.depends_on(primer, x))
         u_law = self.control_law.symbolic(primer, mode)
         z_dot = ca.substitute(ca.vertcat(f, costate), u, u_law)
         self.rhs = ca.Function("z_dot", [z, mode], [z_dot], ["z", "mode"], ["z_dot"])
@@ -150,6 +151,10 @@ class PMPSystem:
 
     def primer(self, lam: np.ndarray, x: np.ndarray | None = None) -> np.ndarray:
         """The primer vector of costates ``lam`` (n_states,) or (n_states, n) at states ``x``."""
+        if x is None and self._primer_uses_x:
+            raise ValueError(
+                f"x = None is out of range: the primer of state model {self.state_model.shape_key()!r} depends on the state"
+            )
         return np.asarray(self.state_model.primer(x, np.asarray(lam, dtype=float)), dtype=float)
 
     def next_mode(self, mode: ArcMode, kind: str, lam: np.ndarray, x: np.ndarray | None = None) -> ArcMode:
@@ -181,9 +186,10 @@ class PMPSystem:
         law's gradient with respect to the primer, times d(primer)/dz (in planar polar coordinates
         a selection of lambda_v's slots of z)."""
         lam = np.asarray(lam, dtype=float)
-        x = np.zeros(self.n) if x is None else np.asarray(x, dtype=float)
+        primer = self.primer(lam, x)  # refuses x = None where the primer needs it
+        x = np.zeros(self.n) if x is None else np.asarray(x, dtype=float)  # not read by such a primer
         dp_dz = np.asarray(self._primer_jacobian(np.concatenate([x, lam])), dtype=float)
-        return self.control_law.event_gradient(self.primer(lam, x), mode, which) @ dp_dz
+        return self.control_law.event_gradient(primer, mode, which) @ dp_dz
 
 
 #: The solar sail's system is the same class with the solar sail's law (the old name).

@@ -446,6 +446,7 @@ class Shooting:
         (p, max |R(p)|, iterations, message)
         """
         tolerance, max_iterations = _renamed("Shooting.newton", tolerance, max_iterations, tol, max_iter)
+        _check_size("p0", p0, self.n + 1 + self.q)
         return _newton(self.residual, p0, self.n, tolerance, max_iterations)
 
     # -- multiple shooting -------------------------------------------------------------------
@@ -530,7 +531,15 @@ class Shooting:
         def residual(P, jacobian=False, tf_max=MAX_TF):
             return self.multiple_residual(P, fractions, jacobian=jacobian, tf_max=tf_max)
 
+        _check_size("P0", P0, self.n + self.nz * (len(fractions) - 2) + 1 + self.q)
+
         return _newton(residual, P0, self.n + self.nz * (len(fractions) - 2), tolerance, max_iterations)
+
+
+def _check_size(name: str, p, size: int) -> None:
+    """``ValueError`` unless the unknowns ``p`` have ``size`` entries (lambda(0), cuts, tf, nu)."""
+    if np.size(p) != size:
+        raise ValueError(f"{name} has {np.size(p)} entries: must have {size} (lambda(0), the cuts' z, tf and nu)")
 
 
 def _renamed(where: str, tolerance, max_iterations, tol, max_iter) -> tuple:

@@ -109,6 +109,8 @@ class PolarState:
         (20); the local frame of u is the state's own, so the primer does not depend on ``x``.
         Works on a costate (4,) or one per column (4, n), numpy or CasADi.
         """
+        if isinstance(lam, (ca.SX, ca.MX, ca.DM)):
+            return lam[2:4, :]  # lam[2:4] of a CasADi matrix would index its first column only
         return lam[2:4]
 
     def radius(self, x):
@@ -116,6 +118,10 @@ class PolarState:
         if isinstance(x, (ca.SX, ca.MX, ca.DM)):
             return x[0, :]  # x[0] of a CasADi matrix would be its first element only
         return np.asarray(x)[0]
+
+    def polar_angle(self, x) -> np.ndarray:
+        """The polar angle theta [rad] of states ``x`` (4, n), continuous along a trajectory."""
+        return np.asarray(x, dtype=float)[1]
 
     def revolutions(self, x) -> float:
         """How many times the samples ``x`` (4, m) wind around the Sun: |theta_end - theta_0| / 2 pi."""

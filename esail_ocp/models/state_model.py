@@ -20,6 +20,8 @@ A state model has:
   acceleration magnitude ``acceleration(r)``, for floats, numpy arrays (one sample per column)
   and CasADi symbols alike;
 - ``radius(x)``: the Sun distance (the thrust law's argument, and the solvers' safeguards);
+- ``polar_angle(x)``: the angle of the position about the Sun in the orbit plane, continuous
+  along a trajectory (the sail's inertial rate, MQJ 2008 Fig. 11, is d(angle + alpha)/dt);
 - ``revolutions(x)``: how many times samples x (n_states, m) wind around the Sun (the automatic
   mesh asks for enough intervals per revolution);
 - ``position_difference_km(a, b)`` and ``velocity_difference_m_s(a, b)``: distance and speed
@@ -46,3 +48,14 @@ def state_model_of(mission):
     polar, the only state model then.
     """
     return getattr(mission, "state_model", PLANAR_POLAR)
+
+
+def require_same_state(source_mission, mission, name: str) -> None:
+    """``ValueError`` when a solution used as a start (``name``) was posed in another state model
+    than ``mission``: a trajectory in other coordinates is no guess for it."""
+    source, target = state_model_of(source_mission).shape_key(), state_model_of(mission).shape_key()
+    if source != target:
+        raise ValueError(
+            f"{name}.mission's state model {source!r} is out of range: the mission is posed in {target!r}, "
+            "and a trajectory in other coordinates is no guess for it"
+        )

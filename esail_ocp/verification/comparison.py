@@ -19,12 +19,12 @@ from esail_ocp.models.state_model import state_model_of
 from esail_ocp.solution import Solution
 from esail_ocp.verification.resimulation import position_difference_km, velocity_difference_m_s
 
-#: Columns of :meth:`Comparison.to_dataframe`.
 #: A costate whose largest value along the indirect extremal is below this share of the largest
 #: costate is zero there (lambda_theta with a free final polar angle: constant, and 0 at tf by
 #: transversality, so it is the shooting residual, ~1e-10): its relative difference is not formed.
 ZERO_COSTATE = 1e-6
 
+#: Columns of :meth:`Comparison.to_dataframe`.
 COMPARISON_COLUMNS = ("quantity", "unit", "direct", "indirect", "difference")
 
 
@@ -55,8 +55,9 @@ class Comparison:
     max_position_difference_km, max_velocity_difference_m_s : float
         Their maxima.
     costate_difference : dict
-        For lambda_r, lambda_vr, lambda_vtheta: max |estimate - extremal| / max |extremal|, the
-        estimate being the direct solution's normalised defect multipliers.
+        For every costate that does not vanish along the extremal (planar polar: lambda_r,
+        lambda_vr, lambda_vtheta): max |estimate - extremal| / max |extremal|, the estimate being
+        the direct solution's normalised defect multipliers.
     lambda_theta_estimate_max : float
         max |lambda_theta| of the direct estimate (0 in exact arithmetic); NaN in a state model
         without a polar angle.
@@ -185,7 +186,8 @@ def compare(direct: Solution, indirect: IndirectSolution) -> Comparison:
     costate_difference = {}
     scale = float(np.max(np.abs(lam_i)))
     for k, name in enumerate(state.costate_names):
-        if np.max(np.abs(lam_i[k])) <= ZERO_COSTATE * scale:
+        # at most the shooting's own residual, or a tiny share of the costates: zero along the extremal
+        if np.max(np.abs(lam_i[k])) <= max(ZERO_COSTATE * scale, 10.0 * indirect.residual):
             continue  # a costate that vanishes along the extremal (a free angle's): no relative difference
         costate_difference[name] = float(np.max(np.abs(estimate.lam[k] - lam_i[k])) / np.max(np.abs(lam_i[k])))
 
