@@ -201,6 +201,8 @@ def test_crossover_takes_known_ends_without_solving_them():
     assert [e[0] for e in c.evaluations] == [0.5, 0.6]
     with pytest.raises(ValueError, match="known"):
         crossover_acceleration(mars, 20.0, known={0.5: (math.nan, 600.0)})
+    with pytest.raises(ValueError, match="known"):
+        crossover_acceleration(mars, 20.0, known={0.5: 600.0})
 
 
 @pytest.mark.slow

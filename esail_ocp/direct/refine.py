@@ -447,9 +447,9 @@ class _PhaseResult:
 def _phases_key(mission, sail: Sail, phases: list) -> str:
     """Everything a multi-phase problem bakes in: the arcs' kinds and signs and mesh sizes."""
     arcs = ", ".join(f"{p.arc.kind}{p.arc.sign:+g}:{p.mesh.size - 1}" for p in phases)
-    state = state_model_of(mission).shape_key()
+    state_key = state_model_of(mission).shape_key()
     return (
-        f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state} | {sail.direct_shape()} "
+        f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state_key} | {sail.direct_shape()} "
         f"| arcs=[{arcs}]"
     )
 

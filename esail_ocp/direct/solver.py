@@ -367,9 +367,9 @@ def _compatible_duals(neighbour, problem_key: str):
 
 def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
-    state = state_model_of(mission).shape_key()
+    state_key = state_model_of(mission).shape_key()
     return (
-        f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state} | {sail.direct_shape()} "
+        f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state_key} | {sail.direct_shape()} "
         f"| method={method} | nodes={nodes} | relaxed={relaxed}"
     )
 

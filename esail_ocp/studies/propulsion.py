@@ -161,6 +161,8 @@ def crossover_acceleration(
     evaluations: list = []
     seen: dict = {}  # brentq evaluates the bracket's ends again
     for a0, times in dict(known or {}).items():
+        if not isinstance(times, (tuple, list)) or len(times) != 2:
+            raise ValueError(f"known[{a0!r}] = {times!r} is out of range: must be (tf_esail_days, tf_solar_days)")
         tf_e, tf_s = (_validate.positive(f"known[{a0!r}]", tf) for tf in times)
         a0 = _validate.positive("known a0_mm_s2", a0)
         evaluations.append((a0, tf_e, tf_s))
