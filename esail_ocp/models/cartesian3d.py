@@ -20,7 +20,7 @@ from typing import Callable
 
 import numpy as np
 
-from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s
+from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s, canonical_to_mm_s2
 from esail_ocp.models.components import cross, dot, is_symbolic, stack
 
 #: Names of the state components, in order.
@@ -182,6 +182,33 @@ class CartesianState3D:
     def velocity_difference_m_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Speed difference [m/s] between states ``a`` and ``b`` (6, n), sample by sample."""
         return np.linalg.norm(np.asarray(a)[3:6] - np.asarray(b)[3:6], axis=0) * VU_M_S
+
+    def thrust_angle(self, u) -> np.ndarray:
+        """The cone angle [rad] of controls ``u`` (3, n): the angle between the thrust and the
+        Sun line, atan2(|(u_t, u_n)|, u_r), in [0, pi] (the planar alpha's magnitude)."""
+        u = np.asarray(u, dtype=float)
+        return np.arctan2(np.hypot(u[1], u[2]), u[0])
+
+    def thrust_columns(self, x: np.ndarray, accel: np.ndarray) -> dict:
+        """The thrust acceleration ``accel`` (3, n) [canonical] in the local frame as mission-unit
+        columns, with the out-of-plane angle asin(u_hat . h_hat) of the thrust and the osculating
+        inclination [deg]."""
+        accel = np.asarray(accel, dtype=float)
+        norm = np.sqrt(np.sum(accel**2, axis=0))
+        out_of_plane = np.degrees(np.arcsin(np.clip(accel[2] / np.where(norm > 0, norm, 1.0), -1.0, 1.0)))
+        return {
+            "accel_r_mm_s2": canonical_to_mm_s2(accel[0]),
+            "accel_t_mm_s2": canonical_to_mm_s2(accel[1]),
+            "accel_n_mm_s2": canonical_to_mm_s2(accel[2]),
+            "out_of_plane_deg": np.where(norm > 0, out_of_plane, np.nan),
+            "inclination_deg": np.degrees(self.inclination(x)),
+        }
+
+    def inclination(self, x) -> np.ndarray:
+        """The osculating inclination [rad] of states ``x`` (6,) or (6, n): atan2(|h_xy|, h_z)."""
+        x = np.asarray(x, dtype=float)
+        h = np.cross(x[:3].T, x[3:6].T).T
+        return np.arctan2(np.hypot(h[0], h[1]), h[2])
 
     def columns(self, x: np.ndarray) -> dict:
         """The state ``x`` (6, n) as mission-unit columns x_au, ..., vz_km_s."""

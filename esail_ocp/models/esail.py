@@ -33,6 +33,7 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
+from esail_ocp.models.cone3d import DEFAULT_CONE_FORM, ConeLaw3D, check_cone_form, cone_constraints, cone_initial
 from esail_ocp.models.control_law import ArcMode
 
 #: Default thrust-law exponent, Mengali et al. 2008, Eq. (4).
@@ -130,6 +131,10 @@ class Sail:
         for floats, numpy arrays and CasADi symbols, with ratio(1) = 1, e.g.
         :class:`esail_ocp.models.physics.FullPhysicsLaw` (Mengali et al. 2008, Eq. (1)). It replaces the
         power law; ``kappa`` then only names its approximate exponent (used for scales).
+    cone_form : str
+        How the direct solver writes the thrust cone in three dimensions, one of
+        :data:`esail_ocp.models.cone3d.CONE_FORMS` (the planar cone is two linear inequalities
+        whatever this says).
 
     Attributes
     ----------
@@ -149,6 +154,7 @@ class Sail:
     alpha_max_deg: float
     kappa: float = KAPPA_DEFAULT
     law: object = None
+    cone_form: str = DEFAULT_CONE_FORM
     # canonical values, derived once
     a0: float = field(init=False, repr=False)
     alpha_max: float = field(init=False, repr=False)
@@ -160,6 +166,7 @@ class Sail:
         object.__setattr__(self, "a0_mm_s2", a0_mm_s2)
         object.__setattr__(self, "alpha_max_deg", alpha_max_deg)
         object.__setattr__(self, "kappa", kappa)
+        check_cone_form(self.cone_form)
         if self.law is not None:
             ratio = getattr(self.law, "ratio", None)
             value = ratio(1.0) if callable(ratio) else None
@@ -205,6 +212,11 @@ class Sail:
         """The PMP control law (Mengali et al. 2008, Eqs. (26)-(28)) as a function of the primer vector."""
         return ConeLaw(self.alpha_max)
 
+    def control_law_3d(self) -> ConeLaw3D:
+        """The PMP control law in three dimensions, the cone turned about the Sun line
+        (:class:`esail_ocp.models.cone3d.ConeLaw3D`)."""
+        return ConeLaw3D(self.alpha_max)
+
     def transverse_fraction(self) -> float:
         """The largest circumferential acceleration over a(r): sin(alpha_max) (for flight-time scales)."""
         return math.sin(self.alpha_max)
@@ -241,7 +253,7 @@ class Sail:
     def direct_shape(self) -> str:
         """Everything a built direct problem bakes in: the thrust law, and whether the cone is
         degenerate (alpha_max = 0 changes the constraints, not only their numbers)."""
-        return f"esail law={_law_key(self.law)} radial={self.alpha_max == 0.0}"
+        return f"esail law={_law_key(self.law)} radial={self.alpha_max == 0.0} cone={self.cone_form}"
 
     #: Whether the direct solver first solves a relaxed (convex) control set and then polishes
     #: on the exact one: not for an E-sail, whose control set is convex already.
@@ -277,6 +289,18 @@ class Sail:
             return [u_theta == 0, (0.0 <= u_r) <= 1.0]  # what Opti.bounded(0, u_r, 1) writes
         tan_max = p[2]
         return [u_r**2 + u_theta**2 - 1.0 <= 0, u_theta - u_r * tan_max <= 0, -u_theta - u_r * tan_max <= 0]
+
+    def direct_control_set_3d(self, u, p, relaxed: bool = False, variable=None) -> list:
+        """The direct control set in three dimensions as Opti constraints on the CasADi matrix
+        ``u`` (3, m) of local-frame controls (u_r, u_t, u_n): the cone of
+        :func:`esail_ocp.models.cone3d.cone_constraints` in :attr:`cone_form`, tan(alpha_max) = p[2]
+        (``variable`` creates the variables the form adds)."""
+        radial = self.alpha_max == 0.0
+        return cone_constraints(u[0, :], u[1, :], u[2, :], p[2], self.cone_form, radial_only=radial, variable=variable)
+
+    def direct_control_initial_3d(self, u) -> dict:
+        """Starting values of the variables :meth:`direct_control_set_3d` adds, for controls ``u`` (3, m)."""
+        return {} if self.alpha_max == 0.0 else cone_initial(u, self.cone_form)
 
 
 # -- the PMP control law (docs/method.md, section 11)

@@ -22,7 +22,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
-from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s
+from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s, canonical_to_mm_s2
 from esail_ocp.models.components import stack
 
 #: Names of the state components, in order.
@@ -133,6 +133,16 @@ class PolarState:
     def velocity_difference_m_s(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Speed difference [m/s] between states ``a`` and ``b`` (4, n), sample by sample."""
         return np.linalg.norm(_cartesian(a)[1] - _cartesian(b)[1], axis=0) * VU_M_S
+
+    def thrust_angle(self, u) -> np.ndarray:
+        """The thrust angle alpha [rad] of controls ``u`` (2, n): atan2(u_theta, u_r), signed."""
+        u = np.asarray(u, dtype=float)
+        return np.arctan2(u[1], u[0])
+
+    def thrust_columns(self, x: np.ndarray, accel: np.ndarray) -> dict:
+        """The thrust acceleration ``accel`` (2, n) [canonical] in its local frame as mission-unit
+        columns accel_r_mm_s2, accel_theta_mm_s2."""
+        return {"accel_r_mm_s2": canonical_to_mm_s2(accel[0]), "accel_theta_mm_s2": canonical_to_mm_s2(accel[1])}
 
     def columns(self, x: np.ndarray) -> dict:
         """The state ``x`` (4, n) as mission-unit columns r_au, theta_deg, vr_km_s, vtheta_km_s."""

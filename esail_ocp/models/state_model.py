@@ -27,6 +27,9 @@ A state model has:
 - ``position_difference_km(a, b)`` and ``velocity_difference_m_s(a, b)``: distance and speed
   between two state histories, sample by sample (re-simulation's report);
 - ``columns(x)``: the state as named columns in mission units (the solutions' ``to_dataframe``);
+- ``thrust_angle(u)``: the thrust's angle from the Sun line (planar: alpha, signed; in 3D the
+  cone angle) and ``thrust_columns(x, accel)``: the thrust acceleration in the local frame as
+  named columns in mission units;
 - ``shape_key()``: what names the model in a built problem's cache key;
 - ``orbit_conditions``: how many terminal conditions fix the arrival orbit with the position
   along it free (planar: 3); fewer leave the final velocity free, which the direct solver's
