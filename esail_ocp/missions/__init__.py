@@ -1,9 +1,11 @@
 """The missions: boundary conditions, objective and first guess of each problem.
 
-Today's missions are planar and heliocentric (:mod:`esail_ocp.missions.planar`); their names are
-re-exported here.
+The papers' missions are planar and heliocentric (:mod:`esail_ocp.missions.planar`); the
+orbit-to-orbit transfers are three-dimensional (:mod:`esail_ocp.missions.transfer`, on the
+orbits of :mod:`esail_ocp.missions.orbits`). Their names are re-exported here.
 """
 
+from esail_ocp.missions.orbits import KeplerOrbit, body_orbit, planet
 from esail_ocp.missions.planar import (
     MAX_GUESS_TU,
     TARGETS_AU,
@@ -15,6 +17,7 @@ from esail_ocp.missions.planar import (
     ResonanceMission,
     Unreachable,
 )
+from esail_ocp.missions.transfer import OrbitTransfer
 
 __all__ = [
     "MAX_GUESS_TU",
@@ -22,8 +25,12 @@ __all__ = [
     "DistanceMission",
     "EscapeMission",
     "Guess",
+    "KeplerOrbit",
+    "OrbitTransfer",
     "NodalFlybyMission",
     "Rendezvous",
     "ResonanceMission",
     "Unreachable",
+    "body_orbit",
+    "planet",
 ]

@@ -56,18 +56,95 @@ E_UNDEFINED_BELOW = 1e-14
 SIN_I_UNDEFINED_BELOW = 1e-14
 
 
-def _sin(x):
-    return ca.sin(x) if is_symbolic(x) else np.sin(x)
-
-
-def _cos(x):
-    return ca.cos(x) if is_symbolic(x) else np.cos(x)
-
-
 def _position_velocity_momentum(x) -> tuple[list, list, list]:
     """r, v and h = r x v of a state (6,), as lists of components (numpy or CasADi)."""
     r, v = [x[k] for k in range(3)], [x[k] for k in range(3, 6)]
     return r, v, cross(r, v)
+
+
+def _unpack(vector) -> tuple:
+    """(p, e, P, Q) of an orbit's 8 numbers (:meth:`KeplerOrbit.vector`), numbers or CasADi symbols."""
+    return vector[0], vector[1], [vector[k] for k in range(2, 5)], [vector[k] for k in range(5, 8)]
+
+
+def state_on(vector, true_anomaly_rad):
+    """Position and velocity on the orbit ``vector`` = (p, e, P, Q) at a true anomaly, canonical.
+
+    r = p / (1 + e cos f) (cos f P + sin f Q), v = (-sin f P + (e + cos f) Q) / sqrt(p).
+    The orbit's numbers and the anomaly may each be numbers or CasADi symbols (a built problem's
+    parameters and decision variables).
+
+    Parameters
+    ----------
+    vector : array_like (8,) or CasADi column (8,)
+        :meth:`KeplerOrbit.vector`.
+    true_anomaly_rad : float, ndarray (n,) or CasADi scalar
+        The true anomaly [rad]; an array gives one state per column.
+
+    Returns
+    -------
+    ndarray (6,) or (6, n), or CasADi column (6,)
+    """
+    f = true_anomaly_rad
+    if is_symbolic(f) and f.numel() != 1 or not is_symbolic(f) and np.ndim(f) > 1:
+        raise ValueError(
+            f"true_anomaly_rad of shape {getattr(f, 'shape', None)} is out of range: must be a scalar or a 1-D array"
+        )
+    symbolic = is_symbolic(f) or is_symbolic(vector)
+    p, e, p_vec, q_vec = _unpack(vector)
+    c, s = (ca.cos(f), ca.sin(f)) if symbolic else (np.cos(f), np.sin(f))
+    radius = p / (1.0 + e * c)
+    speed = 1.0 / p**0.5
+    r = [radius * (c * p_vec[k] + s * q_vec[k]) for k in range(3)]
+    v = [speed * (-s * p_vec[k] + (e + c) * q_vec[k]) for k in range(3)]
+    if symbolic:
+        return ca.vertcat(*r, *v)
+    return np.array([float(np.squeeze(x)) for x in r + v]) if np.ndim(f) == 0 else np.vstack(r + v)
+
+
+def arrival_residuals_on(vector, x) -> list:
+    """The five conditions that put a state on the orbit ``vector``, the anomaly free.
+
+    h(x) - sqrt(p) W (3), W = P x Q, and the eccentricity vector's components along P and Q minus
+    (e, 0) (2): all zero exactly when x lies on the orbit, independent also at e = 0
+    (docs/method.md, section 13).
+
+    Parameters
+    ----------
+    vector : array_like (8,) or CasADi column (8,)
+        :meth:`KeplerOrbit.vector`.
+    x : ndarray (6,) or CasADi column (6,)
+        The state (r, v), canonical.
+
+    Returns
+    -------
+    list of 5 floats or CasADi scalars
+    """
+    r, v, h = _position_velocity_momentum(x)
+    symbolic = is_symbolic(x) or is_symbolic(vector)
+    radius = dot(r, r) ** 0.5 if symbolic else math.sqrt(float(dot(r, r)))
+    # e_vec = v x h - r / |r| (mu = 1)
+    vxh = cross(v, h)
+    e_vec = [vxh[k] - r[k] / radius for k in range(3)]
+    p, e, p_vec, q_vec = _unpack(vector)
+    w_vec = cross(p_vec, q_vec)
+    root_p = p**0.5
+    return [h[k] - root_p * w_vec[k] for k in range(3)] + [dot(e_vec, p_vec) - e, dot(e_vec, q_vec)]
+
+
+def plane_residuals_on(vector, x) -> list:
+    """The two conditions that put a state in the plane of the orbit ``vector``: h(x) . P = h(x) . Q = 0.
+
+    They hold for a flight in the plane in either sense (h along W or against it); a mission
+    that wants the orbit's sense adds h(x) . W > 0.
+
+    Returns
+    -------
+    list of 2 floats or CasADi scalars
+    """
+    _, _, h = _position_velocity_momentum(x)
+    _, _, p_vec, q_vec = _unpack(vector)
+    return [dot(h, p_vec), dot(h, q_vec)]
 
 
 @dataclass(frozen=True)
@@ -137,10 +214,14 @@ class KeplerOrbit:
         """e_vec = e P (canonical: dimensionless)."""
         return self.e * self.axes()[0]
 
-    def state(self, true_anomaly_rad):
-        """Position and velocity at a true anomaly, canonical.
+    def vector(self) -> np.ndarray:
+        """The orbit as the 8 numbers (p, e, P, Q) its states and arrival conditions are written in
+        (:func:`state_on`, :func:`arrival_residuals_on`): what a built problem takes as a parameter."""
+        p_vec, q_vec, _ = self.axes()
+        return np.concatenate([[self.p_au, self.e], p_vec, q_vec])
 
-        r = p / (1 + e cos f) (cos f P + sin f Q), v = (-sin f P + (e + cos f) Q) / sqrt(p).
+    def state(self, true_anomaly_rad):
+        """Position and velocity at a true anomaly, canonical (:func:`state_on`).
 
         Parameters
         ----------
@@ -151,64 +232,22 @@ class KeplerOrbit:
         -------
         ndarray (6,) or (6, n), or CasADi column (6,)
         """
-        p_vec, q_vec, _ = self.axes()
-        f = true_anomaly_rad
-        if is_symbolic(f) and f.numel() != 1 or not is_symbolic(f) and np.ndim(f) > 1:
-            raise ValueError(
-                f"true_anomaly_rad of shape {getattr(f, 'shape', None)} is out of range: must be a scalar or a 1-D array"
-            )
-        c, s = _cos(f), _sin(f)
-        radius = self.p_au / (1.0 + self.e * c)
-        speed = 1.0 / math.sqrt(self.p_au)
-        r = [radius * (c * p_vec[k] + s * q_vec[k]) for k in range(3)]
-        v = [speed * (-s * p_vec[k] + (self.e + c) * q_vec[k]) for k in range(3)]
-        if is_symbolic(f):
-            return ca.vertcat(*r, *v)
-        return np.array([float(np.squeeze(x)) for x in r + v]) if np.ndim(f) == 0 else np.vstack(r + v)
+        return state_on(self.vector(), true_anomaly_rad)
 
     def arrival_residuals(self, x) -> list:
-        """The five conditions that put a state on this orbit, the anomaly free.
-
-        h(x) - h (3) and the eccentricity vector's components along P and Q minus (e, 0) (2):
-        all zero exactly when x lies on the orbit, independent also at e = 0 (docs/method.md,
-        section 13).
-
-        Parameters
-        ----------
-        x : ndarray (6,) or CasADi column (6,)
-            The state (r, v), canonical.
-
-        Returns
-        -------
-        list of 5 floats or CasADi scalars
-        """
-        r, v, h = _position_velocity_momentum(x)
-        radius = ca.sqrt(dot(r, r)) if is_symbolic(x) else math.sqrt(float(dot(r, r)))
-        # e_vec = v x h - r / |r| (mu = 1)
-        vxh = cross(v, h)
-        e_vec = [vxh[k] - r[k] / radius for k in range(3)]
-        p_vec, q_vec, _ = self.axes()
-        target_h = self.angular_momentum()
-        return [h[k] - target_h[k] for k in range(3)] + [dot(e_vec, p_vec) - self.e, dot(e_vec, q_vec)]
+        """The five conditions that put a state on this orbit, the anomaly free (:func:`arrival_residuals_on`)."""
+        return arrival_residuals_on(self.vector(), x)
 
     def plane_residuals(self, x) -> list:
-        """The two conditions that put a state in this orbit's plane: h(x) . P = h(x) . Q = 0.
+        """The two conditions that put a state in this orbit's plane (:func:`plane_residuals_on`)."""
+        return plane_residuals_on(self.vector(), x)
 
-        They hold for a flight in the plane in either sense (h along W or against it); a mission
-        that wants this orbit's sense adds h(x) . W > 0.
-
-        Parameters
-        ----------
-        x : ndarray (6,) or CasADi column (6,)
-            The state (r, v), canonical.
-
-        Returns
-        -------
-        list of 2 floats or CasADi scalars
-        """
-        _, _, h = _position_velocity_momentum(x)
+    def anomaly_of(self, x) -> float:
+        """The true anomaly [rad] of the point of this orbit nearest in direction to the state's
+        position: atan2(r . Q, r . P) (for a state on the orbit, its own anomaly)."""
         p_vec, q_vec, _ = self.axes()
-        return [dot(h, p_vec), dot(h, q_vec)]
+        r = np.asarray(x, dtype=float)[:3]
+        return float(math.atan2(float(r @ q_vec), float(r @ p_vec)))
 
     @classmethod
     def from_state(cls, x, name: str = "") -> KeplerOrbit:
