@@ -108,14 +108,16 @@ class TrajectoryResult:
 
     @property
     def alpha(self) -> np.ndarray:
-        """Thrust angle [rad] at every sample; NaN where the throttle is ~0 (coasting)."""
-        alpha, throttle = angles_from_control(self.u[0], self.u[1])
-        return np.where(throttle < ALPHA_UNDEFINED_BELOW, np.nan, alpha)
+        """Thrust angle [rad] at every sample (the state model's ``thrust_angle``: planar, alpha
+        signed; in 3D, the cone angle); NaN where the throttle is ~0 (coasting)."""
+        state = state_model_of(self.mission)
+        angle = state.thrust_angle(self.u) if hasattr(state, "thrust_angle") else angles_from_control(self.u[0], self.u[1])[0]
+        return np.where(self.throttle < ALPHA_UNDEFINED_BELOW, np.nan, angle)
 
     @property
     def throttle(self) -> np.ndarray:
         """Throttle tau = |u| at every sample, in [0, 1]."""
-        return np.hypot(self.u[0], self.u[1])
+        return np.sqrt(np.sum(np.asarray(self.u, dtype=float) ** 2, axis=0))
 
     def _trajectory_columns(self) -> dict:
         """The state and control columns shared by every ``to_dataframe``, in mission units (the
@@ -154,13 +156,14 @@ class Solution(TrajectoryResult):
         CasADi's construction of the NLP solver).
     t : ndarray (m,)
         Canonical times of every collocation point (the last iterate when the solve failed).
-    x : ndarray (4, m)
-        States (r, theta, v_r, v_theta), canonical.
-    u : ndarray (2, m)
-        Controls (u_r, u_theta).
+    x : ndarray (n_states, m)
+        States in the mission's state model, canonical: planar polar (r, theta, v_r, v_theta),
+        or Cartesian (r, v) in three dimensions.
+    u : ndarray (n_controls, m)
+        Controls in the local frame: (u_r, u_theta), or (u_r, u_t, u_n) in three dimensions.
     is_node : ndarray (m,) of bool
         Mesh nodes versus interior collocation points.
-    defect_multipliers : ndarray (4, nodes - 1)
+    defect_multipliers : ndarray (n_states, nodes - 1)
         Multipliers of the collocation defects (costate estimates, CasADi's sign convention).
     coast_arcs_days : tuple of (start, end)
         Coast arcs (throttle < 0.5), in days from departure.
@@ -186,6 +189,10 @@ class Solution(TrajectoryResult):
     dual_warm_start : bool
         True when the solve started from a neighbouring Solution's multipliers as well as its
         trajectory (:func:`esail_ocp.solve`, ``guess``).
+    starts : tuple
+        Where several first guesses were solved and the fastest kept
+        (:func:`esail_ocp.direct.transfer.solve_transfer`), each of them and what it found
+        (:class:`esail_ocp.direct.transfer.DepartureStart`); empty otherwise.
     """
 
     status: str
@@ -211,6 +218,7 @@ class Solution(TrajectoryResult):
     dual_warm_start: bool = False
     timings: dict = field(default_factory=dict, repr=False, compare=False)
     problem_key: str = field(default="", repr=False, compare=False)
+    starts: tuple = field(default=(), repr=False, compare=False)
 
     def as_guess(self) -> Guess:
         """This trajectory as an initial guess for a neighbouring problem (continuation).
@@ -246,15 +254,20 @@ class Solution(TrajectoryResult):
         """
         if not self.success and not allow_failed:
             raise RuntimeError(f"solve failed ({self.message}); pass allow_failed=True to inspect the last iterate")
-        accel = self.sail.acceleration(state_model_of(self.mission).radius(self.x))
-        shape = self.sail.thrust_shape(self.u)  # the control itself for an E-sail; a solar sail's force model
-        data = {
-            **self._trajectory_columns(),
-            "accel_r_mm_s2": canonical_to_mm_s2(accel * shape[0]),
-            "accel_theta_mm_s2": canonical_to_mm_s2(accel * shape[1]),
-            "sail_rate_deg_day": rate_canonical_to_deg_day(self._sail_rate()),
-            "is_node": self.is_node,
-        }
+        state = state_model_of(self.mission)
+        accel = self.sail.acceleration(state.radius(self.x))
+        shape = np.asarray(self.sail.thrust_shape(self.u))  # the control itself for an E-sail; a solar sail's force model
+        if hasattr(state, "thrust_columns"):
+            thrust = state.thrust_columns(self.x, accel * shape)
+        else:  # a state model written before it had thrust_columns: planar, (radial, circumferential)
+            thrust = {
+                "accel_r_mm_s2": canonical_to_mm_s2(accel * shape[0]),
+                "accel_theta_mm_s2": canonical_to_mm_s2(accel * shape[1]),
+            }
+        data = {**self._trajectory_columns(), **thrust}
+        if state.in_plane_steering:  # the sail's inertial rate d(theta + alpha)/dt needs alpha in the orbit plane
+            data["sail_rate_deg_day"] = rate_canonical_to_deg_day(self._sail_rate())
+        data["is_node"] = self.is_node
         return pd.DataFrame(data)
 
     def _sail_rate(self) -> np.ndarray:
@@ -296,6 +309,7 @@ class Solution(TrajectoryResult):
             "verification": None if self.verification is None else self.verification.to_dict(),
             "attempts": list(self.attempts),
             "dual_warm_start": self.dual_warm_start,
+            **({"starts": [start.to_dict() for start in self.starts]} if self.starts else {}),
         }
 
     def __post_init__(self) -> None:

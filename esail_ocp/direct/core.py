@@ -302,6 +302,13 @@ class Problem:
         names = [n for n in self.layout["variables"] if n.startswith(f"{phase}.")]
         return dict(zip(names, tr.initial_values(mesh, x_guess, u_guess)))
 
+    def phase_control_values(self, phase: str, values: dict) -> np.ndarray:
+        """The controls of a phase's named starting values (:meth:`phase_initial`) in the order of
+        its ``u_all``, the samples its path constraints are written on."""
+        tr = self._slot(phase).transcription()
+        names = [n for n in self.layout["variables"] if n.startswith(f"{phase}.")]
+        return tr.u_all_values([values[n] for n in names])
+
     def _slot(self, phase: str) -> PhaseSlot:
         for slot in self.layout["phases"]:
             if slot["name"] == phase:

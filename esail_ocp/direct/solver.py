@@ -207,11 +207,14 @@ MODEL_INTERFACE = (
     "acceleration",
 )
 MISSION_INTERFACE = ("initial_state", "terminal_constraints", "target_vector", "initial_guess", "check_sail", "radius_floor_au")
+#: What a propulsion model needs besides MODEL_INTERFACE for a mission in three dimensions.
+MODEL_INTERFACE_3D = ("direct_control_set_3d",)
 
 
 def _check_interfaces(mission, sail) -> None:
     """``ValueError`` naming what a user-written model or mission lacks, before anything is built."""
-    for name, obj, needed in (("sail", sail, MODEL_INTERFACE), ("mission", mission, MISSION_INTERFACE)):
+    model_needs = MODEL_INTERFACE + (MODEL_INTERFACE_3D if state_model_of(mission).n_controls == 3 else ())
+    for name, obj, needed in (("sail", sail, model_needs), ("mission", mission, MISSION_INTERFACE)):
         missing = [attr for attr in needed if not hasattr(obj, attr)]
         if missing:
             raise ValueError(
@@ -390,10 +393,24 @@ def _compatible_duals(neighbour, problem_key: str):
 def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
     state_key = state_model_of(mission).shape_key()
+    mission_key = mission.shape_key() if hasattr(mission, "shape_key") else ""
     return (
-        f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state_key} | {sail.direct_shape()} "
-        f"| method={method} | nodes={nodes} | relaxed={relaxed}"
+        f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} {mission_key} | state={state_key} "
+        f"| {sail.direct_shape()} | method={method} | nodes={nodes} | relaxed={relaxed}"
     )
+
+
+def _free_departure(mission) -> bool:
+    """Whether ``mission``'s departure anomaly is a decision variable (an orbit-to-orbit transfer's may be)."""
+    return bool(getattr(mission, "free_departure", False))
+
+
+def _control_set(b, sail, state, u, model, relaxed: bool) -> list:
+    """The propulsion model's direct control set on the controls ``u`` (n_controls, m) of ``state``
+    (in 3D, the model may add variables of its own through ``b.variable``)."""
+    if state.n_controls == 3:
+        return sail.direct_control_set_3d(u, model, relaxed=relaxed, variable=b.variable)
+    return sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed)
 
 
 def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str, relaxed: bool) -> None:
@@ -401,7 +418,14 @@ def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str,
     b = builder
     state = state_model_of(mission)
     t_scale = b.parameter("t_scale")
-    x0 = b.parameter("x0", state.n_states)
+    if _free_departure(mission):
+        # x(0) on the departure orbit at a free anomaly: docs/method.md, section 16.
+        departure = b.parameter("departure", mission.departure_vector().size)
+        anomaly = b.variable("departure_anomaly")
+        x0 = mission.departure_state(anomaly, departure)
+        b.output("departure_anomaly", anomaly)
+    else:
+        x0 = b.parameter("x0", state.n_states)
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size)
@@ -412,7 +436,7 @@ def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str,
     x, u = flight.x_nodes, flight.u_all
     b.subject_to("initial", x[:, 0] == x0)
     b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(x[:, -1], target)) == 0)
-    for k, constraint in enumerate(sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed)):
+    for k, constraint in enumerate(_control_set(b, sail, state, u, model, relaxed)):
         b.subject_to(f"control.{k}", constraint)
     # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
     b.subject_to("radius_floor", state.radius(x) >= floor)
@@ -444,18 +468,28 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     t_scale = float(guess.tf)
     parameters = {
         "t_scale": t_scale,
-        "x0": mission.initial_state(),
         "target": mission.target_vector(),
         "radius_floor": mission.radius_floor_au,
         "model": sail.direct_parameters(),
         "flight.mesh": mesh,
     }
+    free_departure = _free_departure(mission)
+    state = state_model_of(mission)
+    if free_departure:
+        parameters["departure"] = mission.departure_vector()
+    else:
+        parameters["x0"] = mission.initial_state()
     duals = _compatible_duals(neighbour, problem.key)
     if duals is not None:
         options = {**options, **{k: v for k, v in WARM_START_OPTIONS.items() if k not in (ipopt_options or {})}}
 
     def initial(problem):
-        return {**problem.phase_initial("flight", mesh, lambda s: guess.at(s)[0], lambda s: guess.at(s)[1]), "tf_ratio": 1.0}
+        values = {**problem.phase_initial("flight", mesh, lambda s: guess.at(s)[0], lambda s: guess.at(s)[1]), "tf_ratio": 1.0}
+        if free_departure:
+            values["departure_anomaly"] = mission.departure_anomaly_of(guess.x[:, 0])
+        if state.n_controls == 3 and hasattr(sail, "direct_control_initial_3d"):
+            values.update(sail.direct_control_initial_3d(problem.phase_control_values("flight", values)))
+        return values
 
     run = problem.solve(parameters, initial, options, lam_g0=duals)
     solver_s = run.solver_time_s
@@ -464,7 +498,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     samples = run.phase_samples("flight", mesh)
     tf_value = run.output("tf")
     t = samples.s * tf_value
-    throttle = np.hypot(samples.u[0], samples.u[1])
+    throttle = np.sqrt(np.sum(samples.u**2, axis=0))
     hint = ""
     revolutions = state_model_of(mission).revolutions(samples.x)
     intervals_per_rev = (nodes - 1) / max(revolutions, 1e-12)

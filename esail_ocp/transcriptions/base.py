@@ -104,6 +104,11 @@ class Transcription(ABC):
         """One array per entry of ``variables``, from guess callables (normalised time -> x or u)."""
 
     @abstractmethod
+    def u_all_values(self, values: list[np.ndarray]) -> np.ndarray:
+        """The controls among ``values`` (as :meth:`initial_values` returns them) in the order of
+        ``u_all``: what a path constraint's own variables start from."""
+
+    @abstractmethod
     def samples(self, values: list[np.ndarray], mesh: np.ndarray) -> Samples:
         """Numbers at every collocation point, sorted by time, from the solved ``variables``."""
 

@@ -48,6 +48,10 @@ class HermiteSimpson(Transcription):
         u_at = (lambda s: np.zeros((0, s.size))) if self.nu == 0 else u_guess
         return [x_guess(mesh), x_guess(s_mid), u_at(mesh), u_at(s_mid)]
 
+    def u_all_values(self, values: list[np.ndarray]) -> np.ndarray:
+        """The controls of :meth:`initial_values`' ``values`` in the order of ``u_all`` (nodes, then midpoints)."""
+        return np.hstack([values[2], values[3]])
+
     def samples(self, values: list[np.ndarray], mesh: np.ndarray) -> Samples:
         X, Xm, U, Um = values
         n = self.intervals

@@ -1,0 +1,102 @@
+"""Orbit-to-orbit transfers with a free departure anomaly: several starts, the fastest kept.
+
+A minimum-time transfer between two orbits has local optima in the departure longitude (a
+10-degree plane change of the 1 AU circle has optima several per cent apart, docs/method.md,
+section 16), so one solve from one first guess proves nothing. :func:`solve_transfer` solves the
+direct problem with the departure anomaly free from first guesses that depart at several
+longitudes from the target's ascending node (by default 0, 30, ..., 330 deg), keeps the fastest
+converged answer and lists every start with what it found: the longitude it converged to, its
+flight time, or IPOPT's failure. A failed start is recorded and the scan goes on.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from esail_ocp import _validate
+from esail_ocp.direct.solver import solve
+from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG
+from esail_ocp.solution import Solution
+
+
+@dataclass(frozen=True)
+class DepartureStart:
+    """One start of :func:`solve_transfer`.
+
+    Attributes
+    ----------
+    start_longitude_deg : float
+        Where the first guess departed, from the target's ascending node [deg].
+    status, message : str
+        The direct solve's status and IPOPT's message.
+    tf_days : float or None
+        Its flight time where it converged.
+    departure_longitude_deg : float or None
+        The departure longitude it converged to [deg, 0-360), where it converged.
+    """
+
+    start_longitude_deg: float
+    status: str
+    message: str
+    tf_days: float | None
+    departure_longitude_deg: float | None
+
+    def to_dict(self) -> dict:
+        """JSON-ready."""
+        return {
+            "start_longitude_deg": self.start_longitude_deg,
+            "status": self.status,
+            "message": self.message,
+            "tf_days": self.tf_days,
+            "departure_longitude_deg": self.departure_longitude_deg,
+        }
+
+
+def departure_longitude_deg(solution: Solution) -> float:
+    """The departure longitude [deg, 0-360) of a transfer's solution, from the target's node."""
+    mission = solution.mission
+    return mission.departure_longitude_of(mission.departure_anomaly_of(solution.x[:, 0]))
+
+
+def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> Solution:
+    """The fastest of the direct solves of ``mission`` started at each departure longitude.
+
+    Parameters
+    ----------
+    mission : esail_ocp.missions.transfer.OrbitTransfer
+        The transfer; with a fixed departure anomaly it is solved once, as :func:`esail_ocp.solve`
+        would.
+    sail : Sail
+        The propulsion model.
+    longitudes_deg : sequence of float, optional
+        Departure longitudes of the first guesses [deg] from the target's ascending node
+        (:meth:`OrbitTransfer.departure_anomaly_at`); by default
+        :data:`esail_ocp.missions.transfer.DEFAULT_DEPARTURE_LONGITUDES_DEG`.
+    **solve_options
+        Passed to :func:`esail_ocp.solve` for every start (``nodes``, ``ipopt_options``, ...);
+        ``refine`` is not one of them here.
+
+    Returns
+    -------
+    Solution
+        The fastest converged start's solution (re-simulated, as every answer of ``solve``), with
+        ``starts`` listing every start (:class:`DepartureStart`); if none converged, the first
+        start's failure with that list.
+    """
+    if solve_options.get("refine"):
+        raise ValueError("refine = True is out of range for solve_transfer: refine the returned solution instead")
+    if not mission.free_departure:
+        return solve(mission, sail, **solve_options)
+    longitudes = DEFAULT_DEPARTURE_LONGITUDES_DEG if longitudes_deg is None else tuple(longitudes_deg)
+    if not longitudes:
+        raise ValueError(f"longitudes_deg = {longitudes_deg!r} is out of range: must name at least one longitude")
+    longitudes = tuple(_validate.finite("longitudes_deg", v, "finite angles in degrees") for v in longitudes)
+    starts, best, first = [], None, None
+    for longitude in longitudes:
+        solution = solve(mission.with_departure_longitude(longitude), sail, **solve_options)
+        first = first or solution
+        found = departure_longitude_deg(solution) if solution.success else None
+        starts.append(DepartureStart(longitude, solution.status, solution.message, solution.tf_days, found))
+        if solution.success and (best is None or solution.tf_days < best.tf_days):
+            best = solution
+    return replace(best if best is not None else first, starts=tuple(starts))
