@@ -119,7 +119,7 @@ class PMPSystem:
     def __init__(self, sail, state_model=PLANAR_POLAR) -> None:
         self.sail = sail
         self.state_model = state_model
-        self.control_law = sail.control_law()
+        self.control_law = _control_law(sail, state_model)
         self.n = n = state_model.n_states
         x = ca.SX.sym("x", n)
         lam = ca.SX.sym("lam", n)
@@ -190,6 +190,20 @@ class PMPSystem:
         x = np.zeros(self.n) if x is None else np.asarray(x, dtype=float)  # not read by such a primer
         dp_dz = np.asarray(self._primer_jacobian(np.concatenate([x, lam])), dtype=float)
         return self.control_law.event_gradient(primer, mode, which) @ dp_dz
+
+
+def _control_law(sail, state_model):
+    """The sail's PMP law for the state model's controls: ``control_law()`` for the planar pair,
+    ``control_law_3d()`` for a direction in three dimensions."""
+    if state_model.n_controls == 3:
+        law = getattr(sail, "control_law_3d", None)
+        if law is None:
+            raise ValueError(
+                f"sail = {sail!r} is out of range for the state model {state_model.shape_key()!r}: "
+                "its propulsion model has no control law in three dimensions (control_law_3d)"
+            )
+        return law()
+    return sail.control_law()
 
 
 #: The solar sail's system is the same class with the solar sail's law (the old name).

@@ -8,6 +8,8 @@ the shooting equations are
     lambda(tf) - (dpsi/dx)^T nu = 0              (transversality; lambda_theta(tf) = 0 when
                                                   psi does not involve theta)
     H(tf) - 1 = 0                                (free final time, normalised as in the paper)
+    lambda(0) . dx0/df0 = 0                      (only for a free departure anomaly f0, one
+                                                  more unknown: docs/method.md, section 16)
 
 which works for any mission that supplies ``initial_state()`` and ``terminal_constraints(xf)``
 (rendezvous now; escape, given distance and resonant orbit later). The state-costate system is
@@ -89,12 +91,16 @@ class ShootingGuess:
         Multipliers of the terminal constraints.
     source : str
         Where the guess came from (reported in ``IndirectSolution.attempts``).
+    departure_anomaly : float or None
+        The departure's true anomaly [rad] of a mission whose departure anomaly is free
+        (``mission.free_departure``); None otherwise.
     """
 
     lam0: np.ndarray
     tf: float
     nu: np.ndarray
     source: str = "guess"
+    departure_anomaly: float | None = None
 
     def __post_init__(self) -> None:
         lam0 = np.asarray(self.lam0, dtype=float).reshape(-1)
@@ -109,9 +115,13 @@ class ShootingGuess:
         if tf > MAX_TF:
             raise ValueError(f"tf = {self.tf!r} is out of range: must be in (0, {MAX_TF:g}] (canonical time units)")
         object.__setattr__(self, "tf", tf)
+        if self.departure_anomaly is not None:
+            object.__setattr__(self, "departure_anomaly", _validate.finite("departure_anomaly", self.departure_anomaly))
 
     def unknowns(self) -> np.ndarray:
-        return np.concatenate([self.lam0, [self.tf], self.nu])
+        """(lambda(0), tf, nu) and, for a free departure anomaly, the anomaly last."""
+        extra = [] if self.departure_anomaly is None else [self.departure_anomaly]
+        return np.concatenate([self.lam0, [self.tf], self.nu, extra])
 
 
 @dataclass(frozen=True)
@@ -185,8 +195,14 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     tf = float(t_nodes[-1])
     psi_x = _terminal_jacobian(solution.mission, solution.x[:, -1])
     nu, *_ = np.linalg.lstsq(psi_x.T, lamf, rcond=None)
+    mission = solution.mission
+    anomaly = mission.departure_anomaly_of(solution.x[:, 0]) if getattr(mission, "free_departure", False) else None
     guess = ShootingGuess(
-        lam0=lam0, tf=tf, nu=nu, source=f"direct solution's defect multipliers ({solution.method}, {solution.nodes} nodes)"
+        lam0=lam0,
+        tf=tf,
+        nu=nu,
+        source=f"direct solution's defect multipliers ({solution.method}, {solution.nodes} nodes)",
+        departure_anomaly=anomaly,
     )
     return CostateEstimate(t=t_mid, lam=lam, scale=scale, guess=guess)
 
@@ -257,7 +273,9 @@ class Shooting:
     Parameters
     ----------
     mission
-        Provides ``initial_state()`` and ``terminal_constraints(xf)`` (CasADi-compatible).
+        Provides ``initial_state()`` and ``terminal_constraints(xf)`` (CasADi-compatible); with
+        ``free_departure`` true, also ``departure_state(f)``, the departure orbit's state at true
+        anomaly f (CasADi-compatible), whose f is then the last unknown.
     sail : Sail
         Thrust law and cone half-angle.
     """
@@ -273,6 +291,9 @@ class Shooting:
         self.x0 = np.asarray(mission.initial_state(), dtype=float)
         if self.x0.shape != (self.n,):
             raise ValueError(f"mission.initial_state() has shape {self.x0.shape}: must be ({self.n},), the mission's state model")
+        #: Whether the departure anomaly is the last unknown (and its transversality the last equation).
+        self.free_departure = bool(getattr(mission, "free_departure", False))
+        self.n_free = 1 if self.free_departure else 0
         self._build_functions()
 
     def _build_functions(self) -> None:
@@ -292,11 +313,35 @@ class Shooting:
         H, _ = self.system.hamiltonian_mode(zf, mode)
         residual = ca.vertcat(psi, lamf - ca.mtimes(ca.jacobian(psi, xf).T, nu), H - 1.0)
         self._terminal = ca.Function("terminal", [zf, nu, mode], [residual, ca.jacobian(residual, zf), ca.jacobian(residual, nu)])
+        if self.free_departure:
+            f0 = ca.SX.sym("f0")
+            x0 = ca.vertcat(self.mission.departure_state(f0))
+            dx0 = ca.jacobian(x0, f0)
+            self._departure = ca.Function("departure", [f0], [x0, dx0, ca.jacobian(dx0, f0)])
+
+    def start_state(self, p: np.ndarray) -> np.ndarray:
+        """x(0) for unknowns ``p`` (the free departure anomaly is their last entry)."""
+        if not self.free_departure:
+            return self.x0
+        return np.asarray(self._departure(float(p[-1]))[0], dtype=float).ravel()
+
+    def _departure_derivatives(self, anomaly: float) -> tuple[np.ndarray, np.ndarray]:
+        _, dx0, d2x0 = self._departure(anomaly)
+        return np.asarray(dx0, dtype=float).ravel(), np.asarray(d2x0, dtype=float).ravel()
+
+    def _transversality(self, lam0: np.ndarray, anomaly: float) -> tuple[float, np.ndarray, float]:
+        """lambda(0) . dx0/df0, its gradient in lambda(0) and its derivative in f0."""
+        dx0, d2x0 = self._departure_derivatives(anomaly)
+        return float(lam0 @ dx0), dx0, float(lam0 @ d2x0)
 
     # -- integration -------------------------------------------------------------------------
-    def propagate(self, lam0: np.ndarray, tf: float, *, stm: bool = False, dense: bool = False) -> _Propagation:
-        """Integrate from (x0, lam0) over [0, tf], switching arc modes at every event."""
-        return self.propagate_from(np.concatenate([self.x0, lam0]), tf, stm=stm, dense=dense)
+    def propagate(
+        self, lam0: np.ndarray, tf: float, *, stm: bool = False, dense: bool = False, x0: np.ndarray | None = None
+    ) -> _Propagation:
+        """Integrate from (x0, lam0) over [0, tf], switching arc modes at every event (``x0``: the
+        mission's initial state unless given, e.g. :meth:`start_state` of a free departure)."""
+        start = self.x0 if x0 is None else x0
+        return self.propagate_from(np.concatenate([start, lam0]), tf, stm=stm, dense=dense)
 
     def propagate_from(self, z0: np.ndarray, duration: float, *, stm: bool = False, dense: bool = False) -> _Propagation:
         """Integrate the state-costate z0 (2 n,) over [0, duration] (the system is autonomous)."""
@@ -427,8 +472,8 @@ class Shooting:
 
         Parameters
         ----------
-        p : ndarray (n + 1 + q,)
-            Unknowns (lambda(0) (n, the states' number), tf, nu (q)), canonical.
+        p : ndarray (n + 1 + q,), or (n + 2 + q,) for a free departure anomaly
+            Unknowns (lambda(0) (n, the states' number), tf, nu (q) and the anomaly), canonical.
         jacobian : bool
             Also integrate the variational equations and return dR/dp.
         tf_max : float
@@ -436,24 +481,28 @@ class Shooting:
 
         Returns
         -------
-        R : ndarray (n + 1 + q,)
-            (psi(x(tf)), lambda(tf) - (dpsi/dx)^T nu, H(tf) - 1); all ``inf`` when the shot
+        R : ndarray, the size of p
+            (psi(x(tf)), lambda(tf) - (dpsi/dx)^T nu, H(tf) - 1 and, for a free departure,
+            lambda(0) . dx0/df0); all ``inf`` when the shot
             cannot be completed (tf outside (0, tf_max], the trajectory leaving the admissible
             distances, a grazing switch, a non-finite derivative).
         J : ndarray (n + 1 + q, n + 1 + q) or None
             Only with ``jacobian=True``; None when R is infinite.
         """
-        n = self.n
-        lam0, tf, nu = p[:n], float(p[n]), p[n + 1 :]
-        infeasible = np.full(n + 1 + self.q, np.inf)
+        n, q = self.n, self.q
+        lam0, tf, nu = p[:n], float(p[n]), p[n + 1 : n + 1 + q]
+        infeasible = np.full(n + 1 + q + self.n_free, np.inf)
         if not (np.all(np.isfinite(p)) and 0 < tf <= tf_max):
             return (infeasible, None) if jacobian else infeasible
-        prop = self.propagate(lam0, tf, stm=jacobian)
+        prop = self.propagate(lam0, tf, stm=jacobian, x0=self.start_state(p))
         if not prop.ok:
             return (infeasible, None) if jacobian else infeasible
         mvec = prop.mode_f.as_vector()
         res, j_z, j_nu = (np.asarray(v, dtype=float) for v in self._terminal(prop.zf, nu, mvec))
         res = res.ravel()
+        if self.free_departure:
+            transversal, d_lam0, d_anomaly = self._transversality(lam0, float(p[-1]))
+            res = np.concatenate([res, [transversal]])
         if not np.all(np.isfinite(res)):
             res = infeasible
         if not jacobian:
@@ -461,6 +510,11 @@ class Shooting:
         dz_dlam0 = prop.phi_f[:, n : self.nz]
         dz_dtf = np.asarray(self._f(prop.zf, mvec)).ravel()
         jac = np.hstack([j_z @ dz_dlam0, (j_z @ dz_dtf)[:, None], j_nu])
+        if self.free_departure:
+            dx0 = self._departure_derivatives(float(p[-1]))[0]
+            column = j_z @ (prop.phi_f[:, :n] @ dx0)  # x(0) moves with the anomaly
+            row = np.concatenate([d_lam0, [0.0], np.zeros(q), [d_anomaly]])
+            jac = np.vstack([np.hstack([jac, column[:, None]]), row])
         if not np.all(np.isfinite(jac)):
             return infeasible, None
         return res, jac
@@ -484,7 +538,7 @@ class Shooting:
         (p, max |R(p)|, iterations, message)
         """
         tolerance, max_iterations = _renamed("Shooting.newton", tolerance, max_iterations, tol, max_iter)
-        _check_size("p0", p0, self.n + 1 + self.q)
+        _check_size("p0", p0, self.n + 1 + self.q + self.n_free)
         return _newton(self.residual, p0, self.n, tolerance, max_iterations)
 
     # -- multiple shooting -------------------------------------------------------------------
@@ -498,9 +552,9 @@ class Shooting:
 
         The flight is cut at t_k = fractions[k] * tf (k = 1 .. K-1); the state-costate z_k at each
         cut is an unknown, and continuity z(t_k^-) = z_k joins the arcs. Unknowns
-        P = (lambda(0) (n), z_1 .. z_K-1 (2 n each), tf, nu (q)). Each arc is integrated as in
-        single shooting, so a long coast no longer amplifies an error in lambda(0) before the
-        switch that ends it.
+        P = (lambda(0) (n), z_1 .. z_K-1 (2 n each), tf, nu (q)), and a free departure anomaly
+        last. Each arc is integrated as in single shooting, so a long coast no longer amplifies
+        an error in lambda(0) before the switch that ends it.
 
         Returns
         -------
@@ -510,22 +564,24 @@ class Shooting:
         K = len(fractions) - 1
         n_cut = nz * (K - 1)
         lam0, cuts = P[:n], P[n : n + n_cut].reshape(K - 1, nz)
-        tf, nu = float(P[n + n_cut]), P[n + 1 + n_cut :]
-        size = n_cut + n + 1 + self.q
+        tf, nu = float(P[n + n_cut]), P[n + 1 + n_cut : n + 1 + n_cut + self.q]
+        size = n_cut + n + 1 + self.q + self.n_free
+        terminal_end = size - self.n_free
         infeasible = np.full(size, np.inf)
         if not (np.all(np.isfinite(P)) and 0 < tf <= tf_max):
             return (infeasible, None) if jacobian else infeasible
-        starts = [np.concatenate([self.x0, lam0]), *cuts]
+        starts = [np.concatenate([self.start_state(P), lam0]), *cuts]
         res = np.empty(size)
         jac = np.zeros((size, size)) if jacobian else None
         col_tf = n + n_cut
+        col_nu = slice(col_tf + 1, col_tf + 1 + self.q)
         for k in range(K):
             share = float(fractions[k + 1] - fractions[k])
             prop = self.propagate_from(starts[k], share * tf, stm=jacobian)
             if not prop.ok:
                 return (infeasible, None) if jacobian else infeasible
             mvec = prop.mode_f.as_vector()
-            rows = slice(nz * k, nz * (k + 1)) if k < K - 1 else slice(n_cut, size)
+            rows = slice(nz * k, nz * (k + 1)) if k < K - 1 else slice(n_cut, terminal_end)
             if k < K - 1:
                 res[rows] = prop.zf - cuts[k]
                 outer = np.eye(nz)
@@ -537,14 +593,21 @@ class Shooting:
                 continue
             d_start = outer @ prop.phi_f
             if k == 0:
-                jac[rows, 0:n] = d_start[:, n:nz]  # x(0) is fixed, lambda(0) is not
+                jac[rows, 0:n] = d_start[:, n:nz]  # x(0) is fixed (or moves with the anomaly), lambda(0) is free
+                if self.free_departure:
+                    jac[rows, size - 1] = d_start[:, :n] @ self._departure_derivatives(float(P[-1]))[0]
             else:
                 jac[rows, n + nz * (k - 1) : n + nz * k] = d_start
             jac[rows, col_tf] = outer @ (np.asarray(self._f(prop.zf, mvec)).ravel() * share)
             if k < K - 1:
                 jac[rows, n + nz * k : n + nz * (k + 1)] = -np.eye(nz)
             else:
-                jac[rows, col_tf + 1 :] = j_nu
+                jac[rows, col_nu] = j_nu
+        if self.free_departure:
+            transversal, d_lam0, d_anomaly = self._transversality(lam0, float(P[-1]))
+            res[-1] = transversal
+            if jacobian:
+                jac[-1, 0:n], jac[-1, -1] = d_lam0, d_anomaly
         if not np.all(np.isfinite(res)):
             return (infeasible, None) if jacobian else infeasible
         if not jacobian:
@@ -569,7 +632,7 @@ class Shooting:
         def residual(P, jacobian=False, tf_max=MAX_TF):
             return self.multiple_residual(P, fractions, jacobian=jacobian, tf_max=tf_max)
 
-        _check_size("P0", P0, self.n + self.nz * (len(fractions) - 2) + 1 + self.q)
+        _check_size("P0", P0, self.n + self.nz * (len(fractions) - 2) + 1 + self.q + self.n_free)
 
         return _newton(residual, P0, self.n + self.nz * (len(fractions) - 2), tolerance, max_iterations)
 
@@ -682,6 +745,8 @@ class IndirectSolution(TrajectoryResult):
         Wall time of all attempts.
     lam0 : ndarray (n_states,)
         Initial costates; ``nu`` the terminal-constraint multipliers.
+    departure_anomaly : float or None
+        The departure's true anomaly [rad] where it was free (``mission.free_departure``).
     t, x, lam, u : ndarray
         Histories (canonical) arc by arc on a grid of ``samples_per_day``; each event time
         appears twice, as the end of one arc and the start of the next, so the jump of the
@@ -718,6 +783,7 @@ class IndirectSolution(TrajectoryResult):
     coast_arcs_days: tuple = ()
     attempts: tuple = ()
     hint: str = ""
+    departure_anomaly: float | None = None
     _dense: tuple = field(default=(), repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -795,7 +861,9 @@ def _as_guess(guess, shooting: Shooting) -> ShootingGuess:
     if isinstance(guess, IndirectSolution):
         if not guess.success:
             raise ValueError(f"guess = IndirectSolution with status {guess.status!r}: must be optimal")
-        return ShootingGuess(guess.lam0, guess.tf_days / TU_DAYS, guess.nu, source="indirect solution")
+        return ShootingGuess(
+            guess.lam0, guess.tf_days / TU_DAYS, guess.nu, source="indirect solution", departure_anomaly=guess.departure_anomaly
+        )
     if isinstance(guess, Solution):
         return costates_from_direct(guess).guess
     raise ValueError(f"guess = {type(guess).__name__} is not supported: must be a Solution, IndirectSolution or ShootingGuess")
@@ -873,6 +941,9 @@ def solve_indirect(
         raise ValueError(f"guess.nu has {start.nu.size} entries: must have {shooting.q} (one per terminal constraint)")
     if start.lam0.size != shooting.n:
         raise ValueError(f"guess.lam0 has {start.lam0.size} entries: must have {shooting.n} (one per state component)")
+    if (start.departure_anomaly is not None) != shooting.free_departure:
+        need = "a departure_anomaly (the mission's departure anomaly is free)" if shooting.free_departure else "none"
+        raise ValueError(f"guess.departure_anomaly = {start.departure_anomaly!r} is out of range: must be {need}")
     attempts = []
     p, norm, iterations, message = shooting.newton(start.unknowns(), tolerance=tol, max_iterations=max_iter)
     ok, message, prop = _extremal_check(shooting, p, norm, message, tol)
@@ -938,7 +1009,8 @@ def _multiple_then_single(shooting: Shooting, direct: Solution, tol: float, max_
     t_cuts = fractions[1:-1] * tf
     x_cuts = np.vstack([np.interp(t_cuts, direct.t, row) for row in direct.x])
     lam_cuts = np.vstack([np.interp(t_cuts, estimate.t, row) for row in estimate.lam])
-    P0 = np.concatenate([estimate.guess.lam0, np.vstack([x_cuts, lam_cuts]).T.ravel(), [tf], estimate.guess.nu])
+    anomaly = [] if estimate.guess.departure_anomaly is None else [estimate.guess.departure_anomaly]
+    P0 = np.concatenate([estimate.guess.lam0, np.vstack([x_cuts, lam_cuts]).T.ravel(), [tf], estimate.guess.nu, anomaly])
     P, norm, iterations, message = shooting.multiple_newton(P0, fractions, tolerance=tol, max_iterations=max_iter)
     steps = [f"multiple shooting on {arcs} arcs from the direct solution: {message}"]
     if norm >= tol:
@@ -966,7 +1038,7 @@ def _multiple_propagation(shooting: Shooting, P: np.ndarray, fractions: np.ndarr
     K = len(fractions) - 1
     n_cut = nz * (K - 1)
     tf = float(P[n + n_cut])
-    starts = [np.concatenate([shooting.x0, P[:n]]), *P[n : n + n_cut].reshape(K - 1, nz)]
+    starts = [np.concatenate([shooting.start_state(P), P[:n]]), *P[n : n + n_cut].reshape(K - 1, nz)]
     events, segments, prop = [], [], None
     for k in range(K):
         offset = float(fractions[k]) * tf
@@ -1004,7 +1076,8 @@ def _continuation(mission, sail: Sail, neighbour: IndirectSolution, tol: float, 
     def shooting_at(s: float) -> Shooting:
         return Shooting(mission, replace(sail, a0_mm_s2=a_from + s * (a_to - a_from), alpha_max_deg=c_from + s * (c_to - c_from)))
 
-    p = np.concatenate([neighbour.lam0, [neighbour.tf_days / TU_DAYS], neighbour.nu])
+    anomaly = [] if neighbour.departure_anomaly is None else [neighbour.departure_anomaly]
+    p = np.concatenate([neighbour.lam0, [neighbour.tf_days / TU_DAYS], neighbour.nu, anomaly])
     s, ds, steps = 0.0, 0.25, []
     current = shooting_at(0.0)
     tangent = _tangent(current, shooting_at, s, p)
@@ -1042,7 +1115,7 @@ def _extremal_check(shooting: Shooting, p, norm: float, message: str, tol: float
     holds on every arc; the propagation (None unless converged) is reused for the histories."""
     if not norm < tol:
         return False, message, None
-    prop = shooting.propagate(p[: shooting.n], float(p[shooting.n]), stm=True, dense=True)
+    prop = shooting.propagate(p[: shooting.n], float(p[shooting.n]), stm=True, dense=True, x0=shooting.start_state(p))
     if not prop.ok:
         return False, f"re-integration failed: {prop.message}", None
     violation = _law_violation(prop, shooting.system)
@@ -1058,10 +1131,12 @@ def _package(
     n = shooting.n
     converged = ok
     tf = float(p[n])
+    nu = p[n + 1 : n + 1 + shooting.q]
+    anomaly = float(p[-1]) if shooting.free_departure else None
     # With the variational equations, as in Newton: the integrator takes the same steps, so the
     # histories are the very trajectory whose residual was driven below tol.
     if prop is None and math.isfinite(tf) and tf > 0:
-        prop = shooting.propagate(p[:n], tf, stm=True, dense=True)
+        prop = shooting.propagate(p[:n], tf, stm=True, dense=True, x0=shooting.start_state(p))
     if prop is None or not prop.ok or not prop.segments:
         empty = np.zeros((0,))
         return IndirectSolution(
@@ -1074,7 +1149,7 @@ def _package(
             iterations=iterations,
             solve_time_s=elapsed,
             lam0=p[:n],
-            nu=p[n + 1 :],
+            nu=nu,
             t=empty,
             x=np.zeros((n, 0)),
             lam=np.zeros((n, 0)),
@@ -1083,10 +1158,13 @@ def _package(
             hamiltonian=empty,
             attempts=attempts,
             hint=hint,
+            departure_anomaly=anomaly,
         )
     if converged:
         # the residual of exactly this integration
-        terminal = np.asarray(shooting._terminal(prop.zf, p[n + 1 :], prop.mode_f.as_vector())[0], dtype=float)
+        terminal = np.asarray(shooting._terminal(prop.zf, nu, prop.mode_f.as_vector())[0], dtype=float).ravel()
+        if shooting.free_departure:
+            terminal = np.concatenate([terminal, [shooting._transversality(p[:n], anomaly)[0]]])
         norm = float(np.max(np.abs(terminal)))
         if not norm < tol:
             converged = False
@@ -1117,7 +1195,7 @@ def _package(
         iterations=iterations,
         solve_time_s=elapsed,
         lam0=p[:n].copy(),
-        nu=p[n + 1 :].copy(),
+        nu=nu.copy(),
         t=t,
         x=x,
         lam=lam,
@@ -1129,6 +1207,7 @@ def _package(
         coast_arcs_days=_coast_arcs(prop, tf) if converged else (),
         attempts=attempts,
         hint="" if converged else hint,
+        departure_anomaly=anomaly,
         _dense=tuple((t0, t1, mode, dense) for t0, t1, mode, dense in prop.segments),
     )
 
