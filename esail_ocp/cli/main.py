@@ -1,4 +1,4 @@
-"""Command line: ``esail-ocp rendezvous | design | escape | distance | resonance | nea | sweep | reproduce | demo``.
+"""Command line: ``esail-ocp rendezvous | transfer | design | escape | distance | resonance | nea | sweep | reproduce | demo``.
 
 Exit status: 0 on success, 1 when the solve fails (or, with ``--indirect``, when the shooting does
 not converge) or the target is unreachable, 2 on invalid input (one line on stderr).
@@ -15,6 +15,7 @@ import pandas as pd
 
 from esail_ocp.cli import nea as cli_nea
 from esail_ocp.cli import radial as cli_radial
+from esail_ocp.cli import transfer as cli_transfer
 from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, run_refinement
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
 from esail_ocp.direct import solve
@@ -85,6 +86,8 @@ def _build_parser() -> argparse.ArgumentParser:
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     ren.add_argument("--csv", type=Path, help="write the time histories to this CSV file (the refined ones with --refine)")
     ren.add_argument("--plot", type=Path, help="write a figure of trajectory and controls (png, pdf, svg)")
+
+    cli_transfer.add_parser(sub, _positive_int)
 
     des = sub.add_parser("design", help="a0, voltage, tether length and power of a sail design (Mengali et al. 2008)")
     des.add_argument("--wire-radius-um", type=float, required=True, help="radius of each tether wire [um]")
@@ -472,6 +475,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "rendezvous":
             return _rendezvous(args)
+        if args.command == "transfer":
+            return cli_transfer.run(args)
         if args.command == "design":
             return _design(args)
         if args.command in ("escape", "distance", "resonance"):

@@ -1,0 +1,162 @@
+"""``esail-ocp transfer``: a minimum-time transfer between two Keplerian orbits in three dimensions.
+
+The departure is the 1 AU circle in the ecliptic unless ``--from`` names a body or
+``--from-elements`` gives an orbit; the target is a body (a planet's J2000 mean orbit, any
+asteroid of the shipped MPC catalogue by designation) or ``--to-elements``. A free departure
+anomaly (the default) is solved from every departure longitude of ``--longitudes-deg`` and the
+fastest kept (:func:`esail_ocp.direct.transfer.solve_transfer`); the report lists them all.
+AU and degrees at this boundary.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, run_refinement
+from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
+from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
+from esail_ocp.io import check_output_path, write_csv
+from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
+from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, ONE_AU_CIRCLE, OrbitTransfer
+from esail_ocp.models.solar_sail import PROPULSIONS
+from esail_ocp.studies.propulsion import make_sail
+
+EXIT_OK, EXIT_SOLVE_FAILED = 0, 1
+ELEMENTS = ("A_AU", "E", "I_DEG", "NODE_DEG", "ARGP_DEG")
+
+
+def add_parser(sub, positive_int) -> None:
+    """The ``transfer`` subcommand's arguments."""
+    p = sub.add_parser("transfer", help="minimum-time transfer between two Keplerian orbits in 3D (AU, degrees)")
+    start = p.add_mutually_exclusive_group()
+    start.add_argument("--from", dest="origin", help="departure body: a planet's J2000 mean orbit (earth, ...) or an asteroid")
+    start.add_argument("--from-elements", nargs=5, type=float, metavar=ELEMENTS, help="departure orbit's elements")
+    goal = p.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--to", dest="target", help="target body: mars, venus, ... (J2000 mean orbits) or '433 Eros', ...")
+    goal.add_argument("--to-elements", nargs=5, type=float, metavar=ELEMENTS, help="target orbit's elements")
+    arrival = p.add_mutually_exclusive_group()
+    arrival.add_argument("--plane-only", action="store_true", help="reach the target's orbit plane only")
+    arrival.add_argument("--inclination-deg", type=float, help="reach this inclination only [deg], in [0, 180]")
+    p.add_argument("--departure-anomaly-deg", type=float, help="fixed departure true anomaly [deg] (default: free)")
+    p.add_argument("--arrival-anomaly-deg", type=float, help="fixed arrival true anomaly on the target [deg] (default: free)")
+    p.add_argument(
+        "--longitudes-deg",
+        nargs="+",
+        type=float,
+        default=list(DEFAULT_DEPARTURE_LONGITUDES_DEG),
+        help="departure longitudes from the target's node tried for a free departure (0 30 ... 330)",
+    )
+    p.add_argument("--a0-mm-s2", type=float, required=True, help="acceleration at 1 AU [mm/s^2]")
+    p.add_argument("--alpha-max-deg", type=float, required=True, help="thrust-cone half-angle [deg]")
+    p.add_argument("--propulsion", choices=list(PROPULSIONS), default="esail", help="propulsion model (esail)")
+    p.add_argument("--nodes", type=int, default=None, help="mesh points (default: automatic, >= 101)")
+    p.add_argument("--max-iter", type=positive_int, default=None, help="IPOPT iteration limit")
+    p.add_argument("--indirect", action="store_true", help="also solve by shooting, seeded by the direct costates")
+    p.add_argument(
+        "--indirect-max-iterations",
+        type=positive_int,
+        default=DEFAULT_MAX_ITERATIONS,
+        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS})",
+    )
+    add_refine_arguments(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--csv", type=Path, help="write the time histories to this CSV file")
+
+
+def _orbit(name, elements, default) -> KeplerOrbit:
+    if elements is not None:
+        a, e, i, node, argp = elements
+        return KeplerOrbit(a, e, i, node, argp)
+    if name is not None:
+        return body_orbit(name)
+    return default
+
+
+def mission_of(args) -> OrbitTransfer:
+    """The transfer the arguments ask for (``ValueError`` naming a bad one)."""
+    departure = _orbit(args.origin, args.from_elements, ONE_AU_CIRCLE)
+    target = _orbit(args.target, args.to_elements, None)
+    arrival = "plane" if args.plane_only else "inclination" if args.inclination_deg is not None else "orbit"
+    return OrbitTransfer(
+        target,
+        departure,
+        departure_anomaly_deg=args.departure_anomaly_deg,
+        arrival_anomaly_deg=args.arrival_anomaly_deg,
+        arrival=arrival,
+        inclination_deg=args.inclination_deg,
+    )
+
+
+def run(args) -> int:
+    """Solve, check and report one transfer; the exit status."""
+    mission = mission_of(args)
+    if args.propulsion != "esail":
+        # The solar sails' limit on their normal's angle is not yet written in three dimensions.
+        raise ValueError(
+            f"--propulsion = {args.propulsion!r} is out of range for transfer: only 'esail' has a control set "
+            "and control law in three dimensions so far"
+        )
+    sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg)
+    mission.check_sail(sail)
+    if args.csv:
+        check_output_path("--csv", args.csv)
+    check_refine_arguments(args)
+    options = {"max_iter": args.max_iter} if args.max_iter else None
+    solution = solve_transfer(mission, sail, longitudes_deg=args.longitudes_deg, nodes=args.nodes, ipopt_options=options)
+    report = solution.to_dict()
+    report["departure_longitude_deg"] = departure_longitude_deg(solution) if solution.success else None
+    report["departure_longitudes_tried"] = [start.to_dict() for start in solution.starts]
+    report.pop("starts", None)
+    refined = run_refinement(args, solution)
+    if refined is not None:
+        report["refinement"] = refined.refinement_dict()
+    best = refined if refined is not None and refined.success else solution
+    if solution.success and args.csv:
+        write_csv(best.to_dataframe(), args.csv)
+    indirect = None
+    if args.indirect:
+        indirect = solve_indirect(best, max_iterations=args.indirect_max_iterations) if solution.success else None
+        report["indirect"] = (
+            indirect.to_dict()
+            if indirect is not None
+            else {"status": "not_attempted", "message": "the direct solve failed", "tf_days": None, "residual": None}
+        )
+        ok = indirect is not None and indirect.success
+        report["relative_difference_tf"] = (indirect.tf_days - solution.tf_days) / solution.tf_days if ok else None
+        if refined is not None:
+            report["refinement"]["relative_difference_tf"] = (
+                (indirect.tf_days - refined.tf_days) / refined.tf_days if ok and refined.success else None
+            )
+    if args.json:
+        print(json.dumps(report))
+    elif solution.success:
+        check = solution.verification
+        print(
+            f"{mission.name}: tf = {solution.tf_days:.3f} days, departure at {report['departure_longitude_deg']:.2f} deg "
+            f"from the target's node ({solution.iterations} IPOPT iterations)"
+        )
+        for start in solution.starts:
+            found = (
+                f"{start.tf_days:.3f} days, departs at {start.departure_longitude_deg:.2f} deg"
+                if start.tf_days
+                else start.message
+            )
+            print(f"  start at {start.start_longitude_deg:g} deg: {found}")
+        print(f"  re-simulated: largest terminal-condition residual {check.final_state_error:.1e} (canonical)")
+        if indirect is not None and indirect.success:
+            print(
+                f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "
+                f"relative difference {report['relative_difference_tf']:.2e}"
+            )
+    if not solution.success:
+        print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    if refined is not None and not refined.success:
+        print(f"esail-ocp: refinement failed: {refined.message}: {refined.hint}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    if indirect is not None and not indirect.success:
+        print(f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e})", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    return EXIT_OK
