@@ -18,6 +18,14 @@ Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, 
 0.140292
 >>> radial_direct.solve_distance(1.524, kappa=1.0).beta_min  # doctest: +SKIP
 0.1402915593...
+
+Orbit-to-orbit transfers in three dimensions, the departure longitude scanned:
+
+>>> from esail_ocp import KeplerOrbit, OrbitTransfer, solve_transfer
+>>> from esail_ocp.missions import planet
+>>> best = solve_transfer(OrbitTransfer(planet("mars")), Sail(0.5, 20.0))  # doctest: +SKIP
+>>> len(best.starts)  # every start tried, with what it found  # doctest: +SKIP
+12
 """
 
 from esail_ocp import _moved
@@ -27,13 +35,16 @@ from esail_ocp.constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from esail_ocp.direct import DEFAULT_NODES, solve
 from esail_ocp.direct.radial import RadialDirectSolution
 from esail_ocp.direct.refine import RefinedSolution
+from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.indirect import IndirectSolution, ShootingGuess, solve_indirect
 from esail_ocp.missions import (
     TARGETS_AU,
     DistanceMission,
     EscapeMission,
     Guess,
+    KeplerOrbit,
     NodalFlybyMission,
+    OrbitTransfer,
     Rendezvous,
     ResonanceMission,
     Unreachable,
@@ -61,6 +72,8 @@ __all__ = [
     "Unreachable",
     "Guess",
     "IndirectSolution",
+    "KeplerOrbit",
+    "OrbitTransfer",
     "Rendezvous",
     "Sail",
     "ShootingGuess",
@@ -68,6 +81,7 @@ __all__ = [
     "compare",
     "solve",
     "solve_indirect",
+    "solve_transfer",
 ]
 
 _moved.install()  # the module paths before the subpackages (esail_ocp.thrust, ...) still import

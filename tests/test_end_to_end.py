@@ -181,3 +181,24 @@ def test_sweep_benchmark_quick():
     assert result["max_rel_difference_serial_parallel"] is None and result["max_rel_difference_serial_dask"] is None
     # measured and reported (the target is judged on the full run): over warm-started points only
     assert result["warm_overhead_points"] > 0 and math.isfinite(result["warm_overhead_ratio"])
+
+
+def test_cone3d_benchmark_quick():
+    """Small, always-run version of benchmarks/bench_cone3d.py: the default "pair" form on the
+    coplanar Earth-Mars case converges with both barrier updates to Mengali et al. 2008's 587 days
+    (whole days: tolerance 1 day), inside the cone to round-off."""
+    result = _run_benchmark("bench_cone3d.py", "--quick")
+    assert result["summary"]["pair"]["monotone"]["converged"] == result["summary"]["pair"]["adaptive"]["converged"] == 1
+    for row in result["rows"]:
+        assert row["tf_days"] == pytest.approx(587.0, abs=1.0)
+        assert row["cone_violation_deg"] < 1e-3  # IPOPT's constraint tolerance on throttled-down samples
+
+
+def test_3d_speed_benchmark_quick():
+    """Small, always-run version of benchmarks/bench_3d_speed.py: both models solve the paper's
+    Earth-Mars case (587 days, tolerance 1 day) and the ratio is measured (the target is judged on
+    the full run)."""
+    result = _run_benchmark("bench_3d_speed.py", "--repeats", "1")
+    assert result["tf_days_planar"] == pytest.approx(587.0, abs=1.0)
+    assert result["tf_days_3d"] == pytest.approx(587.0, abs=1.0)
+    assert result["ratio_3d_planar"] > 0 and isinstance(result["meets_target"], bool)
