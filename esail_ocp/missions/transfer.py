@@ -373,5 +373,5 @@ class OrbitTransfer:
             "inclination_deg": self.inclination_deg,
             "departure_anomaly_deg": self.departure_anomaly_deg,
             "arrival_anomaly_deg": self.arrival_anomaly_deg,
-            "departure_longitude_deg": self.departure_longitude_deg,
+            "first_guess_longitude_deg": self.departure_longitude_deg,
         }
