@@ -68,17 +68,36 @@ def test_plane_change_direct_and_indirect_agree_with_a_free_departure():
     indirect = solve_indirect(direct)
     assert indirect.success, indirect.message
     assert direct.tf_days == pytest.approx(indirect.tf_days, rel=1e-4)
-    found = math.degrees(indirect.departure_anomaly) % 360.0
-    assert departure_longitude_deg(direct) == pytest.approx(mission.departure_longitude_of(indirect.departure_anomaly), abs=0.5)
-    assert 0.0 <= found < 360.0
-    # lambda(0) . dx0/df0 = 0 at the extremal: the sensitivity of tf to the departure anomaly
-    dx0 = mission.departure.state(indirect.departure_anomaly + 1e-6) - mission.departure.state(indirect.departure_anomaly - 1e-6)
-    assert abs(float(indirect.lam0 @ dx0) / 2e-6) < 1e-8
+    # both depart at the same longitude (the wrapped angular difference, to the plain mesh's accuracy)
+    gap = (departure_longitude_deg(direct) - mission.departure_longitude_of(indirect.departure_anomaly) + 180.0) % 360.0 - 180.0
+    assert abs(gap) < 0.5
     df = direct.to_dataframe()
     assert {"out_of_plane_deg", "inclination_deg", "accel_n_mm_s2"} <= set(df.columns)
     assert df["inclination_deg"].iloc[0] == pytest.approx(0.0, abs=1e-9)
     assert df["inclination_deg"].iloc[-1] == pytest.approx(10.0, abs=1e-6)  # the arrival orbit's plane
     assert direct.verification.final_state_error < 1e-5
+
+
+def test_the_free_departure_jacobians_are_derivatives():
+    """The shooting Jacobian with the departure anomaly as the last unknown (its column through
+    x(0) and its transversality row, docs/method.md, section 16) against central differences of the
+    residual, single and multiple shooting, at a point off the extremal (step 1e-6: truncation
+    ~1e-12, integration noise at rtol 1e-12 over 2e-6 ~1e-6 relative: tolerance 1e-5 of the
+    largest entry)."""
+    from esail_ocp.indirect.shooting import Shooting
+
+    mission = OrbitTransfer(KeplerOrbit(1.3, 0.1, 8.0, 30.0, 60.0, "t"))
+    shooting = Shooting(mission, Sail(1.0, 30.0))
+    assert shooting.free_departure
+    rng = np.random.default_rng(2)
+    p = np.concatenate([[0.1, -0.2, 0.05, 1.0, 0.8, 0.3], [3.0], rng.normal(scale=0.1, size=shooting.q), [0.7]])
+    fractions = np.array([0.0, 0.5, 1.0])
+    z_cut = shooting.propagate(p[:6], 1.5, x0=shooting.start_state(p)).zf
+    P = np.concatenate([p[:6], z_cut, p[6:]])
+    for fun, point in ((shooting.residual, p), (lambda q, **k: shooting.multiple_residual(q, fractions, **k), P)):
+        _, jac = fun(point, jacobian=True)
+        numeric = np.column_stack([(fun(point + 1e-6 * e) - fun(point - 1e-6 * e)) / 2e-6 for e in np.eye(point.size)])
+        assert np.max(np.abs(jac - numeric)) < 1e-5 * np.max(np.abs(jac))
 
 
 def test_the_departure_scan_keeps_the_fastest_and_lists_every_start():
@@ -89,8 +108,13 @@ def test_the_departure_scan_keeps_the_fastest_and_lists_every_start():
     found = [s.tf_days for s in best.starts if s.status == "optimal"]
     assert found and best.tf_days == min(found)
     assert best.to_dict()["starts"][0]["start_longitude_deg"] == 0.0
-    with pytest.raises(ValueError, match="longitudes_deg"):
-        solve_transfer(mission, Sail(1.0, 30.0), longitudes_deg=())
+    for bad in ((), 5.0):
+        with pytest.raises(ValueError, match="longitudes_deg"):
+            solve_transfer(mission, Sail(1.0, 30.0), longitudes_deg=bad)
+    with pytest.raises(ValueError, match="nothing to scan"):
+        solve_transfer(OrbitTransfer(PLANE_10, departure_anomaly_deg=0.0), Sail(1.0, 30.0), longitudes_deg=(0.0,))
+    with pytest.raises(ValueError, match="must be an OrbitTransfer"):
+        solve_transfer(Rendezvous.to_target("mars"), Sail(1.0, 30.0))
 
 
 def test_arrival_conditions_and_terminal_miss():
@@ -114,6 +138,8 @@ def test_arrival_conditions_and_terminal_miss():
         ({"arrival": "apoapsis"}, "arrival = 'apoapsis'"),
         ({"arrival": "inclination"}, "inclination_deg = None"),
         ({"arrival": "inclination", "inclination_deg": 181.0}, "inclination_deg = 181.0"),
+        ({"arrival": "inclination", "inclination_deg": 0.0}, "inclination_deg = 0.0"),  # LICQ fails there
+        ({"arrival": "inclination", "inclination_deg": 180.0}, "inclination_deg = 180.0"),
         ({"inclination_deg": 5.0}, "inclination_deg = 5.0"),
         ({"arrival": "plane", "arrival_anomaly_deg": 10.0}, "arrival_anomaly_deg = 10.0"),
         ({"departure_anomaly_deg": math.nan}, "departure_anomaly_deg = nan"),
@@ -128,6 +154,16 @@ def test_bad_transfers_are_refused_by_name(kwargs, match):
 def test_a_transfer_to_its_own_orbit_and_radial_thrust_are_refused():
     with pytest.raises(ValueError, match="it is the departure orbit"):
         OrbitTransfer(KeplerOrbit(1.0, 0.0))
+    with pytest.raises(ValueError, match="it is the departure's plane"):
+        OrbitTransfer(KeplerOrbit(1.5, 0.0), arrival="plane")
+    with pytest.raises(ValueError, match="the departure orbit's inclination"):
+        OrbitTransfer(PLANE_10, departure=PLANE_10, arrival="inclination", inclination_deg=10.0)
+    # a phasing along the departure orbit itself is a transfer (both anomalies fixed, different)
+    assert OrbitTransfer(KeplerOrbit(1.0, 0.0), departure_anomaly_deg=0.0, arrival_anomaly_deg=90.0).arrival == "orbit"
+    # symmetric in the departure anomaly: it is then no decision (docs/method.md, section 16)
+    assert not OrbitTransfer(MARS_CIRCLE).free_departure
+    assert not OrbitTransfer(PLANE_10, arrival="inclination", inclination_deg=5.0).free_departure
+    assert OrbitTransfer(PLANE_10).free_departure
     with pytest.raises(ValueError, match="alpha_max_deg = 0.0"):
         solve(OrbitTransfer(PLANE_10), Sail(1.0, 0.0))
     with pytest.raises(ValueError, match="target = "):
@@ -157,10 +193,20 @@ def test_cli_transfer_json_lists_the_starts_and_the_indirect_check(capsys, tmp_p
     assert "inclination_deg" in csv.read_text().splitlines()[0]
 
 
+def test_cli_transfer_text_output(capsys):
+    from esail_ocp.cli.main import main
+
+    argv = ["transfer", "--to-elements", "1", "0", "10", "0", "0", "--a0-mm-s2", "1", "--alpha-max-deg", "30"]
+    assert main([*argv, "--longitudes-deg", "0"]) == 0
+    out = capsys.readouterr().out
+    assert "transfer 1 AU circle -> " in out and "start at 0 deg" in out and "re-simulated" in out
+
+
 @pytest.mark.parametrize(
     "args, match",
     [
         (["--to", "marz"], "nearest planets: mars"),
+        (["--to", "mars", "--refine"], "--refine is out of range for transfer"),
         (["--to-elements", "1.5", "1.2", "5", "0", "0"], "e = 1.2"),
         (["--to-elements", "-1", "0.1", "5", "0", "0"], "a_au = -1.0"),
         (["--to-elements", "1.5", "0.1", "nan", "0", "0"], "i_deg = nan"),
@@ -177,3 +223,22 @@ def test_cli_transfer_bad_input_exits_2_with_one_line(capsys, args, match):
     assert main([*base, *args]) == 2
     err = capsys.readouterr().err
     assert match in err and err.count("\n") == 1
+
+
+def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path):
+    """A small variant of the inclination sweep (1 mm/s^2, 30 deg): every point confirmed by the
+    indirect solution to docs/method.md section 10's 1e-4, and the flight time increases with the
+    plane change (a larger change of the orbit normal needs a larger velocity change: Edelbaum's
+    (pi / 2) v Delta i)."""
+    from esail_ocp.plotting import plot_inclination_sweep, save_figure
+    from esail_ocp.studies.inclination import inclination_sweep
+
+    sweep = inclination_sweep([4.0, 8.0, 12.0], longitudes_deg=(0.0, 90.0, 180.0, 270.0))
+    table = sweep.to_dataframe()
+    assert list(table["start"]) == ["scan", "continuation", "continuation"]
+    assert sweep.all_confirmed, table.to_string()
+    assert sweep.increasing
+    save_figure(plot_inclination_sweep(table), tmp_path / "sweep.png")
+    assert (tmp_path / "sweep.png").stat().st_size > 10_000
+    with pytest.raises(ValueError, match="inclinations_deg = 0.0"):
+        inclination_sweep([0.0])

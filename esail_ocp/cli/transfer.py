@@ -19,7 +19,7 @@ from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
 from esail_ocp.io import check_output_path, write_csv
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
-from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, ONE_AU_CIRCLE, OrbitTransfer
+from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
 from esail_ocp.models.solar_sail import PROPULSIONS
 from esail_ocp.studies.propulsion import make_sail
 
@@ -45,7 +45,7 @@ def add_parser(sub, positive_int) -> None:
         "--longitudes-deg",
         nargs="+",
         type=float,
-        default=list(DEFAULT_DEPARTURE_LONGITUDES_DEG),
+        default=None,
         help="departure longitudes from the target's node tried for a free departure (0 30 ... 330)",
     )
     p.add_argument("--a0-mm-s2", type=float, required=True, help="acceleration at 1 AU [mm/s^2]")
@@ -103,6 +103,11 @@ def run(args) -> int:
     if args.csv:
         check_output_path("--csv", args.csv)
     check_refine_arguments(args)
+    if args.refine:
+        raise ValueError(
+            "--refine is out of range for transfer: the switching-structure refinement is not yet written "
+            "in three dimensions (its arcs are posed in the orbit plane)"
+        )
     options = {"max_iter": args.max_iter} if args.max_iter else None
     solution = solve_transfer(mission, sail, longitudes_deg=args.longitudes_deg, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()

@@ -309,7 +309,12 @@ def _solve_retrying_once(
     asked = "the caller's options" if user else "the default options"
     attempts = [f"IPOPT with {asked}: {first.message}"]
     last = first
+    tuned = tuning_for(mission).ipopt_options.get("mu_strategy", "monotone")
     for description, options, start in RETRY_POLICY:
+        if options.get("mu_strategy") == "adaptive" and tuned == "adaptive":
+            # The problem's own setting was the adaptive update already: the other one is the retry.
+            description = description.replace("adaptive barrier", "monotone barrier").replace("adaptive", "monotone")
+            options = {**options, "mu_strategy": "monotone"}
         merged = {**options, **user}  # the caller's settings win
         kept = sorted(k for k in options if k in user)
         if start == "last iterate":

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from esail_ocp import _validate
 from esail_ocp.direct.solver import solve
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG
@@ -85,11 +87,21 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
     """
     if solve_options.get("refine"):
         raise ValueError("refine = True is out of range for solve_transfer: refine the returned solution instead")
+    if not hasattr(mission, "with_departure_longitude"):
+        raise ValueError(f"mission = {mission!r} is out of range: must be an OrbitTransfer (a departure orbit to scan)")
     if not mission.free_departure:
+        if longitudes_deg is not None:
+            raise ValueError(
+                f"longitudes_deg = {longitudes_deg!r} is out of range: the mission's departure anomaly is fixed "
+                "(given, or the problem is symmetric in it), so there is nothing to scan"
+            )
         return solve(mission, sail, **solve_options)
-    longitudes = DEFAULT_DEPARTURE_LONGITUDES_DEG if longitudes_deg is None else tuple(longitudes_deg)
-    if not longitudes:
-        raise ValueError(f"longitudes_deg = {longitudes_deg!r} is out of range: must name at least one longitude")
+    if longitudes_deg is None:
+        longitudes = DEFAULT_DEPARTURE_LONGITUDES_DEG
+    elif np.ndim(longitudes_deg) != 1 or np.size(longitudes_deg) == 0:
+        raise ValueError(f"longitudes_deg = {longitudes_deg!r} is out of range: must be a sequence of at least one angle")
+    else:
+        longitudes = tuple(longitudes_deg)
     longitudes = tuple(_validate.finite("longitudes_deg", v, "finite angles in degrees") for v in longitudes)
     starts, best, first = [], None, None
     for longitude in longitudes:

@@ -543,7 +543,8 @@ class Shooting:
 
     # -- multiple shooting -------------------------------------------------------------------
     def single_unknowns(self, P: np.ndarray, fractions: np.ndarray) -> np.ndarray:
-        """The single-shooting unknowns (lambda(0), tf, nu) of multiple-shooting unknowns ``P``."""
+        """The single-shooting unknowns (lambda(0), tf, nu and a free departure anomaly) of
+        multiple-shooting unknowns ``P``."""
         n, n_cut = self.n, self.nz * (len(fractions) - 2)
         return np.concatenate([P[:n], [P[n + n_cut]], P[n + 1 + n_cut :]])
 
@@ -850,6 +851,7 @@ class IndirectSolution(TrajectoryResult):
             "max_hamiltonian_error": finite(self.max_hamiltonian_error) if ok else None,
             "max_abs_lambda_theta": finite(self.max_abs_lambda_theta) if ok else None,
             "lambda0": [float(v) for v in self.lam0] if ok else None,
+            "departure_anomaly_deg": math.degrees(self.departure_anomaly) if ok and self.departure_anomaly is not None else None,
             "solve_time_s": self.solve_time_s,
             "attempts": list(self.attempts),
         }

@@ -90,8 +90,6 @@ class OrbitTransfer:
 
     #: The state the mission is posed in (:mod:`esail_ocp.models.state_model`).
     state_model: ClassVar[CartesianState3D] = CARTESIAN_3D
-    #: The final position along the target orbit is free unless ``arrival_anomaly_deg`` is given.
-    theta_free: ClassVar[bool] = False
     _reference: float = field(init=False, repr=False, compare=False, default=0.0)
 
     def __post_init__(self) -> None:
@@ -114,22 +112,50 @@ class OrbitTransfer:
             )
         if self.arrival == "inclination":
             if self.inclination_deg is None:
-                raise ValueError("inclination_deg = None is out of range with arrival = 'inclination': must be in [0, 180]")
-            object.__setattr__(self, "inclination_deg", _validate.in_range("inclination_deg", self.inclination_deg, 0.0, 180.0))
+                raise ValueError("inclination_deg = None is out of range with arrival = 'inclination': must be in (0, 180)")
+            # At 0 and 180 deg the condition h_z = |h| cos i has a zero gradient at its solutions
+            # (h along the z axis), so LICQ fails: that plane is arrival = 'plane' with an ecliptic target.
+            valid = _validate.in_range("inclination_deg", self.inclination_deg, 0.0, 180.0, low_open=True, high_open=True)
+            object.__setattr__(self, "inclination_deg", valid)
         elif self.inclination_deg is not None:
             raise ValueError(
                 f"inclination_deg = {self.inclination_deg!r} is out of range with arrival = {self.arrival!r}: "
                 "it is the target only with arrival = 'inclination'"
             )
-        if self.arrival == "orbit" and self.arrival_anomaly_deg is None and self._same_orbit():
-            raise ValueError(
-                f"target = {self.target!r} is out of range: it is the departure orbit (a transfer to it takes no time)"
-            )
+        self._refuse_no_transfer()
         object.__setattr__(self, "_reference", self._node_angle())
 
-    def _same_orbit(self) -> bool:
-        residual = arrival_residuals_on(self.target.vector(), self.departure.state(0.0))
-        return max(abs(float(r)) for r in residual) < 1e-12
+    def _refuse_no_transfer(self) -> None:
+        """``ValueError`` where the arrival conditions can hold at the departure (no time to fly)."""
+        w0, wt = self.departure.axes()[2], self.target.axes()[2]
+        if self.arrival == "plane" and np.linalg.norm(np.cross(w0, wt)) < 1e-12:
+            raise ValueError(f"target = {self.target!r} is out of range with arrival = 'plane': it is the departure's plane")
+        if self.arrival == "inclination" and abs(self.departure.i_deg - self.inclination_deg) < 1e-9:
+            raise ValueError(
+                f"inclination_deg = {self.inclination_deg!r} is out of range: it is the departure orbit's inclination"
+            )
+        if self.arrival != "orbit":
+            return
+        same = max(abs(float(r)) for r in arrival_residuals_on(self.target.vector(), self.departure.state(0.0))) < 1e-12
+        both_fixed = self.departure_anomaly_deg is not None and self.arrival_anomaly_deg is not None
+        if same and not (both_fixed and (self.departure_anomaly_deg - self.arrival_anomaly_deg) % 360.0 > 1e-9):
+            raise ValueError(
+                f"target = {self.target!r} is out of range: it is the departure orbit (a transfer to it takes no time; "
+                "a phasing along it needs both anomalies fixed and different)"
+            )
+
+    def _departure_symmetric(self) -> bool:
+        """Whether the problem does not change when the departure point moves along its orbit: a
+        circular departure with an arrival that does not depend on where it is reached in the
+        departure's own frame (an inclination only; a circle in the departure's plane, its anomaly
+        free). The departure anomaly is then no decision (and the shooting Jacobian would be
+        singular in it), so it stays where the first guess puts it."""
+        if self.departure.e >= 1e-12 or self.departure_anomaly_deg is not None:
+            return False
+        if self.arrival == "inclination":
+            return True
+        coplanar = np.linalg.norm(np.cross(self.departure.axes()[2], self.target.axes()[2])) < 1e-12
+        return self.arrival == "orbit" and self.arrival_anomaly_deg is None and self.target.e < 1e-12 and coplanar
 
     # -- geometry -----------------------------------------------------------------------------
 
@@ -167,8 +193,9 @@ class OrbitTransfer:
 
     @property
     def free_departure(self) -> bool:
-        """Whether the departure anomaly is a decision variable."""
-        return self.departure_anomaly_deg is None
+        """Whether the departure anomaly is a decision variable: not when it is given, nor when the
+        problem is symmetric in it (:meth:`_departure_symmetric`; the first guess's is then kept)."""
+        return self.departure_anomaly_deg is None and not self._departure_symmetric()
 
     def departure_anomaly_guess(self) -> float:
         """The departure anomaly [rad] of the first guess (the fixed one, or the start of a free one)."""
@@ -188,7 +215,11 @@ class OrbitTransfer:
     def name(self) -> str:
         """Short description, e.g. ``"transfer 1 AU circle -> mars"``."""
         target = self.target.name or f"a={self.target.a_au:g} AU e={self.target.e:g} i={self.target.i_deg:g} deg"
-        what = {"orbit": "", "plane": " (plane)", "inclination": f" (i = {self.inclination_deg:g} deg)"}[self.arrival]
+        what = (
+            f" (i = {self.inclination_deg:g} deg)"
+            if self.arrival == "inclination"
+            else {"orbit": "", "plane": " (plane)"}[self.arrival]
+        )
         return f"transfer {self.departure.name or 'orbit'} -> {target}{what}"
 
     def shape_key(self) -> str:

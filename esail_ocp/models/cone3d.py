@@ -43,7 +43,7 @@ from esail_ocp.models.control_law import ArcMode
 #:   beta per sample (module docstring); one variable and one equality more per sample;
 #: - ``"smoothed"``: sqrt(u_t^2 + u_n^2 + eps^2) - eps <= u_r tan(alpha_max), eps =
 #:   :data:`SMOOTHING`: differentiable everywhere, gradient (-tan(alpha_max), 0, 0) at the apex;
-#:   it is the exact cone shrunk by at most eps in |(u_t, u_n)|;
+#:   it contains the exact cone, enlarged by at most eps in |(u_t, u_n)| (sqrt(q^2 + eps^2) - eps <= q);
 #: - ``"squared"``: u_t^2 + u_n^2 <= (u_r tan(alpha_max))^2 with u_r >= 0: smooth, but with a zero
 #:   gradient at the apex;
 #: - ``"sqrt"``: |(u_t, u_n)| <= u_r tan(alpha_max) as written: not differentiable where
@@ -53,9 +53,9 @@ CONE_FORMS = ("pair", "smoothed", "squared", "sqrt")
 DEFAULT_CONE_FORM = "pair"
 #: The name of the "pair" form's angle variable in a built problem.
 PAIR_ANGLE = "control.beta"
-#: The smoothing eps of the ``"smoothed"`` form: the cone is shrunk by at most this much in
-#: |(u_t, u_n)| (at full throttle and alpha_max = 20 deg, an angle 1e-8 rad smaller), far below
-#: the discretisation error of a collocation mesh.
+#: The smoothing eps of the ``"smoothed"`` form: the cone is enlarged by at most this much in
+#: |(u_t, u_n)| (at full throttle and alpha_max = 20 deg, an angle about 1e-8 rad larger), far
+#: below the discretisation error of a collocation mesh.
 SMOOTHING = 1e-8
 
 
