@@ -92,6 +92,80 @@ def plot_rendezvous(solution: Solution):
     return fig
 
 
+def plot_transfer_3d(solution: Solution):
+    """A three-dimensional transfer (:class:`esail_ocp.OrbitTransfer`) and its control history.
+
+    Parameters
+    ----------
+    solution : Solution
+        A successful solve of an orbit-to-orbit transfer.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left, the trajectory in 3D with the departure and target orbits (thrust arcs solid,
+        coast arcs dashed); right, against time: the osculating inclination, the thrust's
+        out-of-plane angle asin(u_hat . h_hat), the cone angle (from the Sun line) with its bound,
+        and the throttle, coast arcs shaded.
+    """
+    df = solution.to_dataframe()
+    m = solution.mission
+    fig = plt.figure(figsize=(13, 6.5), layout="constrained")
+    grid = fig.add_gridspec(4, 2, width_ratios=[1.15, 1.0])
+    ax3 = fig.add_subplot(grid[:, 0], projection="3d")
+    axes = [fig.add_subplot(grid[0, 1])]
+    axes += [fig.add_subplot(grid[k, 1], sharex=axes[0]) for k in (1, 2, 3)]
+    f = np.linspace(0.0, 2.0 * np.pi, 361)
+    orbits = [(m.departure, "departure orbit", "C2")]
+    if m.arrival == "orbit":
+        orbits.append((m.target, "target orbit", "C4"))
+    for orbit, label, color in orbits:
+        states = orbit.state(f)
+        ax3.plot(states[0], states[1], states[2], color=color, lw=0.9, ls=":", label=f"{label} ({orbit.name or 'elements'})")
+    x, y, z = (df[c].to_numpy() for c in ("x_au", "y_au", "z_au"))
+    thrusting = df["throttle"].to_numpy() >= 0.5
+    ax3.plot(
+        np.where(thrusting, x, np.nan),
+        np.where(thrusting, y, np.nan),
+        np.where(thrusting, z, np.nan),
+        color="C0",
+        lw=2,
+        label="thrust arc",
+    )
+    ax3.plot(
+        np.where(~thrusting, x, np.nan),
+        np.where(~thrusting, y, np.nan),
+        np.where(~thrusting, z, np.nan),
+        color="C1",
+        lw=2,
+        ls="--",
+        label="coast arc",
+    )
+    ax3.plot([0], [0], [0], marker="*", color="gold", ms=12, ls="none", label="Sun")
+    ax3.set(xlabel="x [AU]", ylabel="y [AU]", zlabel="z [AU]")
+    ax3.set_title(
+        f"{m.name}: {solution.tf_days:.1f} days\n"
+        f"a0 = {solution.sail.a0_mm_s2:g} mm/s$^2$, alpha_max = {solution.sail.alpha_max_deg:g} deg"
+    )
+    ax3.legend(loc="upper left", fontsize=7)
+    t = df["t_days"]
+    axes[0].plot(t, df["inclination_deg"], color="C4")
+    axes[0].set_ylabel("inclination\n[deg]")
+    axes[1].plot(t, df["out_of_plane_deg"], color="C3")
+    axes[1].axhline(0.0, color="0.6", lw=0.8, ls=":")
+    axes[1].set_ylabel("out-of-plane\nangle [deg]")
+    axes[2].plot(t, df["alpha_deg"], color="C0")
+    axes[2].axhline(solution.sail.alpha_max_deg, color="0.6", lw=0.8, ls=":")
+    axes[2].set(ylim=(-2.0, 1.15 * solution.sail.alpha_max_deg + 2.0), ylabel="cone angle\n[deg]")
+    axes[3].plot(t, df["throttle"], color="C1")
+    axes[3].set(ylim=(-0.05, 1.05), ylabel="throttle", xlabel="time [days]")
+    axes[0].set_title("control history (angles undefined while coasting)")
+    for start, end in solution.coast_arcs_days:
+        for ax in axes:
+            ax.axvspan(start, end, color="C1", alpha=0.1)
+    return fig
+
+
 def _draw_transfer(ax, df, r0_au: float, rf_au: float):
     """Departure and target orbits, the transfer (thrust solid, coast dashed) and the Sun on ``ax``.
 
@@ -327,6 +401,36 @@ def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
     fastest = confirmed[confirmed["best"]].sort_values(x)
     ax.plot(fastest[x], fastest["tf_days"], "-", color="k", lw=1.2, label="minimum time (indirect-confirmed)")
     ax.set(xlabel="target orbit radius r_f [AU]" if x == "rf_au" else x, ylabel="flight time [days]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_inclination_sweep(table, title: str = "", ax=None):
+    """Flight time against the target's inclination, direct and indirect, the confirmed points marked.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``esail_ocp.studies.inclination.InclinationSweep.to_dataframe()``: columns
+        ``inclination_deg``, ``tf_days``, ``indirect_tf_days`` and ``confirmed``.
+    title : str
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, ax = _axes(ax, (7, 4.5))
+    ax.plot(table["inclination_deg"], table["tf_days"], "-", color="k", lw=1.2, label="direct (collocation)")
+    confirmed = table[table["confirmed"]]
+    ax.plot(
+        confirmed["inclination_deg"], confirmed["indirect_tf_days"], "o", ms=5, mfc="none", label="indirect (shooting), confirmed"
+    )
+    unconfirmed = table[~table["confirmed"]]
+    if len(unconfirmed):
+        ax.plot(unconfirmed["inclination_deg"], unconfirmed["tf_days"], "x", color="C3", label="not confirmed")
+    ax.set(xlabel="target inclination [deg]", ylabel="flight time [days]", title=title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return fig

@@ -264,6 +264,8 @@ class Solution(TrajectoryResult):
                 "accel_r_mm_s2": canonical_to_mm_s2(accel * shape[0]),
                 "accel_theta_mm_s2": canonical_to_mm_s2(accel * shape[1]),
             }
+        if "out_of_plane_deg" in thrust:  # an angle of the thrust direction: undefined while coasting, as alpha
+            thrust["out_of_plane_deg"] = np.where(self.throttle < ALPHA_UNDEFINED_BELOW, np.nan, thrust["out_of_plane_deg"])
         data = {**self._trajectory_columns(), **thrust}
         if state.in_plane_steering:  # the sail's inertial rate d(theta + alpha)/dt needs alpha in the orbit plane
             data["sail_rate_deg_day"] = rate_canonical_to_deg_day(self._sail_rate())
