@@ -58,7 +58,7 @@ def test_coplanar_3d_extremal_is_the_planar_one(coplanar_mars):
     assert indirect.departure_anomaly is None  # the departure was fixed
 
 
-def test_plane_change_direct_and_indirect_agree_with_a_free_departure():
+def test_plane_change_direct_and_indirect_agree_with_a_free_departure(tmp_path):
     """A 10-deg plane change of the 1 AU circle at 1 mm/s^2, 30 deg, the departure anomaly free:
     the indirect solution (with the departure's transversality condition) confirms the plain
     direct one to 1e-4 (docs/method.md, section 10), and both depart at the same longitude."""
@@ -75,7 +75,12 @@ def test_plane_change_direct_and_indirect_agree_with_a_free_departure():
     assert {"out_of_plane_deg", "inclination_deg", "accel_n_mm_s2"} <= set(df.columns)
     assert df["inclination_deg"].iloc[0] == pytest.approx(0.0, abs=1e-9)
     assert df["inclination_deg"].iloc[-1] == pytest.approx(10.0, abs=1e-6)  # the arrival orbit's plane
+    assert np.all(np.isnan(df["out_of_plane_deg"][df["throttle"] < 1e-2]))  # undefined while coasting
     assert direct.verification.final_state_error < 1e-5
+    from esail_ocp.plotting import plot_transfer_3d, save_figure
+
+    save_figure(plot_transfer_3d(direct), tmp_path / "plane.png")
+    assert (tmp_path / "plane.png").stat().st_size > 10_000
 
 
 def test_the_free_departure_jacobians_are_derivatives():
