@@ -16,7 +16,7 @@ import pandas as pd
 from esail_ocp.cli import nea as cli_nea
 from esail_ocp.cli import radial as cli_radial
 from esail_ocp.cli import transfer as cli_transfer
-from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, run_refinement
+from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, failure_status, indirect_report, run_refinement
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
 from esail_ocp.direct import solve
 from esail_ocp.direct.refine import refine
@@ -248,22 +248,7 @@ def _rendezvous(args) -> int:
     indirect = None
     if args.indirect:
         indirect = _indirect(best, args.indirect_max_iterations)
-        report["indirect"] = (
-            indirect.to_dict()
-            if indirect
-            else {
-                "status": "not_attempted",
-                "message": "the direct solve failed, so there are no costates to start from",
-                "tf_days": None,
-                "residual": None,
-            }
-        )
-        ok = indirect is not None and indirect.success
-        report["relative_difference_tf"] = (indirect.tf_days - solution.tf_days) / solution.tf_days if ok else None
-        if refined is not None:
-            report["refinement"]["relative_difference_tf"] = (
-                (indirect.tf_days - refined.tf_days) / refined.tf_days if ok and refined.success else None
-            )
+        indirect_report(report, solution, refined, indirect)
     if args.json:
         print(json.dumps(report))
     elif solution.success:
@@ -294,19 +279,8 @@ def _rendezvous(args) -> int:
                 + "; switches [days]: "
                 + ", ".join(f"{t:.4f}" for t in indirect.switch_times_days)
             )
-    if not solution.success:
-        print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    if refined is not None and not refined.success:
-        print(f"esail-ocp: refinement failed: {refined.message}: {refined.hint}", file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    if indirect is not None and not indirect.success:
-        print(
-            f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e}): {indirect.hint}",
-            file=sys.stderr,
-        )
-        return EXIT_SOLVE_FAILED
-    return EXIT_OK
+    failed = failure_status(solution, refined, indirect)
+    return EXIT_OK if failed is None else failed
 
 
 def _indirect(solution, max_iter: int):

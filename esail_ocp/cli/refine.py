@@ -1,6 +1,9 @@
-"""Command-line pieces shared by every command with a minimum-time direct solve: ``--refine``."""
+"""Command-line pieces shared by every command with a minimum-time direct solve: ``--refine``,
+the ``--indirect`` check's report and the exit status."""
 
 from __future__ import annotations
+
+import sys
 
 from esail_ocp._validate import in_range
 from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
@@ -43,3 +46,46 @@ def run_refinement(args, solution):
     if not args.refine or not solution.success:
         return None
     return refine(solution, tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
+
+
+#: Exit status of a failed solve, refinement or shooting.
+EXIT_SOLVE_FAILED = 1
+
+
+def indirect_report(report: dict, solution, refined, indirect) -> None:
+    """Add the ``--indirect`` check to the JSON ``report``: the shooting's summary (or why it was
+    not attempted), and the relative flight-time differences of the plain and the refined solve."""
+    report["indirect"] = (
+        indirect.to_dict()
+        if indirect is not None
+        else {
+            "status": "not_attempted",
+            "message": "the direct solve failed, so there are no costates to start from",
+            "tf_days": None,
+            "residual": None,
+        }
+    )
+    ok = indirect is not None and indirect.success
+    report["relative_difference_tf"] = (indirect.tf_days - solution.tf_days) / solution.tf_days if ok else None
+    if refined is not None:
+        report["refinement"]["relative_difference_tf"] = (
+            (indirect.tf_days - refined.tf_days) / refined.tf_days if ok and refined.success else None
+        )
+
+
+def failure_status(solution, refined, indirect) -> int | None:
+    """:data:`EXIT_SOLVE_FAILED` with one line on stderr for the first of the plain solve, the
+    refinement and the shooting that failed; None when none did."""
+    if not solution.success:
+        print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    if refined is not None and not refined.success:
+        print(f"esail-ocp: refinement failed: {refined.message}: {refined.hint}", file=sys.stderr)
+        return EXIT_SOLVE_FAILED
+    if indirect is not None and not indirect.success:
+        print(
+            f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e}): {indirect.hint}",
+            file=sys.stderr,
+        )
+        return EXIT_SOLVE_FAILED
+    return None

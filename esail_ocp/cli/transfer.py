@@ -11,10 +11,9 @@ AU and degrees at this boundary.
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
-from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, run_refinement
+from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, failure_status, indirect_report, run_refinement
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
 from esail_ocp.io import check_output_path, write_csv
@@ -23,7 +22,7 @@ from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
 from esail_ocp.models.solar_sail import PROPULSIONS
 from esail_ocp.studies.propulsion import make_sail
 
-EXIT_OK, EXIT_SOLVE_FAILED = 0, 1
+EXIT_OK = 0
 ELEMENTS = ("A_AU", "E", "I_DEG", "NODE_DEG", "ARGP_DEG")
 
 
@@ -123,17 +122,7 @@ def run(args) -> int:
     indirect = None
     if args.indirect:
         indirect = solve_indirect(best, max_iterations=args.indirect_max_iterations) if solution.success else None
-        report["indirect"] = (
-            indirect.to_dict()
-            if indirect is not None
-            else {"status": "not_attempted", "message": "the direct solve failed", "tf_days": None, "residual": None}
-        )
-        ok = indirect is not None and indirect.success
-        report["relative_difference_tf"] = (indirect.tf_days - solution.tf_days) / solution.tf_days if ok else None
-        if refined is not None:
-            report["refinement"]["relative_difference_tf"] = (
-                (indirect.tf_days - refined.tf_days) / refined.tf_days if ok and refined.success else None
-            )
+        indirect_report(report, solution, refined, indirect)
     if args.json:
         print(json.dumps(report))
     elif solution.success:
@@ -155,13 +144,5 @@ def run(args) -> int:
                 f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "
                 f"relative difference {report['relative_difference_tf']:.2e}"
             )
-    if not solution.success:
-        print(f"esail-ocp: solve failed: {solution.message}: {solution.hint}", file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    if refined is not None and not refined.success:
-        print(f"esail-ocp: refinement failed: {refined.message}: {refined.hint}", file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    if indirect is not None and not indirect.success:
-        print(f"esail-ocp: indirect solve failed: {indirect.message} (residual {indirect.residual:.3e})", file=sys.stderr)
-        return EXIT_SOLVE_FAILED
-    return EXIT_OK
+    failed = failure_status(solution, refined, indirect)
+    return EXIT_OK if failed is None else failed
