@@ -21,7 +21,7 @@ from typing import Callable
 import numpy as np
 
 from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s, canonical_to_mm_s2
-from esail_ocp.models.components import cross, dot, is_symbolic, stack
+from esail_ocp.models.components import angle_from_first_axis, cross, dot, is_symbolic, stack
 
 #: Names of the state components, in order.
 STATE_NAMES = ("x", "y", "z", "v_x", "v_y", "v_z")
@@ -186,8 +186,7 @@ class CartesianState3D:
     def thrust_angle(self, u) -> np.ndarray:
         """The cone angle [rad] of controls ``u`` (3, n): the angle between the thrust and the
         Sun line, atan2(|(u_t, u_n)|, u_r), in [0, pi] (the planar alpha's magnitude)."""
-        u = np.asarray(u, dtype=float)
-        return np.arctan2(np.hypot(u[1], u[2]), u[0])
+        return angle_from_first_axis(u)
 
     def thrust_columns(self, x: np.ndarray, accel: np.ndarray) -> dict:
         """The thrust acceleration ``accel`` (3, n) [canonical] in the local frame as mission-unit

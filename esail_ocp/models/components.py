@@ -35,3 +35,10 @@ def cross(a, b) -> list:
 def dot(a, b):
     """a . b of two 3-component lists."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def angle_from_first_axis(u) -> np.ndarray:
+    """The angle [rad] between vectors ``u`` (3,) or (3, n) and their frame's first axis, in
+    [0, pi]: atan2(|(u_1, u_2)|, u_0) (in a local frame, the thrust's angle from the Sun line)."""
+    u = np.asarray(u, dtype=float)
+    return np.arctan2(np.hypot(u[1], u[2]), u[0])

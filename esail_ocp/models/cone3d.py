@@ -35,6 +35,7 @@ import math
 import casadi as ca
 import numpy as np
 
+from esail_ocp.models.components import angle_from_first_axis
 from esail_ocp.models.control_law import ArcMode
 
 #: The ways of writing the cone |(u_t, u_n)| <= u_r tan(alpha_max) for IPOPT:
@@ -121,18 +122,15 @@ def cone_initial(u, form: str) -> dict:
     return {PAIR_ANGLE: beta[None, :]}
 
 
-def cone_angle(u) -> np.ndarray:
-    """The angle [rad] between thrust directions ``u`` (3,) or (3, n) and the Sun line, in [0, pi]."""
-    u = np.asarray(u, dtype=float)
-    return np.arctan2(np.hypot(u[1], u[2]), u[0])
-
-
-def out_of_plane_angle(u) -> np.ndarray:
-    """asin(u_hat . h_hat) [rad] of thrust directions ``u`` (3,) or (3, n) in the local frame:
-    the angle of the thrust out of the osculating orbit plane (u_n over |u|)."""
-    u = np.asarray(u, dtype=float)
-    norm = np.sqrt(u[0] ** 2 + u[1] ** 2 + u[2] ** 2)
-    return np.arcsin(np.clip(u[2] / np.where(norm > 0, norm, 1.0), -1.0, 1.0))
+def _edge(p: np.ndarray, alpha_max: float) -> np.ndarray:
+    """The cone's edge in the plane of r_hat and primers ``p`` (3,) or (3, n):
+    (cos alpha_max, sin alpha_max q / |q|), q = (p_t, p_n); along-track where q = 0 (a primer on
+    the Sun line outside the cone points sunward: a coast, where the edge only sets the switching
+    function p . edge = p_r cos alpha_max)."""
+    q = np.hypot(p[1], p[2])
+    safe_q = np.where(q > 0, q, 1.0)
+    c, s = math.cos(alpha_max), math.sin(alpha_max)
+    return np.stack([np.full_like(q, c), s * np.where(q > 0, p[1] / safe_q, 1.0), s * np.where(q > 0, p[2] / safe_q, 0.0)])
 
 
 def optimal_control_3d(p, alpha_max: float):
@@ -148,15 +146,9 @@ def optimal_control_3d(p, alpha_max: float):
         The switching function S = p . u.
     """
     p = np.asarray(p, dtype=float)
-    q = np.hypot(p[1], p[2])
-    norm = np.sqrt(p[0] ** 2 + q**2)
+    norm = np.sqrt(np.sum(p**2, axis=0))
     inside = p[0] >= norm * math.cos(alpha_max)
-    safe_norm = np.where(norm > 0, norm, 1.0)
-    safe_q = np.where(q > 0, q, 1.0)
-    edge_t = np.where(q > 0, p[1] / safe_q, 1.0)  # q = 0 with p outside the cone: p points sunward, a coast
-    edge_n = np.where(q > 0, p[2] / safe_q, 0.0)
-    c, s = math.cos(alpha_max), math.sin(alpha_max)
-    u = np.where(inside, p / safe_norm, np.stack([np.full_like(q, c), s * edge_t, s * edge_n]))
+    u = np.where(inside, p / np.where(norm > 0, norm, 1.0), _edge(p, alpha_max))
     switching = np.sum(p * u, axis=0)
     tau = np.where(switching > 0, 1.0, 0.0)
     return u, tau, switching
@@ -211,19 +203,13 @@ class ConeLaw3D:
         p = np.asarray(p, dtype=float)
         return p[0] - np.sqrt(p[0] ** 2 + p[1] ** 2 + p[2] ** 2) * math.cos(self.alpha_max)
 
-    def _edge(self, p: np.ndarray) -> np.ndarray:
-        q = np.hypot(p[1], p[2])
-        q = np.where(q > 0, q, 1.0)
-        c, s = math.cos(self.alpha_max), math.sin(self.alpha_max)
-        return np.stack([np.full_like(q, c), s * p[1] / q, s * p[2] / q])
-
     def arc_control(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
         """u (3, n) on arc ``mode`` for primers ``p`` (3, n), numpy: the law of :meth:`symbolic`."""
         p = np.asarray(p, dtype=float)
         if not mode.thrust:
             return np.zeros_like(p)
         if mode.saturated:
-            return self._edge(p)
+            return _edge(p, self.alpha_max)
         return p / np.sqrt(np.sum(p**2, axis=0))
 
     def law_violation(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
@@ -231,7 +217,7 @@ class ConeLaw3D:
         p = np.asarray(p, dtype=float)
         eps = 1e-9 * float(np.max(np.sqrt(np.sum(p**2, axis=0))))
         margin = self.margin(p)
-        edge_switching = np.sum(p * self._edge(p), axis=0)
+        edge_switching = np.sum(p * _edge(p, self.alpha_max), axis=0)
         if mode.thrust:
             if mode.saturated:
                 return (edge_switching < -eps) | (margin > eps)
@@ -241,7 +227,7 @@ class ConeLaw3D:
     def control(self, p: np.ndarray):
         """(cone angle [rad], tau, S) of the law for primers ``p`` (3,) or (3, n)."""
         u, tau, switching = optimal_control_3d(p, self.alpha_max)
-        return cone_angle(u), tau, switching
+        return angle_from_first_axis(u), tau, switching
 
     def event_values(self, p: np.ndarray, mode: ArcMode) -> np.ndarray:
         """Event functions on arc ``mode``: the switching function, the cone margin, |q|."""
