@@ -198,6 +198,22 @@ def test_cli_transfer_json_lists_the_starts_and_the_indirect_check(capsys, tmp_p
     assert "inclination_deg" in csv.read_text().splitlines()[0]
 
 
+def test_cli_transfer_refined_and_checked_by_shooting(capsys):
+    """``--refine --indirect``: the refined plane change agrees with the indirect solution to 1e-7
+    (the issue's criterion; measured 2e-9), the plain one to 1e-4."""
+    from esail_ocp.cli.main import main
+
+    argv = ["transfer", "--to-elements", "1", "0", "10", "0", "0", "--a0-mm-s2", "1", "--alpha-max-deg", "30"]
+    assert main([*argv, "--longitudes-deg", "90", "--refine", "--indirect", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["refinement"]["status"] == "optimal"
+    assert abs(report["refinement"]["relative_difference_tf"]) <= 1e-7
+    assert abs(report["relative_difference_tf"]) <= 1e-4
+    assert report["refinement"]["verification"]["final_state_error"] <= 1e-6
+    assert main([*argv, "--longitudes-deg", "90", "--refine"]) == 0
+    assert "refined: tf = " in capsys.readouterr().out
+
+
 def test_cli_transfer_text_output(capsys):
     from esail_ocp.cli.main import main
 
@@ -211,7 +227,7 @@ def test_cli_transfer_text_output(capsys):
     "args, match",
     [
         (["--to", "marz"], "nearest planets: mars"),
-        (["--to", "mars", "--refine"], "--refine is out of range for transfer"),
+        (["--to", "mars", "--refine", "--tolerance", "1"], "tolerance = 1.0"),
         (["--to-elements", "1.5", "1.2", "5", "0", "0"], "e = 1.2"),
         (["--to-elements", "-1", "0.1", "5", "0", "0"], "a_au = -1.0"),
         (["--to-elements", "1.5", "0.1", "nan", "0", "0"], "i_deg = nan"),

@@ -16,7 +16,14 @@ import pandas as pd
 from esail_ocp.cli import nea as cli_nea
 from esail_ocp.cli import radial as cli_radial
 from esail_ocp.cli import transfer as cli_transfer
-from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, failure_status, indirect_report, run_refinement
+from esail_ocp.cli.refine import (
+    add_refine_arguments,
+    check_refine_arguments,
+    failure_status,
+    indirect_report,
+    refined_line,
+    run_refinement,
+)
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
 from esail_ocp.direct import solve
 from esail_ocp.direct.refine import refine
@@ -261,12 +268,7 @@ def _rendezvous(args) -> int:
             f"and {check.terminal_velocity_error_m_s * 1e3:.2f} mm/s"
         )
         if refined is not None and refined.success:
-            print(
-                f"  refined: tf = {refined.tf_days:.6f} days, arcs {' | '.join(a.label for a in refined.arcs)}, "
-                f"switches [days]: {', '.join(f'{t:.4f}' for t in refined.switch_times_days) or 'none'}; "
-                f"local error {refined.max_local_error:.1e} <= {refined.tolerance:g}, re-simulated final-state "
-                f"error {refined.verification.final_state_error:.1e}"
-            )
+            print(refined_line(refined))
         if indirect is not None and indirect.success:
             print(
                 f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "

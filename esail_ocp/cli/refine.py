@@ -48,6 +48,16 @@ def run_refinement(args, solution):
     return refine(solution, tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
 
 
+def refined_line(refined) -> str:
+    """One line of text on a successful refinement: flight time, arcs, switches, errors."""
+    return (
+        f"  refined: tf = {refined.tf_days:.6f} days, arcs {' | '.join(a.label for a in refined.arcs)}, "
+        f"switches [days]: {', '.join(f'{t:.4f}' for t in refined.switch_times_days) or 'none'}; "
+        f"local error {refined.max_local_error:.1e} <= {refined.tolerance:g}, re-simulated final-state "
+        f"error {refined.verification.final_state_error:.1e}"
+    )
+
+
 #: Exit status of a failed solve, refinement or shooting.
 EXIT_SOLVE_FAILED = 1
 

@@ -13,7 +13,14 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, failure_status, indirect_report, run_refinement
+from esail_ocp.cli.refine import (
+    add_refine_arguments,
+    check_refine_arguments,
+    failure_status,
+    indirect_report,
+    refined_line,
+    run_refinement,
+)
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
 from esail_ocp.io import check_output_path, write_csv
@@ -102,11 +109,6 @@ def run(args) -> int:
     if args.csv:
         check_output_path("--csv", args.csv)
     check_refine_arguments(args)
-    if args.refine:
-        raise ValueError(
-            "--refine is out of range for transfer: the switching-structure refinement is not yet written "
-            "in three dimensions (its arcs are posed in the orbit plane)"
-        )
     options = {"max_iter": args.max_iter} if args.max_iter else None
     solution = solve_transfer(mission, sail, longitudes_deg=args.longitudes_deg, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()
@@ -139,10 +141,17 @@ def run(args) -> int:
             )
             print(f"  start at {start.start_longitude_deg:g} deg: {found}")
         print(f"  re-simulated: largest terminal-condition residual {check.final_state_error:.1e} (canonical)")
+        if refined is not None and refined.success:
+            print(refined_line(refined))
         if indirect is not None and indirect.success:
             print(
                 f"  indirect (shooting): tf = {indirect.tf_days:.6f} days, residual {indirect.residual:.1e}, "
                 f"relative difference {report['relative_difference_tf']:.2e}"
+                + (
+                    f" (refined: {report['refinement']['relative_difference_tf']:.2e})"
+                    if refined is not None and refined.success
+                    else ""
+                )
             )
     failed = failure_status(solution, refined, indirect)
     return EXIT_OK if failed is None else failed

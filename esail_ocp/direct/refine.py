@@ -40,12 +40,14 @@ from scipy.integrate import solve_ivp
 from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
+from esail_ocp.direct.arcs import arcs_for, law_branch
+from esail_ocp.direct.solver import initial_state_expression, initial_state_parameters, initial_state_values
 from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess
-from esail_ocp.models.esail import ConeLaw, Sail, angles_from_control
+from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import PLANAR_POLAR
 from esail_ocp.models.state_model import require_same_state, state_model_of
-from esail_ocp.solution import COAST_THRESHOLD, Solution, sail_inertial_rate
+from esail_ocp.solution import Solution, sail_inertial_rate
 from esail_ocp.transcriptions import HermiteSimpson
 
 #: Default tolerance on the local (per-interval) error, canonical units: the largest state
@@ -69,9 +71,6 @@ MIN_PHASE_INTERVALS = 4
 #: in all (the NLP grows linearly with it).
 MAX_SPLIT = 8
 MAX_INTERVALS = 6000
-#: A sample within this angle [rad] of the cone edge is at the edge (IPOPT's interior point
-#: leaves active constraints a few 1e-10 inside).
-EDGE_TOL = 1e-5
 #: A phase shorter than this fraction of the flight time has collapsed and is removed.
 COLLAPSE_FRACTION = 1e-7
 #: A run of fewer samples than this in the direct solution (one interval and its midpoint) is the
@@ -91,10 +90,11 @@ class Arc:
     Attributes
     ----------
     kind : str
-        ``"coast"`` (tau = 0), ``"edge"`` (alpha = sign * alpha_max) or ``"free"`` (|alpha| <
-        alpha_max, full thrust).
+        ``"coast"`` (tau = 0), ``"edge"`` (on the cone's edge, full thrust) or ``"free"``
+        (inside the cone, full thrust).
     sign : int
-        +1 or -1 for an ``"edge"`` arc (which edge of the cone), 0 otherwise.
+        +1 or -1 for a planar ``"edge"`` arc (alpha = sign * alpha_max: which edge of the
+        cone); 0 otherwise, and on a 3D edge arc (the edge is a circle, steered by an angle).
     start_days, end_days : float
         Where the arc begins and ends, in days from departure.
     """
@@ -106,8 +106,10 @@ class Arc:
 
     @property
     def label(self) -> str:
-        """``"coast"``, ``"edge +"``, ``"edge -"`` or ``"free"``."""
-        return f"edge {'+' if self.sign > 0 else '-'}" if self.kind == "edge" else self.kind
+        """``"coast"``, ``"edge +"``, ``"edge -"`` (planar), ``"edge"`` (3D) or ``"free"``."""
+        if self.kind != "edge" or self.sign == 0:
+            return self.kind
+        return f"edge {'+' if self.sign > 0 else '-'}"
 
     @property
     def thrust(self) -> bool:
@@ -206,7 +208,8 @@ class RefinedSolution(Solution):
         for k, arc in enumerate(self.arcs):
             sel = np.flatnonzero(self.phase == k)
             t, u = self.t[sel], self.u[:, sel]
-            segments.append((float(t[0]), float(t[-1]), _phase_control(arc, t, u, self.sail.alpha_max)))
+            arcs = arcs_for(state_model_of(self.mission))
+            segments.append((float(t[0]), float(t[-1]), _phase_control(arcs, arc, t, u, self.sail.alpha_max)))
         return segments
 
     def as_guess(self):
@@ -260,36 +263,16 @@ class RefinedSolution(Solution):
 # Structure detection
 
 
-def _branch_of_samples(u: np.ndarray, alpha_max: float) -> list:
-    """(kind, sign) of every control sample of a direct solution."""
-    alpha, throttle = angles_from_control(u[0], u[1])
-    out = []
-    for a, tau in zip(alpha, throttle):
-        if tau < COAST_THRESHOLD:
-            out.append(("coast", 0))
-        elif alpha_max == 0.0:
-            out.append(("edge", 1))
-        elif abs(a) >= alpha_max - EDGE_TOL:
-            out.append(("edge", 1 if a > 0 else -1))
-        else:
-            out.append(("free", 0))
-    return out
-
-
 def _require_esail(sail, mission=None) -> None:
     """The arcs (coast, cone edge, free steering) are the E-sail's control law, Eqs. (26)-(28),
-    with the steering angle measured in the orbit plane from the Sun-spacecraft line."""
+    in the plane or in 3D (:mod:`esail_ocp.direct.arcs`)."""
     if not sail.refinable:
         raise ValueError(
             f"sail.propulsion = {sail.propulsion!r} is out of range for refine: the switching-structure "
             "refinement knows the E-sail's control law only (propulsion 'esail')"
         )
-    state = state_model_of(mission)
-    if mission is not None and not getattr(state, "in_plane_steering", False):
-        raise ValueError(
-            f"mission.state_model = {state!r} is out of range for refine: the refinement steers by the in-plane angle "
-            "alpha from the Sun-spacecraft line, which needs a state model with in_plane_steering (planar polar)"
-        )
+    if mission is not None:
+        arcs_for(state_model_of(mission))
 
 
 def detect_structure(solution: Solution) -> tuple:
@@ -312,7 +295,7 @@ def detect_structure(solution: Solution) -> tuple:
         raise ValueError(
             f"solution.status = {solution.status!r} ({solution.message}) is out of range: must be 'optimal' to refine"
         )
-    branches = _branch_of_samples(solution.u, solution.sail.alpha_max)
+    branches = arcs_for(state_model_of(solution.mission)).branches(solution.u, solution.sail.alpha_max)
     runs = []  # [branch, first sample, last sample]
     for k, b in enumerate(branches):
         if runs and runs[-1][0] == b:
@@ -352,16 +335,6 @@ def detect_structure(solution: Solution) -> tuple:
     return tuple(arcs)
 
 
-def _law_branch(primer: np.ndarray, alpha_max: float) -> tuple:
-    """(kind, sign) that Eqs. (26)-(28) select for the primer vector ``primer`` (2,)."""
-    mode = ConeLaw(alpha_max).mode_of(primer)
-    if not mode.thrust:
-        return ("coast", 0)
-    if mode.saturated or alpha_max == 0.0:
-        return ("edge", 1 if alpha_max == 0.0 else mode.sign)
-    return ("free", 0)
-
-
 def _agrees(arc: Arc, branch: tuple) -> bool:
     return (arc.kind, arc.sign) == branch
 
@@ -376,40 +349,38 @@ class _Phase:
     mesh: np.ndarray  # normalised node times on the phase, 0 ... 1
 
 
+def _radial(sail: Sail) -> bool:
+    return sail.alpha_max == 0.0
+
+
 def _phase_dynamics(sail: Sail, kind: str, sign: float, state) -> ca.Function:
-    """x' = f(x, w, p) on one phase of the state model ``state``: w = (alpha,) on a free arc, empty
-    on a coast or edge arc; p = (sail.direct_parameters(), alpha_max), so one built problem serves
-    every sail."""
+    """x' = f(x, w, p) on one phase of the state model ``state``: w the arc's control variables
+    (:mod:`esail_ocp.direct.arcs`); p = (sail.direct_parameters(), alpha_max), so one built problem
+    serves every sail."""
+    arcs = arcs_for(state)
     x = ca.SX.sym("x", state.n_states)
     n_sail = sail.direct_parameters().size
     p = ca.SX.sym("p", n_sail + 1)
-    if kind == "free":
-        w = ca.SX.sym("alpha", 1)
-        u = ca.vertcat(ca.cos(w), ca.sin(w))
-    else:
-        w = ca.SX.sym("w", 0)
-        alpha_max = p[n_sail]
-        u = ca.DM.zeros(2) if kind == "coast" else ca.vertcat(ca.cos(alpha_max), sign * ca.sin(alpha_max))
+    w = ca.SX.sym("w", arcs.n_w(kind, _radial(sail)))
+    u = arcs.symbolic(kind, sign, w, p[n_sail])
     xdot = state.dynamics(x, u, lambda r: sail.parametric_acceleration(r, p[:n_sail]))
     return ca.Function("f", [x, w, p], [xdot], ["x", "w", "p"], ["xdot"])
 
 
-def _fixed_control(arc: Arc, alpha_max: float) -> np.ndarray:
-    if arc.kind == "coast":
-        return np.zeros(2)
-    return np.array([math.cos(alpha_max), arc.sign * math.sin(alpha_max)])
-
-
-def _phase_control(arc: Arc, t: np.ndarray, u: np.ndarray, alpha_max: float):
-    """u(t) on one phase as its transcription represents it: fixed, or alpha quadratic per interval."""
-    if arc.kind != "free":
-        fixed = _fixed_control(arc, alpha_max)
-        return lambda tq: np.multiply.outer(fixed, np.ones_like(np.asarray(tq, dtype=float)))
-    alpha = np.arctan2(u[1], u[0])[None, :]
+def _phase_control(arcs, arc: Arc, t: np.ndarray, u: np.ndarray, alpha_max: float):
+    """u(t) on one phase as its transcription represents it: the arc's variables w quadratic per
+    interval (constant where it has none)."""
+    w = arcs.w_of(arc.kind, u, alpha_max)
 
     def control(tq):
-        a = HermiteSimpson.interpolate_controls(t, alpha, tq)[0]
-        return np.array([np.cos(a), np.sin(a)])
+        tq = np.asarray(tq, dtype=float)
+        if w.shape[0] == 0:
+            fixed = arcs.numeric(arc.kind, arc.sign, np.zeros((0, 1)), alpha_max)[:, 0]
+            return np.multiply.outer(fixed, np.ones_like(tq))
+        wq = HermiteSimpson.interpolate_controls(t, w, tq)
+        if wq.ndim == 1:
+            return arcs.numeric(arc.kind, arc.sign, wq[:, None], alpha_max)[:, 0]
+        return arcs.numeric(arc.kind, arc.sign, wq, alpha_max)
 
     return control
 
@@ -448,17 +419,19 @@ def _phases_key(mission, sail: Sail, phases: list) -> str:
     """Everything a multi-phase problem bakes in: the arcs' kinds and signs and mesh sizes."""
     arcs = ", ".join(f"{p.arc.kind}{p.arc.sign:+g}:{p.mesh.size - 1}" for p in phases)
     state_key = state_model_of(mission).shape_key()
+    mission_key = mission.shape_key() if hasattr(mission, "shape_key") else ""
     return (
-        f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} | state={state_key} | {sail.direct_shape()} "
-        f"| arcs=[{arcs}]"
+        f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} {mission_key} | state={state_key} "
+        f"| {sail.direct_shape()} | arcs=[{arcs}]"
     )
 
 
 def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
     """One multi-phase problem: durations free, the control of each phase its arc's law."""
     state = state_model_of(mission)
+    arcs = arcs_for(state)
     t_scale = b.parameter("t_scale")
-    x0 = b.parameter("x0", state.n_states)
+    x0 = initial_state_expression(b, mission, state)
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size + 1)  # the sail's numbers, then alpha_max
@@ -471,18 +444,23 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
         h = b.phase(
             f"phase{k}", _phase_dynamics(sail, arc.kind, arc.sign, state), phase.mesh.size - 1, t_scale * d[k], parameters=model
         )
-        if arc.kind == "free":
-            b.subject_to(f"phase{k}.cone", ca.Opti.bounded(-alpha_max, h.u_all, alpha_max))
-            # At a junction with a cone-edge arc the steering angle is continuous (the costates
-            # are, and Eq. (26) is continuous in them): without this the junction time is fixed
-            # only at third order in its error.
-            for neighbour, column in ((k - 1, 0), (k + 1, h.transcription.intervals)):
-                if 0 <= neighbour < len(phases) and phases[neighbour].arc.kind == "edge":
-                    b.subject_to(f"phase{k}.junction{neighbour}", h.u_nodes[0, column] == phases[neighbour].arc.sign * alpha_max)
+        for j, constraint in enumerate(arcs.constraints(arc.kind, h.u_all, alpha_max)):
+            b.subject_to(f"phase{k}.cone" + (f".{j}" if j else ""), constraint)
         b.subject_to(f"phase{k}.radius_floor", state.radius(h.x_nodes) >= floor)
         b.subject_to(f"phase{k}.start", h.x_nodes[:, 0] == (x0 if previous_end is None else previous_end))
         previous_end = h.x_nodes[:, -1]
         handles.append(h)
+    # Where a free arc meets a cone-edge arc the control is continuous (the costates are, and
+    # the law is continuous in them): without this the junction time is fixed only at third
+    # order in its error.
+    for k, h in enumerate(handles):
+        if phases[k].arc.kind != "free":
+            continue
+        for neighbour, column, other in ((k - 1, 0, -1), (k + 1, h.transcription.intervals, 0)):
+            if 0 <= neighbour < len(phases) and phases[neighbour].arc.kind == "edge":
+                w_edge = handles[neighbour].u_nodes[:, other] if handles[neighbour].u_nodes.shape[0] else None
+                for j, condition in enumerate(arcs.junction(h.u_nodes[:, column], w_edge, phases[neighbour].arc.sign, alpha_max)):
+                    b.subject_to(f"phase{k}.junction{neighbour}" + (f".{j}" if j else ""), condition)
     b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(previous_end, target)) == 0)
     b.minimize(ca.sum1(d))
     b.output("durations", t_scale * d)
@@ -494,9 +472,10 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
     durations = np.array([p.arc.end_days - p.arc.start_days for p in phases]) / TU_DAYS
     t_scale = float(durations.sum())
     problem = core.problem(_phases_key(mission, sail, phases), lambda b: _define_phases(b, mission, sail, phases))
+    arcs = arcs_for(state_model_of(mission))
     parameters = {
         "t_scale": t_scale,
-        "x0": mission.initial_state(),
+        **initial_state_parameters(mission),
         "target": mission.target_vector(),
         "radius_floor": mission.radius_floor_au,
         "model": np.append(sail.direct_parameters(), sail.alpha_max),
@@ -504,17 +483,15 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
     }
 
     def initial(problem):
-        values = {"durations": np.maximum(durations / t_scale, 1e-6)}
+        values = {"durations": np.maximum(durations / t_scale, 1e-6), **initial_state_values(mission, guess.x[:, 0])}
         for k, phase in enumerate(phases):
             t0, dur = starts[k], durations[k]
 
             def x_guess(s, t0=t0, dur=dur):
                 return guess.at(t0 + s * dur)[0]
 
-            def w_guess(s, t0=t0, dur=dur):
-                u = guess.at(t0 + s * dur)[1]
-                bound = 0.999 * sail.alpha_max
-                return np.clip(np.arctan2(u[1], u[0]), -bound, bound)[None, :]
+            def w_guess(s, t0=t0, dur=dur, arc=phase.arc):
+                return arcs.w_of(arc.kind, guess.at(t0 + s * dur)[1], sail.alpha_max, guess=True)
 
             values.update(problem.phase_initial(f"phase{k}", phase.mesh, x_guess, w_guess))
         return values
@@ -527,11 +504,8 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
         samples = run.phase_samples(f"phase{k}", phase.mesh)
         t_parts.append(t0 + samples.s * d_val[k])
         x_parts.append(samples.x)
-        if phase.arc.kind == "free":
-            a = samples.u[0]
-            u_parts.append(np.vstack([np.cos(a), np.sin(a)]))
-        else:
-            u_parts.append(np.multiply.outer(_fixed_control(phase.arc, sail.alpha_max), np.ones(samples.s.size)))
+        w = samples.u if samples.u.shape[0] else np.zeros((0, samples.s.size))
+        u_parts.append(arcs.numeric(phase.arc.kind, phase.arc.sign, w, sail.alpha_max))
         node_parts.append(samples.is_node)
         phase_parts.append(np.full(samples.s.size, k))
         multipliers.append(run.phase_defect_multipliers(f"phase{k}"))
@@ -590,11 +564,12 @@ def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory", state) 
         return _merge(alive, result), f"removed collapsed arc(s) {', '.join(removed)}", guess
     # 2. the control law from the costate estimates
     primers = _primers(result, sail, state)
+    arcs_of = arcs_for(state)
     if not primers:
         return [], "", guess
     new_arcs, changes, primer = [], [], []
     for arc, (t_mid, p_v) in zip(arcs, primers):
-        branches = [_law_branch(p_v[:, j], sail.alpha_max) for j in range(p_v.shape[1])]
+        branches = [law_branch(arcs_of, p_v[:, j], sail.alpha_max) for j in range(p_v.shape[1])]
         pieces = _split_by_law(arc, t_mid * TU_DAYS, branches)
         if len(pieces) > 1:
             changes.append(
@@ -604,15 +579,16 @@ def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory", state) 
         new_arcs.extend(pieces)
     if not changes:
         return [], "", guess
-    return _merge(new_arcs, result), "; ".join(changes), _steer_by_primer(guess, new_arcs, primer, sail.alpha_max)
+    return _merge(new_arcs, result), "; ".join(changes), _steer_by_primer(guess, new_arcs, primer)
 
 
-def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list, alpha_max: float) -> "_Trajectory":
+def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list) -> "_Trajectory":
     """The guess with its thrust direction on new free arcs set to the estimated primer vector.
 
     A free arc split off a cone-edge arc would otherwise start at the edge, where the free
     phase can collapse onto a degenerate stationary point (a zero-length arc changes nothing at
-    first order); Eq. (26) with the costate estimate starts it near the optimum instead.
+    first order); Eq. (26) with the costate estimate starts it near the optimum instead (the
+    phase's guess moves it inside the cone, :meth:`esail_ocp.direct.arcs.PlanarArcs.w_of`).
     """
     if not primer:
         return guess
@@ -621,17 +597,14 @@ def _steer_by_primer(guess: "_Trajectory", arcs: list, primer: list, alpha_max: 
     order = np.argsort(t_mid)
     t_mid, p_v = t_mid[order], p_v[:, order]
     u = guess.u.copy()
-    bound = 0.999 * alpha_max
     for arc in arcs:
         if arc.kind != "free":
             continue
         inside = (guess.t * TU_DAYS >= arc.start_days) & (guess.t * TU_DAYS <= arc.end_days)
         if not np.any(inside) or t_mid.size < 2:
             continue
-        alpha = np.clip(
-            np.arctan2(np.interp(guess.t[inside], t_mid, p_v[1]), np.interp(guess.t[inside], t_mid, p_v[0])), -bound, bound
-        )
-        u[:, inside] = np.vstack([np.cos(alpha), np.sin(alpha)])
+        p = np.vstack([np.interp(guess.t[inside], t_mid, row) for row in p_v])
+        u[:, inside] = p / np.maximum(np.sqrt(np.sum(p**2, axis=0)), 1e-300)
     return _Trajectory(guess.t, guess.x, u)
 
 
@@ -705,7 +678,7 @@ def local_errors(result: _PhaseResult, sail: Sail, rtol: float = 1e-12, atol: fl
         if n == 0 or not np.all(h > 0):
             errors.append(np.zeros(max(n, 0)))
             continue
-        control = _phase_control(arc, t, u, sail.alpha_max)
+        control = _phase_control(arcs_for(state), arc, t, u, sail.alpha_max)
 
         def rhs(sigma, y, t0=t_nodes[:-1], h=h, n=n, control=control):
             xs = y.reshape(n_x, n)

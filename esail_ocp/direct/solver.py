@@ -410,6 +410,31 @@ def _free_departure(mission) -> bool:
     return bool(getattr(mission, "free_departure", False))
 
 
+def initial_state_expression(b, mission, state):
+    """x(0) of a problem being built: the parameter ``x0``, or, for a free departure anomaly, the
+    departure orbit's state at the variable ``departure_anomaly`` (docs/method.md, section 16)."""
+    if not _free_departure(mission):
+        return b.parameter("x0", state.n_states)
+    departure = b.parameter("departure", mission.departure_vector().size)
+    anomaly = b.variable("departure_anomaly")
+    b.output("departure_anomaly", anomaly)
+    return mission.departure_state(anomaly, departure)
+
+
+def initial_state_parameters(mission) -> dict:
+    """The parameter values of :func:`initial_state_expression`."""
+    if _free_departure(mission):
+        return {"departure": mission.departure_vector()}
+    return {"x0": mission.initial_state()}
+
+
+def initial_state_values(mission, x0_guess) -> dict:
+    """The starting value of a free departure anomaly, from the guess's first state ``x0_guess``."""
+    if _free_departure(mission):
+        return {"departure_anomaly": mission.departure_anomaly_of(x0_guess)}
+    return {}
+
+
 def _control_set(b, sail, state, u, model, relaxed: bool) -> list:
     """The propulsion model's direct control set on the controls ``u`` (n_controls, m) of ``state``
     (in 3D, the model may add variables of its own through ``b.variable``)."""
@@ -423,14 +448,7 @@ def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str,
     b = builder
     state = state_model_of(mission)
     t_scale = b.parameter("t_scale")
-    if _free_departure(mission):
-        # x(0) on the departure orbit at a free anomaly: docs/method.md, section 16.
-        departure = b.parameter("departure", mission.departure_vector().size)
-        anomaly = b.variable("departure_anomaly")
-        x0 = mission.departure_state(anomaly, departure)
-        b.output("departure_anomaly", anomaly)
-    else:
-        x0 = b.parameter("x0", state.n_states)
+    x0 = initial_state_expression(b, mission, state)
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size)
@@ -477,21 +495,16 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
         "radius_floor": mission.radius_floor_au,
         "model": sail.direct_parameters(),
         "flight.mesh": mesh,
+        **initial_state_parameters(mission),
     }
-    free_departure = _free_departure(mission)
     state = state_model_of(mission)
-    if free_departure:
-        parameters["departure"] = mission.departure_vector()
-    else:
-        parameters["x0"] = mission.initial_state()
     duals = _compatible_duals(neighbour, problem.key)
     if duals is not None:
         options = {**options, **{k: v for k, v in WARM_START_OPTIONS.items() if k not in (ipopt_options or {})}}
 
     def initial(problem):
         values = {**problem.phase_initial("flight", mesh, lambda s: guess.at(s)[0], lambda s: guess.at(s)[1]), "tf_ratio": 1.0}
-        if free_departure:
-            values["departure_anomaly"] = mission.departure_anomaly_of(guess.x[:, 0])
+        values.update(initial_state_values(mission, guess.x[:, 0]))
         if state.n_controls == 3 and hasattr(sail, "direct_control_initial_3d"):
             values.update(sail.direct_control_initial_3d(problem.phase_control_values("flight", values)))
         return values

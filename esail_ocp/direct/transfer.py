@@ -75,18 +75,23 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
         (:meth:`OrbitTransfer.departure_anomaly_at`); by default
         :data:`esail_ocp.missions.transfer.DEFAULT_DEPARTURE_LONGITUDES_DEG`.
     **solve_options
-        Passed to :func:`esail_ocp.solve` for every start (``nodes``, ``ipopt_options``, ...);
-        ``refine`` is not one of them here.
+        Passed to :func:`esail_ocp.solve` for every start (``nodes``, ``ipopt_options``, ...).
+        With ``refine=True`` (and optionally ``tolerance``) the fastest start alone is refined
+        (:func:`esail_ocp.direct.refine.refine`).
 
     Returns
     -------
     Solution
-        The fastest converged start's solution (re-simulated, as every answer of ``solve``), with
+        The fastest converged start's solution (re-simulated, as every answer of ``solve``), or
+        its :class:`~esail_ocp.direct.refine.RefinedSolution` (the start in ``.plain``), with
         ``starts`` listing every start (:class:`DepartureStart`); if none converged, the first
         start's failure with that list.
     """
-    if solve_options.get("refine"):
-        raise ValueError("refine = True is out of range for solve_transfer: refine the returned solution instead")
+    options = dict(solve_options)
+    refined = bool(options.pop("refine", False))
+    tolerance = options.pop("tolerance", None)
+    if tolerance is not None and not refined:
+        raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")
     if not hasattr(mission, "with_departure_longitude"):
         raise ValueError(f"mission = {mission!r} is out of range: must be an OrbitTransfer (a departure orbit to scan)")
     if not mission.free_departure:
@@ -96,6 +101,11 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
                 "(given, or the problem is symmetric in it), so there is nothing to scan"
             )
         return solve(mission, sail, **solve_options)
+    if refined:
+        from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, _require_esail
+
+        _require_esail(sail, mission)
+        tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
     if longitudes_deg is None:
         longitudes = DEFAULT_DEPARTURE_LONGITUDES_DEG
     elif np.ndim(longitudes_deg) != 1 or np.size(longitudes_deg) == 0:
@@ -105,10 +115,17 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
     longitudes = tuple(_validate.finite("longitudes_deg", v, "finite angles in degrees") for v in longitudes)
     starts, best, first = [], None, None
     for longitude in longitudes:
-        solution = solve(mission.with_departure_longitude(longitude), sail, **solve_options)
+        solution = solve(mission.with_departure_longitude(longitude), sail, **options)
         first = first or solution
         found = departure_longitude_deg(solution) if solution.success else None
         starts.append(DepartureStart(longitude, solution.status, solution.message, solution.tf_days, found))
         if solution.success and (best is None or solution.tf_days < best.tf_days):
             best = solution
-    return replace(best if best is not None else first, starts=tuple(starts))
+    if best is None:
+        return replace(first, starts=tuple(starts))
+    best = replace(best, starts=tuple(starts))
+    if not refined:
+        return best
+    from esail_ocp.direct.refine import refine
+
+    return replace(refine(best, tolerance=tolerance, ipopt_options=options.get("ipopt_options")), starts=tuple(starts))
