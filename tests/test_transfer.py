@@ -106,13 +106,27 @@ def test_the_free_departure_jacobians_are_derivatives():
 
 
 def test_the_departure_scan_keeps_the_fastest_and_lists_every_start():
+    """The 10-deg plane change has two local optima: one with a coast arc, which a free-departure
+    solve from the first guess finds, and a faster one thrusting throughout; the scan, each start
+    held at its longitude and then released, finds both and keeps the faster. Both are extremals
+    (the indirect solution confirms each to docs/method.md section 10's 1e-4), so the faster is not
+    a collocation artefact; they differ by more than 3 % (measured 229.39 and 220.80 days)."""
     mission = OrbitTransfer(PLANE_10)
-    best = solve_transfer(mission, Sail(1.0, 30.0), longitudes_deg=(0.0, 90.0, 180.0))
+    sail = Sail(1.0, 30.0)
+    best = solve_transfer(mission, sail, longitudes_deg=(0.0, 90.0, 180.0))
     assert best.success
     assert [s.start_longitude_deg for s in best.starts] == [0.0, 90.0, 180.0]
     found = [s.tf_days for s in best.starts if s.status == "optimal"]
     assert found and best.tf_days == min(found)
+    assert all(s.fixed_tf_days is not None and s.fixed_tf_days >= s.tf_days for s in best.starts)
     assert best.to_dict()["starts"][0]["start_longitude_deg"] == 0.0
+    assert "solution" not in best.to_dict()["starts"][0]
+    single = solve(mission, sail)  # the anomaly free from the first guess: the slower optimum
+    for solution in (best, single):
+        indirect = solve_indirect(solution)
+        assert indirect.success and solution.tf_days == pytest.approx(indirect.tf_days, rel=1e-4)
+    assert best.tf_days < 0.97 * single.tf_days
+    assert len(best.coast_arcs_days) == 0 and len(single.coast_arcs_days) == 1
     for bad in ((), 5.0):
         with pytest.raises(ValueError, match="longitudes_deg"):
             solve_transfer(mission, Sail(1.0, 30.0), longitudes_deg=bad)
@@ -263,3 +277,4 @@ def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path)
     assert (tmp_path / "sweep.png").stat().st_size > 10_000
     with pytest.raises(ValueError, match="inclinations_deg = 0.0"):
         inclination_sweep([0.0])
+

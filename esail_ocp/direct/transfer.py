@@ -2,16 +2,21 @@
 
 A minimum-time transfer between two orbits has local optima in the departure longitude (a
 10-degree plane change of the 1 AU circle has optima several per cent apart, docs/method.md,
-section 16), so one solve from one first guess proves nothing. :func:`solve_transfer` solves the
-direct problem with the departure anomaly free from first guesses that depart at several
-longitudes from the target's ascending node (by default 0, 30, ..., 330 deg), keeps the fastest
-converged answer and lists every start with what it found: the longitude it converged to, its
-flight time, or IPOPT's failure. A failed start is recorded and the scan goes on.
+section 16), so one solve from one first guess proves nothing. :func:`solve_transfer` starts at
+several departure longitudes from the target's ascending node (by default 0, 30, ..., 330 deg).
+Each start is two solves: the transfer with the departure held at the start's longitude (a
+well-posed problem from the mission's first guess), then the departure anomaly released from that
+solution, so that it descends to the local optimum nearest the start. Solved directly from a
+first guess with the anomaly free, IPOPT's first large steps carry every start of the 10-degree
+plane change into one optimum, and miss a faster one 4 % away (docs/method.md, section 16). The
+fastest converged answer is kept and every start is listed with what it found: its
+fixed-departure flight time, the longitude it converged to, its flight time, or IPOPT's failure.
+A failed start is recorded and the scan goes on.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -35,6 +40,11 @@ class DepartureStart:
         Its flight time where it converged.
     departure_longitude_deg : float or None
         The departure longitude it converged to [deg, 0-360), where it converged.
+    fixed_tf_days : float or None
+        The flight time with the departure held at the start's longitude (None where that solve
+        failed; the released solve then starts from the mission's first guess).
+    solution : Solution or None
+        The start's answer (its local optimum, to continue from: :mod:`esail_ocp.studies.inclination`).
     """
 
     start_longitude_deg: float
@@ -42,6 +52,8 @@ class DepartureStart:
     message: str
     tf_days: float | None
     departure_longitude_deg: float | None
+    fixed_tf_days: float | None = None
+    solution: Solution | None = field(default=None, repr=False, compare=False)
 
     def to_dict(self) -> dict:
         """JSON-ready."""
@@ -51,6 +63,7 @@ class DepartureStart:
             "message": self.message,
             "tf_days": self.tf_days,
             "departure_longitude_deg": self.departure_longitude_deg,
+            "fixed_tf_days": self.fixed_tf_days,
         }
 
 
@@ -58,6 +71,25 @@ def departure_longitude_deg(solution: Solution) -> float:
     """The departure longitude [deg, 0-360) of a transfer's solution, from the target's node."""
     mission = solution.mission
     return mission.departure_longitude_of(mission.departure_anomaly_of(solution.x[:, 0]))
+
+
+#: IPOPT's barrier update for the release from a fixed-departure solution: the adaptive update
+#: stays next to its start (the monotone one's first large barrier parameter throws it into
+#: another optimum, as in the refinement: :data:`esail_ocp.direct.refine.REFINE_IPOPT_OPTIONS`).
+RELEASE_IPOPT_OPTIONS = {"mu_strategy": "adaptive"}
+
+
+def _solve_start(mission, sail, longitude: float, options: dict) -> tuple:
+    """(fixed-departure solution, released solution) of the start at ``longitude`` [deg]."""
+    fixed = solve(mission.fixed_at_longitude(longitude), sail, **options)
+    free = mission.with_departure_longitude(longitude)
+    if fixed.success:
+        release = {**options, "guess": fixed, "ipopt_options": {**RELEASE_IPOPT_OPTIONS, **(options.get("ipopt_options") or {})}}
+        released = solve(free, sail, **release)
+        if released.success:
+            return fixed, released
+    # without a fixed-departure solution (or a release that failed): the anomaly free from the first guess
+    return fixed, solve(free, sail, **options)
 
 
 def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> Solution:
@@ -115,10 +147,12 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
     longitudes = tuple(_validate.finite("longitudes_deg", v, "finite angles in degrees") for v in longitudes)
     starts, best, first = [], None, None
     for longitude in longitudes:
-        solution = solve(mission.with_departure_longitude(longitude), sail, **options)
+        fixed, solution = _solve_start(mission, sail, longitude, options)
         first = first or solution
         found = departure_longitude_deg(solution) if solution.success else None
-        starts.append(DepartureStart(longitude, solution.status, solution.message, solution.tf_days, found))
+        starts.append(
+            DepartureStart(longitude, solution.status, solution.message, solution.tf_days, found, fixed.tf_days, solution)
+        )
         if solution.success and (best is None or solution.tf_days < best.tf_days):
             best = solution
     if best is None:

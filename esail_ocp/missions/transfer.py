@@ -209,6 +209,13 @@ class OrbitTransfer:
             self.target, self.departure, None, self.arrival_anomaly_deg, self.arrival, self.inclination_deg, longitude_deg
         )
 
+    def fixed_at_longitude(self, longitude_deg: float) -> "OrbitTransfer":
+        """This mission with its departure anomaly fixed at ``longitude_deg`` from the target's node."""
+        anomaly_deg = math.degrees(self.departure_anomaly_at(longitude_deg))
+        return OrbitTransfer(
+            self.target, self.departure, anomaly_deg, self.arrival_anomaly_deg, self.arrival, self.inclination_deg, longitude_deg
+        )
+
     # -- the mission interface ----------------------------------------------------------------
 
     @property
