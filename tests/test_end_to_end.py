@@ -34,7 +34,7 @@ def test_there_is_something_to_run():
 
 
 #: Scripts whose main() takes minutes: run with -m slow; each has a fast test of its own below.
-SLOW_PROBLEMS = {"rendezvous_fig13"}
+SLOW_PROBLEMS = {"rendezvous_fig13", "transfer_earth_mars", "transfer_earth_eros", "transfer_inclination_sweep"}
 
 
 @pytest.mark.parametrize(
@@ -69,7 +69,13 @@ def test_notebook_executes(path):
 
 
 #: Notebooks with a quick variant, run in full only under -m slow.
-QUICK_NOTEBOOKS = ("02_rendezvous", "03_radial_missions", "04_direct_vs_indirect", "06_near_earth_asteroids")
+QUICK_NOTEBOOKS = (
+    "02_rendezvous",
+    "03_radial_missions",
+    "04_direct_vs_indirect",
+    "06_near_earth_asteroids",
+    "07_three_dimensions",
+)
 
 
 @pytest.mark.slow
@@ -170,6 +176,32 @@ def test_fig13_script_quick(tmp_path):
     assert at[at["best"]]["source"].item() != "plain"
     assert at[at["best"]]["tf_days"].item() < plain["tf_days"].min()
     assert (tmp_path / "fig13.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("name, start_deg", [("transfer_earth_mars", 90.0), ("transfer_earth_eros", 120.0)])
+def test_transfer_scripts_quick(name, start_deg, tmp_path, capsys):
+    """problems/transfer_earth_mars.py and transfer_earth_eros.py from one start of their scan (the
+    twelve run under -m slow, test_problem_script): no published numbers, so the direct answers
+    are checked by the 3D indirect solution to the issue's criteria, <= 1e-4 plain and <= 1e-7
+    refined, and re-simulated to a final-state error <= 1e-6."""
+    module = _load(ROOT / "problems" / f"{name}.py")
+    result = module.main(str(tmp_path / f"{name}.png"), longitudes_deg=(start_deg,))
+    assert result.success, result.summary(name)
+    row = result.row()
+    assert abs(row["rel_plain"]) <= 1e-4 and abs(row["rel_refined"]) <= 1e-7
+    assert row["fse_plain"] <= 1e-6 and row["fse_refined"] <= 1e-6
+    assert "refined:" in capsys.readouterr().out
+    assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+
+
+def test_inclination_sweep_script_quick(tmp_path):
+    """problems/transfer_inclination_sweep.py on two inclinations from two starts (the whole
+    2-30 deg curve runs under -m slow): every point confirmed by the indirect solution, the flight
+    time increasing with the inclination."""
+    module = _load(ROOT / "problems" / "transfer_inclination_sweep.py")
+    sweep = module.main(str(tmp_path / "sweep.png"), inclinations_deg=(6.0, 10.0), longitudes_deg=(0.0, 90.0))
+    assert sweep.success, sweep.to_dataframe().to_string()
+    assert (tmp_path / "sweep.png").stat().st_size > 10_000
 
 
 def test_sweep_benchmark_quick():

@@ -271,10 +271,14 @@ def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path)
     sweep = inclination_sweep([4.0, 8.0, 12.0], longitudes_deg=(0.0, 90.0, 180.0, 270.0))
     table = sweep.to_dataframe()
     assert list(table["start"]) == ["scan", "continuation", "continuation"]
+    # every family followed; the answer is the fastest of them
+    for point in sweep.points:
+        assert point.tf_days == min(t for t in point.family_tf_days if t is not None)
     assert sweep.all_confirmed, table.to_string()
     assert sweep.increasing
     save_figure(plot_inclination_sweep(table), tmp_path / "sweep.png")
     assert (tmp_path / "sweep.png").stat().st_size > 10_000
     with pytest.raises(ValueError, match="inclinations_deg = 0.0"):
         inclination_sweep([0.0])
-
+    with pytest.raises(ValueError, match="families = 0"):
+        inclination_sweep([4.0], families=0)

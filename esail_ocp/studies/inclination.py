@@ -2,12 +2,16 @@
 
 The target is a circle of radius ``radius_au`` inclined by i to the ecliptic, the departure the
 1 AU circle with its anomaly free (:class:`esail_ocp.missions.transfer.OrbitTransfer`). The first
-point scans the departure longitudes (:func:`esail_ocp.direct.transfer.solve_transfer`) and keeps
-the fastest; each next point starts from the previous solution (its trajectory, its departure
-anomaly and, on the same mesh, its multipliers: one built problem, the inclination a parameter),
-so the sweep follows one family of optima. A point whose continued solve fails is scanned afresh;
-a point that still fails is recorded and the sweep goes on. Every converged point is checked by
-the indirect solution seeded by its costates (docs/method.md, sections 8 and 16).
+point scans the departure longitudes (:func:`esail_ocp.direct.transfer.solve_transfer`), which
+finds several local optima (a 10-deg plane change has two, 4 % apart: docs/method.md, section 16);
+the fastest few distinct ones (``families``) are kept. Each next point continues every family from
+its solution at the previous point (its trajectory, its departure anomaly and, on the same mesh,
+its multipliers: one built problem, the inclination a parameter), and the point's answer is the
+fastest family there, so the sweep follows the optima without being tied to the one that was
+fastest at the first inclination. A family whose continuation fails is dropped; when every family
+fails the point is scanned afresh; a point that still fails is recorded and the sweep goes on.
+Every converged answer is checked by the indirect solution seeded by its costates
+(docs/method.md, sections 8 and 16).
 """
 
 from __future__ import annotations
@@ -27,11 +31,21 @@ from esail_ocp.models.esail import Sail
 
 #: Largest |direct - indirect| / indirect flight time of a confirmed point (docs/method.md, section 10).
 CONFIRMATION_TOLERANCE = 1e-4
+#: Local optima of a scan continued side by side, the fastest first.
+DEFAULT_FAMILIES = 3
+#: Two optima whose flight times differ by less than this (relative) are one: a scan finds each
+#: optimum of a circular target twice, 180 deg apart (the problem's symmetry), and several
+#: starts descend to one optimum.
+SAME_OPTIMUM = 1e-6
 
 
 @dataclass(frozen=True)
 class InclinationPoint:
-    """One inclination of :func:`inclination_sweep`; flight times in days, None where not converged."""
+    """One inclination of :func:`inclination_sweep`; flight times in days, None where not converged.
+
+    ``start`` is ``"scan"`` or ``"continuation"``; ``family_tf_days`` the flight time of every
+    family of optima at this point (None where its continuation failed), the answer the fastest.
+    """
 
     inclination_deg: float
     status: str
@@ -40,6 +54,7 @@ class InclinationPoint:
     departure_longitude_deg: float | None
     iterations: int
     start: str
+    family_tf_days: tuple
     indirect_status: str
     indirect_tf_days: float | None
     relative_difference_tf: float | None
@@ -70,6 +85,11 @@ class InclinationSweep:
         return all(p.confirmed for p in self.points)
 
     @property
+    def success(self) -> bool:
+        """Every point confirmed and the flight time increasing: what the sweep must show."""
+        return self.all_confirmed and self.increasing
+
+    @property
     def increasing(self) -> bool:
         """The flight time increases strictly with the inclination over the converged points."""
         tf = [p.tf_days for p in self.points if p.tf_days is not None]
@@ -86,6 +106,15 @@ def _checked(solution) -> tuple:
     return indirect.status, indirect.tf_days, (solution.tf_days - indirect.tf_days) / indirect.tf_days
 
 
+def _distinct(solutions: list, limit: int) -> list:
+    """The fastest ``limit`` of the converged ``solutions``, one per optimum (:data:`SAME_OPTIMUM`)."""
+    kept = []
+    for solution in sorted((s for s in solutions if s is not None and s.success), key=lambda s: s.tf_days):
+        if all(abs(solution.tf_days - k.tf_days) > SAME_OPTIMUM * k.tf_days for k in kept):
+            kept.append(solution)
+    return kept[:limit]
+
+
 def inclination_sweep(
     inclinations_deg,
     *,
@@ -94,6 +123,7 @@ def inclination_sweep(
     radius_au: float = 1.0,
     longitudes_deg=DEFAULT_DEPARTURE_LONGITUDES_DEG,
     nodes: int | None = None,
+    families: int = DEFAULT_FAMILIES,
 ) -> InclinationSweep:
     """Minimum-time transfers from the 1 AU circle to a circle of each inclination, by continuation.
 
@@ -107,9 +137,12 @@ def inclination_sweep(
     radius_au : float
         The target circle's radius [AU].
     longitudes_deg : sequence of float
-        Departure longitudes the first point (and any point whose continuation fails) is scanned from.
+        Departure longitudes the first point (and any point whose continuations all fail) is
+        scanned from.
     nodes : int, optional
         Mesh points of every solve (default: the solver's automatic mesh).
+    families : int
+        Distinct local optima of a scan continued side by side (>= 1).
 
     Returns
     -------
@@ -119,31 +152,37 @@ def inclination_sweep(
     if not values:
         raise ValueError(f"inclinations_deg = {inclinations_deg!r} is out of range: must name at least one inclination")
     radius = _validate.positive("radius_au", radius_au)
+    families = _validate.integer_at_least("families", families, 1)
     sail = Sail(a0_mm_s2, alpha_max_deg)
-    points, previous = [], None
+    points, followed = [], []
     for inclination in values:
         mission = OrbitTransfer(KeplerOrbit(radius, 0.0, inclination, name=f"circle at {inclination:g} deg"))
-        solution, start = None, "scan"
-        if previous is not None:
-            continued = mission.with_departure_longitude(departure_longitude_deg(previous))
-            solution, start = solve(continued, sail, guess=previous, nodes=nodes), "continuation"
-        if solution is None or not solution.success:
+        continued = [
+            solve(mission.with_departure_longitude(departure_longitude_deg(f)), sail, guess=f, nodes=nodes) for f in followed
+        ]
+        found, start = _distinct(continued, families), "continuation"
+        if found:
+            family_tf = tuple(c.tf_days for c in continued)
+            solution = found[0]
+        else:
             solution, start = solve_transfer(mission, sail, longitudes_deg=longitudes_deg, nodes=nodes), "scan"
+            found = _distinct([s.solution for s in solution.starts], families)
+            family_tf = tuple(f.tf_days for f in found)
+        followed = found
         status, indirect_tf, difference = _checked(solution)
-        found = departure_longitude_deg(solution) if solution.success else None
         points.append(
             InclinationPoint(
                 inclination,
                 solution.status,
                 solution.message,
                 solution.tf_days,
-                found,
+                departure_longitude_deg(solution) if solution.success else None,
                 solution.iterations,
                 start,
+                family_tf,
                 status,
                 indirect_tf,
                 difference,
             )
         )
-        previous = solution if solution.success else previous
     return InclinationSweep(tuple(points), float(a0_mm_s2), float(alpha_max_deg), radius)
