@@ -98,12 +98,6 @@ def mission_of(args) -> OrbitTransfer:
 def run(args) -> int:
     """Solve, check and report one transfer; the exit status."""
     mission = mission_of(args)
-    if args.propulsion != "esail":
-        # The solar sails' limit on their normal's angle is not yet written in three dimensions.
-        raise ValueError(
-            f"--propulsion = {args.propulsion!r} is out of range for transfer: only 'esail' has a control set "
-            "and control law in three dimensions so far"
-        )
     sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg)
     mission.check_sail(sail)
     if args.csv:

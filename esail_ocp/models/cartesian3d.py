@@ -37,7 +37,7 @@ def _rows(x, start: int, stop: int) -> list:
     x[k] of a CasADi matrix would be its k-th element, not its k-th row: rows are taken by
     x[k, :] there, so one sample per column works alike for numpy and CasADi.
     """
-    if is_symbolic(x):
+    if is_symbolic(x) and not isinstance(x, (list, tuple)):  # a list's entries are its components already
         return [x[k, :] for k in range(start, stop)]
     return [x[k] for k in range(start, stop)]
 

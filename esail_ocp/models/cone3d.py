@@ -68,7 +68,7 @@ def check_cone_form(form: str) -> str:
 
 
 def cone_constraints(
-    u_r, u_t, u_n, tan_alpha_max, form: str = DEFAULT_CONE_FORM, radial_only: bool = False, variable=None
+    u_r, u_t, u_n, tan_alpha_max, form: str = DEFAULT_CONE_FORM, radial_only: bool = False, variable=None, ball: bool = True
 ) -> list:
     """The 3D control set as Opti constraint expressions on CasADi rows ``u_r``, ``u_t``, ``u_n``.
 
@@ -86,6 +86,9 @@ def cone_constraints(
     variable : callable, optional
         ``variable(name, rows, cols)`` creating a decision variable (the direct core's
         ``Builder.variable``): the ``"pair"`` form's angle beta, :data:`PAIR_ANGLE`.
+    ball : bool
+        Include |u| <= 1 (False: the caller bounds |u| itself, e.g. a solar sail's unit normal,
+        where the inequality beside the equality |u| = 1 would be degenerate).
 
     Returns
     -------
@@ -93,20 +96,20 @@ def cone_constraints(
     """
     check_cone_form(form)
     if radial_only:
-        return [u_t == 0, u_n == 0, (0.0 <= u_r) <= 1.0]
-    ball = u_r**2 + u_t**2 + u_n**2 - 1.0 <= 0
+        return [u_t == 0, u_n == 0, (0.0 <= u_r) <= 1.0] if ball else [u_t == 0, u_n == 0, u_r >= 0]
+    unit = [u_r**2 + u_t**2 + u_n**2 - 1.0 <= 0] if ball else []
     if form == "pair":
         if variable is None:
             raise ValueError("variable = None is out of range for cone_form 'pair': it needs a variable for its angle")
         beta = variable(PAIR_ANGLE, 1, u_r.shape[1])
         c, s = ca.cos(beta), ca.sin(beta)
         along = u_t * c + u_n * s  # the transverse part, signed, in the plane turned by beta
-        return [u_t * s - u_n * c == 0, ball, along - u_r * tan_alpha_max <= 0, -along - u_r * tan_alpha_max <= 0]
+        return [u_t * s - u_n * c == 0, *unit, along - u_r * tan_alpha_max <= 0, -along - u_r * tan_alpha_max <= 0]
     if form == "smoothed":
-        return [ball, ca.sqrt(u_t**2 + u_n**2 + SMOOTHING**2) - SMOOTHING - u_r * tan_alpha_max <= 0]
+        return [*unit, ca.sqrt(u_t**2 + u_n**2 + SMOOTHING**2) - SMOOTHING - u_r * tan_alpha_max <= 0]
     if form == "squared":
-        return [ball, u_t**2 + u_n**2 - (u_r * tan_alpha_max) ** 2 <= 0, -u_r <= 0]
-    return [ball, ca.sqrt(u_t**2 + u_n**2) - u_r * tan_alpha_max <= 0]
+        return [*unit, u_t**2 + u_n**2 - (u_r * tan_alpha_max) ** 2 <= 0, -u_r <= 0]
+    return [*unit, ca.sqrt(u_t**2 + u_n**2) - u_r * tan_alpha_max <= 0]
 
 
 def cone_initial(u, form: str) -> dict:

@@ -43,6 +43,7 @@ from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
 from esail_ocp.models.control_law import ArcMode
 from esail_ocp.models.esail import ConeLaw, power_law_acceleration
+from esail_ocp.models.solar3d import SolarLaw3D, solar_control_initial_3d, solar_control_set_3d
 
 #: Solar radiation pressure on a perfect absorber at 1 AU [N/m^2]: W / c with the solar
 #: constant W = 1368 W/m^2 (McInnes 1999, ch. 2: P = 4.563e-6 N/m^2).
@@ -187,24 +188,28 @@ class SolarSail:
         return canonical_to_mm_s2(self.acceleration(np.asarray(r_au, dtype=float)))
 
     def thrust_shape(self, u):
-        """The acceleration over a_c (1 AU / r)^2 for sail normal ``u`` = (n_r, n_theta).
+        """The acceleration over a_c (1 AU / r)^2 for sail normal ``u`` = (n_r, n_theta), or
+        (n_r, n_t, n_n) in three dimensions.
 
         McInnes 1999, ch. 2, with cos(alpha) = n_r:
         g = n_r [b1 e_r + (b2 n_r + b3) n] / (b1 + b2 + b3), |g| = 1 at alpha = 0.
 
         Parameters
         ----------
-        u : sequence, ndarray (2,) / (2, n) or CasADi column (2,)
+        u : sequence, ndarray (2,) / (2, n) / (3,) / (3, n) or CasADi matrix (2 or 3 rows)
             Unit sail normal.
 
         Returns
         -------
-        list [g_r, g_theta], of the element type of ``u``.
+        list [g_r, g_theta] (or [g_r, g_t, g_n]), of the element type of ``u``.
         """
         b1, b2, b3 = self.normalised_coefficients
-        n_r, n_t = u[0], u[1]
+        rows = u.shape[0] if hasattr(u, "shape") else len(u)
+        # a CasADi matrix's u[k] is its k-th element; its rows are u[k, :]
+        row = (lambda k: u[k, :]) if isinstance(u, (ca.SX, ca.MX, ca.DM)) else (lambda k: u[k])
+        n_r = row(0)
         normal = b2 * n_r + b3
-        return [n_r * (b1 + normal * n_r), n_r * normal * n_t]
+        return [n_r * (b1 + normal * n_r)] + [n_r * normal * row(k) for k in range(1, rows)]
 
     def control_constraints(self, u_r, u_theta, relaxed: bool = False) -> tuple[list, list]:
         """(inequalities g <= 0, equalities h = 0) of the admissible sail normals.
@@ -304,6 +309,21 @@ class SolarSail:
     def control_law(self) -> SolarLaw:
         """The PMP control law: the best attitude for the primer vector, feathering where it pays."""
         return SolarLaw(self)
+
+    # -- three dimensions (esail_ocp.models.solar3d)
+
+    def direct_control_set_3d(self, u, p, relaxed: bool = False, variable=None) -> list:
+        """The admissible sail normals in three dimensions on the CasADi matrix ``u`` (3, m)
+        (:func:`esail_ocp.models.solar3d.solar_control_set_3d`)."""
+        return solar_control_set_3d(u, self.alpha_max_deg, relaxed=relaxed, variable=variable)
+
+    def direct_control_initial_3d(self, u) -> dict:
+        """Starting values of the variables :meth:`direct_control_set_3d` adds."""
+        return solar_control_initial_3d(u, self.alpha_max_deg)
+
+    def control_law_3d(self) -> SolarLaw3D:
+        """The PMP control law in three dimensions, the planar one turned about the Sun line."""
+        return SolarLaw3D(SolarLaw(self))
 
     def to_dict(self) -> dict:
         """The sail's parameters, JSON-ready."""
