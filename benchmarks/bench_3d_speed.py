@@ -1,11 +1,13 @@
 """Benchmark: what the third dimension costs, the coplanar Earth-Mars case in both state models.
 
 Mengali, Quarta & Janhunen 2008's Earth-Mars rendezvous (0.5 mm/s^2, 20 deg) is solved on the same
-mesh (101 nodes) as the planar polar problem (esail_ocp.Rendezvous) and as the 3D Cartesian one
-(esail_ocp.OrbitTransfer to the coplanar 1.52368 AU circle, departure at longitude 0), in one
-process, interleaved, the built problems warm (the first solve of each, which builds or loads it,
-is not counted). It prints the median wall time of each solve, IPOPT's iterations and its own
-time, and the ratios 3D / planar; the target is a 3D solve no more than 3 times the planar one.
+mesh (101 nodes) as the planar polar problem (esail_ocp.Rendezvous) and as the 3D one
+(esail_ocp.OrbitTransfer to the coplanar 1.52368 AU circle, departure at longitude 0) in both 3D
+state models: the cylindrical one (the default) and the Cartesian one, in one process,
+interleaved, the built problems warm (the first solve of each, which builds or loads it, is not
+counted). It prints the median wall time of each solve, IPOPT's iterations and its own time, and
+the ratios 3D / planar; the target is a 3D solve (the default model) no more than 3 times the
+planar one.
 Absolute times are not results on these shared machines; the ratios, measured in one run, are.
 The last line is one JSON object.
 
@@ -22,6 +24,7 @@ import time
 
 from esail_ocp import OrbitTransfer, Rendezvous, Sail, solve
 from esail_ocp.missions.orbits import KeplerOrbit
+from esail_ocp.models.cartesian3d import CARTESIAN_3D
 
 #: The 3D solve should take no more than this multiple of the planar one.
 TARGET_RATIO = 3.0
@@ -43,6 +46,9 @@ def main() -> None:
     cases = {
         "planar": Rendezvous.to_target("mars"),
         "3d": OrbitTransfer(KeplerOrbit(1.52368, 0.0, name="mars circle"), departure_anomaly_deg=0.0),
+        "3d_cartesian": OrbitTransfer(
+            KeplerOrbit(1.52368, 0.0, name="mars circle"), departure_anomaly_deg=0.0, state_model=CARTESIAN_3D
+        ),
     }
     for mission in cases.values():  # build or load each problem once, untimed
         timed(mission, sail)
@@ -59,26 +65,31 @@ def main() -> None:
             "tf_days": rows[0][3],
         }
         print(
-            f"{name:7s} median {result[name]['wall_s']:.3f} s, {result[name]['iterations']} iterations, "
+            f"{name:12s} median {result[name]['wall_s']:.3f} s, {result[name]['iterations']} iterations, "
             f"IPOPT {result[name]['ipopt_s']:.3f} s, tf {result[name]['tf_days']:.6f} days"
         )
-    ratio = result["3d"]["wall_s"] / result["planar"]["wall_s"]
-    per_iteration = (result["3d"]["ipopt_s"] / result["3d"]["iterations"]) / (
-        result["planar"]["ipopt_s"] / result["planar"]["iterations"]
-    )
-    print(
-        f"3D / planar: {ratio:.2f}x the wall time (target <= {TARGET_RATIO:g}x: "
-        f"{'met' if ratio <= TARGET_RATIO else 'NOT met'}), "
-        f"{result['3d']['iterations'] / result['planar']['iterations']:.2f}x the iterations, "
-        f"{per_iteration:.2f}x IPOPT's time per iteration"
-    )
+    ratios = {}
+    for name in ("3d", "3d_cartesian"):
+        ratio = result[name]["wall_s"] / result["planar"]["wall_s"]
+        per_iteration = (result[name]["ipopt_s"] / result[name]["iterations"]) / (
+            result["planar"]["ipopt_s"] / result["planar"]["iterations"]
+        )
+        ratios[name] = (ratio, per_iteration)
+        print(
+            f"{name} / planar: {ratio:.2f}x the wall time"
+            + (f" (target <= {TARGET_RATIO:g}x: {'met' if ratio <= TARGET_RATIO else 'NOT met'})" if name == "3d" else "")
+            + f", {result[name]['iterations'] / result['planar']['iterations']:.2f}x the iterations, "
+            f"{per_iteration:.2f}x IPOPT's time per iteration"
+        )
     print(
         json.dumps(
             {
                 **{f"{k}_{name}": v for name, d in result.items() for k, v in d.items()},
-                "ratio_3d_planar": ratio,
-                "ratio_per_iteration": per_iteration,
-                "meets_target": ratio <= TARGET_RATIO,
+                "ratio_3d_planar": ratios["3d"][0],
+                "ratio_per_iteration": ratios["3d"][1],
+                "ratio_3d_cartesian_planar": ratios["3d_cartesian"][0],
+                "ratio_per_iteration_cartesian": ratios["3d_cartesian"][1],
+                "meets_target": ratios["3d"][0] <= TARGET_RATIO,
                 "repeats": max(1, args.repeats),
             }
         )

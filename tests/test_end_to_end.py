@@ -233,4 +233,6 @@ def test_3d_speed_benchmark_quick():
     result = _run_benchmark("bench_3d_speed.py", "--repeats", "1")
     assert result["tf_days_planar"] == pytest.approx(587.0, abs=1.0)
     assert result["tf_days_3d"] == pytest.approx(587.0, abs=1.0)
+    assert result["tf_days_3d_cartesian"] == pytest.approx(587.0, abs=1.0)
     assert result["ratio_3d_planar"] > 0 and isinstance(result["meets_target"], bool)
+    assert result["ratio_3d_cartesian_planar"] > 0

@@ -19,7 +19,7 @@ import pytest
 from esail_ocp import Rendezvous, Sail, solve, solve_indirect
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.missions.orbits import KeplerOrbit
-from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
+from esail_ocp.missions.transfer import ONE_AU_CIRCLE, STATE_MODELS, OrbitTransfer
 
 MARS_CIRCLE = KeplerOrbit(1.52368, 0.0, name="mars circle")  # Mengali et al. 2008's target radius
 PLANE_10 = KeplerOrbit(1.0, 0.0, 10.0, name="1 AU circle at 10 deg")
@@ -140,15 +140,16 @@ def test_arrival_conditions_and_terminal_miss():
     """Every arrival's conditions vanish on the target (by construction of the orbit's state,
     docs/method.md, section 13) and not elsewhere; the miss is 0 there."""
     target = KeplerOrbit(1.3, 0.2, 12.0, 40.0, 70.0, "t")
-    on = target.state(1.1)
-    for arrival, kw in (("orbit", {}), ("plane", {}), ("inclination", {"inclination_deg": 12.0})):
-        m = OrbitTransfer(target, arrival=arrival, **kw)
-        assert max(abs(float(v)) for v in m.terminal_constraints(on)) < 1e-14
-        assert m.terminal_miss(on)[0] < 1e-6 and m.terminal_miss(on)[1] < 1e-6  # km, m/s
-        assert max(abs(float(v)) for v in m.terminal_constraints(ONE_AU_CIRCLE.state(0.3))) > 1e-3
-    fixed = OrbitTransfer(target, arrival_anomaly_deg=math.degrees(1.1))
-    assert max(abs(float(v)) for v in fixed.terminal_constraints(on)) < 1e-14
-    assert len(fixed.terminal_constraints(on)) == 6
+    for model in STATE_MODELS:  # the conditions on the Cartesian state, converted from either model
+        on, off = model.from_cartesian(target.state(1.1)), model.from_cartesian(ONE_AU_CIRCLE.state(0.3))
+        for arrival, kw in (("orbit", {}), ("plane", {}), ("inclination", {"inclination_deg": 12.0})):
+            m = OrbitTransfer(target, arrival=arrival, state_model=model, **kw)
+            assert max(abs(float(v)) for v in m.terminal_constraints(on)) < 1e-14
+            assert m.terminal_miss(on)[0] < 1e-6 and m.terminal_miss(on)[1] < 1e-6  # km, m/s
+            assert max(abs(float(v)) for v in m.terminal_constraints(off)) > 1e-3
+        fixed = OrbitTransfer(target, arrival_anomaly_deg=math.degrees(1.1), state_model=model)
+        assert max(abs(float(v)) for v in fixed.terminal_constraints(on)) < 1e-14
+        assert len(fixed.terminal_constraints(on)) == 6
 
 
 @pytest.mark.parametrize(
@@ -248,7 +249,7 @@ def test_cli_transfer_text_output(capsys):
         (["--to", "mars", "--inclination-deg", "200"], "inclination_deg = 200.0"),
         (["--to", "mars", "--plane-only", "--arrival-anomaly-deg", "10"], "arrival_anomaly_deg = 10.0"),
         (["--to", "mars", "--alpha-max-deg", "0"], "alpha_max_deg = 0.0"),
-        (["--to", "mars", "--propulsion", "solar-ideal"], "in three dimensions so far"),
+        (["--to", "mars", "--propulsion", "solar-ideal", "--refine"], "--refine is out of range for --propulsion solar-ideal"),
     ],
 )
 def test_cli_transfer_bad_input_exits_2_with_one_line(capsys, args, match):

@@ -208,7 +208,7 @@ def arcs_for(state):
         return SPATIAL_ARCS
     raise ValueError(
         f"mission.state_model = {state!r} is out of range for refine: the refinement knows the planar polar "
-        "model (in-plane steering) and the 3D model with its control in the local frame (r, t, n)"
+        "model (in_plane_steering) and the 3D models, with their control in the local frame (r, t, n)"
     )
 
 

@@ -2,8 +2,10 @@
 
 The mission of docs/method.md, section 16: depart from one orbit (by default the 1 AU circle in
 the ecliptic, as in the papers), arrive on another, both given by classical elements
-(:class:`esail_ocp.missions.orbits.KeplerOrbit`), posed in the Cartesian state model
-(:mod:`esail_ocp.models.cartesian3d`). Each anomaly is free or fixed:
+(:class:`esail_ocp.missions.orbits.KeplerOrbit`), posed in the cylindrical state model
+(:mod:`esail_ocp.models.cylindrical3d`) or, for near-polar orbits or when asked, the Cartesian one
+(:mod:`esail_ocp.models.cartesian3d`); the orbits' conditions are written on the Cartesian state,
+which the cylindrical model converts to. Each anomaly is free or fixed:
 
 - a free departure anomaly is one more decision variable of the direct problem, x(0) =
   x_dep(f0), and one more unknown of the shooting, with the transversality condition
@@ -23,8 +25,7 @@ The mission knows nothing about the transcription or the solver.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import ClassVar
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -32,7 +33,8 @@ from esail_ocp import _validate
 from esail_ocp.constants import AU_M, VU_M_S
 from esail_ocp.missions.orbits import KeplerOrbit, arrival_residuals_on, plane_residuals_on, state_on
 from esail_ocp.missions.planar import Guess, Rendezvous
-from esail_ocp.models.cartesian3d import CARTESIAN_3D, CartesianState3D, local_frame
+from esail_ocp.models.cartesian3d import CARTESIAN_3D, local_frame
+from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
 
 #: What the arrival asks for: the target orbit, only its plane, or only an inclination.
 ARRIVALS = ("orbit", "plane", "inclination")
@@ -52,6 +54,14 @@ def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rodrigues' rotation matrix about the unit ``axis`` by ``angle`` [rad]."""
     k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
     return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+#: The state models an orbit transfer can be posed in.
+STATE_MODELS = (CARTESIAN_3D, CYLINDRICAL_3D)
+#: An orbit inclined by more than this [deg] from the ecliptic (and less than 180 minus it) is
+#: near-polar: it passes within R cos(i) of the cylindrical model's axis, and a transfer to or from
+#: it is posed in the Cartesian model by default.
+NEAR_POLAR_DEG = 60.0
 
 
 @dataclass(frozen=True)
@@ -78,6 +88,13 @@ class OrbitTransfer:
         Where a free departure anomaly starts (the first guess), and the departure point of a
         fixed one is not taken from it: the angle [deg] in the departure plane from the target's
         ascending node on it (:meth:`departure_anomaly_at`).
+    state_model : CartesianState3D or CylindricalState3D, optional
+        The coordinates the problem is posed in: :data:`esail_ocp.models.cylindrical3d.CYLINDRICAL_3D`
+        (the planar polar model's conditioning: about half the Cartesian model's IPOPT iterations,
+        docs/method.md, section 18) or :data:`esail_ocp.models.cartesian3d.CARTESIAN_3D`. By
+        default the cylindrical one, unless an orbit of the problem is inclined by more than
+        :data:`NEAR_POLAR_DEG` from the ecliptic's plane (the cylindrical model is singular on
+        its axis, which a near-polar orbit passes close to): then the Cartesian one.
     """
 
     target: KeplerOrbit
@@ -88,8 +105,7 @@ class OrbitTransfer:
     inclination_deg: float | None = None
     departure_longitude_deg: float = 0.0
 
-    #: The state the mission is posed in (:mod:`esail_ocp.models.state_model`).
-    state_model: ClassVar[CartesianState3D] = CARTESIAN_3D
+    state_model: object = None
     _reference: float = field(init=False, repr=False, compare=False, default=0.0)
 
     def __post_init__(self) -> None:
@@ -122,8 +138,23 @@ class OrbitTransfer:
                 f"inclination_deg = {self.inclination_deg!r} is out of range with arrival = {self.arrival!r}: "
                 "it is the target only with arrival = 'inclination'"
             )
+        if self.state_model is None:
+            object.__setattr__(self, "state_model", self._default_state_model())
+        if self.state_model not in STATE_MODELS:
+            raise ValueError(
+                f"state_model = {self.state_model!r} is out of range: must be one of the 3D models "
+                f"{[m.shape_key() for m in STATE_MODELS]}"
+            )
         self._refuse_no_transfer()
         object.__setattr__(self, "_reference", self._node_angle())
+
+    def _default_state_model(self):
+        """Cylindrical unless an orbit of the problem is near-polar (class docstring)."""
+        inclinations = [self.departure.i_deg, self.target.i_deg]
+        if self.inclination_deg is not None:
+            inclinations.append(self.inclination_deg)
+        near_polar = any(abs(90.0 - i) < 90.0 - NEAR_POLAR_DEG for i in inclinations)
+        return CARTESIAN_3D if near_polar else CYLINDRICAL_3D
 
     def _refuse_no_transfer(self) -> None:
         """``ValueError`` where the arrival conditions can hold at the departure (no time to fly)."""
@@ -205,16 +236,12 @@ class OrbitTransfer:
 
     def with_departure_longitude(self, longitude_deg: float) -> "OrbitTransfer":
         """This mission with a free departure anomaly started at ``longitude_deg``."""
-        return OrbitTransfer(
-            self.target, self.departure, None, self.arrival_anomaly_deg, self.arrival, self.inclination_deg, longitude_deg
-        )
+        return replace(self, departure_anomaly_deg=None, departure_longitude_deg=longitude_deg)
 
     def fixed_at_longitude(self, longitude_deg: float) -> "OrbitTransfer":
         """This mission with its departure anomaly fixed at ``longitude_deg`` from the target's node."""
         anomaly_deg = math.degrees(self.departure_anomaly_at(longitude_deg))
-        return OrbitTransfer(
-            self.target, self.departure, anomaly_deg, self.arrival_anomaly_deg, self.arrival, self.inclination_deg, longitude_deg
-        )
+        return replace(self, departure_anomaly_deg=anomaly_deg, departure_longitude_deg=longitude_deg)
 
     # -- the mission interface ----------------------------------------------------------------
 
@@ -250,13 +277,17 @@ class OrbitTransfer:
         return 0.1 * min(perihelia)
 
     def departure_vector(self) -> np.ndarray:
-        """The departure orbit's numbers (p, e, P, Q) (:meth:`KeplerOrbit.vector`)."""
-        return self.departure.vector()
+        """The departure orbit's numbers (p, e, P, Q) (:meth:`KeplerOrbit.vector`), then the
+        longitude [rad] of the first guess's departure point: the cylindrical model's theta(0) is
+        kept within half a turn of it (:meth:`CylindricalState3D.from_cartesian`)."""
+        x0 = self.departure.state(self.departure_anomaly_guess())
+        return np.append(self.departure.vector(), math.atan2(x0[1], x0[0]))
 
     def departure_state(self, anomaly, departure=None):
         """x(0) on the departure orbit at true anomaly ``anomaly`` [rad]; numbers or CasADi symbols
         (``departure``: symbols in place of :meth:`departure_vector`)."""
-        return state_on(self.departure_vector() if departure is None else departure, anomaly)
+        vector = self.departure_vector() if departure is None else departure
+        return self.state_model.from_cartesian(state_on(vector[0:8], anomaly), theta_ref=vector[8])
 
     def initial_state(self) -> np.ndarray:
         """The state at the guess's (or the fixed) departure anomaly, canonical."""
@@ -264,7 +295,7 @@ class OrbitTransfer:
 
     def departure_anomaly_of(self, x0) -> float:
         """The departure anomaly [rad] of a departure state ``x0`` (on the departure orbit)."""
-        return self.departure.anomaly_of(x0)
+        return self.departure.anomaly_of(self.state_model.to_cartesian(np.asarray(x0, dtype=float)))
 
     def target_vector(self) -> np.ndarray:
         """The numbers of the terminal conditions: the target's (p, e, P, Q), then the arrival
@@ -282,7 +313,7 @@ class OrbitTransfer:
         Parameters
         ----------
         xf : ndarray (6,) or CasADi column (6,)
-            Final state (r, v), canonical.
+            Final state in the mission's state model, canonical.
         target : CasADi column, optional
             Symbols in place of :meth:`target_vector` (a built problem's parameter).
 
@@ -291,6 +322,7 @@ class OrbitTransfer:
         list: 5 (orbit, anomaly free), 6 (orbit, anomaly fixed), 2 (plane) or 1 (inclination)
         """
         vector = self.target_vector() if target is None else target
+        xf = self.state_model.to_cartesian(xf)
         if self.arrival == "inclination":
             h = [xf[1] * xf[5] - xf[2] * xf[4], xf[2] * xf[3] - xf[0] * xf[5], xf[0] * xf[4] - xf[1] * xf[3]]
             h_norm = (h[0] ** 2 + h[1] ** 2 + h[2] ** 2) ** 0.5
@@ -313,7 +345,7 @@ class OrbitTransfer:
             position's and the velocity's out-of-plane components; for an inclination: 0 and the
             speed times the inclination's error.
         """
-        xf = np.asarray(xf, dtype=float)
+        xf = np.asarray(self.state_model.to_cartesian(np.asarray(xf, dtype=float)), dtype=float)
         if self.arrival == "plane":
             w = self.target.axes()[2]
             return abs(float(xf[:3] @ w)) * AU_M * 1e-3, abs(float(xf[3:] @ w)) * VU_M_S
@@ -355,7 +387,7 @@ class OrbitTransfer:
         at the local circular speed, thrust at the cone's edge split between the along-track and
         the normal direction as the radius and the plane must change."""
         tf = self.flight_time_estimate(sail)
-        x0 = self.initial_state()
+        x0 = self.departure.state(self.departure_anomaly_guess())  # Cartesian; converted at the end
         r0_vec, v0 = x0[:3], x0[3:]
         r0 = float(np.linalg.norm(r0_vec))
         rf = self._target_radius()
@@ -395,7 +427,7 @@ class OrbitTransfer:
         transverse = np.where(norm > 0, transverse / np.where(norm > 0, norm, 1.0), np.array([[1.0], [0.0]]))
         angle = sail.guess_angle()
         u = np.vstack([np.full(n, math.cos(angle)), math.sin(angle) * transverse])
-        return Guess(tf=tf, s=s, x=x, u=u)
+        return Guess(tf=tf, s=s, x=np.asarray(self.state_model.from_cartesian(x), dtype=float), u=u)
 
     def to_dict(self) -> dict:
         """The mission's parameters, JSON-ready."""
@@ -412,4 +444,5 @@ class OrbitTransfer:
             "departure_anomaly_deg": self.departure_anomaly_deg,
             "arrival_anomaly_deg": self.arrival_anomaly_deg,
             "first_guess_longitude_deg": self.departure_longitude_deg,
+            "state_model": self.state_model.shape_key(),
         }

@@ -209,6 +209,14 @@ class CartesianState3D:
         h = np.cross(x[:3].T, x[3:6].T).T
         return np.arctan2(np.hypot(h[0], h[1]), h[2])
 
+    def to_cartesian(self, x):
+        """The Cartesian state of ``x``: itself (the interface of the 3D models)."""
+        return x
+
+    def from_cartesian(self, x, theta_ref=None):
+        """The state of Cartesian states ``x``: themselves (``theta_ref`` is not used)."""
+        return x
+
     def columns(self, x: np.ndarray) -> dict:
         """The state ``x`` (6, n) as mission-unit columns x_au, ..., vz_km_s."""
         x = np.asarray(x, dtype=float)

@@ -1,0 +1,123 @@
+"""The three-dimensional cylindrical state model (esail_ocp.models.cylindrical3d).
+
+References: the Cartesian model (tests/test_cartesian3d.py checks it against Kepler's problem)
+for the dynamics in 3D, and Mengali, Quarta & Janhunen 2008, Eqs. (14)-(17) (the planar polar
+model) for the coplanar case; tolerances are round-off or the integrator's, as noted.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from esail_ocp import Rendezvous, Sail, solve
+from esail_ocp.constants import TU_DAYS
+from esail_ocp.missions.orbits import KeplerOrbit
+from esail_ocp.missions.transfer import NEAR_POLAR_DEG, OrbitTransfer
+from esail_ocp.models.cartesian3d import CARTESIAN_3D
+from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
+from esail_ocp.models.polar import PLANAR_POLAR
+
+SAIL = Sail(1.0, 30.0)
+RNG = np.random.default_rng(11)
+
+
+def _states(n: int) -> np.ndarray:
+    """Random cylindrical states of bound heliocentric flights, rho in [0.5, 2] AU."""
+    return np.vstack(
+        [
+            RNG.uniform(0.5, 2.0, n),
+            RNG.uniform(-10.0, 10.0, n),
+            RNG.uniform(-0.3, 0.3, n),
+            RNG.uniform(-0.2, 0.2, n),
+            RNG.uniform(0.6, 1.2, n),
+            RNG.uniform(-0.2, 0.2, n),
+        ]
+    )
+
+
+def test_conversions_round_trip_and_keep_the_reference_branch():
+    x = _states(20)
+    back = CYLINDRICAL_3D.from_cartesian(CYLINDRICAL_3D.to_cartesian(x[:, :1])[:, 0], theta_ref=x[1, 0])
+    np.testing.assert_allclose(back, x[:, 0], atol=1e-12)
+    # theta within half a turn of the reference, whatever the branch of atan2
+    one = CYLINDRICAL_3D.to_cartesian(np.array([1.0, 3.1, 0.0, 0.0, 1.0, 0.0]))
+    assert CYLINDRICAL_3D.from_cartesian(one, theta_ref=3.1 + 4 * math.pi)[1] == pytest.approx(3.1 + 4 * math.pi, abs=1e-12)
+    assert CYLINDRICAL_3D.from_cartesian(one, theta_ref=-3.1)[1] == pytest.approx(3.1 - 2 * math.pi, abs=1e-12)
+
+
+def test_the_dynamics_are_the_cartesian_ones_in_other_coordinates():
+    """The same thrusting flight (fixed local-frame control, 200 days) integrated in both models
+    with DOP853 at rtol 1e-12: the end states agree to 1e-9 (integration error)."""
+    x0 = np.array([1.0, 0.3, 0.05, 0.02, 1.0, 0.04])
+    u = np.array([0.8, 0.4, 0.3])
+
+    def fly(model, start):
+        sol = solve_ivp(
+            lambda _t, x: model.dynamics(x, u, SAIL.acceleration),
+            (0.0, 200.0 / TU_DAYS),
+            start,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-13,
+        )
+        return sol.y[:, -1]
+
+    np.testing.assert_allclose(
+        CYLINDRICAL_3D.to_cartesian(fly(CYLINDRICAL_3D, x0)), fly(CARTESIAN_3D, CYLINDRICAL_3D.to_cartesian(x0)), atol=1e-9
+    )
+
+
+def test_in_the_ecliptic_the_dynamics_are_the_planar_polar_ones():
+    """z = v_z = u_n = 0: Mengali et al. 2008, Eqs. (14)-(17), to round-off (1e-14), and the
+    primer is the planar one (the last component the out-of-plane costate's)."""
+    x = _states(10)
+    x[2] = x[5] = 0.0
+    u = np.vstack([np.cos(RNG.uniform(-0.5, 0.5, 10)), np.sin(RNG.uniform(-0.5, 0.5, 10)), np.zeros(10)])
+    polar = PLANAR_POLAR.dynamics(x[[0, 1, 3, 4]], u[:2], SAIL.acceleration)
+    spatial = CYLINDRICAL_3D.dynamics(x, u, SAIL.acceleration)
+    np.testing.assert_allclose(spatial[[0, 1, 3, 4]], polar, atol=1e-14)
+    np.testing.assert_allclose(spatial[[2, 5]], 0.0, atol=1e-15)
+    lam = RNG.normal(size=(6, 10))
+    np.testing.assert_allclose(
+        CYLINDRICAL_3D.primer(x, lam)[:2], PLANAR_POLAR.primer(x[[0, 1, 3, 4]], lam[[0, 1, 3, 4]]), atol=1e-14
+    )
+
+
+def test_the_primer_is_what_multiplies_the_thrust():
+    """lambda . f(x, u) - lambda . f(x, 0) = a(R) u . primer (the Hamiltonian's thrust term), to round-off."""
+    x, lam = _states(8), RNG.normal(size=(6, 8))
+    u = RNG.normal(size=(3, 8))
+    thrust_term = np.sum(
+        lam * (CYLINDRICAL_3D.dynamics(x, u, SAIL.acceleration) - CYLINDRICAL_3D.dynamics(x, 0 * u, SAIL.acceleration)), axis=0
+    )
+    radius = CYLINDRICAL_3D.radius(x)
+    np.testing.assert_allclose(
+        thrust_term, SAIL.acceleration(radius) * np.sum(u * CYLINDRICAL_3D.primer(x, lam), axis=0), atol=1e-13
+    )
+
+
+def test_the_coplanar_direct_problem_is_the_planar_one():
+    """The papers' Earth-Mars rendezvous (0.5 mm/s^2, 20 deg) on the same mesh: the cylindrical
+    problem is the planar one with z, v_z and u_n added, all zero, so both give one flight time
+    (to 1e-10 relative: IPOPT's tolerance), 587 days as in Mengali et al. 2008."""
+    sail = Sail(0.5, 20.0)
+    planar = solve(Rendezvous.to_target("mars"), sail)
+    spatial = solve(OrbitTransfer(KeplerOrbit(1.52368, 0.0, name="circle"), departure_anomaly_deg=0.0), sail)
+    assert spatial.mission.state_model is CYLINDRICAL_3D
+    assert spatial.tf_days == pytest.approx(planar.tf_days, rel=1e-10)
+    assert spatial.tf_days == pytest.approx(587.0, abs=1.0)
+
+
+def test_the_default_model_is_cylindrical_unless_an_orbit_is_near_polar():
+    assert OrbitTransfer(KeplerOrbit(1.5, 0.1, 30.0)).state_model is CYLINDRICAL_3D
+    assert OrbitTransfer(KeplerOrbit(1.5, 0.1, NEAR_POLAR_DEG + 1.0)).state_model is CARTESIAN_3D
+    assert OrbitTransfer(KeplerOrbit(1.5, 0.1, 150.0)).state_model is CYLINDRICAL_3D  # retrograde, not polar
+    assert OrbitTransfer(KeplerOrbit(1.0, 0.0, 10.0), arrival="inclination", inclination_deg=80.0).state_model is CARTESIAN_3D
+    chosen = OrbitTransfer(KeplerOrbit(1.5, 0.1, 5.0), state_model=CARTESIAN_3D)
+    assert chosen.state_model is CARTESIAN_3D and chosen.with_departure_longitude(30.0).state_model is CARTESIAN_3D
+    with pytest.raises(ValueError, match="state_model = .* is out of range"):
+        OrbitTransfer(KeplerOrbit(1.5, 0.1, 5.0), state_model=PLANAR_POLAR)
