@@ -36,7 +36,7 @@ def main(
     """Sweep, print the table with its checks, optionally draw; return the sweep."""
     _, a0, alpha_max = setup()
     print(f"Plane change of the 1 AU circle, a0 = {a0:g} mm/s^2, alpha_max = {alpha_max:g} deg")
-    sweep = inclination_sweep(inclinations_deg, a0_mm_s2=a0, alpha_max_deg=alpha_max, longitudes_deg=longitudes_deg)
+    sweep = inclination_sweep(inclinations_deg, a0_mm_s2=a0, alpha_max_deg=alpha_max, longitudes_deg=longitudes_deg, verbose=True)
     table = sweep.to_dataframe()
     columns = ["inclination_deg", "tf_days", "indirect_tf_days", "relative_difference_tf", "departure_longitude_deg", "start"]
     print(table[columns].to_string(index=False))

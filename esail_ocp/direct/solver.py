@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import replace
 from typing import Mapping
@@ -318,7 +319,9 @@ def _solve_retrying_once(
         merged = {**options, **user}  # the caller's settings win
         kept = sorted(k for k in options if k in user)
         if start == "last iterate":
-            if last.t.size < 2:
+            # a failed iterate can end with a flight time that is no guess (IPOPT leaves the
+            # bounds' interior only for a last infeasible point, e.g. tf < 0): that retry is skipped
+            if last.t.size < 2 or not (math.isfinite(last.t[-1]) and last.t[-1] > 0.0) or not np.all(np.isfinite(last.x)):
                 continue
             start_guess = last.as_guess()
         elif start == "stretched guess":

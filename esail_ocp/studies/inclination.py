@@ -9,7 +9,10 @@ its solution at the previous point (its trajectory, its departure anomaly and, o
 its multipliers: one built problem, the inclination a parameter), and the point's answer is the
 fastest family there, so the sweep follows the optima without being tied to the one that was
 fastest at the first inclination. A family whose continuation fails is dropped; when every family
-fails the point is scanned afresh; a point that still fails is recorded and the sweep goes on.
+fails, or the fastest is not confirmed by the indirect solution (a continued solve can stop on a
+nearby solution of the collocation problem that is no extremal: 221.05 days at 10 deg, where the
+extremal is 220.80), the point is scanned afresh and the scan's families are followed from there;
+a point that still fails is recorded and the sweep goes on.
 Every converged answer is checked by the indirect solution seeded by its costates
 (docs/method.md, sections 8 and 16).
 """
@@ -31,6 +34,9 @@ from esail_ocp.models.esail import Sail
 
 #: Largest |direct - indirect| / indirect flight time of a confirmed point (docs/method.md, section 10).
 CONFIRMATION_TOLERANCE = 1e-4
+#: IPOPT iterations allowed to a continued solve, without retries: one that needs more has lost
+#: its family (seen: 3000 iterations and minutes from a 4-deg step), and the point's scan takes over.
+CONTINUATION_MAX_ITER = 500
 #: Local optima of a scan continued side by side, the fastest first.
 DEFAULT_FAMILIES = 3
 #: Two optima whose flight times differ by less than this (relative) are one: a scan finds each
@@ -43,8 +49,10 @@ SAME_OPTIMUM = 1e-6
 class InclinationPoint:
     """One inclination of :func:`inclination_sweep`; flight times in days, None where not converged.
 
-    ``start`` is ``"scan"`` or ``"continuation"``; ``family_tf_days`` the flight time of every
-    family of optima at this point (None where its continuation failed), the answer the fastest.
+    ``start`` is ``"scan"``, ``"continuation"`` or ``"rescan"`` (the continued answer was not
+    confirmed by the indirect solution, and a scan of this point replaced it); ``family_tf_days``
+    the flight time of every family of optima at this point (None where its continuation failed),
+    the answer the fastest.
     """
 
     inclination_deg: float
@@ -96,6 +104,11 @@ class InclinationSweep:
         return len(tf) >= 2 and bool(np.all(np.diff(tf) > 0))
 
 
+def _confirmed(check: tuple) -> bool:
+    """Whether a :func:`_checked` result confirms the direct solution."""
+    return check[2] is not None and abs(check[2]) <= CONFIRMATION_TOLERANCE
+
+
 def _checked(solution) -> tuple:
     """(indirect status, its tf_days, relative difference) of a direct ``solution``."""
     if not solution.success:
@@ -124,6 +137,7 @@ def inclination_sweep(
     longitudes_deg=DEFAULT_DEPARTURE_LONGITUDES_DEG,
     nodes: int | None = None,
     families: int = DEFAULT_FAMILIES,
+    verbose: bool = False,
 ) -> InclinationSweep:
     """Minimum-time transfers from the 1 AU circle to a circle of each inclination, by continuation.
 
@@ -143,6 +157,8 @@ def inclination_sweep(
         Mesh points of every solve (default: the solver's automatic mesh).
     families : int
         Distinct local optima of a scan continued side by side (>= 1).
+    verbose : bool
+        Print each point as it is done.
 
     Returns
     -------
@@ -158,31 +174,52 @@ def inclination_sweep(
     for inclination in values:
         mission = OrbitTransfer(KeplerOrbit(radius, 0.0, inclination, name=f"circle at {inclination:g} deg"))
         continued = [
-            solve(mission.with_departure_longitude(departure_longitude_deg(f)), sail, guess=f, nodes=nodes) for f in followed
+            solve(
+                mission.with_departure_longitude(departure_longitude_deg(f)),
+                sail,
+                guess=f,
+                nodes=nodes,
+                ipopt_options={"max_iter": CONTINUATION_MAX_ITER},
+                retries=False,
+            )
+            for f in followed
         ]
         found, start = _distinct(continued, families), "continuation"
         if found:
             family_tf = tuple(c.tf_days for c in continued)
             solution = found[0]
-        else:
-            solution, start = solve_transfer(mission, sail, longitudes_deg=longitudes_deg, nodes=nodes), "scan"
-            found = _distinct([s.solution for s in solution.starts], families)
-            family_tf = tuple(f.tf_days for f in found)
+            check = _checked(solution)
+        if not found or not _confirmed(check):
+            # no family continued, or the fastest is not an extremal: scan this point afresh
+            scanned = solve_transfer(mission, sail, longitudes_deg=longitudes_deg, nodes=nodes)
+            from_scan = _distinct([s.solution for s in scanned.starts], families)
+            if from_scan and (not found or from_scan[0].tf_days < solution.tf_days or not _confirmed(check)):
+                solution, found, start = from_scan[0], from_scan, "scan" if not found else "rescan"
+                family_tf = tuple(f.tf_days for f in found)
+                check = _checked(solution)
+            elif not found:
+                solution, start, check = scanned, "scan", _checked(scanned)
+                family_tf = ()
         followed = found
-        status, indirect_tf, difference = _checked(solution)
-        points.append(
-            InclinationPoint(
-                inclination,
-                solution.status,
-                solution.message,
-                solution.tf_days,
-                departure_longitude_deg(solution) if solution.success else None,
-                solution.iterations,
-                start,
-                family_tf,
-                status,
-                indirect_tf,
-                difference,
-            )
+        status, indirect_tf, difference = check
+        point = InclinationPoint(
+            inclination,
+            solution.status,
+            solution.message,
+            solution.tf_days,
+            departure_longitude_deg(solution) if solution.success else None,
+            solution.iterations,
+            start,
+            family_tf,
+            status,
+            indirect_tf,
+            difference,
         )
+        points.append(point)
+        if verbose:
+            print(
+                f"  i = {inclination:g} deg ({start}): tf = {point.tf_days} days, indirect {point.indirect_tf_days}, "
+                f"families {point.family_tf_days}",
+                flush=True,
+            )
     return InclinationSweep(tuple(points), float(a0_mm_s2), float(alpha_max_deg), radius)

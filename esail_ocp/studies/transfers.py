@@ -151,18 +151,22 @@ TABLE_CASES = {
 }
 
 
-def transfer_table(names=tuple(TABLE_CASES), longitudes_deg=None) -> pd.DataFrame:
-    """:func:`checked_transfer` of each case of :data:`TABLE_CASES` named, one row each."""
+def transfer_table(names=tuple(TABLE_CASES), longitudes_deg=None, verbose: bool = False) -> pd.DataFrame:
+    """:func:`checked_transfer` of each case of :data:`TABLE_CASES` named, one row each
+    (``verbose``: print each case's :meth:`CheckedTransfer.summary`, its starts listed)."""
     unknown = [n for n in names if n not in TABLE_CASES]
     if unknown:
         raise ValueError(f"names = {unknown!r} is out of range: must be among {list(TABLE_CASES)}")
     rows = []
     for name in names:
         mission, sail = (factory() for factory in TABLE_CASES[name])
-        rows.append({"case": name, **checked_transfer(mission, sail, longitudes_deg=longitudes_deg).row()})
+        checked = checked_transfer(mission, sail, longitudes_deg=longitudes_deg)
+        if verbose:
+            print(checked.summary(name), flush=True)
+        rows.append({"case": name, **checked.row()})
     return pd.DataFrame(rows)
 
 
 if __name__ == "__main__":  # python -m esail_ocp.studies.transfers: the README's table
     with pd.option_context("display.width", 250, "display.max_columns", 30):
-        print(transfer_table().to_string(index=False))
+        print(transfer_table(verbose=True).to_string(index=False))
