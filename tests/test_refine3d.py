@@ -21,6 +21,7 @@ from esail_ocp.indirect import solve_indirect
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
 from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.models.cartesian3d import CARTESIAN_3D
+from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
 from esail_ocp.models.polar import PLANAR_POLAR
 
 ALPHA_MAX = math.radians(30.0)
@@ -111,19 +112,26 @@ def test_the_refinement_knows_the_planar_and_the_3d_controls_only():
 
 
 @pytest.mark.parametrize(
-    "target, radius_au, a0, alpha_max",
-    [("mars", 1.52368, 0.5, 20.0), ("venus", 0.723332, 0.5, 20.0), ("mars", 1.52368, 6.0, 35.0)],
-    ids=["mars", "venus", "mars-free-arc"],
+    "target, radius_au, a0, alpha_max, state_model",
+    [
+        ("mars", 1.52368, 0.5, 20.0, CYLINDRICAL_3D),
+        ("venus", 0.723332, 0.5, 20.0, CYLINDRICAL_3D),
+        ("mars", 1.52368, 6.0, 35.0, CYLINDRICAL_3D),
+        ("mars", 1.52368, 0.5, 20.0, CARTESIAN_3D),
+    ],
+    ids=["mars", "venus", "mars-free-arc", "mars-cartesian"],
 )
-def test_coplanar_refined_3d_is_the_refined_planar(target, radius_au, a0, alpha_max):
+def test_coplanar_refined_3d_is_the_refined_planar(target, radius_au, a0, alpha_max, state_model):
     """Coplanar circles (Mengali et al. 2008's Earth-Mars and Earth-Venus at 0.5 mm/s^2, 20 deg,
-    and a case with a free-steering arc): the refined 3D flight time equals the package's refined
-    planar one to 1e-6 relative (measured: 8e-9, 4e-8, 7e-9), with the same arcs (3D edges have
-    no sign); the 3D indirect solution seeded from the refined one agrees with it to 1e-7
-    (measured: 1e-8, 4e-8, 2e-9)."""
+    and a case with a free-steering arc), in the default cylindrical model and in the Cartesian
+    one: the refined 3D flight time equals the package's refined planar one to 1e-6 relative
+    (measured: 1.5e-10, 1.6e-10, 1.8e-10 cylindrical; 8e-9 Cartesian), with the same arcs (3D
+    edges have no sign); the 3D indirect solution seeded from the refined one agrees with it to
+    1e-7 (measured: 3.4e-9, 7.5e-10, 4.7e-9; 1.2e-8)."""
     sail = Sail(a0, alpha_max)
     planar = solve(Rendezvous.to_target(target), sail, refine=True)
-    spatial = solve(OrbitTransfer(KeplerOrbit(radius_au, 0.0, name="circle"), departure_anomaly_deg=0.0), sail, refine=True)
+    mission = OrbitTransfer(KeplerOrbit(radius_au, 0.0, name="circle"), departure_anomaly_deg=0.0, state_model=state_model)
+    spatial = solve(mission, sail, refine=True)
     assert planar.success and spatial.success, (planar.hint, spatial.hint)
     assert spatial.tf_days == pytest.approx(planar.tf_days, rel=1e-6)
     assert [a.kind for a in spatial.arcs] == [a.kind for a in planar.arcs]
@@ -151,9 +159,10 @@ def test_inclined_refined_transfers_meet_the_indirect_solution(target, a0, alpha
     """Mars's J2000 mean orbit (0.5 mm/s^2, 20 deg), a 10-deg plane change of the 1 AU circle and
     433 Eros's orbit from the shipped MPC catalogue (1 mm/s^2, 30 deg), each from one start of
     the departure scan (a start of the default set whose release reaches the scan's best, the
-    whole scan being in tests/test_transfer.py and the README): direct against the 3D indirect
-    solution, <= 1e-4 plain (measured 1.7e-7, 2.2e-8, 2.7e-8) and <= 1e-7 refined at tolerance
-    1e-10 (measured 5e-9, 2e-9, 1e-8); re-simulated final_state_error <= 1e-6 (measured <= 1e-7)."""
+    whole scan being in tests/test_transfer.py and the README), in the default (cylindrical)
+    model: direct against the 3D indirect solution, <= 1e-4 plain (measured 4.9e-7, 1.2e-8,
+    1.7e-8) and <= 1e-7 refined at tolerance 1e-10 (measured 4.7e-10, 8.1e-9, 1.2e-9);
+    re-simulated final_state_error <= 1e-6 (measured <= 1.5e-7)."""
     mission = OrbitTransfer(target)
     refined = solve_transfer(mission, Sail(a0, alpha_max), longitudes_deg=(start_deg,), refine=True, tolerance=1e-10)
     assert refined.success, refined.hint

@@ -77,19 +77,24 @@ def departure_longitude_deg(solution: Solution) -> float:
 #: stays next to its start (the monotone one's first large barrier parameter throws it into
 #: another optimum, as in the refinement: :data:`esail_ocp.direct.refine.REFINE_IPOPT_OPTIONS`).
 RELEASE_IPOPT_OPTIONS = {"mu_strategy": "adaptive"}
+#: IPOPT iterations allowed to each solve of a start, without the solver's retries: a start is
+#: one of several, and one that has not converged by then is recorded as failed rather than
+#: retried for minutes (the held solves of the measured cases took at most 472 iterations, the
+#: releases that converged 190; docs/method.md, section 16).
+START_MAX_ITER = 500
 
 
 def _solve_start(mission, sail, longitude: float, options: dict) -> tuple:
     """(fixed-departure solution, released solution) of the start at ``longitude`` [deg]."""
-    fixed = solve(mission.fixed_at_longitude(longitude), sail, **options)
+    user = dict(options.get("ipopt_options") or {})
+    capped = {**options, "retries": options.get("retries", False), "ipopt_options": {"max_iter": START_MAX_ITER, **user}}
+    fixed = solve(mission.fixed_at_longitude(longitude), sail, **capped)
     free = mission.with_departure_longitude(longitude)
     if fixed.success:
-        release = {**options, "guess": fixed, "ipopt_options": {**RELEASE_IPOPT_OPTIONS, **(options.get("ipopt_options") or {})}}
-        released = solve(free, sail, **release)
-        if released.success:
-            return fixed, released
-    # without a fixed-departure solution (or a release that failed): the anomaly free from the first guess
-    return fixed, solve(free, sail, **options)
+        release = {**capped, "guess": fixed, "ipopt_options": {**RELEASE_IPOPT_OPTIONS, **capped["ipopt_options"]}}
+        return fixed, solve(free, sail, **release)
+    # without a fixed-departure solution: the anomaly free from the first guess
+    return fixed, solve(free, sail, **capped)
 
 
 def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> Solution:
