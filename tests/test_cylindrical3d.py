@@ -41,8 +41,18 @@ def _states(n: int) -> np.ndarray:
 
 def test_conversions_round_trip_and_keep_the_reference_branch():
     x = _states(20)
-    back = CYLINDRICAL_3D.from_cartesian(CYLINDRICAL_3D.to_cartesian(x[:, :1])[:, 0], theta_ref=x[1, 0])
-    np.testing.assert_allclose(back, x[:, 0], atol=1e-12)
+    for k in range(x.shape[1]):  # each state, its reference half a turn off at most
+        back = CYLINDRICAL_3D.from_cartesian(CYLINDRICAL_3D.to_cartesian(x[:, k]), theta_ref=x[1, k] + RNG.uniform(-3.0, 3.0))
+        np.testing.assert_allclose(back, x[:, k], atol=1e-12)
+    # a flight's samples without a reference: theta unwrapped along them, off by whole turns only
+    flight = x[:, :1] + np.outer([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], np.linspace(0.0, 20.0, 60))
+    back = CYLINDRICAL_3D.from_cartesian(CYLINDRICAL_3D.to_cartesian(flight))
+    turns = (flight[1] - back[1]) / (2 * math.pi)
+    np.testing.assert_allclose(turns, np.round(turns[0]), atol=1e-12)
+    np.testing.assert_allclose(np.delete(back, 1, axis=0), np.delete(flight, 1, axis=0), atol=1e-12)
+    # a guess on another branch is moved onto the reference's
+    shifted = CYLINDRICAL_3D.aligned(flight + np.outer([0, 4 * math.pi, 0, 0, 0, 0], np.ones(60)), flight[:, 0])
+    np.testing.assert_allclose(shifted, flight, atol=1e-12)
     # theta within half a turn of the reference, whatever the branch of atan2
     one = CYLINDRICAL_3D.to_cartesian(np.array([1.0, 3.1, 0.0, 0.0, 1.0, 0.0]))
     assert CYLINDRICAL_3D.from_cartesian(one, theta_ref=3.1 + 4 * math.pi)[1] == pytest.approx(3.1 + 4 * math.pi, abs=1e-12)
@@ -121,3 +131,5 @@ def test_the_default_model_is_cylindrical_unless_an_orbit_is_near_polar():
     assert chosen.state_model is CARTESIAN_3D and chosen.with_departure_longitude(30.0).state_model is CARTESIAN_3D
     with pytest.raises(ValueError, match="state_model = .* is out of range"):
         OrbitTransfer(KeplerOrbit(1.5, 0.1, 5.0), state_model=PLANAR_POLAR)
+    with pytest.raises(ValueError, match="singular on its axis"):
+        OrbitTransfer(KeplerOrbit(1.5, 0.1, 90.0), state_model=CYLINDRICAL_3D)

@@ -48,16 +48,36 @@ def test_the_3d_law_is_the_planar_one_turned_about_the_sun_line(sail):
         angle = rng.uniform(0, 2 * math.pi)
         turned = spatial.arc_control((_rotation(angle) @ p3)[:, None], mode3)[:, 0]
         np.testing.assert_allclose(turned, _rotation(angle) @ n3, atol=1e-12)
+        # the events do not change as the primer turns about the Sun line, and are the planar
+        # law's for the primer's transverse part taken by its size
+        np.testing.assert_allclose(
+            spatial.event_values(_rotation(angle) @ p3, mode3), spatial.event_values(p3, mode3), atol=1e-12
+        )
         np.testing.assert_allclose(
             spatial.event_values(p3, mode3), planar.event_values(np.array([p2[0], abs(p2[1])]), mode3), atol=1e-12
         )
+
+
+def test_the_3d_law_on_the_sun_line_is_defined():
+    """A primer along the Sun line (q = 0): the symbolic law and the numeric one give the same,
+    finite normal (along-track by convention), not 0 / 0."""
+    import casadi as ca
+
+    law = SolarSail(1.0).control_law_3d()
+    p = np.array([0.5, 0.0, 0.0])
+    mode = law.mode_of(p)
+    ps = ca.SX.sym("p", 3)
+    f = ca.Function("n", [ps], [law.symbolic(ps, ca.DM(mode.as_vector()))])
+    symbolic = f(p).full().ravel()
+    assert np.all(np.isfinite(symbolic))
+    np.testing.assert_allclose(symbolic, law.arc_control(p[:, None], mode)[:, 0], atol=1e-12)
 
 
 def test_the_3d_law_event_gradients_are_derivatives():
     """Event gradients against central differences (step 1e-6: error ~1e-11)."""
     law = SolarSail(1.0, 60.0, optics=JPL_SQUARE_SAIL).control_law_3d()
     p = np.array([0.4, 0.5, -0.3])
-    for mode in (ArcMode(True, False, 1), ArcMode(True, True, 1)):
+    for mode in (ArcMode(True, False, 1), ArcMode(True, True, 1), ArcMode(False, True, 1)):
         for which in range(3):
             numeric = np.array(
                 [

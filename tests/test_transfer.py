@@ -272,7 +272,9 @@ def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path)
     sweep = inclination_sweep([4.0, 8.0, 12.0], longitudes_deg=(0.0, 90.0, 180.0, 270.0))
     table = sweep.to_dataframe()
     assert list(table["start"]) == ["scan", "continuation", "continuation"]
-    # every family followed; the answer is the fastest of them
+    # the first scan found two optima (157.17 and 158.42 days, docs/method.md section 16), both
+    # continued to the next point; the answer is the fastest family where it stands
+    assert len(sweep.points[0].family_tf_days) >= 2 and len(sweep.points[1].family_tf_days) >= 2
     for point in sweep.points:
         assert point.tf_days == min(t for t in point.family_tf_days if t is not None)
     assert sweep.all_confirmed, table.to_string()

@@ -41,7 +41,7 @@ from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.arcs import arcs_for, law_branch
-from esail_ocp.direct.solver import initial_state_expression, initial_state_parameters, initial_state_values
+from esail_ocp.direct.departure import initial_state_expression, initial_state_parameters, initial_state_values
 from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess
 from esail_ocp.models.esail import Sail
@@ -534,7 +534,7 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
 
 
 def _primers(result: _PhaseResult, sail: Sail, state) -> list:
-    """Per phase: (midpoint times, primer vectors (2, n_p)) of the costates normalised to H = 1
+    """Per phase: (midpoint times, primer vectors (n_controls, n_p)) of the costates normalised to H = 1
     over the whole flight."""
     raw_h, per_phase = [], []
     for k in range(len(result.arcs)):
@@ -819,7 +819,9 @@ def continue_refined(
     for arc in previous.arcs:
         scaled = Arc(arc.kind, arc.sign, arc.start_days * scale, arc.end_days * scale)
         phases.append(_Phase(scaled, _uniform_mesh(arc, density)))
-    trajectory = _Trajectory(guess.s * guess.tf, guess.x, guess.u)
+    aligned = getattr(state_model_of(mission), "aligned", None)
+    x = guess.x if aligned is None else aligned(guess.x, mission.initial_state())  # x(0)'s branch of theta
+    trajectory = _Trajectory(guess.s * guess.tf, x, guess.u)
     tolerance = previous.tolerance if tolerance is None else tolerance
     return _refine(mission, sail, phases, trajectory, None, tolerance, max_iterations, ipopt_options, method=previous.method)
 

@@ -14,6 +14,7 @@ from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
+from esail_ocp.direct.departure import initial_state_expression, initial_state_parameters, initial_state_values
 from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess, Rendezvous, Unreachable
 from esail_ocp.models.esail import Sail
@@ -408,36 +409,6 @@ def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     )
 
 
-def _free_departure(mission) -> bool:
-    """Whether ``mission``'s departure anomaly is a decision variable (an orbit-to-orbit transfer's may be)."""
-    return bool(getattr(mission, "free_departure", False))
-
-
-def initial_state_expression(b, mission, state):
-    """x(0) of a problem being built: the parameter ``x0``, or, for a free departure anomaly, the
-    departure orbit's state at the variable ``departure_anomaly`` (docs/method.md, section 16)."""
-    if not _free_departure(mission):
-        return b.parameter("x0", state.n_states)
-    departure = b.parameter("departure", mission.departure_vector().size)
-    anomaly = b.variable("departure_anomaly")
-    b.output("departure_anomaly", anomaly)
-    return mission.departure_state(anomaly, departure)
-
-
-def initial_state_parameters(mission) -> dict:
-    """The parameter values of :func:`initial_state_expression`."""
-    if _free_departure(mission):
-        return {"departure": mission.departure_vector()}
-    return {"x0": mission.initial_state()}
-
-
-def initial_state_values(mission, x0_guess) -> dict:
-    """The starting value of a free departure anomaly, from the guess's first state ``x0_guess``."""
-    if _free_departure(mission):
-        return {"departure_anomaly": mission.departure_anomaly_of(x0_guess)}
-    return {}
-
-
 def _control_set(b, sail, state, u, model, relaxed: bool) -> list:
     """The propulsion model's direct control set on the controls ``u`` (n_controls, m) of ``state``
     (in 3D, the model may add variables of its own through ``b.variable``)."""
@@ -490,6 +461,9 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     t_start = time.perf_counter()
     method = get_transcription(method).name
     problem = plain_problem(mission, sail, nodes, method, relaxed)
+    aligned = getattr(state_model_of(mission), "aligned", None)
+    if aligned is not None:  # an angle state: the guess on the branch of this mission's x(0)
+        guess = Guess(tf=guess.tf, s=guess.s, x=aligned(guess.x, mission.initial_state()), u=guess.u)
     mesh = uniform_mesh(nodes - 1)
     t_scale = float(guess.tf)
     parameters = {

@@ -125,7 +125,9 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
         start's failure with that list.
     """
     options = dict(solve_options)
-    refined = bool(options.pop("refine", False))
+    refined = options.pop("refine", False)
+    if not isinstance(refined, bool):
+        raise ValueError(f"refine = {refined!r} is out of range: must be True or False")
     tolerance = options.pop("tolerance", None)
     if tolerance is not None and not refined:
         raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")

@@ -92,9 +92,9 @@ class OrbitTransfer:
         The coordinates the problem is posed in: :data:`esail_ocp.models.cylindrical3d.CYLINDRICAL_3D`
         (the planar polar model's conditioning: about half the Cartesian model's IPOPT iterations,
         docs/method.md, section 18) or :data:`esail_ocp.models.cartesian3d.CARTESIAN_3D`. By
-        default the cylindrical one, unless an orbit of the problem is inclined by more than
-        :data:`NEAR_POLAR_DEG` from the ecliptic's plane (the cylindrical model is singular on
-        its axis, which a near-polar orbit passes close to): then the Cartesian one.
+        default the cylindrical one, unless an orbit of the problem is near-polar (inclined by
+        between :data:`NEAR_POLAR_DEG` and 180 deg minus it: the cylindrical model is singular on
+        its axis, which such an orbit passes close to, and is refused there): then the Cartesian one.
     """
 
     target: KeplerOrbit
@@ -144,6 +144,12 @@ class OrbitTransfer:
             raise ValueError(
                 f"state_model = {self.state_model!r} is out of range: must be one of the 3D models "
                 f"{[m.shape_key() for m in STATE_MODELS]}"
+            )
+        if self.state_model is CYLINDRICAL_3D and self._default_state_model() is not CYLINDRICAL_3D:
+            raise ValueError(
+                f"state_model = {self.state_model.shape_key()!r} is out of range for an orbit inclined by "
+                f"{NEAR_POLAR_DEG:g} to {180 - NEAR_POLAR_DEG:g} deg: the cylindrical model is singular on its "
+                "axis, which such an orbit passes close to; use the Cartesian model (CARTESIAN_3D)"
             )
         self._refuse_no_transfer()
         object.__setattr__(self, "_reference", self._node_angle())

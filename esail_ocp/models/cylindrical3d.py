@@ -147,6 +147,14 @@ class CylindricalState3D:
         c, s = cos(theta), sin(theta)
         return stack([sqrt(X**2 + Y**2), theta, Z, VX * c + VY * s, -VX * s + VY * c, VZ])
 
+    def aligned(self, x: np.ndarray, reference: np.ndarray) -> np.ndarray:
+        """States ``x`` (6, m) with theta shifted by a whole number of turns so that the first
+        sample's lies within half a turn of the state ``reference``'s (a solution of one mission
+        used as the guess of another, whose theta(0) branch is its own)."""
+        x = np.array(x, dtype=float, copy=True)
+        x[1] += 2.0 * np.pi * np.round((float(reference[1]) - x[1, 0]) / (2.0 * np.pi))
+        return x
+
     def polar_angle(self, x) -> np.ndarray:
         """The angle swept about the Sun [rad] (the Cartesian model's, of the same flight)."""
         return CARTESIAN_3D.polar_angle(self.to_cartesian(np.asarray(x, dtype=float)))

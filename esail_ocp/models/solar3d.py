@@ -88,7 +88,10 @@ class SolarLaw3D:
         """n(p) on arc ``mode`` = (tau, saturated, sign), CasADi symbols."""
         q = ca.sqrt(p[1] ** 2 + p[2] ** 2)
         u = self.planar.symbolic(ca.vertcat(p[0], q), ca.vertcat(mode[0], mode[1], 1.0))
-        return ca.vertcat(u[0], u[1] * p[1] / q, u[1] * p[2] / q)
+        # along-track where q = 0 (a primer on the Sun line), as the numeric law (_split)
+        e_t = ca.if_else(q > 0, p[1] / ca.fmax(q, 1e-300), 1.0)
+        e_n = ca.if_else(q > 0, p[2] / ca.fmax(q, 1e-300), 0.0)
+        return ca.vertcat(u[0], u[1] * e_t, u[1] * e_n)
 
     def events(self, mode: ArcMode) -> list:
         """The planar law's events but its sign change (q / |q| has none)."""

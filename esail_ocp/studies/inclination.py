@@ -193,10 +193,11 @@ def inclination_sweep(
             # no family continued, or the fastest is not an extremal: scan this point afresh
             scanned = solve_transfer(mission, sail, longitudes_deg=longitudes_deg, nodes=nodes)
             from_scan = _distinct([s.solution for s in scanned.starts], families)
-            if from_scan and (not found or from_scan[0].tf_days < solution.tf_days or not _confirmed(check)):
-                solution, found, start = from_scan[0], from_scan, "scan" if not found else "rescan"
+            scan_check = _checked(from_scan[0]) if from_scan else None
+            # the scan's answer unless the continued one is the faster of two unconfirmed answers
+            if from_scan and (not found or _confirmed(scan_check) or from_scan[0].tf_days < solution.tf_days):
+                solution, found, start, check = from_scan[0], from_scan, "scan" if not found else "rescan", scan_check
                 family_tf = tuple(f.tf_days for f in found)
-                check = _checked(solution)
             elif not found:
                 solution, start, check = scanned, "scan", _checked(scanned)
                 family_tf = ()
