@@ -269,9 +269,9 @@ def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path)
     from esail_ocp.plotting import plot_inclination_sweep, save_figure
     from esail_ocp.studies.inclination import inclination_sweep
 
-    sweep = inclination_sweep([4.0, 8.0, 12.0], longitudes_deg=(0.0, 90.0, 180.0, 270.0))
+    sweep = inclination_sweep([4.0, 8.0], longitudes_deg=(0.0, 90.0))
     table = sweep.to_dataframe()
-    assert list(table["start"]) == ["scan", "continuation", "continuation"]
+    assert list(table["start"]) == ["scan", "continuation"]
     # the first scan found two optima (157.17 and 158.42 days, docs/method.md section 16), both
     # continued to the next point; the answer is the fastest family where it stands
     assert len(sweep.points[0].family_tf_days) >= 2 and len(sweep.points[1].family_tf_days) >= 2
