@@ -185,13 +185,10 @@ class Builder:
 def _solver_options(options: Mapping) -> dict:
     # show_eval_warnings off: a NaN at an IPOPT trial point (r < 0 on a wild step) is handled by
     # IPOPT's own backtracking; CasADi's console warning for each one only buries the outcome.
-    # expand: the NLP's functions evaluated as one SX graph rather than the Opti stack's MX calls
-    # (measured on the coplanar Earth-Mars solve: 12 % faster planar, 20 % in 3D; benchmarks/bench_3d_speed.py).
     return {
         "print_time": False,
         "record_time": True,
         "show_eval_warnings": False,
-        "expand": True,
         **{f"ipopt.{k}": v for k, v in options.items()},
     }
 
