@@ -5,7 +5,8 @@ The departure is the 1 AU circle in the ecliptic unless ``--from`` names a body 
 asteroid of the shipped MPC catalogue by designation) or ``--to-elements``. A free departure
 anomaly (the default) is solved from every departure longitude of ``--longitudes-deg`` and the
 fastest kept (:func:`esail_ocp.direct.transfer.solve_transfer`); the report lists them all.
-AU and degrees at this boundary.
+AU and degrees at this boundary. With ``--depart DATE`` it is a mission between the bodies on
+dates instead (:mod:`esail_ocp.cli.dated`).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from esail_ocp.cli.dated import add_dated_arguments, check_dated_arguments, run_dated
 from esail_ocp.cli.refine import (
     add_refine_arguments,
     check_refine_arguments,
@@ -78,6 +80,7 @@ def add_parser(sub, positive_int) -> None:
         help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS})",
     )
     add_refine_arguments(p)
+    add_dated_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--csv", type=Path, help="write the time histories to this CSV file")
 
@@ -108,12 +111,15 @@ def mission_of(args) -> OrbitTransfer:
 
 def run(args) -> int:
     """Solve, check and report one transfer; the exit status."""
-    mission = mission_of(args)
-    sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, pitch_max_deg=args.pitch_max_deg)
-    mission.check_sail(sail)
+    check_dated_arguments(args)
     if args.csv:
         check_output_path("--csv", args.csv)
     check_refine_arguments(args)
+    sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, pitch_max_deg=args.pitch_max_deg)
+    if args.depart is not None:
+        return run_dated(args, sail)
+    mission = mission_of(args)
+    mission.check_sail(sail)
     options = {"max_iter": args.max_iter} if args.max_iter else None
     solution = solve_transfer(mission, sail, longitudes_deg=args.longitudes_deg, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()

@@ -41,7 +41,15 @@ from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.arcs import arcs_for, law_branch
-from esail_ocp.direct.departure import initial_state_expression, initial_state_parameters, initial_state_values
+from esail_ocp.direct.departure import (
+    dated,
+    departure_expression,
+    initial_state_parameters,
+    initial_state_values,
+    objective_offset,
+    solved_mission,
+    terminal_expression,
+)
 from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess
 from esail_ocp.models.esail import Sail
@@ -414,6 +422,7 @@ class _PhaseResult:
     multipliers: list  # per phase (n_states, n_p)
     meshes: list
     arcs: tuple
+    mission: object = None  # the mission as solved (a dated mission's dates: direct.departure.solved_mission)
 
 
 def _phases_key(mission, sail: Sail, phases: list) -> str:
@@ -432,7 +441,8 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
     state = state_model_of(mission)
     arcs = arcs_for(state, sail)
     t_scale = b.parameter("t_scale")
-    x0 = initial_state_expression(b, mission, state)
+    departure = departure_expression(b, mission, state)
+    x0 = departure.x0
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size + 1)  # the sail's numbers, then the arcs' limit
@@ -462,9 +472,13 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
                 w_edge = handles[neighbour].u_nodes[:, other] if handles[neighbour].u_nodes.shape[0] else None
                 for j, condition in enumerate(arcs.junction(h.u_nodes[:, column], w_edge, phases[neighbour].arc.sign, limit)):
                     b.subject_to(f"phase{k}.junction{neighbour}" + (f".{j}" if j else ""), condition)
-    b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(previous_end, target)) == 0)
-    b.minimize(ca.sum1(d))
+    tf = t_scale * ca.sum1(d)
+    b.subject_to("terminal", ca.vertcat(*terminal_expression(mission, previous_end, target, departure, tf)) == 0)
+    offset = objective_offset(mission, departure)  # the departure offset, for the earliest arrival
+    b.minimize(ca.sum1(d) if offset is None else ca.sum1(d) + offset / t_scale)
     b.output("durations", t_scale * d)
+    if dated(mission):
+        b.output("tf", tf)  # read by solved_mission
 
 
 def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options: Mapping) -> _PhaseResult:
@@ -528,6 +542,7 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
         multipliers=multipliers,
         meshes=[p.mesh for p in phases],
         arcs=arcs,
+        mission=solved_mission(mission, run),
     )
 
 
@@ -919,7 +934,7 @@ def _package(
         hint=""
         if converged
         else f"refinement stopped: {reason}" + ("; the plain solution (.plain) is unaffected" if plain else ""),
-        mission=mission,
+        mission=result.mission if result.mission is not None else mission,
         sail=sail,
         method=method,
         nodes=nodes,

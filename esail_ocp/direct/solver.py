@@ -14,7 +14,15 @@ from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
-from esail_ocp.direct.departure import initial_state_expression, initial_state_parameters, initial_state_values
+from esail_ocp.direct.departure import (
+    departure_expression,
+    initial_state_parameters,
+    initial_state_values,
+    objective_offset,
+    outside_ephemeris,
+    solved_mission,
+    terminal_expression,
+)
 from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess, Rendezvous, Unreachable
 from esail_ocp.models.esail import Sail
@@ -310,7 +318,7 @@ def _solve_retrying_once(
     meant to start differently.
     """
     first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour, relaxed)
-    if first.success or not retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted"):
+    if first.success or not retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted", "Outside_Ephemeris"):
         return first
     user = dict(ipopt_options or {})
     asked = "the caller's options" if user else "the default options"
@@ -430,7 +438,7 @@ def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str,
     b = builder
     state = state_model_of(mission)
     t_scale = b.parameter("t_scale")
-    x0 = initial_state_expression(b, mission, state)
+    departure = departure_expression(b, mission, state)
     target = b.parameter("target", mission.target_vector().size)
     floor = b.parameter("radius_floor")
     model = b.parameter("model", sail.direct_parameters().size)
@@ -439,14 +447,15 @@ def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str,
     tf = t_scale * tf_ratio
     flight = b.phase("flight", sail_dynamics_function(sail, state), nodes - 1, tf, method=method, parameters=model)
     x, u = flight.x_nodes, flight.u_all
-    b.subject_to("initial", x[:, 0] == x0)
-    b.subject_to("terminal", ca.vertcat(*mission.terminal_constraints(x[:, -1], target)) == 0)
+    b.subject_to("initial", x[:, 0] == departure.x0)
+    b.subject_to("terminal", ca.vertcat(*terminal_expression(mission, x[:, -1], target, departure, tf)) == 0)
     for k, constraint in enumerate(_control_set(b, sail, state, u, model, relaxed)):
         b.subject_to(f"control.{k}", constraint)
     # Safeguard against the r = 0 singularity only; never active on a sensible transfer.
     b.subject_to("radius_floor", state.radius(x) >= floor)
     b.subject_to("tf_ratio_floor", tf_ratio >= 1e-3)
-    b.minimize(OBJECTIVE_SCALE * tf_ratio)
+    offset = objective_offset(mission, departure)  # the departure offset, for the earliest arrival
+    b.minimize(OBJECTIVE_SCALE * (tf_ratio if offset is None else tf_ratio + offset / t_scale))
     b.output("tf", tf)
 
 
@@ -516,6 +525,9 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
             f"fewer than {MIN_INTERVALS_PER_REV}); pass nodes >= "
             f"{_nodes_for(revolutions)}"
         )
+    elif converged and outside_ephemeris(solved_mission(mission, run)):
+        converged, message = False, "Outside_Ephemeris"
+        hint = outside_ephemeris(solved_mission(mission, run))
     elif not converged:
         hint = (
             f"IPOPT stopped with {message} after {run.iterations} iterations; "
@@ -532,7 +544,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
         status="optimal" if converged else "failed",
         message=message,
         hint=hint,
-        mission=mission,
+        mission=solved_mission(mission, run),
         sail=sail,
         method=method,
         nodes=nodes,

@@ -56,7 +56,10 @@ class Tuning:
 def has_free_final_velocity(mission) -> bool:
     """Whether ``mission``'s terminal conditions psi(x(tf)) = 0 leave the final velocity free
     (fewer than its state model's ``orbit_conditions``; counted by evaluating them at the initial
-    state)."""
+    state), or as the mission says (``free_final_velocity``: a dated mission's conditions need its dates)."""
+    said = getattr(mission, "free_final_velocity", None)
+    if said is not None:
+        return bool(said)
     needed = state_model_of(mission).orbit_conditions
     return len(mission.terminal_constraints(mission.initial_state())) < needed
 

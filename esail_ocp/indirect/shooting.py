@@ -33,6 +33,7 @@ from scipy.integrate import solve_ivp
 
 from esail_ocp import _validate
 from esail_ocp.constants import TU_DAYS
+from esail_ocp.indirect.ends import Ends
 from esail_ocp.indirect.pmp import COSTATE_NAMES, ArcMode, pmp_system
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import sail_dynamics
@@ -94,6 +95,9 @@ class ShootingGuess:
     departure_anomaly : float or None
         The departure's true anomaly [rad] of a mission whose departure anomaly is free
         (``mission.free_departure``); None otherwise.
+    departure_unknowns : ndarray or None
+        A dated mission's departure unknowns (:class:`esail_ocp.indirect.ends.Ends`: the departure
+        offset, canonical, and the excess velocity's longitude and latitude [rad]); None otherwise.
     """
 
     lam0: np.ndarray
@@ -101,6 +105,7 @@ class ShootingGuess:
     nu: np.ndarray
     source: str = "guess"
     departure_anomaly: float | None = None
+    departure_unknowns: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         lam0 = np.asarray(self.lam0, dtype=float).reshape(-1)
@@ -117,11 +122,21 @@ class ShootingGuess:
         object.__setattr__(self, "tf", tf)
         if self.departure_anomaly is not None:
             object.__setattr__(self, "departure_anomaly", _validate.finite("departure_anomaly", self.departure_anomaly))
+        if self.departure_unknowns is not None:
+            values = np.asarray(self.departure_unknowns, dtype=float).reshape(-1)
+            if not np.all(np.isfinite(values)):
+                raise ValueError(f"departure_unknowns = {self.departure_unknowns!r} is out of range: must be finite")
+            object.__setattr__(self, "departure_unknowns", values)
+
+    def departure(self) -> np.ndarray:
+        """The departure's unknowns: the anomaly, or a dated mission's, or none."""
+        if self.departure_anomaly is not None:
+            return np.array([self.departure_anomaly])
+        return np.zeros(0) if self.departure_unknowns is None else self.departure_unknowns
 
     def unknowns(self) -> np.ndarray:
-        """(lambda(0), tf, nu) and, for a free departure anomaly, the anomaly last."""
-        extra = [] if self.departure_anomaly is None else [self.departure_anomaly]
-        return np.concatenate([self.lam0, [self.tf], self.nu, extra])
+        """(lambda(0), tf, nu) and the departure's unknowns last (a free anomaly, or a dated mission's)."""
+        return np.concatenate([self.lam0, [self.tf], self.nu, self.departure()])
 
 
 @dataclass(frozen=True)
@@ -186,31 +201,42 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
     h_raw = np.sum(raw * f_mid, axis=0)
     h_median = float(np.median(h_raw))
     if not math.isfinite(h_median) or h_median == 0.0:
-        raise ValueError(f"solution.defect_multipliers give H = {h_median!r}: must be finite and nonzero to normalise to H = 1")
-    scale = 1.0 / h_median
-    lam = scale * raw
+        raise ValueError(f"solution.defect_multipliers give H = {h_median!r}: must be finite and nonzero to normalise")
     # Linear extrapolation from the first and last two midpoints to t = 0 and t = tf.
-    lam0 = lam[:, 0] + (lam[:, 0] - lam[:, 1]) * (t_mid[0] - t_nodes[0]) / (t_mid[1] - t_mid[0])
-    lamf = lam[:, -1] + (lam[:, -1] - lam[:, -2]) * (t_nodes[-1] - t_mid[-1]) / (t_mid[-1] - t_mid[-2])
+    lam0_raw = raw[:, 0] + (raw[:, 0] - raw[:, 1]) * (t_mid[0] - t_nodes[0]) / (t_mid[1] - t_mid[0])
+    lamf_raw = raw[:, -1] + (raw[:, -1] - raw[:, -2]) * (t_nodes[-1] - t_mid[-1]) / (t_mid[-1] - t_mid[-2])
     tf = float(t_nodes[-1])
-    psi_x = _terminal_jacobian(solution.mission, solution.x[:, -1])
-    nu, *_ = np.linalg.lstsq(psi_x.T, lamf, rcond=None)
     mission = solution.mission
+    ends = Ends(mission)
+    free = ends.unknowns_of(mission)
+    psi_x, psi_t = _terminal_jacobian(ends, solution.x[:, -1], free, tf)
+    nu_raw, *_ = np.linalg.lstsq(psi_x.T, lamf_raw, rcond=None)
+    # The free arrival time's condition H + nu . dpsi/dtf = 1 fixes the scale (H = 1 for a target
+    # that does not move: docs/method.md, section 22).
+    normaliser = h_median + float(nu_raw @ psi_t)
+    if not math.isfinite(normaliser) or normaliser == 0.0:
+        raise ValueError(f"solution.defect_multipliers give H + nu . dpsi/dtf = {normaliser!r}: must be finite and nonzero")
+    scale = 1.0 / normaliser
+    lam = scale * raw
     anomaly = mission.departure_anomaly_of(solution.x[:, 0]) if getattr(mission, "free_departure", False) else None
     guess = ShootingGuess(
-        lam0=lam0,
+        lam0=scale * lam0_raw,
         tf=tf,
-        nu=nu,
+        nu=scale * nu_raw,
         source=f"direct solution's defect multipliers ({solution.method}, {solution.nodes} nodes)",
         departure_anomaly=anomaly,
+        departure_unknowns=free if free.size else None,
     )
     return CostateEstimate(t=t_mid, lam=lam, scale=scale, guess=guess)
 
 
-def _terminal_jacobian(mission, xf: np.ndarray) -> np.ndarray:
-    x = ca.SX.sym("x", state_model_of(mission).n_states)
-    psi = ca.vertcat(*mission.terminal_constraints(x))
-    return np.asarray(ca.Function("psi_x", [x], [ca.jacobian(psi, x)])(xf), dtype=float)
+def _terminal_jacobian(ends: Ends, xf: np.ndarray, free: np.ndarray, tf: float) -> tuple[np.ndarray, np.ndarray]:
+    """(dpsi/dx, dpsi/dtf) of the terminal conditions at ``xf`` (the second zero for a target that does not move)."""
+    x = ca.SX.sym("x", state_model_of(ends.mission).n_states)
+    t = ca.SX.sym("t")
+    psi = ca.vertcat(*ends.terminal(x, ca.DM(free), t))
+    jac = ca.Function("psi_x", [x, t], [ca.densify(ca.jacobian(psi, x)), ca.densify(ca.jacobian(psi, t))])(xf, tf)
+    return np.asarray(jac[0], dtype=float), np.asarray(jac[1], dtype=float).ravel()
 
 
 class _Buffered:
@@ -291,9 +317,12 @@ class Shooting:
         self.x0 = np.asarray(mission.initial_state(), dtype=float)
         if self.x0.shape != (self.n,):
             raise ValueError(f"mission.initial_state() has shape {self.x0.shape}: must be ({self.n},), the mission's state model")
-        #: Whether the departure anomaly is the last unknown (and its transversality the last equation).
-        self.free_departure = bool(getattr(mission, "free_departure", False))
-        self.n_free = 1 if self.free_departure else 0
+        #: The departure's unknowns (:class:`esail_ocp.indirect.ends.Ends`), last among the unknowns,
+        #: and their conditions the last equations.
+        self.ends = Ends(mission)
+        self.n_free = self.ends.size
+        #: Whether the departure anomaly is the last unknown (an orbit transfer's free departure).
+        self.free_departure = self.ends.names == ("departure_anomaly",)
         self._build_functions()
 
     def _build_functions(self) -> None:
@@ -307,32 +336,44 @@ class Shooting:
 
         zf = ca.SX.sym("zf", nz)
         xf, lamf = zf[:n], zf[n:]
-        psi = ca.vertcat(*self.mission.terminal_constraints(xf))
+        lam0 = ca.SX.sym("lam0", n)
+        q = ca.SX.sym("q", self.n_free)
+        tf = ca.SX.sym("tf")
+        psi = ca.vertcat(*self.ends.terminal(xf, q, tf))
         self.q = int(psi.numel())
         nu = ca.SX.sym("nu", self.q)
         H, _ = self.system.hamiltonian_mode(zf, mode)
-        residual = ca.vertcat(psi, lamf - ca.mtimes(ca.jacobian(psi, xf).T, nu), H - 1.0)
-        self._terminal = ca.Function("terminal", [zf, nu, mode], [residual, ca.jacobian(residual, zf), ca.jacobian(residual, nu)])
-        if self.free_departure:
-            f0 = ca.SX.sym("f0")
-            x0 = ca.vertcat(self.mission.departure_state(f0))
-            dx0 = ca.jacobian(x0, f0)
-            self._departure = ca.Function("departure", [f0], [x0, dx0, ca.jacobian(dx0, f0)])
+        # docs/method.md, section 22 (esail_ocp.indirect.ends): a moving target adds nu . dpsi/dtf
+        rows = [psi, lamf - ca.mtimes(ca.jacobian(psi, xf).T, nu), H + ca.dot(nu, ca.jacobian(psi, tf)) - 1.0]
+        if self.n_free:
+            x0 = self.ends.start(q)
+            dx0 = ca.jacobian(x0, q)
+            rows.append(ca.mtimes(dx0.T, lam0) - ca.DM(self.ends.shift) * (H - 1.0) - ca.DM(self.ends.objective))
+            self._start = ca.Function("start", [q], [x0, dx0])
+        residual = ca.vertcat(*rows)
+        inputs = [lam0, q, tf, zf, nu]
+        self._ends = ca.Function("ends", [*inputs, mode], [residual, *[ca.densify(ca.jacobian(residual, v)) for v in inputs]])
 
     def start_state(self, p: np.ndarray) -> np.ndarray:
-        """x(0) for unknowns ``p`` (the free departure anomaly is their last entry)."""
-        if not self.free_departure:
+        """x(0) for unknowns ``p`` (the departure's unknowns are their last entries)."""
+        if not self.n_free:
             return self.x0
-        return np.asarray(self._departure(float(p[-1]))[0], dtype=float).ravel()
+        return np.asarray(self._start(p[len(p) - self.n_free :])[0], dtype=float).ravel()
 
-    def _departure_derivatives(self, anomaly: float) -> tuple[np.ndarray, np.ndarray]:
-        _, dx0, d2x0 = self._departure(anomaly)
-        return np.asarray(dx0, dtype=float).ravel(), np.asarray(d2x0, dtype=float).ravel()
+    def _start_derivative(self, p: np.ndarray) -> np.ndarray:
+        """dx(0)/dq (n, n_free) at unknowns ``p``."""
+        return np.asarray(self._start(p[len(p) - self.n_free :])[1], dtype=float).reshape(self.n, self.n_free)
 
-    def _transversality(self, lam0: np.ndarray, anomaly: float) -> tuple[float, np.ndarray, float]:
-        """lambda(0) . dx0/df0, its gradient in lambda(0) and its derivative in f0."""
-        dx0, d2x0 = self._departure_derivatives(anomaly)
-        return float(lam0 @ dx0), dx0, float(lam0 @ d2x0)
+    def end_residual(self, lam0, q, tf, zf, nu, mode_vector, *, jacobian: bool = False):
+        """The end conditions (module docstring of :mod:`esail_ocp.indirect.ends`) and, when asked,
+        their derivatives in (lambda(0), q, tf, z(tf), nu)."""
+        out = [np.asarray(v, dtype=float) for v in self._ends(lam0, q, tf, zf, nu, mode_vector)]
+        res = out[0].ravel()
+        if not jacobian:
+            return res
+        size = res.size
+        shapes = (self.n, self.n_free, 1, self.nz, self.q)
+        return res, [o.reshape(size, m) for o, m in zip(out[1:], shapes)]
 
     # -- integration -------------------------------------------------------------------------
     def propagate(
@@ -491,6 +532,7 @@ class Shooting:
         """
         n, q = self.n, self.q
         lam0, tf, nu = p[:n], float(p[n]), p[n + 1 : n + 1 + q]
+        free = p[n + 1 + q :]
         infeasible = np.full(n + 1 + q + self.n_free, np.inf)
         if not (np.all(np.isfinite(p)) and 0 < tf <= tf_max):
             return (infeasible, None) if jacobian else infeasible
@@ -498,23 +540,17 @@ class Shooting:
         if not prop.ok:
             return (infeasible, None) if jacobian else infeasible
         mvec = prop.mode_f.as_vector()
-        res, j_z, j_nu = (np.asarray(v, dtype=float) for v in self._terminal(prop.zf, nu, mvec))
-        res = res.ravel()
-        if self.free_departure:
-            transversal, d_lam0, d_anomaly = self._transversality(lam0, float(p[-1]))
-            res = np.concatenate([res, [transversal]])
-        if not np.all(np.isfinite(res)):
-            res = infeasible
         if not jacobian:
-            return res
-        dz_dlam0 = prop.phi_f[:, n : self.nz]
+            res = self.end_residual(lam0, free, tf, prop.zf, nu, mvec)
+            return res if np.all(np.isfinite(res)) else infeasible
+        res, (e_lam0, e_q, e_tf, e_z, e_nu) = self.end_residual(lam0, free, tf, prop.zf, nu, mvec, jacobian=True)
+        if not np.all(np.isfinite(res)):
+            return infeasible, None
         dz_dtf = np.asarray(self._f(prop.zf, mvec)).ravel()
-        jac = np.hstack([j_z @ dz_dlam0, (j_z @ dz_dtf)[:, None], j_nu])
-        if self.free_departure:
-            dx0 = self._departure_derivatives(float(p[-1]))[0]
-            column = j_z @ (prop.phi_f[:, :n] @ dx0)  # x(0) moves with the anomaly
-            row = np.concatenate([d_lam0, [0.0], np.zeros(q), [d_anomaly]])
-            jac = np.vstack([np.hstack([jac, column[:, None]]), row])
+        columns = [e_lam0 + e_z @ prop.phi_f[:, n : self.nz], e_tf + (e_z @ dz_dtf)[:, None], e_nu]
+        if self.n_free:  # x(0) moves with the departure's unknowns
+            columns.append(e_q + e_z @ prop.phi_f[:, :n] @ self._start_derivative(p))
+        jac = np.hstack(columns)
         if not np.all(np.isfinite(jac)):
             return infeasible, None
         return res, jac
@@ -566,8 +602,8 @@ class Shooting:
         n_cut = nz * (K - 1)
         lam0, cuts = P[:n], P[n : n + n_cut].reshape(K - 1, nz)
         tf, nu = float(P[n + n_cut]), P[n + 1 + n_cut : n + 1 + n_cut + self.q]
+        free = P[n + 1 + n_cut + self.q :]
         size = n_cut + n + 1 + self.q + self.n_free
-        terminal_end = size - self.n_free
         infeasible = np.full(size, np.inf)
         if not (np.all(np.isfinite(P)) and 0 < tf <= tf_max):
             return (infeasible, None) if jacobian else infeasible
@@ -576,39 +612,40 @@ class Shooting:
         jac = np.zeros((size, size)) if jacobian else None
         col_tf = n + n_cut
         col_nu = slice(col_tf + 1, col_tf + 1 + self.q)
+        col_free = slice(col_tf + 1 + self.q, size)
         for k in range(K):
             share = float(fractions[k + 1] - fractions[k])
             prop = self.propagate_from(starts[k], share * tf, stm=jacobian)
             if not prop.ok:
                 return (infeasible, None) if jacobian else infeasible
             mvec = prop.mode_f.as_vector()
-            rows = slice(nz * k, nz * (k + 1)) if k < K - 1 else slice(n_cut, terminal_end)
-            if k < K - 1:
+            last = k == K - 1
+            rows = slice(nz * k, nz * (k + 1)) if not last else slice(n_cut, size)
+            if not last:
                 res[rows] = prop.zf - cuts[k]
                 outer = np.eye(nz)
+            elif jacobian:
+                res[rows], (e_lam0, e_q, e_tf, outer, e_nu) = self.end_residual(lam0, free, tf, prop.zf, nu, mvec, jacobian=True)
             else:
-                terminal, j_z, j_nu = (np.asarray(v, dtype=float) for v in self._terminal(prop.zf, nu, mvec))
-                res[rows] = terminal.ravel()
-                outer = j_z
+                res[rows] = self.end_residual(lam0, free, tf, prop.zf, nu, mvec)
             if not jacobian:
                 continue
             d_start = outer @ prop.phi_f
             if k == 0:
-                jac[rows, 0:n] = d_start[:, n:nz]  # x(0) is fixed (or moves with the anomaly), lambda(0) is free
-                if self.free_departure:
-                    jac[rows, size - 1] = d_start[:, :n] @ self._departure_derivatives(float(P[-1]))[0]
+                jac[rows, 0:n] = d_start[:, n:nz]  # x(0) is fixed (or moves with the departure's unknowns), lambda(0) is free
+                if self.n_free:
+                    jac[rows, col_free] = d_start[:, :n] @ self._start_derivative(P)
             else:
                 jac[rows, n + nz * (k - 1) : n + nz * k] = d_start
             jac[rows, col_tf] = outer @ (np.asarray(self._f(prop.zf, mvec)).ravel() * share)
-            if k < K - 1:
+            if not last:
                 jac[rows, n + nz * k : n + nz * (k + 1)] = -np.eye(nz)
-            else:
-                jac[rows, col_nu] = j_nu
-        if self.free_departure:
-            transversal, d_lam0, d_anomaly = self._transversality(lam0, float(P[-1]))
-            res[-1] = transversal
-            if jacobian:
-                jac[-1, 0:n], jac[-1, -1] = d_lam0, d_anomaly
+            else:  # the end conditions' own dependence on lambda(0), tf, nu and the departure's unknowns
+                jac[rows, 0:n] += e_lam0
+                jac[rows, col_tf] += e_tf[:, 0]
+                jac[rows, col_nu] = e_nu
+                if self.n_free:
+                    jac[rows, col_free] += e_q
         if not np.all(np.isfinite(res)):
             return (infeasible, None) if jacobian else infeasible
         if not jacobian:
@@ -748,6 +785,9 @@ class IndirectSolution(TrajectoryResult):
         Initial costates; ``nu`` the terminal-constraint multipliers.
     departure_anomaly : float or None
         The departure's true anomaly [rad] where it was free (``mission.free_departure``).
+    departure_unknowns : ndarray or None
+        A dated mission's departure unknowns (:class:`esail_ocp.indirect.ends.Ends`); its
+        ``mission`` then carries the extremal's dates (:meth:`esail_ocp.missions.dated.BodyTransfer.solved`).
     t, x, lam, u : ndarray
         Histories (canonical) arc by arc on a grid of ``samples_per_day``; each event time
         appears twice, as the end of one arc and the start of the next, so the jump of the
@@ -785,6 +825,8 @@ class IndirectSolution(TrajectoryResult):
     attempts: tuple = ()
     hint: str = ""
     departure_anomaly: float | None = None
+    departure_unknowns: np.ndarray | None = field(default=None, repr=False)
+    hamiltonian_value: float = 1.0
     _dense: tuple = field(default=(), repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -793,8 +835,9 @@ class IndirectSolution(TrajectoryResult):
 
     @property
     def max_hamiltonian_error(self) -> float:
-        """max |H - 1| along the extremal (the free-final-time transversality, H constant)."""
-        return float(np.max(np.abs(self.hamiltonian - 1.0))) if self.hamiltonian.size else math.inf
+        """max |H - H*| along the extremal: H* = 1 - nu . dpsi/dtf from the free-final-time
+        transversality (1 for a target that does not move; docs/method.md, section 22), H constant."""
+        return float(np.max(np.abs(self.hamiltonian - self.hamiltonian_value))) if self.hamiltonian.size else math.inf
 
     @property
     def max_abs_lambda_theta(self) -> float:
@@ -833,6 +876,15 @@ class IndirectSolution(TrajectoryResult):
         }
         return pd.DataFrame(data)
 
+    def _dates(self, ok: bool) -> dict:
+        """A dated mission's departure and arrival dates (None unless converged); nothing otherwise."""
+        if not getattr(self.mission, "dated", False):
+            return {}
+        return {
+            "departure_date": self.mission.departure_date() if ok else None,
+            "arrival_date": self.mission.arrival_date() if ok else None,
+        }
+
     def to_dict(self) -> dict:
         """JSON-ready summary (no histories); numbers are None where they do not exist."""
 
@@ -853,6 +905,7 @@ class IndirectSolution(TrajectoryResult):
             "max_abs_lambda_theta": finite(self.max_abs_lambda_theta) if ok else None,
             "lambda0": [float(v) for v in self.lam0] if ok else None,
             "departure_anomaly_deg": math.degrees(self.departure_anomaly) if ok and self.departure_anomaly is not None else None,
+            **self._dates(ok),
             "solve_time_s": self.solve_time_s,
             "attempts": list(self.attempts),
         }
@@ -865,7 +918,12 @@ def _as_guess(guess, shooting: Shooting) -> ShootingGuess:
         if not guess.success:
             raise ValueError(f"guess = IndirectSolution with status {guess.status!r}: must be optimal")
         return ShootingGuess(
-            guess.lam0, guess.tf_days / TU_DAYS, guess.nu, source="indirect solution", departure_anomaly=guess.departure_anomaly
+            guess.lam0,
+            guess.tf_days / TU_DAYS,
+            guess.nu,
+            source="indirect solution",
+            departure_anomaly=guess.departure_anomaly,
+            departure_unknowns=guess.departure_unknowns,
         )
     if isinstance(guess, Solution):
         return costates_from_direct(guess).guess
@@ -947,6 +1005,11 @@ def solve_indirect(
     if (start.departure_anomaly is not None) != shooting.free_departure:
         need = "a departure_anomaly (the mission's departure anomaly is free)" if shooting.free_departure else "none"
         raise ValueError(f"guess.departure_anomaly = {start.departure_anomaly!r} is out of range: must be {need}")
+    if start.departure().size != shooting.n_free:
+        raise ValueError(
+            f"guess.departure_unknowns = {start.departure_unknowns!r} is out of range: the mission's departure has "
+            f"{shooting.n_free} unknowns ({', '.join(shooting.ends.names) or 'none'})"
+        )
     attempts = []
     p, norm, iterations, message = shooting.newton(start.unknowns(), tolerance=tol, max_iterations=max_iter)
     ok, message, prop = _extremal_check(shooting, p, norm, message, tol)
@@ -1012,8 +1075,9 @@ def _multiple_then_single(shooting: Shooting, direct: Solution, tol: float, max_
     t_cuts = fractions[1:-1] * tf
     x_cuts = np.vstack([np.interp(t_cuts, direct.t, row) for row in direct.x])
     lam_cuts = np.vstack([np.interp(t_cuts, estimate.t, row) for row in estimate.lam])
-    anomaly = [] if estimate.guess.departure_anomaly is None else [estimate.guess.departure_anomaly]
-    P0 = np.concatenate([estimate.guess.lam0, np.vstack([x_cuts, lam_cuts]).T.ravel(), [tf], estimate.guess.nu, anomaly])
+    P0 = np.concatenate(
+        [estimate.guess.lam0, np.vstack([x_cuts, lam_cuts]).T.ravel(), [tf], estimate.guess.nu, estimate.guess.departure()]
+    )
     P, norm, iterations, message = shooting.multiple_newton(P0, fractions, tolerance=tol, max_iterations=max_iter)
     steps = [f"multiple shooting on {arcs} arcs from the direct solution: {message}"]
     if norm >= tol:
@@ -1091,8 +1155,7 @@ def _continuation(mission, sail: Sail, neighbour: IndirectSolution, tol: float, 
             moved["alpha_max_deg"] = c_from + s * (c_to - c_from)
         return Shooting(mission, replace(sail, **moved))
 
-    anomaly = [] if neighbour.departure_anomaly is None else [neighbour.departure_anomaly]
-    p = np.concatenate([neighbour.lam0, [neighbour.tf_days / TU_DAYS], neighbour.nu, anomaly])
+    p = _as_guess(neighbour, None).unknowns()
     s, ds, steps = 0.0, 0.25, []
     current = shooting_at(0.0)
     tangent = _tangent(current, shooting_at, s, p)
@@ -1148,6 +1211,10 @@ def _package(
     tf = float(p[n])
     nu = p[n + 1 : n + 1 + shooting.q]
     anomaly = float(p[-1]) if shooting.free_departure else None
+    free = p[len(p) - shooting.n_free :] if shooting.n_free else np.zeros(0)
+    dated = None if shooting.free_departure or not shooting.n_free else free.copy()
+    if converged and math.isfinite(tf) and tf > 0:
+        mission = shooting.ends.solved(free, tf)  # a dated mission with the extremal's dates
     # With the variational equations, as in Newton: the integrator takes the same steps, so the
     # histories are the very trajectory whose residual was driven below tol.
     if prop is None and math.isfinite(tf) and tf > 0:
@@ -1174,12 +1241,11 @@ def _package(
             attempts=attempts,
             hint=hint,
             departure_anomaly=anomaly,
+            departure_unknowns=dated,
         )
     if converged:
         # the residual of exactly this integration
-        terminal = np.asarray(shooting._terminal(prop.zf, nu, prop.mode_f.as_vector())[0], dtype=float).ravel()
-        if shooting.free_departure:
-            terminal = np.concatenate([terminal, [shooting._transversality(p[:n], anomaly)[0]]])
+        terminal = shooting.end_residual(p[:n], free, tf, prop.zf, nu, prop.mode_f.as_vector())
         norm = float(np.max(np.abs(terminal)))
         if not norm < tol:
             converged = False
@@ -1200,6 +1266,8 @@ def _package(
     _, _, switching = system.control(lam, x)
     hamiltonian = np.sum(lam * sail_dynamics(x, u, sail, shooting.state_model), axis=0)
     events = tuple((float(te * TU_DAYS), kind) for te, kind, _ in prop.events) if converged else ()
+    # H's constant value by the free-final-time condition, H + nu . dpsi/dtf = 1
+    hamiltonian_value = 1.0 - float(nu @ _terminal_jacobian(shooting.ends, x[:, -1], free, tf)[1])
     return IndirectSolution(
         status="optimal" if converged else "failed",
         message=message,
@@ -1223,6 +1291,8 @@ def _package(
         attempts=attempts,
         hint="" if converged else hint,
         departure_anomaly=anomaly,
+        departure_unknowns=dated,
+        hamiltonian_value=hamiltonian_value,
         _dense=tuple((t0, t1, mode, dense) for t0, t1, mode, dense in prop.segments),
     )
 

@@ -244,20 +244,15 @@ class Ephemeris:
                 stacklevel=3,
             )
 
+    def vector(self) -> np.ndarray:
+        """The body as the :data:`VECTOR_SIZE` numbers a built problem takes as a parameter:
+        (epoch [days], a, e, i, node, argp, M [deg], their five rates [per day], dM/dt [deg/day])
+        (:func:`ephemeris_state`), so one built problem serves any body."""
+        return np.array([self.epoch_days, *self.elements, *self.rates_per_day, self.mean_motion], dtype=float)
+
     def elements_at(self, t_days):
         """(a, e, i, node, argp, M) at ``t_days``, angles in radians."""
-        dt = t_days - self.epoch_days
-        a, e, inc, node, argp, m = self.elements
-        da, de, di, dnode, dargp = self.rates_per_day
-        rad = math.pi / 180.0
-        return (
-            a + da * dt,
-            e + de * dt,
-            (inc + di * dt) * rad,
-            (node + dnode * dt) * rad,
-            (argp + dargp * dt) * rad,
-            (m + self.mean_motion * dt) * rad,
-        )
+        return _elements_at(self.vector(), t_days)
 
     def position_au(self, t_days):
         """Heliocentric ecliptic J2000 position [AU] at ``t_days`` (TDB days from J2000): (3,) or
@@ -271,22 +266,58 @@ class Ephemeris:
         """(x, y, z, v_x, v_y, v_z), canonical (AU, AU/TU), at ``t_days``: the velocity is the
         time derivative of :meth:`position_au` (element rates included), by CasADi's AD."""
         self.check_time(t_days)
-        if _symbolic(t_days):
-            return self._state_function()(t_days)
-        t = _times(t_days)
-        out = np.asarray(self._state_function()(t.reshape(1, -1)), dtype=float)
-        return out[:, 0] if t.ndim == 0 else out
+        return ephemeris_state(self.vector(), t_days)
 
-    def _state_function(self) -> ca.Function:
-        key = "_state_fn"
-        cached = self.__dict__.get(key)
-        if cached is None:
-            t = ca.SX.sym("t")
-            r = ca.vertcat(*_position(self.elements_at(t), ca))
-            v = ca.jacobian(r, t) * TU_DAYS  # AU/day -> AU/TU
-            cached = ca.Function("ephemeris_state", [t], [ca.vertcat(r, v)])
-            object.__setattr__(self, key, cached)
-        return cached
+    def mean_longitude(self, t_days):
+        """node + argp + M [rad] at ``t_days`` (numbers or a CasADi symbol): an angle that follows
+        the body round its orbit without a jump, the reference of a cylindrical state's branch."""
+        return mean_longitude(self.vector(), t_days)
+
+
+#: The length of :meth:`Ephemeris.vector`.
+VECTOR_SIZE = 13
+
+
+def _elements_at(vector, t_days):
+    """(a, e, i, node, argp, M) [AU, rad] at ``t_days`` of an :meth:`Ephemeris.vector` (numbers or symbols)."""
+    dt = t_days - vector[0]
+    rad = math.pi / 180.0
+    return (
+        vector[1] + vector[7] * dt,
+        vector[2] + vector[8] * dt,
+        (vector[3] + vector[9] * dt) * rad,
+        (vector[4] + vector[10] * dt) * rad,
+        (vector[5] + vector[11] * dt) * rad,
+        (vector[6] + vector[12] * dt) * rad,
+    )
+
+
+def mean_longitude(vector, t_days):
+    """node + argp + M [rad] at ``t_days`` of an :meth:`Ephemeris.vector`."""
+    _, _, _, node, argp, m = _elements_at(vector, t_days)
+    return node + argp + m
+
+
+def _make_state_function() -> ca.Function:
+    vector = ca.SX.sym("body", VECTOR_SIZE)
+    t = ca.SX.sym("t")
+    r = ca.vertcat(*_position(_elements_at(vector, t), ca))
+    v = ca.jacobian(r, t) * TU_DAYS  # AU/day -> AU/TU
+    return ca.Function("ephemeris_state", [vector, t], [ca.vertcat(r, v)])
+
+
+_STATE_FUNCTION = _make_state_function()
+
+
+def ephemeris_state(vector, t_days):
+    """(x, y, z, v_x, v_y, v_z), canonical, of the body ``vector`` (:meth:`Ephemeris.vector`,
+    numbers or a CasADi column) at ``t_days`` (a number, a 1-D array or a CasADi symbol): one
+    definition for every body, its velocity the time derivative of its position by CasADi's AD."""
+    if _symbolic(t_days) or _symbolic(vector):
+        return _STATE_FUNCTION(vector, t_days)
+    t = _times(t_days)
+    out = np.asarray(_STATE_FUNCTION(np.asarray(vector, dtype=float), t.reshape(1, -1)), dtype=float)
+    return out[:, 0] if t.ndim == 0 else out
 
 
 class EphemerisWarning(UserWarning):

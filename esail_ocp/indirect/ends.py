@@ -1,0 +1,130 @@
+"""The ends of a shooting problem: the departure's unknowns, x(0) of them, and the end conditions' time dependence.
+
+Shared by single and multiple shooting (:mod:`esail_ocp.indirect.shooting`). The departure has
+unknowns q (none; an orbit transfer's free departure anomaly; a dated mission's departure offset
+and launcher excess-velocity direction) with x(0) = X0(q), and the terminal conditions
+psi(x(tf), q, tf) may depend on them and on tf (a moving target). The conditions these add to
+the shooting (docs/method.md, section 22, with lambda = -dT_go/dx and H = lambda . f):
+
+    H(tf) + nu . dpsi/dtf - 1 = 0                          (free arrival time)
+    lambda(0) . dX0/dq_i - s_i (H - 1) - c_i = 0           (each departure unknown)
+
+with s_i = 1 for the departure date (moving it moves the arrival date with it, and dT_go/dt =
+H - 1) and 0 otherwise, and c_i the objective's own derivative in q_i besides the flight time
+(1 for the date when the arrival date is minimised, else 0). For the free anomaly of an orbit
+transfer both are 0 and the condition is section 16's lambda(0) . dx0/df0 = 0; for the
+excess-velocity direction (w = V (cos d cos p, cos d sin p, sin d)) it is the stationarity of
+lambda_v(0) . w on the sphere |w| = V, whose maximum the Pontryagin principle asks for.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from esail_ocp.constants import TU_DAYS
+
+
+def _dated(mission) -> bool:
+    return bool(getattr(mission, "dated", False))
+
+
+class Ends:
+    """The departure unknowns and end conditions of ``mission`` (module docstring).
+
+    Attributes
+    ----------
+    names : tuple of str
+        The departure unknowns, in the order they follow (lambda(0), tf, nu) in the shooting's unknowns.
+    shift, objective : ndarray (len(names),)
+        s_i and c_i of the module docstring.
+    """
+
+    def __init__(self, mission) -> None:
+        self.mission = mission
+        if _dated(mission):
+            names = (["departure_offset"] if mission.free_date else []) + (
+                ["v_inf_longitude", "v_inf_latitude"] if mission.v_inf > 0.0 else []
+            )
+            self.shift = np.array([1.0 if k == "departure_offset" else 0.0 for k in names])
+            arrival = mission.objective == "arrival"
+            self.objective = np.array([1.0 if (k == "departure_offset" and arrival) else 0.0 for k in names])
+        else:
+            names = ["departure_anomaly"] if getattr(mission, "free_departure", False) else []
+            self.shift = np.zeros(len(names))
+            self.objective = np.zeros(len(names))
+        self.names = tuple(names)
+
+    @property
+    def size(self) -> int:
+        return len(self.names)
+
+    # -- the pieces, CasADi-compatible ---------------------------------------------------------
+    def _split(self, q) -> tuple:
+        """(tau0, excess velocity or None) of a dated mission's unknowns q."""
+        mission = self.mission
+        k = 0
+        tau0 = 0.0
+        if mission.free_date:
+            tau0, k = q[0], 1
+        w = None
+        if mission.v_inf > 0.0:
+            lon, lat = q[k], q[k + 1]
+            w = [
+                mission.v_inf * ca.cos(lat) * ca.cos(lon),
+                mission.v_inf * ca.cos(lat) * ca.sin(lon),
+                mission.v_inf * ca.sin(lat),
+            ]
+        if mission.v_inf > 0.0 and not (isinstance(q, (ca.SX, ca.MX))):
+            w = np.array([float(ca.DM(c)) for c in w])
+        return tau0, w
+
+    def start(self, q):
+        """x(0) = X0(q)."""
+        mission = self.mission
+        if _dated(mission):
+            tau0, w = self._split(q)
+            return ca.vertcat(mission.departure_state(tau0, w))
+        if self.size:
+            return ca.vertcat(mission.departure_state(q[0]))
+        return ca.DM(np.asarray(mission.initial_state(), dtype=float))
+
+    def terminal(self, xf, q, tf) -> list:
+        """psi(x(tf), q, tf)."""
+        mission = self.mission
+        if _dated(mission):
+            tau0, _ = self._split(q)
+            return mission.terminal_constraints(xf, None, tau0, tf)
+        return mission.terminal_constraints(xf)
+
+    # -- numbers -------------------------------------------------------------------------------
+    def unknowns_of(self, mission) -> np.ndarray:
+        """The departure unknowns of a solved mission (a direct solution's), or of an orbit
+        transfer's first state: the values the shooting starts from."""
+        if not _dated(mission):
+            return np.zeros(0)  # an orbit transfer's anomaly is taken from the solution's x(0)
+        values = []
+        if mission.free_date:
+            values.append(mission.departure_offset_guess())
+        if mission.v_inf > 0.0:
+            w = mission.v_inf_guess()
+            values += [math.atan2(w[1], w[0]), math.asin(max(-1.0, min(1.0, w[2] / np.linalg.norm(w))))]
+        return np.array(values, dtype=float)
+
+    def solved(self, q: np.ndarray, tf: float):
+        """The mission with the shooting's dates (a dated mission's :meth:`solved`); else unchanged."""
+        mission = self.mission
+        if not _dated(mission):
+            return mission
+        tau0, w = self._split(np.asarray(q, dtype=float))
+        return mission.solved(float(tau0), float(tf), None if w is None else np.asarray(w, dtype=float))
+
+    def dates_days(self, q: np.ndarray, tf: float) -> tuple[float, float] | None:
+        """(departure, arrival) in TDB days from J2000 of a dated mission; None otherwise."""
+        if not _dated(self.mission):
+            return None
+        tau0, _ = self._split(np.asarray(q, dtype=float))
+        start = self.mission.depart_days + TU_DAYS * float(tau0)
+        return start, start + TU_DAYS * float(tf)
