@@ -88,6 +88,8 @@ def run_dated(args, sail) -> int:
     mission = mission_of(args)
     mission.check_sail(sail)
     arrive = parse_date(args.arrive, "--arrive") if args.arrive is not None else None
+    if arrive is not None and arrive <= mission.depart_days:
+        raise ValueError(f"--arrive = {args.arrive!r} is out of range: must be after the departure (--depart {args.depart})")
     options = {"nodes": args.nodes, "ipopt_options": {"max_iter": args.max_iter} if args.max_iter else None}
     reference = orbit_to_orbit(mission, sail)
     if arrive is None:

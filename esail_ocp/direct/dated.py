@@ -3,7 +3,7 @@
 A dated transfer (:class:`esail_ocp.missions.dated.BodyTransfer`) is the orbit-to-orbit transfer
 between the bodies' orbits with the phasing added: the target must be where the spacecraft
 arrives. Its first guess is therefore the orbit-to-orbit optimum (free departure and arrival
-points, :func:`esail_ocp.direct.transfer.solve_transfer`) between the bodies' osculating orbits,
+points, :func:`esail_ocp.direct.transfer.solve_transfer`) between the bodies' orbits,
 turned about the ecliptic's pole so that it departs from where the origin is at the date
 (:func:`phased_guess`), on the dates where that turned optimum's end meets the target
 (:func:`phasing_dates`: once per synodic period). From a spiral guess whose end is not phased,
@@ -81,11 +81,11 @@ class DateStart:
 
 
 def orbit_to_orbit(mission: BodyTransfer, sail, **solve_options) -> Solution:
-    """The orbit-to-orbit optimum between the bodies' osculating orbits at the window's middle,
+    """The orbit-to-orbit optimum between the bodies' orbits at the window's middle (a planet's mean orbit),
     departure and arrival points free (:func:`esail_ocp.direct.transfer.solve_transfer`): the
     phasing's reference, and the lower bound the dated transfers approach (docs/method.md, section 22)."""
     middle = mission.depart_days + 0.5 * mission.window_days
-    origin, target = mission.osculating_orbits(middle)
+    origin, target = mission.orbits_at(middle)
     return solve_transfer(OrbitTransfer(target=target, departure=origin), sail, **solve_options)
 
 

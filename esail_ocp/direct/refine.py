@@ -567,8 +567,15 @@ def _primers(result: _PhaseResult, sail: Sail, state) -> list:
     return [(t, np.asarray(state.primer(x, raw / h_median), dtype=float)) for t, x, raw in per_phase]
 
 
-def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory", state) -> tuple[list, str, "_Trajectory"]:
+def _restructure(
+    result: _PhaseResult, sail: Sail, guess: "_Trajectory", state, leading_coast: bool = True
+) -> tuple[list, str, "_Trajectory"]:
     """New phases if the structure must change, a description, and the guess to start them from.
+
+    ``leading_coast=False``: no coast is split off at the departure. A mission whose departure
+    date is free (between bodies) departs from a body on the orbit a coast would follow, so a
+    coast there is a later date, a direction in which the multi-phase problem is singular (the
+    free-date optimum thrusts at departure: docs/method.md, section 22).
 
     Returns ([], "", guess) when the structure is stable.
     """
@@ -588,6 +595,8 @@ def _restructure(result: _PhaseResult, sail: Sail, guess: "_Trajectory", state) 
     for arc, (t_mid, p_v) in zip(arcs, primers):
         branches = [law_branch(arcs_of, p_v[:, j], arcs_of.limit(sail)) for j in range(p_v.shape[1])]
         pieces = _split_by_law(arc, t_mid * TU_DAYS, branches)
+        if not leading_coast and not new_arcs and len(pieces) > 1 and pieces[0].kind == "coast":
+            pieces = [arc]  # a coast at the departure: a later date (docstring)
         if len(pieces) > 1:
             changes.append(
                 f"split {arc.label} [{arc.start_days:.3f}, {arc.end_days:.3f}] d into {' | '.join(p.label for p in pieces)}"
@@ -877,7 +886,8 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
             reason = f"the multi-phase solve of structure {structure} on {intervals} intervals stopped with {result.message}"
             break
         guess = _Trajectory(result.t, result.x, result.u)
-        new_phases, change, new_guess = _restructure(result, sail, guess, state_model_of(mission))
+        leading_coast = not (dated(mission) and mission.free_date)
+        new_phases, change, new_guess = _restructure(result, sail, guess, state_model_of(mission), leading_coast)
         # A structure met twice already would cycle: an arc far shorter than the mesh resolves
         # is split off by the law check and collapses again. The current structure is kept then.
         if new_phases and visited.count(_labels(new_phases)) < MAX_STRUCTURE_VISITS:

@@ -337,28 +337,27 @@ class BodyTransfer:
         speed = 0.0 if self.flyby else float(np.linalg.norm(xf[3:] - goal[3:])) * VU_M_S
         return float(np.linalg.norm(xf[:3] - goal[:3])) * AU_M * 1e-3, speed
 
-    def osculating_orbits(self, t_days: float | None = None) -> tuple[KeplerOrbit, KeplerOrbit]:
-        """The origin's and the target's osculating orbits at ``t_days`` (default: the guess's departure)."""
+    def orbits_at(self, t_days: float | None = None) -> tuple[KeplerOrbit, KeplerOrbit]:
+        """The origin's and the target's orbits of their elements at ``t_days`` (default: the
+        guess's departure): a planet's mean orbit at the date, an asteroid's two-body orbit
+        (:meth:`~esail_ocp.missions.ephemeris.Ephemeris.orbit_at`)."""
         t = self.depart_days + TU_DAYS * self.departure_offset_guess() if t_days is None else t_days
-        return (
-            KeplerOrbit.from_state(ephemeris_state(self.origin.vector(), t), self.origin.name),
-            KeplerOrbit.from_state(ephemeris_state(self.target.vector(), t), self.target.name),
-        )
+        return self.origin.orbit_at(t), self.target.orbit_at(t)
 
     def orbit_transfer(self) -> OrbitTransfer:
-        """The orbit-to-orbit problem between the bodies' osculating orbits at the guess's departure,
+        """The orbit-to-orbit problem between the bodies' orbits (:meth:`orbits_at`) at the guess's departure,
         departing where the origin is then (the shape of :meth:`initial_guess`)."""
-        origin, target = self.osculating_orbits()
+        origin, target = self.orbits_at()
         x0 = ephemeris_state(self.origin.vector(), self.depart_days + TU_DAYS * self.departure_offset_guess())
         return OrbitTransfer(
             target=target,
             departure=origin,
-            departure_anomaly_deg=math.degrees(origin.anomaly_of(x0)),
+            departure_anomaly_deg=math.degrees(origin.anomaly_of(x0)),  # where the origin is
             state_model=CARTESIAN_3D,
         )
 
     def flight_time_estimate(self, sail) -> float:
-        """Rough flight time (canonical): the orbit-to-orbit estimate between the osculating orbits."""
+        """Rough flight time (canonical): the orbit-to-orbit estimate between the bodies' orbits at the date (:meth:`orbits_at`)."""
         return self.orbit_transfer().flight_time_estimate(sail)
 
     def initial_guess(self, sail, n: int = 201):

@@ -268,6 +268,20 @@ class Ephemeris:
         self.check_time(t_days)
         return ephemeris_state(self.vector(), t_days)
 
+    def orbit_at(self, t_days: float):
+        """The orbit of the elements at ``t_days`` (a planet's mean orbit then; an asteroid's
+        two-body orbit), as a :class:`~esail_ocp.missions.orbits.KeplerOrbit`. A negative
+        inclination (the Earth's tabulated -1.5e-5 deg) is the same plane as (|i|, node + 180 deg),
+        the perihelion kept where the elements put it."""
+        from esail_ocp.missions.orbits import KeplerOrbit
+
+        self.check_time(t_days)
+        a, e, inc, node, argp, _ = (float(v) for v in self.elements_at(float(t_days)))
+        inc, node, argp = math.degrees(inc), math.degrees(node), math.degrees(argp)
+        if inc < 0.0:
+            inc, node, argp = -inc, node + 180.0, argp - 180.0
+        return KeplerOrbit(a, e, inc, node % 360.0, argp % 360.0, self.name)
+
     def mean_longitude(self, t_days):
         """node + argp + M [rad] at ``t_days`` (numbers or a CasADi symbol): an angle that follows
         the body round its orbit without a jump, the reference of a cylindrical state's branch."""

@@ -1,0 +1,300 @@
+"""Missions between bodies on dates (docs/method.md, section 22): the mission's ends, the shooting's
+end conditions, the direct solution against the indirect one, and bad input.
+
+The reference values here are independent of the code under test: the indirect (Pontryagin)
+solution against the direct one; the derivative of the fixed-date flight time, by central
+differences, against the one section 22 derives from the extremal; and the orbit-to-orbit minimum
+(the 3D issue's problem, the same sail, the planets' J2000 mean orbits) as a lower bound.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from esail_ocp.cli import main
+from esail_ocp.constants import TU_DAYS
+from esail_ocp.direct.dated import phased_guess, solve_arriving, solve_dated
+from esail_ocp.direct.refine import refine
+from esail_ocp.direct.solver import solve
+from esail_ocp.direct.transfer import solve_transfer
+from esail_ocp.indirect.shooting import Shooting, costates_from_direct, solve_indirect
+from esail_ocp.missions.dated import BodyTransfer, body_transfer
+from esail_ocp.missions.ephemeris import body_ephemeris, ephemeris_state, parse_date
+from esail_ocp.missions.orbits import planet
+from esail_ocp.missions.transfer import OrbitTransfer
+from esail_ocp.models.esail import Sail
+
+#: The issue's Mars window, [2030-01-01, 2032-12-31]: longer than the Earth-Mars synodic period (780 days).
+MARS_START, MARS_END = "2030-01-01", "2032-12-31"
+MARS_WINDOW_DAYS = parse_date(MARS_END) - parse_date(MARS_START)
+#: Direct (plain) and indirect flight times must agree to this (the issue's bound; the plain
+#: mesh's own error is about 1e-6 here).
+AGREE_REL = 1e-4
+#: The re-simulated terminal residual (canonical) must be below this (the issue's bound).
+FINAL_STATE_ERROR = 1e-6
+
+
+@pytest.fixture(scope="module")
+def mean_orbit_optimum():
+    """The orbit-to-orbit minimum from the Earth's J2000 mean orbit to Mars's, 1 mm/s^2, 20 deg,
+    departure and arrival points free (twelve starts, the 3D issue's default)."""
+    sail = Sail(a0_mm_s2=1.0, alpha_max_deg=20.0)
+    solution = solve_transfer(OrbitTransfer(target=planet("mars"), departure=planet("earth")), sail)
+    assert solution.success
+    return solution
+
+
+@pytest.fixture(scope="module")
+def mars_window(mean_orbit_optimum):
+    """Earth to Mars, 1 mm/s^2, 20 deg, departure free in the window: plain, refined, indirect."""
+    sail = mean_orbit_optimum.sail
+    mission = body_transfer("earth", "mars", MARS_START, window_days=MARS_WINDOW_DAYS)
+    plain = solve_dated(mission, sail, reference=mean_orbit_optimum)
+    assert plain.success, plain.hint
+    refined = refine(plain)
+    return plain, refined, solve_indirect(refined)
+
+
+def _check_against_indirect(plain, refined, indirect):
+    assert indirect.success, indirect.attempts
+    assert abs(indirect.tf_days - plain.tf_days) / indirect.tf_days <= AGREE_REL
+    assert abs(indirect.tf_days - refined.tf_days) / indirect.tf_days <= AGREE_REL
+    assert refined.verification.final_state_error <= FINAL_STATE_ERROR
+    # the departure date is free: the shooting's transversality condition puts it where the direct
+    # optimum is (the flight time is flat there: an hour moves it by ~1e-9 relative)
+    assert abs(indirect.mission.solved_departure_days - refined.mission.solved_departure_days) <= 1.0 / 24.0
+    # H is constant along the extremal at 1 - nu . dpsi/dtf, not 1: the target moves
+    assert indirect.max_hamiltonian_error <= 1e-8
+
+
+def test_mars_window_direct_against_indirect(mars_window):
+    """The issue's first case: Earth to Mars rendezvous at 1 mm/s^2, 20 deg, departure free in
+    [2030-01-01, 2032-12-31]."""
+    _check_against_indirect(*mars_window)
+
+
+def test_mars_window_is_never_faster_than_orbit_to_orbit(mars_window, mean_orbit_optimum):
+    """Phasing only adds conditions: the best dated flight time over a window longer than a synodic
+    period is at least the orbit-to-orbit minimum between the mean orbits (to 1e-4: the planets'
+    elements drift from J2000 by their rates). It comes within half a per cent (README)."""
+    _, refined, indirect = mars_window
+    assert MARS_WINDOW_DAYS > 780.0
+    assert indirect.tf_days >= mean_orbit_optimum.tf_days * (1.0 - 1e-4)
+    assert refined.tf_days >= mean_orbit_optimum.tf_days * (1.0 - 1e-4)
+    assert indirect.tf_days <= 1.01 * mean_orbit_optimum.tf_days  # and close: a window has one good phasing
+
+
+def test_flyby_direct_against_indirect(mean_orbit_optimum):
+    """A flyby of Mars (position only, free final velocity), 1 mm/s^2, 20 deg, departure free in
+    the window: the relative speed is reported, and direct and indirect agree."""
+    mission = body_transfer("earth", "mars", MARS_START, window_days=MARS_WINDOW_DAYS, flyby=True)
+    plain = solve_dated(mission, mean_orbit_optimum.sail, reference=mean_orbit_optimum)
+    assert plain.success, plain.hint
+    refined = refine(plain)
+    _check_against_indirect(plain, refined, solve_indirect(refined))
+    assert plain.verification.final_state_error <= FINAL_STATE_ERROR
+    speed = plain.mission.relative_speed_km_s(plain.x[:, -1])
+    assert 0.1 < speed < 30.0  # a flyby, not a rendezvous: the velocity is not matched
+    assert len(plain.mission.terminal_constraints(plain.x[:, -1])) == 3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "target, a0, alpha_max, end",
+    [("mars", 0.5, 20.0, MARS_END), ("433 Eros", 1.0, 30.0, "2032-03-11")],
+)
+def test_the_issues_other_cases_direct_against_indirect(target, a0, alpha_max, end):
+    """Earth to Mars at 0.5 mm/s^2, 20 deg, and Earth to 433 Eros at 1 mm/s^2, 30 deg, departure
+    free in the issue's windows."""
+    sail = Sail(a0_mm_s2=a0, alpha_max_deg=alpha_max)
+    mission = body_transfer("earth", target, MARS_START, window_days=parse_date(end) - parse_date(MARS_START))
+    plain = solve_dated(mission, sail)
+    assert plain.success, plain.hint
+    refined = refine(plain)
+    _check_against_indirect(plain, refined, solve_indirect(refined))
+
+
+def test_the_free_date_condition_is_the_derivative_of_the_flight_time(mean_orbit_optimum):
+    """Section 22's departure-date condition, checked without the free-date shooting: the minimum
+    flight time T*(t0) of fixed-date problems (each shot indirectly, to 1e-10), differentiated
+    over t0 by Richardson's extrapolation of the central differences at +- 1 and +- 2 days
+    (error O(h^4); the central difference at 2 days alone is 3e-4 off, its h^2 T'''(t0) / 6),
+    against -lambda(t0) . dx0/dt0 + H - 1 of the extremal at t0."""
+    sail = mean_orbit_optimum.sail
+    window = body_transfer("earth", "mars", MARS_START, window_days=MARS_WINDOW_DAYS)
+    # after the window's best date (2031-05-15): dT/dt0 is not 0, and the fixed-date optimum is bang-bang
+    # (before it, the fixed-date optimum coasts first and then throttles: a singular arc the shooting cannot fly)
+    t0 = parse_date("2031-06-01")
+    times = {}
+    centre = None
+    for offset in (0.0, -1.0, 1.0, -2.0, 2.0):
+        mission = window.at_date(t0 + offset)
+        guess = centre if centre is not None else phased_guess(window, mean_orbit_optimum, t0)
+        direct = solve(mission, sail, guess=guess)
+        assert direct.success
+        extremal = solve_indirect(direct)
+        assert extremal.success
+        times[offset] = extremal.tf_days
+        if offset == 0.0:
+            centre, at_centre = direct, extremal
+    central = {h: (times[h] - times[-h]) / (2.0 * h) for h in (1.0, 2.0)}
+    finite_difference = (4.0 * central[1.0] - central[2.0]) / 3.0
+    tau = ca.SX.sym("tau")
+    x0 = ca.vertcat(window.at_date(t0).departure_state(tau))
+    dx0 = np.asarray(ca.Function("dx0", [tau], [ca.jacobian(x0, tau)])(0.0), dtype=float).ravel()
+    hamiltonian = float(np.median(at_centre.hamiltonian))
+    predicted = -float(at_centre.lam0 @ dx0) + hamiltonian - 1.0  # canonical time per canonical time
+    assert abs(finite_difference) > 0.01  # a date where the condition is not trivially 0
+    assert finite_difference == pytest.approx(predicted, abs=1e-5)
+
+
+def test_shooting_jacobian_with_a_free_date_and_an_excess_speed(mars_window):
+    """The shooting's Jacobian with the departure's unknowns (date, excess velocity's direction)
+    and the moving target's terms: against central differences of the residual (step 1e-6
+    relative; the integration tolerance, 1e-12, limits the agreement to about 1e-6)."""
+    plain, _, _ = mars_window
+    mission = BodyTransfer(
+        plain.mission.origin, plain.mission.target, plain.mission.depart_days, plain.mission.window_days, launch_v_inf_km_s=2.0
+    )
+    shooting = Shooting(mission, plain.sail)
+    assert shooting.ends.names == ("departure_offset", "v_inf_longitude", "v_inf_latitude")
+    guess = costates_from_direct(plain).guess
+    p = np.concatenate([guess.lam0, [guess.tf], guess.nu, guess.departure(), [1.0, 0.1]])
+    _, jac = shooting.residual(p, jacobian=True)
+    fd = np.zeros_like(jac)
+    for k in range(p.size):
+        e = np.zeros_like(p)
+        e[k] = 1e-6 * max(1.0, abs(p[k]))
+        fd[:, k] = (shooting.residual(p + e) - shooting.residual(p - e)) / (2 * e[k])
+    assert np.max(np.abs(jac - fd)) <= 1e-6 * np.max(np.abs(jac))
+
+
+def test_departure_state_is_the_bodys_and_theta_does_not_jump():
+    """x(0) is the origin's ephemeris state at the date plus the excess velocity, in the
+    cylindrical model with theta within half a turn of the mean longitude, continuous over years."""
+    mission = body_transfer("earth", "mars", "2030-01-01", window_days=1000.0, launch_v_inf_km_s=1.0)
+    w = np.array([0.01, -0.02, 0.005])
+    x = np.asarray(mission.state_model.to_cartesian(np.asarray(mission.departure_state(3.0, w), dtype=float)), dtype=float)
+    expected = ephemeris_state(mission.origin.vector(), mission.depart_days + 3.0 * TU_DAYS) + np.r_[0.0, 0.0, 0.0, w]
+    np.testing.assert_allclose(x, expected, atol=1e-14)
+    tau = ca.SX.sym("tau")
+    theta = ca.Function("theta", [tau], [ca.vertcat(mission.departure_state(tau))[1]])
+    values = np.array([float(theta(t)) for t in np.linspace(0.0, 1000.0 / TU_DAYS, 400)])
+    assert np.max(np.abs(np.diff(values))) < 0.05  # 2.5 days a step: the Earth moves 0.043 rad
+
+
+def test_fixed_arrival_gives_the_smallest_a0(mean_orbit_optimum):
+    """With the arrival date fixed, the answer is the a0 whose earliest arrival is that date: a
+    slower sail arrives later. From a fixed departure date the earliest arrival is the shortest
+    flight, so the smallest a0 arrives on the date to the tolerance and 0.98 times it arrives later."""
+    sail = mean_orbit_optimum.sail
+    mission = body_transfer("earth", "mars", "2031-05-15")
+    fastest = solve_dated(mission, sail, reference=mean_orbit_optimum)
+    arrive = mission.depart_days + fastest.tf_days + 30.0
+    found = solve_arriving(mission, sail, arrive, reference=mean_orbit_optimum)
+    assert found.success, found.hint
+    assert found.sail.a0_mm_s2 < sail.a0_mm_s2
+    assert abs(mission.depart_days + found.tf_days - arrive) <= 1e-3
+    slower = solve(mission, Sail(a0_mm_s2=0.98 * found.sail.a0_mm_s2, alpha_max_deg=20.0), guess=found)
+    assert slower.success and mission.depart_days + slower.tf_days > arrive
+
+
+def test_a_flyby_that_cannot_make_its_date_is_an_explicit_failure(mean_orbit_optimum):
+    """A flyby of Mars a month after departure: no a0 up to the bound arrives, and the answer says
+    so (status failed, No_A0_Found), without a flight time."""
+    mission = body_transfer("earth", "mars", "2031-05-01", flyby=True)
+    found = solve_arriving(
+        mission, mean_orbit_optimum.sail, parse_date("2031-06-01"), reference=mean_orbit_optimum, a0_max_mm_s2=1.5
+    )
+    assert found.status == "failed" and found.message == "No_A0_Found"
+    assert found.tf_days is None and "not a proof" in found.hint
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"window_days": -1.0}, "window_days"),
+        ({"launch_v_inf_km_s": 20.0}, "launch_v_inf_km_s"),
+        ({"objective": "arrival"}, "objective"),
+        ({"objective": "soonest", "window_days": 10.0}, "objective"),
+        ({"departure_guess_days": 0.0, "window_days": 10.0}, "departure_guess_days"),
+    ],
+)
+def test_bad_missions_are_refused(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        body_transfer("earth", "mars", "2030-01-01", **kwargs)
+
+
+def test_bad_bodies_and_dates_are_refused():
+    with pytest.raises(ValueError, match="vulcan"):
+        body_transfer("earth", "vulcan", "2030-01-01")
+    with pytest.raises(ValueError, match="out of range for"):
+        body_transfer("earth", "mars", "2051-06-01")  # Standish's elements end with 2050
+    with pytest.raises(ValueError, match="out of range for"):
+        body_transfer("earth", "mars", "2050-06-01", window_days=400.0)  # the window's end
+    with pytest.raises(ValueError, match="origin"):
+        BodyTransfer(body_ephemeris("mars"), body_ephemeris("mars"), 11000.0)
+    with pytest.raises(ValueError, match="ISO"):
+        body_transfer("earth", "mars", "2030-02-30")
+
+
+def test_an_arrival_outside_the_ephemeris_is_a_failed_status(mean_orbit_optimum):
+    """A departure late in 2050: the solve converges, but the arrival falls after the elements'
+    validity, so the answer is a failure that says why, not a number."""
+    mission = body_transfer("earth", "mars", "2050-06-01")
+    solution = solve_dated(mission, mean_orbit_optimum.sail, reference=mean_orbit_optimum)
+    assert solution.status == "failed" and solution.message == "Outside_Ephemeris"
+    assert solution.tf_days is None and "2050-12-31" in solution.hint
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--depart", "2030-01-01", "--window-days", "0"], "--window-days"),
+        (["--depart", "2030-01-01", "--window-days", "-5"], "--window-days"),
+        (["--window-days", "100"], "without --depart"),
+        (["--depart", "2030-01-01", "--plane-only"], "--plane-only"),
+        (["--depart", "2030-01-01", "--arrive", "2029-06-01"], "after the departure"),
+        (["--depart", "2051-03-01"], "out of range for"),
+        (["--depart", "2030-01-01", "--earliest-arrival"], "--earliest-arrival"),
+    ],
+)
+def test_the_command_line_refuses_bad_dates(argv, match, capsys):
+    code = main(["transfer", "--to", "mars", "--a0-mm-s2", "1", "--alpha-max-deg", "20", *argv])
+    assert code != 0
+    assert match in capsys.readouterr().err
+
+
+def test_the_command_line_reports_a_dated_transfer_as_json(capsys):
+    """``transfer --depart`` (a fixed date, after the window's best: its optimum is bang-bang) with
+    the issue's JSON fields and the indirect check."""
+    code = main(
+        [
+            "transfer",
+            "--from",
+            "earth",
+            "--to",
+            "mars",
+            "--depart",
+            "2031-06-01",
+            "--a0-mm-s2",
+            "1",
+            "--alpha-max-deg",
+            "20",
+            "--indirect",
+            "--json",
+        ]
+    )
+    report = json.loads(capsys.readouterr().out)
+    assert code == 0
+    for key in ("status", "tf_days", "departure_date", "arrival_date", "indirect", "relative_difference_tf"):
+        assert key in report
+    assert report["status"] == "optimal" and report["departure_date"].startswith("2031-06-01")
+    assert abs(report["relative_difference_tf"]) <= AGREE_REL
+    arrival = parse_date(report["arrival_date"][:10])
+    assert math.isclose(arrival - parse_date("2031-06-01"), report["tf_days"], abs_tol=1.0)
