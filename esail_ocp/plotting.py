@@ -822,3 +822,88 @@ def plot_cumulative_curves(table, y: str, *, ylabel: str, title: str = "", ax=No
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return fig
+
+
+def _dates(days) -> list:
+    """TDB days from J2000 as datetimes (for a date axis)."""
+    from datetime import timedelta
+
+    from esail_ocp.missions.ephemeris import J2000
+
+    return [J2000 + timedelta(days=float(d)) for d in np.atleast_1d(days)]
+
+
+def plot_departure_scan(table, reference_tf_days: float | None = None, title: str = "", ax=None):
+    """Flight time against the departure date, each family of local optima, the fastest joined.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A departure scan's table (:attr:`esail_ocp.studies.departures.DepartureScan.table`):
+        ``depart_days``, ``family``, ``status``, ``tf_days``, ``best``, ``indirect_status``.
+    reference_tf_days : float, optional
+        The orbit-to-orbit minimum, drawn as a line (no phasing: no date does better).
+    title : str
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    fig, ax = _axes(ax, (8, 4.5))
+    ok = table[table["status"] == "optimal"]
+    for number, (_, group) in enumerate(ok.groupby("family"), start=1):
+        group = group.sort_values("depart_days")
+        ax.plot(_dates(group["depart_days"]), group["tf_days"], ".", ms=4, label=f"family {number}")
+    best = ok[ok["best"].astype(bool)].sort_values("depart_days")
+    ax.plot(_dates(best["depart_days"]), best["tf_days"], "-", color="k", lw=1.0, label="fastest at each date")
+    checked = ok[ok["indirect_status"] == "optimal"]
+    ax.plot(_dates(checked["depart_days"]), checked["tf_days"], "o", ms=6, mfc="none", color="C3", label="indirect-confirmed")
+    if reference_tf_days is not None:
+        ax.axhline(reference_tf_days, ls="--", color="0.4", lw=1.0, label=f"orbit to orbit, {reference_tf_days:.1f} days")
+    ax.set(xlabel="departure date (TDB)", ylabel="flight time [days]", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.autofmt_xdate()
+    return fig
+
+
+def plot_dated_transfer(solution: Solution, title: str = "", ax=None):
+    """A dated transfer seen from the ecliptic's pole: the trajectory, both bodies' orbits and
+    where each body is at departure and at arrival.
+
+    Parameters
+    ----------
+    solution : Solution
+        A converged solution of a :class:`esail_ocp.missions.dated.BodyTransfer` (its mission
+        carries its dates).
+    title : str
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    from esail_ocp.missions.ephemeris import ephemeris_state
+
+    mission = solution.mission
+    fig, ax = _axes(ax, (6.5, 6.5))
+    x = np.asarray(mission.state_model.to_cartesian(solution.x), dtype=float)
+    t0 = mission.solved_departure_days
+    t1 = t0 + solution.tf_days
+    for body, color in ((mission.origin, "C0"), (mission.target, "C1")):
+        period = 360.0 / body.mean_motion
+        orbit = ephemeris_state(body.vector(), t0 + np.linspace(0.0, period, 361))
+        ax.plot(orbit[0], orbit[1], "-", color=color, lw=0.8, label=f"{body.name}'s orbit")
+        at = ephemeris_state(body.vector(), np.array([t0, t1]))
+        ax.plot(at[0, 0], at[1, 0], "o", color=color, mfc="none", ms=8)
+        ax.plot(at[0, 1], at[1, 1], "s", color=color, ms=6)
+    ax.plot(x[0], x[1], "-", color="k", lw=1.2, label="E-sail")
+    ax.plot([], [], "o", color="0.3", mfc="none", label=f"bodies at departure, {mission.departure_date()[:10]}")
+    ax.plot([], [], "s", color="0.3", label=f"bodies at arrival, {mission.arrival_date()[:10]}")
+    ax.plot(0.0, 0.0, "*", color="orange", ms=10)
+    ax.set(xlabel="x [AU] (ecliptic J2000)", ylabel="y [AU]", title=title or f"{mission.name}: {solution.tf_days:.1f} days")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    return fig

@@ -14,6 +14,7 @@ import math
 
 import casadi as ca
 import numpy as np
+import pandas as pd
 import pytest
 
 from esail_ocp.cli import main
@@ -28,6 +29,7 @@ from esail_ocp.missions.ephemeris import body_ephemeris, ephemeris_state, parse_
 from esail_ocp.missions.orbits import planet
 from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.models.esail import Sail
+from esail_ocp.studies.departures import best_departures, nearest_asteroids, scan_departures
 
 #: The issue's Mars window, [2030-01-01, 2032-12-31]: longer than the Earth-Mars synodic period (780 days).
 MARS_START, MARS_END = "2030-01-01", "2032-12-31"
@@ -271,8 +273,9 @@ def test_the_command_line_refuses_bad_dates(argv, match, capsys):
 
 
 def test_the_command_line_reports_a_dated_transfer_as_json(capsys):
-    """``transfer --depart`` (a fixed date, after the window's best: its optimum is bang-bang) with
-    the issue's JSON fields and the indirect check."""
+    """``transfer --depart --window-days --scan`` with the issue's JSON fields and the indirect
+    check. The window [2031-05-25, 2031-06-14] lies after the best date (2031-05-15): its optimum
+    is on the window's start, where the shooting holds the date (a bound, docs/method.md, section 22)."""
     code = main(
         [
             "transfer",
@@ -281,7 +284,12 @@ def test_the_command_line_reports_a_dated_transfer_as_json(capsys):
             "--to",
             "mars",
             "--depart",
-            "2031-06-01",
+            "2031-05-25",
+            "--window-days",
+            "20",
+            "--scan",
+            "--scan-step-days",
+            "10",
             "--a0-mm-s2",
             "1",
             "--alpha-max-deg",
@@ -292,9 +300,93 @@ def test_the_command_line_reports_a_dated_transfer_as_json(capsys):
     )
     report = json.loads(capsys.readouterr().out)
     assert code == 0
-    for key in ("status", "tf_days", "departure_date", "arrival_date", "indirect", "relative_difference_tf"):
+    for key in ("status", "tf_days", "departure_date", "arrival_date", "indirect", "relative_difference_tf", "scan"):
         assert key in report
-    assert report["status"] == "optimal" and report["departure_date"].startswith("2031-06-01")
+    assert report["status"] == "optimal" and report["departure_date"].startswith("2031-05-25")
     assert abs(report["relative_difference_tf"]) <= AGREE_REL
+    assert report["indirect"]["departure_date"].startswith("2031-05-25")
     arrival = parse_date(report["arrival_date"][:10])
-    assert math.isclose(arrival - parse_date("2031-06-01"), report["tf_days"], abs_tol=1.0)
+    assert math.isclose(arrival - parse_date("2031-05-25"), report["tf_days"], abs_tol=1.0)
+    assert [p["departure_date"][:10] for p in report["scan"]] == ["2031-05-25", "2031-06-04", "2031-06-14"]
+    assert all(p["status"] == "optimal" for p in report["scan"])
+    # the free date's optimum is the scan's first date, and the scan's flight time grows after it
+    assert report["scan"][0]["tf_days"] == pytest.approx(report["tf_days"], rel=1e-5)
+    assert report["scan"][0]["tf_days"] < report["scan"][1]["tf_days"] < report["scan"][2]["tf_days"]
+
+
+@pytest.fixture(scope="module")
+def short_scan(mean_orbit_optimum):
+    """A serial scan of [2031-05-05, 2031-06-04] every 10 days, each point checked."""
+    mission = body_transfer("earth", "mars", "2031-05-05", window_days=30.0)
+    return scan_departures(mission, mean_orbit_optimum.sail, step_days=10.0, reference=mean_orbit_optimum)
+
+
+def test_a_scan_is_never_faster_than_the_free_date(short_scan, mars_window):
+    """Every date of the scan is a fixed-date problem: none beats the free-date optimum of the
+    window (429.35 days, within this scan's dates), and after the best date the points are
+    confirmed by the indirect solution (before it the fixed-date optimum waits on a coast along
+    the Earth's orbit, which the shooting cannot fly)."""
+    _, refined, _ = mars_window
+    table = short_scan.table
+    assert sorted(table["depart_days"].unique()) == pytest.approx(short_scan.mission.depart_days + np.arange(0.0, 31.0, 10.0))
+    ok = table[table["status"] == "optimal"]
+    assert len(ok["depart_days"].unique()) == 4
+    assert ok["tf_days"].min() >= refined.tf_days * (1.0 - 1e-6)
+    after = ok[(ok["depart_days"] > refined.mission.solved_departure_days) & ok["best"].astype(bool)]
+    assert len(after) == 2 and (after["indirect_status"] == "optimal").all()
+    assert (after["relative_difference_tf"].abs() <= AGREE_REL).all()
+    assert short_scan.best_solution is not None and short_scan.best_solution.success
+
+
+def test_a_stopped_scan_resumes_on_the_processes_back_end(short_scan, mean_orbit_optimum, tmp_path):
+    """A scan stopped after two dates resumes from its table: those rows are kept as written and
+    the other dates solved on two processes give the serial scan's flight times."""
+    out = tmp_path / "scan.csv"
+    serial = short_scan.table
+    first = serial[serial["depart_days"] <= serial["depart_days"].unique()[1]]
+    first.to_csv(out, index=False)
+    resumed = scan_departures(
+        short_scan.mission,
+        mean_orbit_optimum.sail,
+        step_days=10.0,
+        reference=mean_orbit_optimum,
+        out=out,
+        backend="processes",
+        workers=2,
+    )
+    table = resumed.table
+    assert len(table["depart_days"].unique()) == 4
+    kept = table[table["depart_days"] <= serial["depart_days"].unique()[1]]
+    np.testing.assert_array_equal(kept["tf_days"].to_numpy(), first["tf_days"].to_numpy())
+    best = lambda t: t[t["best"].astype(bool)].sort_values("depart_days")["tf_days"].to_numpy()  # noqa: E731
+    np.testing.assert_allclose(best(table), best(serial), rtol=1e-6)
+    assert len(pd.read_csv(out)) == len(table)  # the file holds the whole table
+
+
+def test_the_many_target_table_records_every_target():
+    """The best departure per target, one row each in the order given: 433 Eros solved (its
+    flight time no shorter than its orbit-to-orbit reference), an unknown body recorded as
+    invalid without stopping the search."""
+    table = best_departures(["433 Eros", "vulcan"], Sail(a0_mm_s2=1.0, alpha_max_deg=30.0), window_days=800.0)
+    assert list(table["target"]) == ["433 Eros", "vulcan"]
+    eros, vulcan = table.iloc[0], table.iloc[1]
+    assert eros["status"] == "optimal"
+    assert eros["tf_days"] >= eros["orbit_to_orbit_tf_days"] * (1.0 - 1e-4)
+    assert parse_date("2030-01-01") <= parse_date(eros["departure_date"][:10]) <= parse_date("2032-03-11")
+    assert eros["final_state_error"] <= 1e-5
+    assert vulcan["status"] == "invalid" and "vulcan" in vulcan["message"]
+
+
+def test_nearest_asteroids_follow_their_rule():
+    """The rule of nearest_asteroids, recomputed from the catalogue's elements: the first ten are
+    in increasing order of the Edelbaum speed change and no other body has a smaller one."""
+    from esail_ocp.missions.orbits import _shipped_mpc
+
+    names = nearest_asteroids(10)
+    elements = _shipped_mpc().elements.set_index("designation")
+    a, e, i = (elements[k].to_numpy(dtype=float) for k in ("a_au", "e", "i_deg"))
+    v = 1.0 / np.sqrt(a)
+    dv = pd.Series(np.sqrt(1.0 + v**2 - 2.0 * v * np.cos(0.5 * np.pi * np.radians(i))) + e * v, index=elements.index)
+    chosen = dv.loc[names].to_numpy()
+    assert len(set(names)) == 10 and np.all(np.diff(chosen) >= 0.0)
+    assert chosen[-1] <= dv.drop(names).min()

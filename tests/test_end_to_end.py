@@ -35,6 +35,7 @@ def test_there_is_something_to_run():
 
 #: Scripts whose main() takes minutes: run with -m slow; each has a fast test of its own below.
 SLOW_PROBLEMS = {
+    "dates_earth_mars",
     "rendezvous_fig13",
     "rendezvous_attitude_model",
     "transfer_earth_mars",
@@ -198,6 +199,28 @@ def test_transfer_scripts_quick(name, start_deg, tmp_path, capsys):
     assert row["fse_plain"] <= 1e-6 and row["fse_refined"] <= 1e-6
     assert "refined:" in capsys.readouterr().out
     assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+
+
+def test_dates_script_quick(tmp_path, capsys):
+    """problems/dates_earth_mars.py on [2031-05-05, 2031-06-04] every 15 days (the 2030-2032 window
+    every 10 days runs under -m slow): the free-date optimum, refined, agrees with the indirect
+    solution to 1e-7 and is re-simulated to a final-state error <= 1e-6; the figure is drawn."""
+    module = _load(ROOT / "problems" / "dates_earth_mars.py")
+    result = module.main(str(tmp_path / "dates.png"), step_days=15.0, start="2031-05-05", end="2031-06-04")
+    assert result.success
+    assert abs(result.indirect.tf_days - result.best.tf_days) / result.best.tf_days <= 1e-7
+    assert result.best.verification.final_state_error <= 1e-6
+    assert "indirect:" in capsys.readouterr().out
+    assert (tmp_path / "dates.png").stat().st_size > 10_000
+
+
+def test_targets_benchmark_quick(capsys):
+    """benchmarks/bench_targets.py --quick: two targets, on two processes and serially; the tables agree."""
+    module = _load(ROOT / "benchmarks" / "bench_targets.py")
+    result = module.main(["--quick"])
+    assert result["tables_agree"] and result["targets"] == 2
+    assert result["processes_over_serial"] > 0.0
+    assert "processes / serial" in capsys.readouterr().out
 
 
 def test_inclination_sweep_script_quick(tmp_path):

@@ -18,12 +18,13 @@ from esail_ocp.indirect import solve_indirect
 from esail_ocp.io import write_csv
 from esail_ocp.missions.dated import body_transfer
 from esail_ocp.missions.ephemeris import parse_date
+from esail_ocp.studies.departures import scan_departures
 
 EXIT_OK = 0
 #: The orbit-to-orbit options that have no meaning between bodies on dates.
 ORBIT_ONLY = ("from_elements", "to_elements", "plane_only", "inclination_deg", "departure_anomaly_deg", "arrival_anomaly_deg")
 #: The options that need --depart.
-DATED_ONLY = ("window_days", "arrive", "launch_v_inf_km_s", "flyby", "earliest_arrival")
+DATED_ONLY = ("window_days", "arrive", "launch_v_inf_km_s", "flyby", "earliest_arrival", "scan", "scan_step_days")
 
 
 def add_dated_arguments(p) -> None:
@@ -40,6 +41,13 @@ def add_dated_arguments(p) -> None:
         action="store_true",
         help="with --depart and --window-days: minimise the arrival date rather than the flight time",
     )
+    p.add_argument(
+        "--scan",
+        action="store_true",
+        help="with --window-days: also the flight time at every --scan-step-days of the window, each checked "
+        "indirectly (JSON: 'scan')",
+    )
+    p.add_argument("--scan-step-days", type=float, default=None, help="with --scan: the step of the dates [days] (10)")
 
 
 def check_dated_arguments(args) -> None:
@@ -67,6 +75,10 @@ def check_dated_arguments(args) -> None:
         raise ValueError("--earliest-arrival is out of range without --window-days: from a fixed date it is the shortest flight")
     if args.earliest_arrival and args.arrive is not None:
         raise ValueError("--earliest-arrival is out of range with --arrive: the arrival date is given")
+    if (args.scan or args.scan_step_days is not None) and args.window_days is None:
+        raise ValueError("--scan is out of range without --window-days: it scans the departure window")
+    if args.scan_step_days is not None and not args.scan:
+        raise ValueError(f"--scan-step-days = {args.scan_step_days!r} is out of range without --scan")
 
 
 def mission_of(args):
@@ -106,6 +118,11 @@ def run_dated(args, sail) -> int:
         report["flyby_relative_speed_km_s"] = (
             solution.mission.relative_speed_km_s(solution.x[:, -1]) if solution.success else None
         )
+    scan = None
+    if args.scan:
+        step = 10.0 if args.scan_step_days is None else args.scan_step_days
+        scan = scan_departures(mission, sail, step_days=step, reference=reference)
+        report["scan"] = scan.scan_list()
     refined = run_refinement(args, solution)
     if refined is not None:
         report["refinement"] = refined.refinement_dict()
@@ -132,6 +149,10 @@ def run_dated(args, sail) -> int:
         for start in solution.starts:
             found = f"{start.tf_days:.3f} days, departs {start.departure_date}" if start.tf_days else start.message
             print(f"  start on {start.start_date[:10]}: {found}")
+        if scan is not None:
+            for point in scan.scan_list():
+                found = f"{point['tf_days']:.3f} days" if point["tf_days"] is not None else point["status"]
+                print(f"  scan: departs {point['departure_date'][:10]}: {found}")
         print(f"  re-simulated: largest terminal-condition residual {solution.verification.final_state_error:.1e} (canonical)")
         if refined is not None and refined.success:
             print(refined_line(refined))

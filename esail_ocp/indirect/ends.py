@@ -15,6 +15,10 @@ H - 1) and 0 otherwise, and c_i the objective's own derivative in q_i besides th
 transfer both are 0 and the condition is section 16's lambda(0) . dx0/df0 = 0; for the
 excess-velocity direction (w = V (cos d cos p, cos d sin p, sin d)) it is the stationarity of
 lambda_v(0) . w on the sphere |w| = V, whose maximum the Pontryagin principle asks for.
+
+A free departure date that the direct solution puts on a bound of its window is held there (the
+condition above is then replaced by t0 = the bound, section 22): the shooting solves that
+fixed-date problem.
 """
 
 from __future__ import annotations
@@ -25,6 +29,9 @@ import casadi as ca
 import numpy as np
 
 from esail_ocp.constants import TU_DAYS
+
+#: A solved departure offset within this (canonical, ~5 s) of a window's bound is on the bound.
+ON_BOUND_TU = 1e-6
 
 
 def _dated(mission) -> bool:
@@ -45,7 +52,9 @@ class Ends:
     def __init__(self, mission) -> None:
         self.mission = mission
         if _dated(mission):
-            names = (["departure_offset"] if mission.free_date else []) + (
+            #: Whether the date is an unknown: free, and not on a bound of its window (module docstring).
+            self.date_free = mission.free_date and not _on_bound(mission)
+            names = (["departure_offset"] if self.date_free else []) + (
                 ["v_inf_longitude", "v_inf_latitude"] if mission.v_inf > 0.0 else []
             )
             self.shift = np.array([1.0 if k == "departure_offset" else 0.0 for k in names])
@@ -66,8 +75,8 @@ class Ends:
         """(tau0, excess velocity or None) of a dated mission's unknowns q."""
         mission = self.mission
         k = 0
-        tau0 = 0.0
-        if mission.free_date:
+        tau0 = mission.departure_offset_guess() if mission.free_date else 0.0  # held on its bound
+        if self.date_free:
             tau0, k = q[0], 1
         w = None
         if mission.v_inf > 0.0:
@@ -106,7 +115,7 @@ class Ends:
         if not _dated(mission):
             return np.zeros(0)  # an orbit transfer's anomaly is taken from the solution's x(0)
         values = []
-        if mission.free_date:
+        if self.date_free:
             values.append(mission.departure_offset_guess())
         if mission.v_inf > 0.0:
             w = mission.v_inf_guess()
@@ -128,3 +137,11 @@ class Ends:
         tau0, _ = self._split(np.asarray(q, dtype=float))
         start = self.mission.depart_days + TU_DAYS * float(tau0)
         return start, start + TU_DAYS * float(tf)
+
+
+def _on_bound(mission) -> bool:
+    """Whether a solved dated mission's departure is on a bound of its window."""
+    if mission.solved_departure_days is None:
+        return False
+    tau0 = mission.departure_offset_guess()
+    return min(abs(tau0), abs(tau0 - mission.window_tu)) <= ON_BOUND_TU

@@ -1,0 +1,404 @@
+"""Departure-date scans and the best departure to many targets.
+
+:func:`scan_departures`: the flight time against the departure date over a window (a few synodic
+periods), the date fixed at each point of a grid. At each date every family found so far is
+continued from its solution at the previous date (turned to depart from where the origin now is,
+:func:`esail_ocp.direct.dated.phased_guess`), and a fresh start from the orbit-to-orbit optimum
+(:func:`esail_ocp.direct.dated.orbit_to_orbit`) may begin a new family: local optima are followed
+as :mod:`esail_ocp.studies.families` follows those of Fig. 13, up to :data:`MAX_FAMILIES`, and
+every candidate is checked by the indirect solution. The window is cut into stretches run as
+independent tasks (:mod:`esail_ocp.studies.tasks`: serially, on every core or on Dask); a family
+is followed within its stretch. With ``out``, the table is written whole after every stretch and
+a stopped scan resumes at the dates it lacks.
+
+:func:`best_departures`: for each of many targets, the best departure date in a window and its
+flight time (:func:`esail_ocp.direct.dated.solve_dated`), one task per target, as one table;
+:func:`nearest_asteroids` picks targets from the shipped MPC catalogue by a stated rule.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from esail_ocp import _validate
+from esail_ocp.direct.dated import orbit_to_orbit, phased_guess, solve_dated
+from esail_ocp.direct.solver import solve
+from esail_ocp.direct.transfer import solve_transfer
+from esail_ocp.io import check_table_path, read_table, write_table
+from esail_ocp.missions.dated import BodyTransfer, body_transfer
+from esail_ocp.missions.ephemeris import format_date
+from esail_ocp.missions.transfer import OrbitTransfer
+from esail_ocp.solution import Solution
+from esail_ocp.studies.tasks import run_tasks
+
+#: Families followed at once (the slowest dropped).
+MAX_FAMILIES = 3
+#: Candidates closer than this (relative flight time) are one optimum found twice.
+SAME_OPTIMUM_REL_TF = 1e-6
+#: IPOPT iterations allowed to a continuation and to a fresh start: a family that has ceased to
+#: exist should fail quickly (as :data:`esail_ocp.studies.families.CONTINUATION_MAX_ITER`).
+CANDIDATE_MAX_ITER = 400
+#: The columns of a scan's table.
+SCAN_COLUMNS = (
+    "departure_date",
+    "depart_days",
+    "family",
+    "status",
+    "message",
+    "tf_days",
+    "arrival_date",
+    "final_state_error",
+    "indirect_status",
+    "tf_indirect_days",
+    "relative_difference_tf",
+    "best",
+)
+
+
+@dataclass(frozen=True)
+class DepartureScan:
+    """The flight time against the departure date (:func:`scan_departures`).
+
+    Attributes
+    ----------
+    mission : BodyTransfer
+        The mission scanned (its window).
+    table : pandas.DataFrame
+        One row per date and family (:data:`SCAN_COLUMNS`): ``best`` marks the fastest at its date;
+        a date where nothing converged has one row with status ``"failed"``.
+    reference_tf_days : float
+        The orbit-to-orbit minimum between the bodies' orbits (no phasing).
+    best_solution : Solution or None
+        The fastest point's direct solution (None when resumed without solving it, or none converged).
+    """
+
+    mission: BodyTransfer
+    table: pd.DataFrame
+    reference_tf_days: float
+    best_solution: Solution | None = field(default=None, repr=False)
+
+    def best(self) -> dict | None:
+        """The fastest converged row, or None."""
+        ok = self.table[self.table["status"] == "optimal"]
+        return None if ok.empty else ok.loc[ok["tf_days"].idxmin()].to_dict()
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The table (a copy)."""
+        return self.table.copy()
+
+    def scan_list(self) -> list[dict]:
+        """One ``{departure_date, tf_days, status}`` per date (its fastest family): the command line's ``scan``."""
+        out = []
+        for day, rows in self.table.groupby("depart_days", sort=True):
+            ok = rows[rows["status"] == "optimal"]
+            row = ok.loc[ok["tf_days"].idxmin()] if not ok.empty else rows.iloc[0]
+            tf = float(row["tf_days"]) if row["status"] == "optimal" else None
+            out.append({"departure_date": format_date(float(day)), "tf_days": tf, "status": str(row["status"])})
+        return out
+
+
+def _same(a: Solution, b: Solution) -> bool:
+    return abs(a.tf_days - b.tf_days) <= SAME_OPTIMUM_REL_TF * b.tf_days
+
+
+def _candidate_row(day: float, family: int, solution: Solution, indirect: bool) -> dict:
+    row = {
+        "departure_date": format_date(day),
+        "depart_days": day,
+        "family": family,
+        "status": solution.status,
+        "message": solution.message,
+        "tf_days": solution.tf_days,
+        "arrival_date": solution.mission.arrival_date(),
+        "final_state_error": solution.verification.final_state_error,
+        "indirect_status": None,
+        "tf_indirect_days": math.nan,
+        "relative_difference_tf": math.nan,
+        "best": False,
+    }
+    if indirect:
+        from esail_ocp.indirect import solve_indirect
+
+        extremal = solve_indirect(solution)
+        row["indirect_status"] = extremal.status
+        if extremal.success:
+            row["tf_indirect_days"] = extremal.tf_days
+            row["relative_difference_tf"] = (extremal.tf_days - solution.tf_days) / solution.tf_days
+    return row
+
+
+def _scan_stretch(task: tuple) -> tuple[list, Solution | None]:
+    """The rows of one stretch of dates, families followed from date to date; and its fastest solution."""
+    mission, sail, reference, days, indirect, first_family = task
+    options = {"retries": False, "ipopt_options": {"max_iter": CANDIDATE_MAX_ITER}}
+    families: dict[int, Solution] = {}
+    next_family = first_family
+    rows, fastest = [], None
+    for day in days:
+        fixed = mission.at_date(day)
+        candidates = []
+        for family, previous in families.items():
+            solution = solve(fixed, sail, guess=phased_guess(mission, previous, day), **options)
+            if solution.success:
+                candidates.append((family, solution))
+        fresh = solve(fixed, sail, guess=phased_guess(mission, reference, day), **options)
+        if fresh.success and not any(_same(fresh, s) for _, s in candidates):
+            candidates.append((next_family, fresh))
+            next_family += 1
+        kept = []
+        for family, solution in sorted(candidates, key=lambda c: c[1].tf_days):
+            if not any(_same(solution, s) for _, s in kept):  # two families merged: the older id kept
+                kept.append((family, solution))
+        kept = kept[:MAX_FAMILIES]
+        families = dict(kept)
+        if not kept:
+            rows.append(
+                {
+                    **{k: None for k in SCAN_COLUMNS},
+                    "departure_date": format_date(day),
+                    "depart_days": day,
+                    "status": "failed",
+                    "message": fresh.message,
+                    "tf_days": math.nan,
+                    "best": False,
+                }
+            )
+            continue
+        for k, (family, solution) in enumerate(kept):
+            rows.append({**_candidate_row(day, family, solution, indirect), "best": k == 0})
+        if fastest is None or kept[0][1].tf_days < fastest.tf_days:
+            fastest = kept[0][1]
+    return rows, fastest
+
+
+#: Families of one stretch are numbered from its index times this.
+FAMILY_BLOCK = 1000
+
+
+def scan_departures(
+    mission: BodyTransfer,
+    sail,
+    *,
+    step_days: float = 10.0,
+    reference: Solution | None = None,
+    indirect: bool = True,
+    out: str | Path | None = None,
+    backend: str = "serial",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    stretches: int | None = None,
+) -> DepartureScan:
+    """The minimum flight time at each departure date of ``mission``'s window (module docstring).
+
+    Parameters
+    ----------
+    mission : BodyTransfer
+        A mission with a window (``window_days > 0``): its dates are scanned, each fixed.
+    sail : Sail
+        The propulsion model.
+    step_days : float
+        The grid's step [days], in [0.1, window].
+    reference : Solution, optional
+        The orbit-to-orbit optimum (:func:`esail_ocp.direct.dated.orbit_to_orbit`), computed if not given.
+    indirect : bool
+        Check every candidate by the indirect solution (default).
+    out : path, optional
+        CSV or Parquet file of the table, written whole after every stretch; if it exists, its
+        dates are kept and the scan resumes at the others.
+    backend, workers, scheduler
+        Where the stretches run (:func:`esail_ocp.studies.tasks.run_tasks`).
+    stretches : int, optional
+        How many stretches the window is cut into: by default one serially (the families are then
+        followed across the whole window), else one per worker.
+
+    Returns
+    -------
+    DepartureScan
+    """
+    if not isinstance(mission, BodyTransfer) or not mission.free_date:
+        raise ValueError(f"mission = {mission!r} is out of range: must be a BodyTransfer with a window (window_days > 0)")
+    step = _validate.in_range("step_days", step_days, 0.1, mission.window_days)
+    if reference is None:
+        reference = orbit_to_orbit(mission, sail)
+    if not reference.success:
+        raise RuntimeError(f"the orbit-to-orbit reference failed ({reference.message}): no scan without its guesses")
+    days = mission.depart_days + np.arange(0.0, mission.window_days + 1e-9, step)
+    done = pd.DataFrame(columns=list(SCAN_COLUMNS))
+    if out is not None:
+        out = check_table_path("out", out)
+        if out.exists() and out.stat().st_size > 0:
+            done = read_table(out)
+            missing = [c for c in ("depart_days", "tf_days", "status") if c not in done.columns]
+            if missing:
+                raise ValueError(f"out = {str(out)!r} holds another table: it has no column(s) {missing}")
+    todo = [float(d) for d in days if not np.any(np.isclose(done["depart_days"].astype(float), d, atol=1e-6))]
+    count = stretches or (1 if backend == "serial" else (workers or _cores()))
+    count = _validate.integer_at_least("stretches", count, 1)
+    pieces = [list(p) for p in np.array_split(np.array(todo), min(count, max(len(todo), 1))) if len(p)]
+    tasks = [(mission, sail, reference, piece, indirect, (k + 1) * FAMILY_BLOCK) for k, piece in enumerate(pieces)]
+    tables = [done] if not done.empty else []
+    best = [None]
+
+    def record(_index: int, result) -> None:
+        rows, fastest = result
+        tables.append(pd.DataFrame(rows, columns=list(SCAN_COLUMNS)))
+        if fastest is not None and (best[0] is None or fastest.tf_days < best[0].tf_days):
+            best[0] = fastest
+        if out is not None:
+            write_table(_sorted(tables), out)
+
+    run_tasks(_scan_stretch, tasks, record, backend=backend, workers=workers, scheduler=scheduler)
+    table = _sorted(tables) if tables else pd.DataFrame(columns=list(SCAN_COLUMNS))
+    return DepartureScan(mission, table, reference.tf_days, best[0])
+
+
+def _sorted(tables: list) -> pd.DataFrame:
+    frames = [t for t in tables if not t.empty]
+    if not frames:
+        return pd.DataFrame(columns=list(SCAN_COLUMNS))
+    table = pd.concat(frames, ignore_index=True)
+    return table.sort_values(["depart_days", "tf_days"], kind="stable").reset_index(drop=True)
+
+
+def _cores() -> int:
+    import os
+
+    return os.cpu_count() or 1
+
+
+# -- many targets ---------------------------------------------------------------------------
+
+#: The departure longitudes of the orbit-to-orbit reference per target in :func:`best_departures`:
+#: four (against :func:`esail_ocp.direct.transfer.solve_transfer`'s twelve), the reference only
+#: seeds the dated solves' phasing.
+TARGET_REFERENCE_LONGITUDES_DEG = (0.0, 90.0, 180.0, 270.0)
+#: The columns of :func:`best_departures`' table.
+TARGET_COLUMNS = (
+    "target",
+    "status",
+    "message",
+    "tf_days",
+    "departure_date",
+    "arrival_date",
+    "orbit_to_orbit_tf_days",
+    "final_state_error",
+    "solve_s",
+)
+
+
+def _best_departure(task: tuple) -> dict:
+    """One target's row of :func:`best_departures`."""
+    origin, target, depart, window_days, sail = task
+    t0 = time.perf_counter()
+    row = dict.fromkeys(TARGET_COLUMNS)
+    row["target"] = target
+    try:
+        mission = body_transfer(origin, target, depart, window_days=window_days)
+        middle = mission.depart_days + 0.5 * mission.window_days
+        departure, arrival = mission.orbits_at(middle)
+        reference = solve_transfer(
+            OrbitTransfer(target=arrival, departure=departure), sail, longitudes_deg=TARGET_REFERENCE_LONGITUDES_DEG
+        )
+        row["orbit_to_orbit_tf_days"] = reference.tf_days
+        solution = solve_dated(mission, sail, reference=reference) if reference.success else reference
+    except ValueError as exc:  # the target's input is out of range
+        row.update(status="invalid", message=" ".join(str(exc).split()))
+        row["solve_s"] = time.perf_counter() - t0
+        return row
+    row.update(status=solution.status, message=solution.message, tf_days=solution.tf_days)
+    if solution.success:
+        row.update(
+            departure_date=solution.mission.departure_date(),
+            arrival_date=solution.mission.arrival_date(),
+            final_state_error=solution.verification.final_state_error,
+        )
+    row["solve_s"] = time.perf_counter() - t0
+    return row
+
+
+def best_departures(
+    targets,
+    sail,
+    *,
+    origin: str = "earth",
+    depart: str = "2030-01-01",
+    window_days: float = 800.0,
+    out: str | Path | None = None,
+    backend: str = "serial",
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> pd.DataFrame:
+    """The best departure date in a window and its flight time, for each target.
+
+    Parameters
+    ----------
+    targets : sequence of str
+        Bodies (planets, or designations of the shipped MPC catalogue).
+    sail : Sail
+        The propulsion model.
+    origin, depart, window_days
+        The departure body and window (ISO date, days).
+    out : path, optional
+        CSV or Parquet table written whole after every target; if it exists, its targets are kept.
+    backend, workers, scheduler
+        One task per target (:func:`esail_ocp.studies.tasks.run_tasks`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per target (:data:`TARGET_COLUMNS`), in the order given; a target that failed or
+        whose input was invalid has its status and message, and the search goes on.
+    """
+    names = [str(t) for t in targets]
+    if not names:
+        raise ValueError("targets = [] is out of range: must name at least one body")
+    _validate.positive("window_days", window_days)
+    rows: dict[str, dict] = {}
+    if out is not None:
+        out = check_table_path("out", out)
+        if out.exists() and out.stat().st_size > 0:
+            for row in read_table(out).to_dict("records"):
+                rows[str(row["target"])] = row
+    todo = [n for n in names if n not in rows]
+
+    def record(index: int, row: dict) -> None:
+        rows[todo[index]] = row
+        if out is not None:
+            write_table(pd.DataFrame([rows[n] for n in names if n in rows], columns=list(TARGET_COLUMNS)), out)
+
+    tasks = [(origin, name, depart, window_days, sail) for name in todo]
+    run_tasks(_best_departure, tasks, record, backend=backend, workers=workers, scheduler=scheduler)
+    return pd.DataFrame([rows[n] for n in names], columns=list(TARGET_COLUMNS))
+
+
+def nearest_asteroids(count: int = 100, catalogue=None) -> list[str]:
+    """The ``count`` asteroids of the shipped MPC catalogue (or ``catalogue``) nearest to the
+    Earth's orbit by the rule: smallest Edelbaum speed change between circular orbits of radius
+    1 AU and a, with the plane turned by i, dv = sqrt(v0^2 + v^2 - 2 v0 v cos(pi i / 2)) with
+    v = 1 / sqrt(a) (canonical), plus e v for the eccentricity. A ranking of the orbits, not of
+    flight times: :func:`best_departures` then solves each."""
+    count = _validate.integer_at_least("count", count, 1)
+    from esail_ocp.missions.orbits import _shipped_mpc
+
+    table = (_shipped_mpc() if catalogue is None else catalogue).elements
+    a = table["a_au"].to_numpy(dtype=float)
+    e = table["e"].to_numpy(dtype=float)
+    i = np.radians(table["i_deg"].to_numpy(dtype=float))
+    v = 1.0 / np.sqrt(a)
+    dv = np.sqrt(1.0 + v**2 - 2.0 * v * np.cos(0.5 * math.pi * i)) + e * v
+    order = np.argsort(dv, kind="stable")[:count]
+    return [str(d) for d in table["designation"].to_numpy()[order]]
+
+
+__all__ = [
+    "DepartureScan",
+    "best_departures",
+    "nearest_asteroids",
+    "scan_departures",
+]
