@@ -88,7 +88,8 @@ def test_mars_window_is_never_faster_than_orbit_to_orbit(mars_window, mean_orbit
     assert MARS_WINDOW_DAYS > 780.0
     assert indirect.tf_days >= mean_orbit_optimum.tf_days * (1.0 - 1e-4)
     assert refined.tf_days >= mean_orbit_optimum.tf_days * (1.0 - 1e-4)
-    assert indirect.tf_days <= 1.01 * mean_orbit_optimum.tf_days  # and close: a window has one good phasing
+    # and close (measured 0.40 %, README): a regression guard against a start that misses the phasing
+    assert indirect.tf_days <= 1.01 * mean_orbit_optimum.tf_days
 
 
 def test_flyby_direct_against_indirect(mean_orbit_optimum):
@@ -103,6 +104,35 @@ def test_flyby_direct_against_indirect(mean_orbit_optimum):
     speed = plain.mission.relative_speed_km_s(plain.x[:, -1])
     assert 0.1 < speed < 30.0  # a flyby, not a rendezvous: the velocity is not matched
     assert len(plain.mission.terminal_constraints(plain.x[:, -1])) == 3
+
+
+def test_an_excess_speed_direct_against_indirect(mean_orbit_optimum, mars_window):
+    """A launcher's 2 km/s in any direction (|w| <= V, the direction the shooting's unknowns with
+    the stationarity of lambda_v(0) . w on the sphere): direct and indirect agree, and the
+    flight is shorter than without it."""
+    mission = body_transfer("earth", "mars", MARS_START, window_days=MARS_WINDOW_DAYS, launch_v_inf_km_s=2.0)
+    plain = solve_dated(mission, mean_orbit_optimum.sail, reference=mean_orbit_optimum)
+    assert plain.success, plain.hint
+    refined = refine(plain)
+    _check_against_indirect(plain, refined, solve_indirect(refined))
+    # the bound is active (to IPOPT's constraint tolerance)
+    assert float(np.linalg.norm(refined.mission.solved_v_inf)) == pytest.approx(mission.v_inf, rel=1e-5)
+    assert refined.tf_days < mars_window[1].tf_days
+
+
+def test_the_earliest_arrival_is_no_later_than_the_fastest_flight(mean_orbit_optimum, mars_window):
+    """objective='arrival' minimises the arrival date: it departs earlier than the fastest flight
+    and arrives earlier, flying longer. Its optimum departs where the switching function is 0
+    (section 22: lambda(t0) . (f - xdot_E) = 0 with the thrust's own term alone), the end of a
+    waiting arc, and the shooting does not converge there: no indirect check (docs/method.md)."""
+    _, fastest, _ = mars_window
+    mission = body_transfer("earth", "mars", MARS_START, window_days=MARS_WINDOW_DAYS, objective="arrival")
+    earliest = refine(solve_dated(mission, mean_orbit_optimum.sail, reference=mean_orbit_optimum))
+    assert earliest.success and earliest.verification.final_state_error <= FINAL_STATE_ERROR
+    arrival = earliest.mission.solved_departure_days + earliest.tf_days
+    assert arrival < fastest.mission.solved_departure_days + fastest.tf_days - 1.0
+    assert earliest.mission.solved_departure_days < fastest.mission.solved_departure_days
+    assert earliest.tf_days > fastest.tf_days
 
 
 @pytest.mark.slow
@@ -375,6 +405,25 @@ def test_the_many_target_table_records_every_target():
     assert parse_date("2030-01-01") <= parse_date(eros["departure_date"][:10]) <= parse_date("2032-03-11")
     assert eros["final_state_error"] <= 1e-5
     assert vulcan["status"] == "invalid" and "vulcan" in vulcan["message"]
+
+
+def test_nearest_asteroids_rank_by_their_rule_on_a_made_up_catalogue():
+    """Four made-up orbits ranked by hand (canonical speed changes): the 1 AU circle in the
+    ecliptic (0), a circle at 1.21 AU (1 - 1/1.1 = 0.0909), the 1 AU circle inclined by 30 deg
+    (Edelbaum: sqrt(2 - 2 cos(pi/12)) = 0.2611) and an eccentric 1 AU orbit (e v = 0.5)."""
+
+    class Made:
+        elements = pd.DataFrame(
+            {
+                "designation": ["eccentric", "inclined", "outer", "circle"],
+                "a_au": [1.0, 1.0, 1.21, 1.0],
+                "e": [0.5, 0.0, 0.0, 0.0],
+                "i_deg": [0.0, 30.0, 0.0, 0.0],
+            }
+        )
+
+    assert nearest_asteroids(4, catalogue=Made()) == ["circle", "outer", "inclined", "eccentric"]
+    assert nearest_asteroids(1, catalogue=Made()) == ["circle"]
 
 
 def test_nearest_asteroids_follow_their_rule():

@@ -112,7 +112,10 @@ def phasing_dates(mission: BodyTransfer, reference: Solution) -> list[float]:
     lon_target = _longitude(ephemeris_state(mission.target.vector(), days + tf_days))
     mismatch = np.angle(np.exp(1j * (lon_target - lon_origin - sweep)))
     mismatch = np.atleast_1d(mismatch)
-    crossing = np.flatnonzero((mismatch[:-1] <= 0.0) & (mismatch[1:] > 0.0) & (np.abs(np.diff(mismatch)) < math.pi))
+    # a zero of the mismatch in either direction (it falls for an outer target, rises for an inner
+    # one), not its jump at +-pi
+    sign_change = np.sign(mismatch[:-1]) != np.sign(mismatch[1:])
+    crossing = np.flatnonzero(sign_change & (np.abs(np.diff(mismatch)) < math.pi))
     if crossing.size:
         # linear interpolation between the grid's days
         k = crossing
@@ -291,7 +294,8 @@ def solve_arriving(
     -------
     Solution
         The minimum-time (earliest-arrival) solution of the smallest a0 found (``sail.a0_mm_s2``),
-        arriving on the date to ``tolerance_days``; ``attempts`` lists every a0 tried and its
+        arriving on the date to ``tolerance_days`` (or, where EA(a0) jumps across the date between
+        opportunities, arriving early, which ``hint`` says); ``attempts`` lists every a0 tried and its
         arrival. Where no a0 up to ``a0_max_mm_s2`` arrives by the date, status ``"failed"`` with
         message ``"No_A0_Found"``: that none was found, which is no proof that none exists (the
         direct solver finds local optima).
@@ -399,5 +403,9 @@ def solve_arriving(
                 f_lo *= 0.5
             side = 1
         if (hi - lo) / hi < 1e-10:
-            return done(hi)
+            # EA(a0) jumps across the date (from one opportunity, or local optimum, to another):
+            # the least a0 found that makes it arrives early and waits
+            early = arrive - (solved[hi].mission.solved_departure_days + solved[hi].tf_days)
+            log.append(f"the earliest arrival jumps across the date at a0 = {hi:.6g} mm/s^2: it arrives {early:.3f} days early")
+            return replace(done(hi), hint=log[-1])
     return not_found(f"no convergence in {A0_SEARCH_MAX_SOLVES} solves (bracket [{lo:g}, {hi:g}] mm/s^2)")

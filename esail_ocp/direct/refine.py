@@ -542,7 +542,7 @@ def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options
         multipliers=multipliers,
         meshes=[p.mesh for p in phases],
         arcs=arcs,
-        mission=solved_mission(mission, run),
+        mission=solved_mission(mission, run) if run.converged else None,
     )
 
 
@@ -567,15 +567,24 @@ def _primers(result: _PhaseResult, sail: Sail, state) -> list:
     return [(t, np.asarray(state.primer(x, raw / h_median), dtype=float)) for t, x, raw in per_phase]
 
 
+def _departs_on_its_body_orbit(mission) -> bool:
+    """Whether a coast at the departure is a later departure date (:func:`_restructure`): a dated
+    mission with its date free, no excess speed (a coast then follows the body's own orbit), and
+    a date not on its window's end (where a later date is not allowed and a coast may be optimal)."""
+    if not (dated(mission) and mission.free_date and mission.v_inf == 0.0):
+        return False
+    return mission.window_tu - mission.departure_offset_guess() > 1e-6
+
+
 def _restructure(
     result: _PhaseResult, sail: Sail, guess: "_Trajectory", state, leading_coast: bool = True
 ) -> tuple[list, str, "_Trajectory"]:
     """New phases if the structure must change, a description, and the guess to start them from.
 
     ``leading_coast=False``: no coast is split off at the departure. A mission whose departure
-    date is free (between bodies) departs from a body on the orbit a coast would follow, so a
-    coast there is a later date, a direction in which the multi-phase problem is singular (the
-    free-date optimum thrusts at departure: docs/method.md, section 22).
+    date is free (between bodies, without excess speed) departs from a body on the orbit a coast
+    would follow, so a coast there is a later date, a direction in which the multi-phase problem
+    is singular (:func:`_departs_on_its_body_orbit`; docs/method.md, section 22).
 
     Returns ([], "", guess) when the structure is stable.
     """
@@ -886,7 +895,7 @@ def _refine(mission, sail, phases, guess, plain, tolerance, max_iterations, ipop
             reason = f"the multi-phase solve of structure {structure} on {intervals} intervals stopped with {result.message}"
             break
         guess = _Trajectory(result.t, result.x, result.u)
-        leading_coast = not (dated(mission) and mission.free_date)
+        leading_coast = not _departs_on_its_body_orbit(mission)
         new_phases, change, new_guess = _restructure(result, sail, guess, state_model_of(mission), leading_coast)
         # A structure met twice already would cycle: an arc far shorter than the mesh resolves
         # is split off by the law check and collapses again. The current structure is kept then.

@@ -544,7 +544,7 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
         status="optimal" if converged else "failed",
         message=message,
         hint=hint,
-        mission=solved_mission(mission, run),
+        mission=solved_mission(mission, run) if converged else mission,
         sail=sail,
         method=method,
         nodes=nodes,

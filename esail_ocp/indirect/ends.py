@@ -130,6 +130,33 @@ class Ends:
         tau0, w = self._split(np.asarray(q, dtype=float))
         return mission.solved(float(tau0), float(tf), None if w is None else np.asarray(w, dtype=float))
 
+    def violation(self, q: np.ndarray, tf: float, lam0: np.ndarray) -> str:
+        """Why a solution of the shooting equations is not the mission's extremal ('' if it is):
+        a free date outside its window, dates outside the bodies' ephemerides, or an excess
+        velocity that minimises lambda_v(0) . w instead of maximising it (both are stationary)."""
+        mission = self.mission
+        if not _dated(mission):
+            return ""
+        tau0, w = self._split(np.asarray(q, dtype=float))
+        if self.date_free and not -ON_BOUND_TU <= float(tau0) <= mission.window_tu + ON_BOUND_TU:
+            return (
+                f"its departure offset {float(tau0) * TU_DAYS:.2f} days is outside the window [0, {mission.window_days:g}] days"
+            )
+        outside = self.solved(q, tf).dates_outside_ephemeris()
+        if outside:
+            return outside
+        if w is not None:
+            # lambda(0) . dx0/dw along w: the projection of the costate on the excess velocity
+            k = 1 if self.date_free else 0
+            lon, lat = float(q[k]), float(q[k + 1])
+            direction = np.array([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])
+            speed = ca.SX.sym("speed")
+            x0_of = ca.vertcat(mission.departure_state(ca.DM(float(tau0)), [speed * c for c in direction]))
+            d_x0 = np.asarray(ca.Function("d", [speed], [ca.jacobian(x0_of, speed)])(mission.v_inf), dtype=float).ravel()
+            if float(np.asarray(lam0, dtype=float) @ d_x0) <= 0.0:
+                return "its excess velocity points against lambda_v(0) (a minimum of lambda_v . w, not the maximum)"
+        return ""
+
     def dates_days(self, q: np.ndarray, tf: float) -> tuple[float, float] | None:
         """(departure, arrival) in TDB days from J2000 of a dated mission; None otherwise."""
         if not _dated(self.mission):

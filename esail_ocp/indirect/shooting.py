@@ -1199,6 +1199,10 @@ def _extremal_check(shooting: Shooting, p, norm: float, message: str, tol: float
     violation = _law_violation(prop, shooting.system)
     if violation:
         return False, f"the shooting equations are solved, but {violation}", None
+    free = p[len(p) - shooting.n_free :] if shooting.n_free else np.zeros(0)
+    wrong = shooting.ends.violation(free, float(p[shooting.n]), p[: shooting.n])
+    if wrong:
+        return False, f"the shooting equations are solved, but {wrong}", None
     return True, message, prop
 
 

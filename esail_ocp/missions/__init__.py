@@ -3,9 +3,11 @@
 The papers' missions are planar and heliocentric (:mod:`esail_ocp.missions.planar`); the
 orbit-to-orbit transfers are three-dimensional (:mod:`esail_ocp.missions.transfer`, on the
 orbits of :mod:`esail_ocp.missions.orbits`); where a body is at a date is
-:mod:`esail_ocp.missions.ephemeris`. Their names are re-exported here.
+:mod:`esail_ocp.missions.ephemeris`, and the missions between bodies on dates are
+:mod:`esail_ocp.missions.dated`. Their names are re-exported here.
 """
 
+from esail_ocp.missions.dated import BodyTransfer, body_transfer
 from esail_ocp.missions.ephemeris import (
     Ephemeris,
     EphemerisWarning,
@@ -30,6 +32,7 @@ from esail_ocp.missions.planar import (
 from esail_ocp.missions.transfer import OrbitTransfer
 
 __all__ = [
+    "BodyTransfer",
     "Ephemeris",
     "EphemerisWarning",
     "MAX_GUESS_TU",
@@ -45,6 +48,7 @@ __all__ = [
     "Unreachable",
     "asteroid_ephemeris",
     "body_ephemeris",
+    "body_transfer",
     "body_orbit",
     "format_date",
     "parse_date",

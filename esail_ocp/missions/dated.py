@@ -121,8 +121,13 @@ class BodyTransfer:
                     f"departure_guess_days = {guess!r} is out of range: must be in the departure window "
                     f"[{self.depart_days:g}, {self.depart_days + window:g}]"
                 )
+        if not isinstance(self.flyby, bool):
+            raise ValueError(f"flyby = {self.flyby!r} is out of range: must be True or False")
         for body in (self.origin, self.target):
-            body.check_time(np.array([self.depart_days, self.depart_days + window]))
+            try:
+                body.check_time(np.array([self.depart_days, self.depart_days + window]))
+            except ValueError as exc:
+                raise ValueError(f"depart_days = {self.depart_days!r}, window_days = {window!r}: {exc}") from None
         if self.state_model is None:
             object.__setattr__(self, "state_model", self._default_state_model())
         if self.state_model not in STATE_MODELS:

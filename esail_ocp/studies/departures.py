@@ -32,7 +32,7 @@ from esail_ocp.direct.solver import solve
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.io import check_table_path, read_table, write_table
 from esail_ocp.missions.dated import BodyTransfer, body_transfer
-from esail_ocp.missions.ephemeris import format_date
+from esail_ocp.missions.ephemeris import body_ephemeris, format_date, parse_date
 from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.solution import Solution
 from esail_ocp.studies.tasks import run_tasks
@@ -359,6 +359,9 @@ def best_departures(
     if not names:
         raise ValueError("targets = [] is out of range: must name at least one body")
     _validate.positive("window_days", window_days)
+    # the departure is every target's: a bad one is the caller's error, not a hundred failed rows
+    origin_body = body_ephemeris(origin)
+    origin_body.check_time(np.array([parse_date(depart, "depart"), parse_date(depart, "depart") + window_days]))
     rows: dict[str, dict] = {}
     if out is not None:
         out = check_table_path("out", out)
