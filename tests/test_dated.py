@@ -409,8 +409,9 @@ def test_the_many_target_table_records_every_target():
 
 def test_nearest_asteroids_rank_by_their_rule_on_a_made_up_catalogue():
     """Four made-up orbits ranked by hand (canonical speed changes): the 1 AU circle in the
-    ecliptic (0), a circle at 1.21 AU (1 - 1/1.1 = 0.0909), the 1 AU circle inclined by 30 deg
-    (Edelbaum: sqrt(2 - 2 cos(pi/12)) = 0.2611) and an eccentric 1 AU orbit (e v = 0.5)."""
+    ecliptic (0), a circle at 1.21 AU (1 - 1/1.1 = 0.0909), an eccentric 1 AU orbit (e v = 0.5)
+    and the 1 AU circle inclined by 30 deg (Edelbaum, the angle in radians:
+    sqrt(2 - 2 cos(pi^2 / 12)) = 0.7996)."""
 
     class Made:
         elements = pd.DataFrame(
@@ -422,7 +423,7 @@ def test_nearest_asteroids_rank_by_their_rule_on_a_made_up_catalogue():
             }
         )
 
-    assert nearest_asteroids(4, catalogue=Made()) == ["circle", "outer", "inclined", "eccentric"]
+    assert nearest_asteroids(4, catalogue=Made()) == ["circle", "outer", "eccentric", "inclined"]
     assert nearest_asteroids(1, catalogue=Made()) == ["circle"]
 
 
