@@ -12,10 +12,8 @@ from __future__ import annotations
 
 import json
 
-from esail_ocp.cli.refine import failure_status, indirect_report, refined_line, run_refinement
+from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
 from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving, solve_dated
-from esail_ocp.indirect import solve_indirect
-from esail_ocp.io import write_csv
 from esail_ocp.missions.dated import body_transfer
 from esail_ocp.missions.ephemeris import parse_date
 from esail_ocp.studies.departures import scan_departures
@@ -123,16 +121,7 @@ def run_dated(args, sail) -> int:
         step = 10.0 if args.scan_step_days is None else args.scan_step_days
         scan = scan_departures(mission, sail, step_days=step, reference=reference)
         report["scan"] = scan.scan_list()
-    refined = run_refinement(args, solution)
-    if refined is not None:
-        report["refinement"] = refined.refinement_dict()
-    best = refined if refined is not None and refined.success else solution
-    if solution.success and args.csv:
-        write_csv(best.to_dataframe(), args.csv)
-    indirect = None
-    if args.indirect:
-        indirect = solve_indirect(best, max_iterations=args.indirect_max_iterations) if solution.success else None
-        indirect_report(report, solution, refined, indirect)
+    refined, indirect = refine_and_check(args, solution, report)
     if args.json:
         print(json.dumps(report))
     elif solution.success:

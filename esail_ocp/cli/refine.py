@@ -57,6 +57,26 @@ def run_refinement(args, solution):
     return refine(solution, tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
 
 
+def refine_and_check(args, solution, report: dict) -> tuple:
+    """``--refine``, ``--csv`` and ``--indirect`` after a direct solve, shared by the commands:
+    the refinement's and the shooting's summaries added to the JSON ``report``, the time
+    histories (the refined ones where there are) written; (refined or None, indirect or None)."""
+    from esail_ocp.indirect import solve_indirect
+    from esail_ocp.io import write_csv
+
+    refined = run_refinement(args, solution)
+    if refined is not None:
+        report["refinement"] = refined.refinement_dict()
+    best = refined if refined is not None and refined.success else solution
+    if solution.success and args.csv:
+        write_csv(best.to_dataframe(), args.csv)
+    indirect = None
+    if args.indirect:
+        indirect = solve_indirect(best, max_iterations=args.indirect_max_iterations) if solution.success else None
+        indirect_report(report, solution, refined, indirect)
+    return refined, indirect
+
+
 def refined_line(refined) -> str:
     """One line of text on a successful refinement: flight time, arcs, switches, errors."""
     return (

@@ -19,13 +19,12 @@ from esail_ocp.cli.refine import (
     add_refine_arguments,
     check_refine_arguments,
     failure_status,
-    indirect_report,
+    refine_and_check,
     refined_line,
-    run_refinement,
 )
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
-from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
-from esail_ocp.io import check_output_path, write_csv
+from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS
+from esail_ocp.io import check_output_path
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
 from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
 from esail_ocp.models.solar_sail import PROPULSIONS
@@ -126,16 +125,7 @@ def run(args) -> int:
     report["departure_longitude_deg"] = departure_longitude_deg(solution) if solution.success else None
     report["departure_longitudes_tried"] = [start.to_dict() for start in solution.starts]
     report.pop("starts", None)
-    refined = run_refinement(args, solution)
-    if refined is not None:
-        report["refinement"] = refined.refinement_dict()
-    best = refined if refined is not None and refined.success else solution
-    if solution.success and args.csv:
-        write_csv(best.to_dataframe(), args.csv)
-    indirect = None
-    if args.indirect:
-        indirect = solve_indirect(best, max_iterations=args.indirect_max_iterations) if solution.success else None
-        indirect_report(report, solution, refined, indirect)
+    refined, indirect = refine_and_check(args, solution, report)
     if args.json:
         print(json.dumps(report))
     elif solution.success:

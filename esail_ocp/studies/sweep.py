@@ -246,15 +246,9 @@ def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, reco
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
         raise ValueError("backend = 'dask' needs dask.distributed: pip install 'esail-ocp[parallel]'") from None
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers or os.cpu_count() or 1,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        )
+    from esail_ocp.studies.tasks import local_cluster
+
+    cluster = local_cluster(LocalCluster, workers) if scheduler is None else None
     try:
         with Client(scheduler if scheduler is not None else cluster) as client:
             futures = []

@@ -77,20 +77,20 @@ def _processes(function, tasks, record, workers: int) -> None:
             record(futures[future], future.result())
 
 
+def local_cluster(cluster_class, workers: int | None):
+    """A Dask LocalCluster (``cluster_class``) on loopback: one single-threaded worker process per
+    core, or ``workers``."""
+    return cluster_class(
+        n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    )
+
+
 def _dask(function, tasks, record, workers, scheduler) -> None:
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
         raise ValueError("backend = 'dask' needs dask.distributed: pip install 'esail-ocp[parallel]'") from None
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers or os.cpu_count() or 1,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        )
+    cluster = local_cluster(LocalCluster, workers) if scheduler is None else None
     try:
         with Client(scheduler if scheduler is not None else cluster) as client:
             futures = {client.submit(function, task, pure=False): k for k, task in enumerate(tasks)}
