@@ -278,6 +278,8 @@ def _cores() -> int:
 #: four (against :func:`esail_ocp.direct.transfer.solve_transfer`'s twelve), the reference only
 #: seeds the dated solves' phasing.
 TARGET_REFERENCE_LONGITUDES_DEG = (0.0, 90.0, 180.0, 270.0)
+#: IPOPT iterations allowed to each solve of a target's dated starts, without retries.
+TARGET_MAX_ITER = 500
 #: The columns of :func:`best_departures`' table.
 TARGET_COLUMNS = (
     "target",
@@ -306,7 +308,10 @@ def _best_departure(task: tuple) -> dict:
             OrbitTransfer(target=arrival, departure=departure), sail, longitudes_deg=TARGET_REFERENCE_LONGITUDES_DEG
         )
         row["orbit_to_orbit_tf_days"] = reference.tf_days
-        solution = solve_dated(mission, sail, reference=reference) if reference.success else reference
+        # one target of many: a start that has not converged in TARGET_MAX_ITER iterations is
+        # recorded as failed rather than retried for minutes
+        capped = {"retries": False, "ipopt_options": {"max_iter": TARGET_MAX_ITER}}
+        solution = solve_dated(mission, sail, reference=reference, **capped) if reference.success else reference
     except ValueError as exc:  # the target's input is out of range
         row.update(status="invalid", message=" ".join(str(exc).split()))
         row["solve_s"] = time.perf_counter() - t0
