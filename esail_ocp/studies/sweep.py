@@ -280,22 +280,6 @@ def _chain_worker(chain: list, options: tuple, queue) -> None:
         queue.put((index, row))
 
 
-def _exit_with_parent(parent_pid: int) -> None:
-    """Initializer of the sweep's helper processes: end when the sweep's own process is gone.
-
-    A sweep killed midway (SIGKILL cannot be caught) would otherwise leave its workers idle
-    forever; a daemon thread checks the parent every half second.
-    """
-    import threading
-
-    def watch() -> None:
-        while os.getppid() == parent_pid:
-            time.sleep(0.5)
-        os._exit(1)
-
-    threading.Thread(target=watch, daemon=True).start()
-
-
 def _run_processes(todo: list, points: list, options: tuple, workers: int, record) -> None:
     """Run the chains on a process pool; rows stream back through a queue as points finish."""
     import multiprocessing as mp
@@ -303,7 +287,9 @@ def _run_processes(todo: list, points: list, options: tuple, workers: int, recor
     from multiprocessing.managers import SyncManager
 
     context = mp.get_context("spawn")  # no fork of a process holding CasADi/IPOPT state
-    guard = (_exit_with_parent, (os.getpid(),))
+    from esail_ocp.studies.tasks import exit_with_parent
+
+    guard = (exit_with_parent, (os.getpid(),))
     manager = SyncManager(ctx=context)
     manager.start(*guard)
     with (

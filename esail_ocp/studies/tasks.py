@@ -10,6 +10,7 @@ caller can write its table whole after every task and resume a stopped run.
 from __future__ import annotations
 
 import os
+import time
 from typing import Callable, Sequence
 
 from esail_ocp import _validate
@@ -62,15 +63,29 @@ def run_tasks(
         _dask(function, tasks, record, workers, scheduler)
 
 
+def exit_with_parent(parent_pid: int) -> None:
+    """Initializer of helper processes (a sweep's, a task pool's): end when the parent process is gone.
+
+    A run killed midway (SIGKILL cannot be caught) would otherwise leave its workers idle
+    forever; a daemon thread checks the parent every half second.
+    """
+    import threading
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _processes(function, tasks, record, workers: int) -> None:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    from esail_ocp.studies.sweep import _exit_with_parent
-
     context = mp.get_context("spawn")
     with ProcessPoolExecutor(
-        max_workers=min(workers, len(tasks)), mp_context=context, initializer=_exit_with_parent, initargs=(os.getpid(),)
+        max_workers=min(workers, len(tasks)), mp_context=context, initializer=exit_with_parent, initargs=(os.getpid(),)
     ) as pool:
         futures = {pool.submit(function, task): k for k, task in enumerate(tasks)}
         for future in as_completed(futures):
