@@ -11,7 +11,7 @@ back-end's wall time as a ratio to the serial run's (the machine is shared: the 
 in one run, are the result), checks that the three tables agree, and can write the table. The
 last line is one JSON object.
 
-    python benchmarks/bench_targets.py                     # 100 targets (tens of minutes)
+    python benchmarks/bench_targets.py                     # 100 targets (hours on 2 cores: some take minutes each)
     python benchmarks/bench_targets.py --quick             # 2 targets, processes and serial, for the test suite
     python benchmarks/bench_targets.py --out table.csv     # also write the table
 """
