@@ -2,7 +2,8 @@
 
 The many-target search (:func:`esail_ocp.studies.departures.best_departures`): Earth to each of
 the asteroids of the shipped MPC catalogue nearest the Earth's orbit by the rule of
-:func:`esail_ocp.studies.departures.nearest_asteroids`, E-sail 1 mm/s^2 and 30 deg, departure
+:func:`esail_ocp.studies.departures.nearest_asteroids` among those whose synodic period with the
+Earth is no longer than the window (so that it holds a phasing), E-sail 1 mm/s^2 and 30 deg, departure
 free in [2030-01-01, 2032-03-11], one task per target. It runs three ways in one process: on a
 process pool of one worker per core, on a Dask LocalCluster of one worker per core, and serially,
 in that order (every target is the same problem shape, its numbers parameters: the first run pays
@@ -49,7 +50,7 @@ def main(argv=None) -> dict:
     parser.add_argument("--out", default=None, help="write the table (CSV)")
     args = parser.parse_args(argv)
     count = args.count or (2 if args.quick else 100)
-    targets = nearest_asteroids(count)
+    targets = nearest_asteroids(count, max_synodic_days=WINDOW_DAYS)  # a phasing inside the window
     sail = Sail(a0_mm_s2=1.0, alpha_max_deg=30.0)
     cores = os.cpu_count() or 1
     options = dict(depart=DEPART, window_days=WINDOW_DAYS)

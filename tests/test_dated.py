@@ -425,6 +425,9 @@ def test_nearest_asteroids_rank_by_their_rule_on_a_made_up_catalogue():
 
     assert nearest_asteroids(4, catalogue=Made()) == ["circle", "outer", "eccentric", "inclined"]
     assert nearest_asteroids(1, catalogue=Made()) == ["circle"]
+    # synodic periods with the Earth: infinite at 1 AU; 1.21 AU: T = 486.2 days, 1 / (1/365.256 - 1/486.2) = 1468 days
+    assert nearest_asteroids(4, catalogue=Made(), max_synodic_days=1500.0) == ["outer"]
+    assert nearest_asteroids(4, catalogue=Made(), max_synodic_days=1400.0) == []
 
 
 def test_nearest_asteroids_follow_their_rule():

@@ -385,12 +385,22 @@ def best_departures(
     return pd.DataFrame([rows[n] for n in names], columns=list(TARGET_COLUMNS))
 
 
-def nearest_asteroids(count: int = 100, catalogue=None) -> list[str]:
+#: The Earth's sidereal period [days] (for the synodic periods of :func:`nearest_asteroids`).
+EARTH_PERIOD_DAYS = 365.256
+
+
+def nearest_asteroids(count: int = 100, catalogue=None, max_synodic_days: float | None = None) -> list[str]:
     """The ``count`` asteroids of the shipped MPC catalogue (or ``catalogue``) nearest to the
     Earth's orbit by the rule: smallest Edelbaum speed change between circular orbits of radius
     1 AU and a, with the plane turned by i, dv = sqrt(v0^2 + v^2 - 2 v0 v cos(pi i / 2)) with
     v = 1 / sqrt(a) (canonical), plus e v for the eccentricity. A ranking of the orbits, not of
-    flight times: :func:`best_departures` then solves each."""
+    flight times: :func:`best_departures` then solves each.
+
+    With ``max_synodic_days``, only the bodies whose synodic period with the Earth,
+    1 / |1 / T - 1 / T_Earth|, is at most that: a departure window that long then holds a phasing
+    (the Earth's co-orbitals, first by the speed change alone, return to the same phasing only
+    after decades, and their best date in a short window lies on its bound).
+    """
     count = _validate.integer_at_least("count", count, 1)
     from esail_ocp.missions.orbits import _shipped_mpc
 
@@ -400,7 +410,14 @@ def nearest_asteroids(count: int = 100, catalogue=None) -> list[str]:
     i = np.radians(table["i_deg"].to_numpy(dtype=float))
     v = 1.0 / np.sqrt(a)
     dv = np.sqrt(1.0 + v**2 - 2.0 * v * np.cos(0.5 * math.pi * i)) + e * v
+    if max_synodic_days is not None:
+        limit = _validate.positive("max_synodic_days", max_synodic_days)
+        period = EARTH_PERIOD_DAYS * a**1.5
+        with np.errstate(divide="ignore"):
+            synodic = 1.0 / np.abs(1.0 / period - 1.0 / EARTH_PERIOD_DAYS)
+        dv = np.where(synodic <= limit, dv, np.inf)
     order = np.argsort(dv, kind="stable")[:count]
+    order = order[np.isfinite(dv[order])]
     return [str(d) for d in table["designation"].to_numpy()[order]]
 
 
