@@ -13,7 +13,7 @@ in one run, are the result), checks that the three tables agree, and can write t
 last line is one JSON object.
 
     python benchmarks/bench_targets.py                     # 100 targets (hours on 2 cores: some take minutes each)
-    python benchmarks/bench_targets.py --quick             # 2 targets, processes and serial, for the test suite
+    python benchmarks/bench_targets.py --quick             # 2 fixed targets, processes and serial, for the test suite
     python benchmarks/bench_targets.py --out table.csv     # also write the table
 """
 
@@ -30,6 +30,8 @@ from esail_ocp.models.esail import Sail
 from esail_ocp.studies.departures import best_departures, nearest_asteroids
 
 DEPART, WINDOW_DAYS = "2030-01-01", 800.0
+#: The quick variant's targets: the rule's first (9 s in the 100-target table) and 433 Eros (the issue's).
+QUICK_TARGETS = ("2022 WA11", "433 Eros")
 
 
 def _same(a, b) -> bool:
@@ -50,7 +52,11 @@ def main(argv=None) -> dict:
     parser.add_argument("--out", default=None, help="write the table (CSV)")
     args = parser.parse_args(argv)
     count = args.count or (2 if args.quick else 100)
-    targets = nearest_asteroids(count, max_synodic_days=WINDOW_DAYS)  # a phasing inside the window
+    if args.quick and args.count is None:
+        # two targets of known, short solves (a target of the rule can take minutes: 2014 HM187, 1160 s)
+        targets = list(QUICK_TARGETS)
+    else:
+        targets = nearest_asteroids(count, max_synodic_days=WINDOW_DAYS)  # a phasing inside the window
     sail = Sail(a0_mm_s2=1.0, alpha_max_deg=30.0)
     cores = os.cpu_count() or 1
     options = dict(depart=DEPART, window_days=WINDOW_DAYS)
