@@ -13,7 +13,7 @@ in one run, are the result), checks that the three tables agree, and can write t
 last line is one JSON object.
 
     python benchmarks/bench_targets.py                     # 100 targets (hours on 2 cores: some take minutes each)
-    python benchmarks/bench_targets.py --quick             # 2 fixed targets, processes and serial, for the test suite
+    python benchmarks/bench_targets.py --quick             # 2 fixed targets, the same three ways, for the test suite
     python benchmarks/bench_targets.py --out table.csv     # also write the table
 """
 
@@ -47,7 +47,7 @@ def _same(a, b) -> bool:
 
 def main(argv=None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="2 targets, processes and serial only")
+    parser.add_argument("--quick", action="store_true", help="2 fixed targets of short solves")
     parser.add_argument("--count", type=int, default=None, help="targets (100; 2 with --quick)")
     parser.add_argument("--out", default=None, help="write the table (CSV)")
     args = parser.parse_args(argv)
@@ -61,7 +61,7 @@ def main(argv=None) -> dict:
     cores = os.cpu_count() or 1
     options = dict(depart=DEPART, window_days=WINDOW_DAYS)
     times, tables = {}, {}
-    backends = ("processes", "serial") if args.quick else ("processes", "dask", "serial")
+    backends = ("processes", "dask", "serial")
     for backend in backends:
         t0 = time.perf_counter()
         tables[backend] = best_departures(targets, sail, backend=backend, workers=cores, **options)

@@ -215,11 +215,11 @@ def test_dates_script_quick(tmp_path, capsys):
 
 
 def test_targets_benchmark_quick(capsys):
-    """benchmarks/bench_targets.py --quick: two targets, on two processes and serially; the tables agree."""
+    """benchmarks/bench_targets.py --quick: two targets on two processes, on Dask and serially; the tables agree."""
     module = _load(ROOT / "benchmarks" / "bench_targets.py")
     result = module.main(["--quick"])
     assert result["tables_agree"] and result["targets"] == 2
-    assert result["processes_over_serial"] > 0.0
+    assert result["processes_over_serial"] > 0.0 and result["dask_over_serial"] > 0.0
     assert "processes / serial" in capsys.readouterr().out
 
 
