@@ -242,27 +242,20 @@ def _dask_point(index: int, point: dict, options: tuple, previous):
 
 def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, record) -> None:
     """Run the points as Dask tasks (each depending on its chain predecessor), on a scheduler or a LocalCluster."""
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise ValueError("backend = 'dask' needs dask.distributed: pip install 'esail-ocp[parallel]'") from None
-    from esail_ocp.studies.tasks import local_cluster
+    from esail_ocp.studies.tasks import dask_client
 
-    cluster = local_cluster(LocalCluster, workers) if scheduler is None else None
-    try:
-        with Client(scheduler if scheduler is not None else cluster) as client:
-            futures = []
-            for chain in todo:
-                previous = None
-                for k in chain:  # the predecessor's future is an argument: Dask runs the chain in order
-                    previous = client.submit(_dask_point, k, points[k], options, previous, pure=False)
-                    futures.append(previous)
-            for future in as_completed(futures):  # rows are recorded as points finish
-                index, row, _ = future.result()
-                record(index, row)
-    finally:
-        if cluster is not None:
-            cluster.close()
+    with dask_client(workers, scheduler) as client:
+        from dask.distributed import as_completed
+
+        futures = []
+        for chain in todo:
+            previous = None
+            for k in chain:  # the predecessor's future is an argument: Dask runs the chain in order
+                previous = client.submit(_dask_point, k, points[k], options, previous, pure=False)
+                futures.append(previous)
+        for future in as_completed(futures):  # rows are recorded as points finish
+            index, row, _ = future.result()
+            record(index, row)
 
 
 def _run_chain(chain: list, options: tuple):

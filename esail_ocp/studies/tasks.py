@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import time
+from contextlib import contextmanager
 from typing import Callable, Sequence
 
 from esail_ocp import _validate
@@ -92,25 +93,35 @@ def _processes(function, tasks, record, workers: int) -> None:
             record(futures[future], future.result())
 
 
-def local_cluster(cluster_class, workers: int | None):
-    """A Dask LocalCluster (``cluster_class``) on loopback: one single-threaded worker process per
-    core, or ``workers``."""
-    return cluster_class(
-        n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    )
-
-
-def _dask(function, tasks, record, workers, scheduler) -> None:
+@contextmanager
+def dask_client(workers: int | None, scheduler: str | None):
+    """A Dask Client of the running scheduler at ``scheduler``, or of a LocalCluster on loopback
+    (one single-threaded worker process per core, or ``workers``) started here and closed after."""
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, LocalCluster
     except ImportError:
         raise ValueError("backend = 'dask' needs dask.distributed: pip install 'esail-ocp[parallel]'") from None
-    cluster = local_cluster(LocalCluster, workers) if scheduler is None else None
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        )
     try:
         with Client(scheduler if scheduler is not None else cluster) as client:
-            futures = {client.submit(function, task, pure=False): k for k, task in enumerate(tasks)}
-            for future in as_completed(list(futures)):
-                record(futures[future], future.result())
+            yield client
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def _dask(function, tasks, record, workers, scheduler) -> None:
+    with dask_client(workers, scheduler) as client:
+        from dask.distributed import as_completed
+
+        futures = {client.submit(function, task, pure=False): k for k, task in enumerate(tasks)}
+        for future in as_completed(list(futures)):
+            record(futures[future], future.result())
