@@ -37,7 +37,7 @@ DATAFRAME_COLUMNS = (
 
 def throttle_of(sail, u) -> np.ndarray:
     """The throttle of controls ``u`` (n_controls, m): the propulsion model's ``throttle(u)``
-    where it has one (the attitude model, whose full-throttle |u| is not 1), else |u|."""
+    where it has one (the attitude model, whose full-throttle ``|u|`` is not 1), else ``|u|``."""
     throttle = getattr(sail, "throttle", None)
     if callable(throttle):
         return np.asarray(throttle(u), dtype=float)
@@ -125,7 +125,7 @@ class TrajectoryResult:
 
     @property
     def throttle(self) -> np.ndarray:
-        """Throttle tau at every sample, in [0, 1]: |u|, or the propulsion model's (:func:`throttle_of`)."""
+        """Throttle tau at every sample, in [0, 1]: ``|u|``, or the propulsion model's (:func:`throttle_of`)."""
         return throttle_of(self.sail, self.u)
 
     def as_guess(self) -> Guess:
@@ -173,7 +173,8 @@ class Solution(TrajectoryResult):
         IPOPT's own return status, e.g. ``"Maximum_Iterations_Exceeded"``.
     hint : str
         For a failure, what to change; empty on success.
-    mission, sail : the problem that was solved.
+    mission, sail : object
+        The problem that was solved.
     method : str
         Transcription name.
     nodes : int
@@ -226,6 +227,16 @@ class Solution(TrajectoryResult):
         Where several first guesses were solved and the fastest kept
         (:func:`esail_ocp.direct.transfer.solve_transfer`), each of them and what it found
         (:class:`esail_ocp.direct.transfer.DepartureStart`); empty otherwise.
+
+    Examples
+    --------
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> table = sol.to_dataframe()
+    >>> list(table.columns[:3])
+    ['t_days', 'r_au', 'theta_deg']
+    >>> len(sol.coast_arcs_days)  # one coast arc (Mengali et al. 2008, Fig. 9)
+    1
     """
 
     status: str

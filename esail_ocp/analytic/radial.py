@@ -120,6 +120,19 @@ class ParkingOrbit:
     theta0_deg : float
         Polar angle at switch-on, from the perihelion (paper Eq. (6)), in degrees, finite; taken
         modulo 360. Ignored (0) on a circular orbit.
+
+    Examples
+    --------
+    The 1 AU circle's period is one sidereal year (Kepler's third law, 2 pi TU):
+
+    >>> from esail_ocp import ParkingOrbit
+    >>> round(ParkingOrbit(a_au=1.0, e0=0.0).period_days(), 2)
+    365.26
+
+    An elliptic parking orbit, the sail switched on at perihelion:
+
+    >>> ParkingOrbit(a_au=1.0, e0=0.2, theta0_deg=0.0).r0_au
+    0.8
     """
 
     a_au: float = 1.0
@@ -513,6 +526,7 @@ class RadialResult:
     kappa : float
         Thrust-law exponent.
     orbit : ParkingOrbit
+        The parking orbit the sail is switched on in.
     reachable : bool
         False when no outward radial thrust reaches the target; ``reason`` says why and the
         figures of merit are None.
@@ -541,6 +555,16 @@ class RadialResult:
     powered_days, coast_days : float or None
         Thrust-on time to the jettison point and Keplerian coast time to the target, by
         quadrature, when the minimum is attained.
+
+    Examples
+    --------
+    Reaching 1.524 AU with radial thrust from the 1 AU circle (Mengali et al. 2012, kappa = 1:
+    beta = 0.140291, case (a): the sail jettisoned at the target itself):
+
+    >>> from esail_ocp.analytic import radial
+    >>> result = radial.distance(1.524, kappa=1.0)
+    >>> result.reachable, result.case, round(result.beta_min, 5)
+    (True, 'a', 0.14029)
     """
 
     mission: str
@@ -856,11 +880,13 @@ class RadialTrajectory:
     Attributes
     ----------
     t_days : ndarray (m,)
+        Sample times [days].
     x : ndarray (4, m)
         Canonical states (r, theta, v_r, v_theta).
     phase : ndarray (m,)
         0 while the thrust is on, 1 after the jettison.
     orbit : ParkingOrbit
+        The parking orbit flown from.
     """
 
     t_days: np.ndarray

@@ -79,8 +79,18 @@ class RadialDirectSolution:
 
     Attributes
     ----------
+    mission : str
+        The mission's kind: ``"escape"``, ``"distance"`` or ``"resonance"``.
+    target : dict
+        What the mission reaches (the distance [AU], the period ratio, the excess speed), by name.
+    kappa : float
+        Exponent of the thrust law (1 AU / r)^kappa.
+    orbit : ParkingOrbit
+        The parking orbit the sail starts from.
     status : str
         ``"optimal"`` or ``"failed"``; ``message`` holds IPOPT's return status.
+    message : str
+        IPOPT's return status (or the package's own, e.g. ``"Mesh_Too_Coarse"``).
     beta_min : float or None
         Minimum dimensionless characteristic acceleration (None unless optimal), the closed
         form's :attr:`esail_ocp.analytic.radial.RadialResult.beta_min`; ``beta`` is its old name.
@@ -91,6 +101,12 @@ class RadialDirectSolution:
     bound_active : bool
         True when the powered phase runs into ``max_powered_days``: the optimum is then an
         infimum that a longer bound would lower.
+    max_powered_days : float
+        The bound on the powered phase's duration [days] (escape and targets beyond r_t need one).
+    nodes, iterations : int
+        Mesh points per phase, and IPOPT's iterations.
+    solve_time_s : float
+        Wall time of the solve [s].
     t_days, x, phase : ndarray
         Samples of both phases in time order: time, canonical state (4, m) and phase index
         (0 powered, 1 coast).
@@ -102,6 +118,17 @@ class RadialDirectSolution:
         orbit r_t a re-integration amplifies any difference. The solve is failed instead when one
         mesh interval re-integrated from its start node misses the next node by more than
         ``RESIM_RTOL`` times the largest Sun distance.
+    hint : str
+        What to change when the solve failed; empty otherwise.
+
+    Examples
+    --------
+    The 1.524-AU radial-thrust mission by collocation (Mengali et al. 2012: beta = 0.140291):
+
+    >>> from esail_ocp.direct import radial as radial_direct
+    >>> sol = radial_direct.solve_distance(1.524, kappa=1.0)
+    >>> sol.status, round(sol.beta_min, 5)
+    ('optimal', 0.14029)
     """
 
     mission: str

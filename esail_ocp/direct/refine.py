@@ -195,6 +195,18 @@ class RefinedSolution(Solution):
         Every multi-phase solve, in order.
     plain : Solution or None
         The direct solution the refinement started from (None for :func:`continue_refined`).
+
+    Examples
+    --------
+    Refined to its switching structure: one coast arc, so two switches (Mengali et al. 2008,
+    Fig. 9):
+
+    >>> from esail_ocp import RefinedSolution, Rendezvous, Sail, solve
+    >>> refined = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), refine=True)
+    >>> isinstance(refined, RefinedSolution), refined.status
+    (True, 'optimal')
+    >>> len(refined.switch_times_days)
+    2
     """
 
     arcs: tuple = ()

@@ -126,6 +126,17 @@ def solve(
         ``message`` holding IPOPT's return status, ``tf_days = None``.
         A converged solution on a mesh with fewer than ``MIN_INTERVALS_PER_REV`` intervals per
         revolution is also reported as failed (message ``Mesh_Too_Coarse``).
+
+    Examples
+    --------
+    Earth to Mars, the first paper's case (Mengali et al. 2008, "Numerical Simulations": 587 days):
+
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> sol.status, round(sol.tf_days)
+    ('optimal', 587)
+    >>> sol.verification.terminal_radius_error_km < 100  # re-simulated: within the paper's 100 km
+    True
     """
     if nodes is not None:
         nodes = _validate.integer_at_least("nodes", nodes, MIN_NODES)

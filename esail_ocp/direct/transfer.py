@@ -123,6 +123,16 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
         its :class:`~esail_ocp.direct.refine.RefinedSolution` (the start in ``.plain``), with
         ``starts`` listing every start (:class:`DepartureStart`); if none converged, the first
         start's failure with that list.
+
+    Examples
+    --------
+    A 10-deg plane change of the 1 AU circle, from two departure longitudes:
+
+    >>> from esail_ocp import KeplerOrbit, OrbitTransfer, Sail, solve_transfer
+    >>> mission = OrbitTransfer(KeplerOrbit(a_au=1.0, e=0.0, i_deg=10.0))
+    >>> best = solve_transfer(mission, Sail(a0_mm_s2=1.0, alpha_max_deg=30.0), longitudes_deg=(0.0, 90.0))
+    >>> best.status, len(best.starts)
+    ('optimal', 2)
     """
     options = dict(solve_options)
     refined = options.pop("refine", False)

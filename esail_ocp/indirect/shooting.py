@@ -81,7 +81,7 @@ INDIRECT_COLUMNS = (
 class ShootingGuess:
     """Initial guess of the shooting unknowns (canonical units).
 
-    Attributes
+    Parameters
     ----------
     lam0 : ndarray (n_states,)
         Costates at t = 0, in the order of the mission's state (planar polar: lambda_r,
@@ -98,6 +98,18 @@ class ShootingGuess:
     departure_unknowns : ndarray or None
         A dated mission's departure unknowns (:class:`esail_ocp.indirect.ends.Ends`: the departure
         offset, canonical, and the excess velocity's longitude and latitude [rad]); None otherwise.
+
+    Examples
+    --------
+    Shoot again from an extremal's own unknowns (canonical units):
+
+    >>> from esail_ocp import Rendezvous, Sail, ShootingGuess, TU_DAYS, solve, solve_indirect
+    >>> direct = solve(Rendezvous.to_target("venus"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> first = solve_indirect(direct)
+    >>> guess = ShootingGuess(lam0=first.lam0, tf=first.tf_days / TU_DAYS, nu=first.nu)
+    >>> again = solve_indirect(direct.mission, direct.sail, guess)
+    >>> again.status, abs(again.tf_days - first.tf_days) < 1e-6
+    ('optimal', True)
     """
 
     lam0: np.ndarray
@@ -717,7 +729,7 @@ def _newton(residual, p0: np.ndarray, tf_index: int, tol: float, max_iter: int):
     tf_index : int
         Position of the flight time in p.
     tol : float
-        Convergence when max |R| < tol.
+        Convergence when ``max |R| < tol``.
     max_iter : int
         Newton iterations.
 
@@ -772,7 +784,8 @@ class IndirectSolution(TrajectoryResult):
         ``"optimal"`` when the shooting residual fell below ``tolerance``, ``"failed"`` otherwise.
     message : str
         What happened (for a failure: the last attempt's reason and residual).
-    mission, sail : the problem that was solved.
+    mission, sail : object
+        The problem that was solved.
     tf_days : float or None
         Flight time of the extremal in days; ``None`` unless ``status == "optimal"``.
     residual : float
@@ -782,7 +795,9 @@ class IndirectSolution(TrajectoryResult):
     solve_time_s : float
         Wall time of all attempts.
     lam0 : ndarray (n_states,)
-        Initial costates; ``nu`` the terminal-constraint multipliers.
+        Initial costates.
+    nu : ndarray (q,)
+        The terminal-constraint multipliers.
     departure_anomaly : float or None
         The departure's true anomaly [rad] where it was free (``mission.free_departure``).
     departure_unknowns : ndarray or None
@@ -801,6 +816,22 @@ class IndirectSolution(TrajectoryResult):
         Thrust on/off times and the coast arcs they bound.
     attempts : tuple of str
         Every attempt made (single shot, continuation steps) with its outcome.
+    hint : str
+        What to change when the shooting failed; empty otherwise.
+    hamiltonian_value : float
+        The constant value of H the end conditions fix: 1 - nu . dpsi/dtf (1 for a target that
+        does not move; docs/method.md, section 22).
+
+    Examples
+    --------
+    >>> from esail_ocp import Rendezvous, Sail, solve, solve_indirect
+    >>> indirect = solve_indirect(solve(Rendezvous.to_target("venus"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)))
+    >>> indirect.status, round(indirect.tf_days)  # Mengali et al. 2008: 327 days
+    ('optimal', 327)
+    >>> indirect.max_hamiltonian_error < 1e-8  # H is constant along an autonomous extremal
+    True
+    >>> "t_days" in indirect.to_dataframe().columns
+    True
     """
 
     status: str
@@ -835,13 +866,13 @@ class IndirectSolution(TrajectoryResult):
 
     @property
     def max_hamiltonian_error(self) -> float:
-        """max |H - H*| along the extremal: H* = 1 - nu . dpsi/dtf from the free-final-time
+        """``max |H - H*|`` along the extremal: H* = 1 - nu . dpsi/dtf from the free-final-time
         transversality (1 for a target that does not move; docs/method.md, section 22), H constant."""
         return float(np.max(np.abs(self.hamiltonian - self.hamiltonian_value))) if self.hamiltonian.size else math.inf
 
     @property
     def max_abs_lambda_theta(self) -> float:
-        """max |lambda_theta| along the extremal (0 for a free final polar angle); NaN in a state
+        """``max |lambda_theta|`` along the extremal (0 for a free final polar angle); NaN in a state
         model without a polar angle."""
         names = state_model_of(self.mission).costate_names
         if "lambda_theta" not in names:
@@ -978,6 +1009,18 @@ def solve_indirect(
     IndirectSolution
         ``status == "failed"`` with ``tf_days = None`` and the final residual when no attempt
         converged; ``attempts`` lists what was tried.
+
+    Examples
+    --------
+    Earth to Venus (Mengali et al. 2008: 327 days), shot from the direct solution's costate estimates:
+
+    >>> from esail_ocp import Rendezvous, Sail, solve, solve_indirect
+    >>> direct = solve(Rendezvous.to_target("venus"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> indirect = solve_indirect(direct)
+    >>> indirect.status, round(indirect.tf_days)
+    ('optimal', 327)
+    >>> indirect.residual < 1e-10
+    True
     """
     if guess is None and sail is None:  # solve_indirect(solution)
         guess = mission

@@ -151,7 +151,7 @@ def plane_residuals_on(vector, x) -> list:
 class KeplerOrbit:
     """A heliocentric Keplerian orbit by its classical elements (J2000 ecliptic).
 
-    Attributes
+    Parameters
     ----------
     a_au : float
         Semi-major axis [AU], > 0.
@@ -167,6 +167,22 @@ class KeplerOrbit:
         arrival conditions of a circle do not depend on).
     name : str
         A label ("mars", "433 Eros", ...); empty for an orbit given by its elements.
+
+    Examples
+    --------
+    An orbit by its elements; the semi-latus rectum is p = a (1 - e^2):
+
+    >>> from esail_ocp import KeplerOrbit
+    >>> orbit = KeplerOrbit(a_au=1.5, e=0.1, i_deg=2.0, name="an example")
+    >>> round(orbit.p_au, 6)
+    1.485
+
+    Mars's J2000 mean orbit (Standish's Table 1: a = 1.52371034 AU, e = 0.09339410):
+
+    >>> from esail_ocp.missions import planet
+    >>> mars = planet("mars")
+    >>> round(mars.a_au, 8), round(mars.e, 8)
+    (1.52371034, 0.0933941)
     """
 
     a_au: float

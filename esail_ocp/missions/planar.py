@@ -31,7 +31,7 @@ TARGETS_AU = {"mars": R_MARS_AU, "venus": R_VENUS_AU}
 class Guess:
     """A first guess on a normalised time grid s = t / tf in [0, 1].
 
-    Attributes
+    Parameters
     ----------
     tf : float
         Flight time, canonical units.
@@ -41,6 +41,18 @@ class Guess:
         States at ``s`` (canonical), in the mission's state model (planar polar: (4, n)).
     u : ndarray (n_controls, n)
         Controls at ``s`` (planar polar: (u_r, u_theta), (2, n)).
+
+    Examples
+    --------
+    The direct solver's own first guess for Earth to Mars, handed back to it:
+
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> mission, sail = Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
+    >>> guess = mission.initial_guess(sail)
+    >>> guess.x.shape  # planar polar state (r, theta, v_r, v_theta) on 201 samples
+    (4, 201)
+    >>> solve(mission, sail, guess=guess).status
+    'optimal'
     """
 
     tf: float
@@ -86,6 +98,16 @@ class Rendezvous:
         Target orbit radius in AU, finite, > 0 and different from ``r0_au``.
     r0_au : float
         Departure orbit radius in AU, finite and > 0; 1 AU by default.
+
+    Examples
+    --------
+    The first paper's targets (Mengali et al. 2008, "Numerical Simulations"):
+
+    >>> from esail_ocp import Rendezvous
+    >>> Rendezvous.to_target("mars").rf_au, Rendezvous.to_target("venus").rf_au
+    (1.52368, 0.723332)
+    >>> Rendezvous(rf_au=2.0).r0_au  # from the 1 AU circle by default
+    1.0
     """
 
     rf_au: float
@@ -271,7 +293,23 @@ def full_thrust(sail, alpha: float) -> np.ndarray:
 
 
 class Unreachable(ValueError):
-    """The sail cannot reach the target at all; the message says why."""
+    """The sail cannot reach the target at all; the message says why.
+
+    Examples
+    --------
+    With radial thrust the angular momentum is kept, so no coast orbit from the 1 AU circle
+    comes inside 0.5 AU (Mengali et al. 2012, Eq. (30)): the direct solver says so, with no number.
+
+    >>> from esail_ocp import DistanceMission, Sail, Unreachable, solve
+    >>> sol = solve(DistanceMission(distance_au=0.4), Sail(a0_mm_s2=1.0, alpha_max_deg=0.0))
+    >>> sol.status, sol.tf_days
+    ('unreachable', None)
+    >>> try:
+    ...     DistanceMission(distance_au=0.4).initial_guess(Sail(a0_mm_s2=1.0, alpha_max_deg=0.0))
+    ... except Unreachable as exc:
+    ...     print("unreachable:", "Eq. (30)" in str(exc))
+    unreachable: True
+    """
 
 
 #: Longest first-guess integration for the parking-orbit missions, canonical (~64 years).
@@ -467,6 +505,24 @@ class EscapeMission(_ParkingOrbitMission):
         Where the sail is switched on.
     v_inf_km_s : float
         Hyperbolic excess speed, km/s, >= 0 (0: parabolic escape, Mengali et al. 2012, Eq. (24)).
+
+    Examples
+    --------
+    Minimum-time escape with a steered sail, checked by the indirect solution:
+
+    >>> from esail_ocp import EscapeMission, Sail, compare, solve, solve_indirect
+    >>> direct = solve(EscapeMission(), Sail(a0_mm_s2=1.5, alpha_max_deg=20.0))
+    >>> direct.status
+    'optimal'
+    >>> abs(compare(direct, solve_indirect(direct)).relative_difference_tf) < 1e-4  # docs/method.md, section 10
+    True
+
+    With radial thrust alone the smallest escape acceleration is in closed form
+    (Mengali et al. 2012, Eq. (20), kappa = 1: beta* = 0.2036):
+
+    >>> from esail_ocp.analytic import radial
+    >>> round(radial.escape(kappa=1.0).beta_min, 4)
+    0.2036
     """
 
     orbit: ParkingOrbit = ParkingOrbit()
@@ -507,6 +563,23 @@ class DistanceMission(_ParkingOrbitMission):
     distance_au : float
         Target distance R in AU, finite, > 0, different from the switch-on distance.
     orbit : ParkingOrbit
+        Where the sail is switched on (the 1 AU circle by default).
+
+    Examples
+    --------
+    Reach 1.524 AU in minimum time, steered:
+
+    >>> from esail_ocp import DistanceMission, Sail, solve
+    >>> sol = solve(DistanceMission(distance_au=1.524), Sail(a0_mm_s2=1.5, alpha_max_deg=20.0))
+    >>> sol.status
+    'optimal'
+
+    With radial thrust alone, the smallest acceleration in closed form (Mengali et al. 2012, the
+    1.524-AU case, kappa = 1: beta = 0.140291):
+
+    >>> from esail_ocp.analytic import radial
+    >>> round(radial.distance(1.524, kappa=1.0).beta_min, 5)
+    0.14029
     """
 
     distance_au: float = 1.524
@@ -563,6 +636,22 @@ class ResonanceMission(_ParkingOrbitMission):
         T / T_0, as a number or ``"p:q"``, positive and not 1. Below 1 the sail must lower its
         energy by retrograde thrust, which needs alpha_max > 0.
     orbit : ParkingOrbit
+        Where the sail is switched on (the 1 AU circle by default).
+
+    Examples
+    --------
+    Reach the 3:2 resonant orbit in minimum time, steered:
+
+    >>> from esail_ocp import ResonanceMission, Sail, solve
+    >>> sol = solve(ResonanceMission(ratio=1.5), Sail(a0_mm_s2=1.5, alpha_max_deg=20.0))
+    >>> sol.status
+    'optimal'
+
+    With radial thrust alone (Mengali et al. 2012, Table 1, kappa = 1: 0.1776):
+
+    >>> from esail_ocp.analytic import radial
+    >>> round(radial.resonance("3:2", kappa=1.0).beta_min, 4)
+    0.1776
     """
 
     ratio: float = 1.5
@@ -633,6 +722,15 @@ class NodalFlybyMission(_ParkingOrbitMission):
         Sun distance of the node to be passed, AU, finite and > 0.
     orbit : ParkingOrbit
         The parking orbit, circular (the paper's 1 AU circle by default).
+
+    Examples
+    --------
+    An orbit of period ratio 1.5 whose node is at 1.2 AU, reached in minimum time:
+
+    >>> from esail_ocp import NodalFlybyMission, Sail, solve
+    >>> sol = solve(NodalFlybyMission(ratio=1.5, node_au=1.2), Sail(a0_mm_s2=1.5, alpha_max_deg=20.0))
+    >>> sol.status
+    'optimal'
     """
 
     ratio: float = 1.5

@@ -95,6 +95,18 @@ class OrbitTransfer:
         default the cylindrical one, unless an orbit of the problem is near-polar (inclined by
         between :data:`NEAR_POLAR_DEG` and 180 deg minus it: the cylindrical model is singular on
         its axis, which such an orbit passes close to, and is refused there): then the Cartesian one.
+
+    Examples
+    --------
+    To Mars's J2000 mean orbit from the 1 AU circle, the departure point free:
+
+    >>> from esail_ocp import OrbitTransfer
+    >>> from esail_ocp.missions import planet
+    >>> mission = OrbitTransfer(planet("mars"))
+    >>> mission.departure.a_au, mission.free_departure
+    (1.0, True)
+
+    ``esail_ocp.solve_transfer(mission, sail)`` solves it from several departure longitudes.
     """
 
     target: KeplerOrbit
@@ -278,7 +290,7 @@ class OrbitTransfer:
 
     @property
     def radius_floor_au(self) -> float:
-        """Lower bound on |r| imposed by the direct solver: a guard against r = 0, never active."""
+        """Lower bound on ``|r|`` imposed by the direct solver: a guard against r = 0, never active."""
         perihelia = [o.a_au * (1.0 - o.e) for o in (self.departure, self.target)]
         return 0.1 * min(perihelia)
 

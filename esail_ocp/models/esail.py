@@ -145,6 +145,7 @@ class Sail:
 
     Examples
     --------
+    >>> from esail_ocp import Sail
     >>> sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
     >>> round(sail.a0, 5)
     0.08432

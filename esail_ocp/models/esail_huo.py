@@ -148,6 +148,7 @@ class HuoSail:
 
     Examples
     --------
+    >>> from esail_ocp import HuoSail
     >>> sail = HuoSail(a0_mm_s2=1.0)
     >>> round(sail.alpha_max_deg, 4)
     19.4712
@@ -231,8 +232,8 @@ class HuoSail:
         return math.atan2(math.sin(2.0 * psi), 3.0 + math.cos(2.0 * psi))
 
     def full_thrust(self, alpha: float) -> np.ndarray:
-        """The full-throttle control (2,) at thrust angle ``alpha`` [rad] (|alpha| <= the widest
-        cone): where the ray at alpha leaves the sphere |u - (3/4) r_hat| = 1/4 (its far part)."""
+        """The full-throttle control (2,) at thrust angle ``alpha`` [rad] (``|alpha|`` <= the widest
+        cone): where the ray at alpha leaves the sphere ``|u - (3/4) r_hat| = 1/4`` (its far part)."""
         c = math.cos(min(abs(alpha), self.alpha_max))
         length = 0.75 * c + math.sqrt(max(0.5625 * c * c - 0.5, 0.0))
         return length * np.array([math.cos(alpha), math.sin(alpha)])

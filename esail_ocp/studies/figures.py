@@ -593,7 +593,7 @@ def _mqa_fig8_table(p, backend, workers, progress=False):
         (
             f"minimum at theta0 = 0 (the perihelion) everywhere: {at_perihelion} (paper: yes); largest |Eq. (26) - exact| "
             f"/ exact for e0 <= 0.5: {worst:.2%} (paper: below 0.6 %; its own Mercury value, 0.449, also disagrees "
-            f"with Eq. (26), see the README)"
+            f"with Eq. (26), see docs/guide/radial.md)"
         ),
     )
 

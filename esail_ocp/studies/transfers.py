@@ -1,11 +1,11 @@
-"""Orbit-to-orbit transfers solved three ways and compared: the README's three-dimensional table.
+"""Orbit-to-orbit transfers solved three ways and compared: the three-dimensional table of docs/guide/three_dimensions.md.
 
 :func:`checked_transfer` scans the departure longitudes
 (:func:`esail_ocp.direct.transfer.solve_transfer`), refines the fastest start to its switching
 structure (:mod:`esail_ocp.direct.refine`) and solves the indirect problem seeded by the refined
 solution's costates (:func:`esail_ocp.indirect.solve_indirect`); the plain and the refined flight
 times are both compared with that one extremal, and both are re-simulated. :data:`TABLE_CASES` are
-the cases of the README's table: Mars's J2000 mean orbit, a pure 10-deg plane change of the 1 AU
+the cases of the table of docs/guide/three_dimensions.md: Mars's J2000 mean orbit, a pure 10-deg plane change of the 1 AU
 circle and 433 Eros's orbit from the shipped MPC catalogue; :func:`transfer_table` solves them.
 """
 
@@ -58,7 +58,7 @@ class CheckedTransfer:
         return (solution.tf_days - self.indirect.tf_days) / self.indirect.tf_days
 
     def row(self) -> dict:
-        """One line of the README's table."""
+        """One line of the table of docs/guide/three_dimensions.md."""
         plain, refined, indirect = self.plain, self.refined, self.indirect
         ok = refined is not None and refined.success
         starts = plain.starts
@@ -140,7 +140,7 @@ def checked_transfer(mission, sail, *, longitudes_deg=None, tolerance: float = T
     return CheckedTransfer(plain, refined, solve_indirect(seed))
 
 
-#: The README's table: (mission, sail) factories by name (the catalogue is read when asked).
+#: The table of docs/guide/three_dimensions.md: (mission, sail) factories by name (the catalogue is read when asked).
 TABLE_CASES = {
     "Mars J2000": (lambda: OrbitTransfer(body_orbit("mars")), lambda: Sail(0.5, 20.0)),
     "10-deg plane change": (
@@ -167,6 +167,6 @@ def transfer_table(names=tuple(TABLE_CASES), longitudes_deg=None, verbose: bool 
     return pd.DataFrame(rows)
 
 
-if __name__ == "__main__":  # python -m esail_ocp.studies.transfers: the README's table
+if __name__ == "__main__":  # python -m esail_ocp.studies.transfers: the table of docs/guide/three_dimensions.md
     with pd.option_context("display.width", 250, "display.max_columns", 30):
         print(transfer_table(verbose=True).to_string(index=False))

@@ -42,6 +42,10 @@ class Comparison:
 
     Attributes
     ----------
+    direct : Solution
+        The direct solution compared.
+    indirect : IndirectSolution
+        The indirect extremal it is compared with.
     tf_direct_days, tf_indirect_days : float
         The two flight times.
     tf_difference_days : float
@@ -56,18 +60,30 @@ class Comparison:
         Their maxima.
     costate_difference : dict
         For every costate that does not vanish along the extremal (planar polar: lambda_r,
-        lambda_vr, lambda_vtheta): max |estimate - extremal| / max |extremal|, the estimate being
+        lambda_vr, lambda_vtheta): ``max |estimate - extremal| / max |extremal|``, the estimate being
         the direct solution's normalised defect multipliers.
     lambda_theta_estimate_max : float
-        max |lambda_theta| of the direct estimate (0 in exact arithmetic); NaN in a state model
+        ``max |lambda_theta|`` of the direct estimate (0 in exact arithmetic); NaN in a state model
         without a polar angle.
     switch_times_direct_days, switch_times_indirect_days : tuple
         Thrust on/off times of each.
     max_switch_time_difference_days : float or None
         Largest difference of matching switch times; None when the structures differ.
     coast_arcs_direct_days, coast_arcs_indirect_days : tuple of (start, end)
+        The coast arcs [days] of each solution.
     costates : CostateEstimate
         The direct costate estimate itself (for plotting).
+
+    Examples
+    --------
+    >>> from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
+    >>> direct = solve(Rendezvous.to_target("venus"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> check = compare(direct, solve_indirect(direct))
+    >>> table = check.to_dataframe()  # one row per quantity
+    >>> table.iloc[0]["quantity"]
+    'flight time'
+    >>> check.max_position_difference_km < 1e4  # the trajectories agree to well under 0.001 AU
+    True
     """
 
     direct: Solution = field(repr=False)
@@ -159,6 +175,14 @@ def compare(direct: Solution, indirect: IndirectSolution) -> Comparison:
     Comparison
         Use ``.to_dataframe()`` for the table, :func:`esail_ocp.plotting.plot_comparison` for the
         costates and the switching function.
+
+    Examples
+    --------
+    >>> from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
+    >>> direct = solve(Rendezvous.to_target("venus"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> check = compare(direct, solve_indirect(direct))
+    >>> abs(check.relative_difference_tf) < 1e-4  # the acceptance criterion (docs/method.md, section 10)
+    True
     """
     if not direct.success:
         raise ValueError(f"direct.status = {direct.status!r} ({direct.message}) is out of range: must be 'optimal' to compare")
