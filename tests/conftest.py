@@ -116,3 +116,30 @@ def venus_refined(venus_solution):
 def mars_refined_indirect(mars_solution, mars_refined):
     """The indirect extremal seeded from the refined Earth-Mars solution."""
     return solve_indirect(mars_solution.mission, mars_solution.sail, mars_refined)
+
+
+def copy_tracked_tree(dest):
+    """Copy the repository's files as a clone has them (tracked, or new and not ignored) to
+    ``dest``: builds run there, so they never write into the source tree that other test workers
+    read, and they see only what a clone would."""
+    import subprocess
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    listed = subprocess.run(
+        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=root, check=True, capture_output=True
+    ).stdout.decode()
+    dest = Path(dest)
+    for name in filter(None, listed.split("\0")):
+        source = root / name
+        if source.is_file():  # a file deleted but not yet staged is listed and absent
+            target = dest / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, target)
+    return dest
+
+
+@pytest.fixture
+def tracked_tree(tmp_path):
+    """A copy of the repository's tracked files in a temporary folder (:func:`copy_tracked_tree`)."""
+    return copy_tracked_tree(tmp_path / "tree")
