@@ -83,12 +83,12 @@ def test_mars_window_direct_against_indirect(mars_window):
 def test_mars_window_is_never_faster_than_orbit_to_orbit(mars_window, mean_orbit_optimum):
     """Phasing only adds conditions: the best dated flight time over a window longer than a synodic
     period is at least the orbit-to-orbit minimum between the mean orbits (to 1e-4: the planets'
-    elements drift from J2000 by their rates). It comes within half a per cent (README)."""
+    elements drift from J2000 by their rates). It comes within half a per cent (docs/guide/dated.md)."""
     _, refined, indirect = mars_window
     assert MARS_WINDOW_DAYS > 780.0
     assert indirect.tf_days >= mean_orbit_optimum.tf_days * (1.0 - 1e-4)
     assert refined.tf_days >= mean_orbit_optimum.tf_days * (1.0 - 1e-4)
-    # and close (measured 0.40 %, README): a regression guard against a start that misses the phasing
+    # and close (measured 0.40 %, docs/guide/dated.md): a regression guard against a start that misses the phasing
     assert indirect.tf_days <= 1.01 * mean_orbit_optimum.tf_days
 
 

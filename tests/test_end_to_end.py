@@ -1,4 +1,4 @@
-"""End-to-end: every problems/ script, every notebook, the README's code and the benchmark."""
+"""End-to-end: every problems/ script, every notebook and the benchmarks (the README's and the site's code: test_docs)."""
 
 from __future__ import annotations
 
@@ -92,15 +92,6 @@ def test_notebook_executes_in_full(name, monkeypatch):
     test_notebook_executes(ROOT / "notebooks" / f"{name}.ipynb")
 
 
-def test_readme_python_examples(tmp_path, monkeypatch):
-    """Every ```python block of the README runs as written."""
-    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
-    assert blocks
-    monkeypatch.chdir(tmp_path)
-    for code in blocks:
-        exec(compile(code, "README.md", "exec"), {"__name__": "__readme__"})
-
-
 def _run_benchmark(script: str, *args: str) -> dict:
     """Run a benchmarks/ script; return the JSON object on its last line."""
     proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), *args], capture_output=True, text=True, timeout=300)
@@ -128,7 +119,8 @@ def test_ci_runs_the_readme_test_command():
     """.ci/run calls exactly the README's "install everything and run the tests" command."""
     readme = (ROOT / "README.md").read_text()
     commands = re.findall(r"```bash\n(.*?)\n```", readme, flags=re.S)
-    test_command = next(c for c in commands if "pytest" in c)
+    lines = [ln for c in commands for ln in c.splitlines() if not ln.startswith("#")]  # a block may say why it is not executed
+    test_command = next(ln for ln in lines if "pytest" in ln)
     ci_lines = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text().splitlines()]
     assert test_command.strip() in ci_lines
 

@@ -159,7 +159,7 @@ def test_inclined_refined_transfers_meet_the_indirect_solution(target, a0, alpha
     """Mars's J2000 mean orbit (0.5 mm/s^2, 20 deg), a 10-deg plane change of the 1 AU circle and
     433 Eros's orbit from the shipped MPC catalogue (1 mm/s^2, 30 deg), each from one start of
     the departure scan (a start of the default set whose release reaches the scan's best, the
-    whole scan being in tests/test_transfer.py and the README), in the default (cylindrical)
+    whole scan being in tests/test_transfer.py and docs/guide/three_dimensions.md), in the default (cylindrical)
     model: direct against the 3D indirect solution, <= 1e-4 plain (measured 4.9e-7, 1.2e-8,
     1.7e-8) and <= 1e-7 refined at tolerance 1e-10 (measured 4.7e-10, 8.1e-9, 1.2e-9);
     re-simulated final_state_error <= 1e-6 (measured <= 1.5e-7)."""
