@@ -41,14 +41,15 @@ PAPER_SAIL = dict(a0_mm_s2=0.5, alpha_max_deg=20.0)
 LONGEST_FIRST = (
     "test_end_to_end.py::test_notebook_executes[02_rendezvous]",  # ~60 s
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig12]",  # ~38 s
+    "test_docs.py::test_page_python_blocks_run[docs/guide/dated.md]",  # ~40 s
     "test_end_to_end.py::test_notebook_executes[03_radial_missions]",  # ~35 s
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig13]",  # ~24 s
     "test_end_to_end.py::test_notebook_executes[06_near_earth_asteroids]",  # ~20 s
     "test_properties.py::test_refinement_is_finite_or_failed",  # ~10 s
     "test_end_to_end.py::test_fig13_script_quick",  # ~16 s
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig8a]",  # ~16 s
-    "test_end_to_end.py::test_readme_python_examples",  # ~15 s
     "test_end_to_end.py::test_notebook_executes[05_refinement]",  # ~15 s
+    "test_docs.py::test_site_quick_build",  # ~12 s
     "test_end_to_end.py::test_sweep_benchmark_quick",  # ~14 s
     "test_sweep.py::test_stopped_sweep_resumes_without_loss_or_duplicates[processes]",  # ~14 s
     "test_end_to_end.py::test_benchmark_quick",  # ~14 s
