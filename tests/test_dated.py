@@ -443,3 +443,22 @@ def test_nearest_asteroids_follow_their_rule():
     chosen = dv.loc[names].to_numpy()
     assert len(set(names)) == 10 and np.all(np.diff(chosen) >= 0.0)
     assert chosen[-1] <= dv.drop(names).min()
+
+
+def test_shipped_many_target_table_follows_its_rule_and_the_lower_bound():
+    """docs/data/best_departures_100.csv (docs/data/README.md): its targets are the stated rule's
+    100, in its order; every solved flight time is no shorter than its orbit-to-orbit time (the
+    phasing only adds constraints; the same lower bound as for Mars above, where the shipped
+    table's closest is 0.31 % above it), its dates are in the window and the arrival follows."""
+    from pathlib import Path
+
+    table = pd.read_csv(Path(__file__).resolve().parents[1] / "docs" / "data" / "best_departures_100.csv")
+    assert list(table["target"]) == nearest_asteroids(100, max_synodic_days=800.0)
+    solved = table[table["status"] == "optimal"]
+    assert len(solved) >= 99  # a failed target keeps its row with IPOPT's message
+    assert (solved["tf_days"] >= solved["orbit_to_orbit_tf_days"] * (1 - 1e-4)).all()
+    depart = pd.to_datetime(solved["departure_date"])
+    second = pd.Timedelta(seconds=1)  # the dates are written to the second: a date on a bound may round past it
+    assert depart.min() >= pd.Timestamp("2030-01-01") - second and depart.max() <= pd.Timestamp("2032-03-11") + second
+    flown = (pd.to_datetime(solved["arrival_date"]) - depart).dt.total_seconds() / 86400.0
+    assert np.allclose(flown, solved["tf_days"], atol=1.0 / 86400.0 * 2)  # ISO dates to the second
