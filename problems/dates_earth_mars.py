@@ -59,10 +59,21 @@ def setup(start: str = START, end: str = END) -> tuple[BodyTransfer, Sail]:
     return body_transfer("earth", "mars", start, window_days=window), Sail(a0_mm_s2=1.0, alpha_max_deg=20.0)
 
 
-def main(plot_path: str | None = None, step_days: float = 10.0, start: str = START, end: str = END) -> DatedResult:
-    """Scan, solve the free date, refine, check by shooting, print, optionally draw."""
+def main(
+    plot_path: str | None = None,
+    step_days: float = 10.0,
+    start: str = START,
+    end: str = END,
+    reference_longitudes_deg: tuple[float, ...] | None = None,
+) -> DatedResult:
+    """Scan, solve the free date, refine, check by shooting, print, optionally draw.
+
+    ``reference_longitudes_deg``: the departure longitudes of the orbit-to-orbit reference's
+    starts (by default those of :func:`esail_ocp.solve_transfer`, 12; fewer make a quick run).
+    """
     mission, sail = setup(start, end)
-    reference = orbit_to_orbit(mission, sail)
+    options = {} if reference_longitudes_deg is None else {"longitudes_deg": reference_longitudes_deg}
+    reference = orbit_to_orbit(mission, sail, **options)
     scan = scan_departures(mission, sail, step_days=step_days, reference=reference)
     best = refine(solve_dated(mission, sail, reference=reference))
     indirect = solve_indirect(best)

@@ -194,11 +194,20 @@ def test_transfer_scripts_quick(name, start_deg, tmp_path, capsys):
 
 
 def test_dates_script_quick(tmp_path, capsys):
-    """problems/dates_earth_mars.py on [2031-05-05, 2031-06-04] every 15 days (the 2030-2032 window
-    every 10 days runs under -m slow): the free-date optimum, refined, agrees with the indirect
-    solution to 1e-7 and is re-simulated to a final-state error <= 1e-6; the figure is drawn."""
+    """problems/dates_earth_mars.py on [2031-05-05, 2031-06-04] every 15 days, its orbit-to-orbit
+    reference from the 4 starts of the many-target search (the 2030-2032 window every 10 days, the
+    reference from 12 starts, runs under -m slow): the free-date optimum, refined, agrees with the
+    indirect solution to 1e-7 and is re-simulated to a final-state error <= 1e-6; the figure is drawn."""
+    from esail_ocp.studies.departures import TARGET_REFERENCE_LONGITUDES_DEG
+
     module = _load(ROOT / "problems" / "dates_earth_mars.py")
-    result = module.main(str(tmp_path / "dates.png"), step_days=15.0, start="2031-05-05", end="2031-06-04")
+    result = module.main(
+        str(tmp_path / "dates.png"),
+        step_days=15.0,
+        start="2031-05-05",
+        end="2031-06-04",
+        reference_longitudes_deg=TARGET_REFERENCE_LONGITUDES_DEG,
+    )
     assert result.success
     assert abs(result.indirect.tf_days - result.best.tf_days) / result.best.tf_days <= 1e-7
     assert result.best.verification.final_state_error <= 1e-6
