@@ -72,8 +72,7 @@ def main(
     starts (by default those of :func:`esail_ocp.solve_transfer`, 12; fewer make a quick run).
     """
     mission, sail = setup(start, end)
-    options = {} if reference_longitudes_deg is None else {"longitudes_deg": reference_longitudes_deg}
-    reference = orbit_to_orbit(mission, sail, **options)
+    reference = orbit_to_orbit(mission, sail, longitudes_deg=reference_longitudes_deg)  # None: the default starts
     scan = scan_departures(mission, sail, step_days=step_days, reference=reference)
     best = refine(solve_dated(mission, sail, reference=reference))
     indirect = solve_indirect(best)

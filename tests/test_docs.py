@@ -16,6 +16,7 @@ from __future__ import annotations
 import dataclasses
 import doctest
 import html.parser
+import importlib
 import inspect
 import os
 import re
@@ -191,7 +192,7 @@ def test_every_public_name_is_in_the_reference():
     listed = re.findall(r"^   ([A-Za-z_][A-Za-z0-9_]*)$", text, flags=re.M) + list(CONSTANT_MODULES)
     assert sorted(listed) == sorted(esail_ocp.__all__)
     for name, module in CONSTANT_MODULES.items():
-        assert getattr(esail_ocp, name) is getattr(__import__(module, fromlist=[name]), name)
+        assert getattr(esail_ocp, name) is getattr(importlib.import_module(module), name)
 
 
 @pytest.mark.parametrize("name", [n for n, o in _public_objects() if inspect.isclass(o) or inspect.isfunction(o)])
