@@ -8,9 +8,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from esail_ocp.constants import TU_DAYS, canonical_to_mm_s2, rate_canonical_to_deg_day
+from esail_ocp.constants import TU_DAYS, rate_canonical_to_deg_day
 from esail_ocp.missions import Guess, Rendezvous
-from esail_ocp.models.esail import Sail, angles_from_control
+from esail_ocp.models.esail import Sail
 from esail_ocp.models.state_model import state_model_of
 
 #: Throttle below which a sample counts as coasting when coast arcs are located.
@@ -37,11 +37,8 @@ DATAFRAME_COLUMNS = (
 
 def throttle_of(sail, u) -> np.ndarray:
     """The throttle of controls ``u`` (n_controls, m): the propulsion model's ``throttle(u)``
-    where it has one (the attitude model, whose full-throttle ``|u|`` is not 1), else ``|u|``."""
-    throttle = getattr(sail, "throttle", None)
-    if callable(throttle):
-        return np.asarray(throttle(u), dtype=float)
-    return np.sqrt(np.sum(np.asarray(u, dtype=float) ** 2, axis=0))
+    (``|u|``, or the attitude model's, whose full-throttle ``|u|`` is not 1)."""
+    return np.asarray(sail.throttle(u), dtype=float)
 
 
 def find_coast_arcs(t: np.ndarray, throttle: np.ndarray, threshold: float = COAST_THRESHOLD):
@@ -120,7 +117,7 @@ class TrajectoryResult:
         """Thrust angle [rad] at every sample (the state model's ``thrust_angle``: planar, alpha
         signed; in 3D, the cone angle); NaN where the throttle is ~0 (coasting)."""
         state = state_model_of(self.mission)
-        angle = state.thrust_angle(self.u) if hasattr(state, "thrust_angle") else angles_from_control(self.u[0], self.u[1])[0]
+        angle = state.thrust_angle(self.u)
         return np.where(self.throttle < ALPHA_UNDEFINED_BELOW, np.nan, angle)
 
     @property
@@ -155,9 +152,9 @@ class TrajectoryResult:
             "alpha_deg": np.degrees(self.alpha),
             "throttle": self.throttle,
         }
-        pitch = getattr(self.sail, "pitch", None)
-        if callable(pitch):  # the attitude model: the sail normal's pitch from the Sun line, NaN while coasting
-            columns["pitch_deg"] = np.where(self.throttle < ALPHA_UNDEFINED_BELOW, np.nan, np.degrees(pitch(self.u)))
+        pitch = self.sail.pitch(self.u)
+        if pitch is not None:  # the attitude model: the sail normal's pitch from the Sun line, NaN while coasting
+            columns["pitch_deg"] = np.where(self.throttle < ALPHA_UNDEFINED_BELOW, np.nan, np.degrees(pitch))
         return columns
 
 
@@ -288,13 +285,7 @@ class Solution(TrajectoryResult):
         state = state_model_of(self.mission)
         accel = self.sail.acceleration(state.radius(self.x))
         shape = np.asarray(self.sail.thrust_shape(self.u))  # the control itself for an E-sail; a solar sail's force model
-        if hasattr(state, "thrust_columns"):
-            thrust = state.thrust_columns(self.x, accel * shape)
-        else:  # a state model written before it had thrust_columns: planar, (radial, circumferential)
-            thrust = {
-                "accel_r_mm_s2": canonical_to_mm_s2(accel * shape[0]),
-                "accel_theta_mm_s2": canonical_to_mm_s2(accel * shape[1]),
-            }
+        thrust = state.thrust_columns(self.x, accel * shape)
         if "out_of_plane_deg" in thrust:  # an angle of the thrust direction: undefined while coasting, as alpha
             thrust["out_of_plane_deg"] = np.where(self.throttle < ALPHA_UNDEFINED_BELOW, np.nan, thrust["out_of_plane_deg"])
         data = {**self._trajectory_columns(), **thrust}
@@ -308,8 +299,8 @@ class Solution(TrajectoryResult):
         alpha the angle of the sail's own axis from the Sun line (the thrust angle for the cone
         model, whose thrust is along it; the normal's pitch for the attitude model, whose
         thrust is not)."""
-        pitch = getattr(self.sail, "pitch", None)
-        angle = self.alpha if not callable(pitch) else np.where(np.isnan(self.alpha), np.nan, pitch(self.u))
+        pitch = self.sail.pitch(self.u)
+        angle = self.alpha if pitch is None else np.where(np.isnan(self.alpha), np.nan, pitch)
         return sail_inertial_rate(self.t, state_model_of(self.mission).polar_angle(self.x), angle)
 
     def control_segments(self) -> list:
@@ -343,8 +334,8 @@ class Solution(TrajectoryResult):
             "a0_mm_s2": self.sail.a0_mm_s2,
             # null for a model whose cone is not a parameter (the attitude model: its own cone,
             # limited only through the pitch)
-            "alpha_max_deg": self.sail.alpha_max_deg if getattr(self.sail, "cone_is_a_parameter", True) else None,
-            **({"pitch_max_deg": self.sail.pitch_max_deg} if hasattr(self.sail, "pitch_max_deg") else {}),
+            "alpha_max_deg": self.sail.alpha_max_deg if self.sail.cone_is_a_parameter else None,
+            **({"pitch_max_deg": self.sail.pitch_max_deg} if self.sail.steers_by_attitude else {}),
             "kappa": self.sail.kappa,
             "thrust_law": self.sail.thrust_law_label(),
             "verification": None if self.verification is None else self.verification.to_dict(),

@@ -230,7 +230,6 @@ def test_former_names_still_work_and_say_so():
         propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))  # read under the old name
     assert propulsion.SOLAR_GUESS_STRETCHES == SolarSail.guess_stretches
     assert propulsion.EXTRA_START_MAX_ITER == direct.EXTRA_START_MAX_ITER
-    assert direct.UNIT_NORMAL_TOL == SolarSail.UNIT_NORMAL_TOL
 
 
 def test_former_names_of_the_wire_density_and_payload_fractions_still_work_and_say_so():

@@ -20,6 +20,8 @@ import pytest
 
 from esail_ocp import Rendezvous, Sail, ShootingGuess, compare, solve, solve_indirect
 from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s
+from esail_ocp.missions.base import MissionBase
+from esail_ocp.models.base import StateModelBase
 from esail_ocp.models.polar import PLANAR_POLAR, circular_state, polar_dynamics
 from esail_ocp.models.state_model import state_model_of
 
@@ -70,7 +72,7 @@ def test_polar_primer_is_the_velocity_costates():
 
 
 @dataclass(frozen=True)
-class CartesianState:
+class CartesianState(StateModelBase):  # a user-written state model: the contract's defaults from the base
     """Planar heliocentric Cartesian coordinates, the thrust direction in the local frame."""
 
     n_states = 4
@@ -144,7 +146,7 @@ def _to_cartesian(x):
 
 
 @dataclass(frozen=True)
-class CartesianRendezvous:
+class CartesianRendezvous(MissionBase):  # a user-written mission: the contract's defaults from the base
     """Mengali et al. 2008's circle-to-circle rendezvous (Eqs. (18)-(19) and (25)) posed in Cartesian states."""
 
     polar: Rendezvous

@@ -356,11 +356,11 @@ def arcs_for(state, sail=None):
     """The arcs of a state model's controls: planar (in-plane steering) or 3D (u in the model's
     control frame, its first axis the Sun line), of the cone model or, for a ``sail`` of the
     attitude model (propulsion ``"esail-huo"``), of that model; ``ValueError`` for any other state."""
-    attitude = getattr(sail, "propulsion", None) == "esail-huo"
+    attitude = sail is not None and sail.steers_by_attitude
     limited = attitude and sail.pitch_max is not None
-    if getattr(state, "in_plane_steering", False) and state.n_controls == 2:
+    if state.in_plane_steering and state.n_controls == 2:
         return ATTITUDE_ARCS[2, limited] if attitude else PLANAR_ARCS
-    if getattr(state, "n_controls", None) == 3 and hasattr(state, "thrust_columns"):
+    if state.n_controls == 3:
         return ATTITUDE_ARCS[3, limited] if attitude else SPATIAL_ARCS
     raise ValueError(
         f"mission.state_model = {state!r} is out of range for refine: the refinement knows the planar polar "

@@ -139,8 +139,7 @@ def phased_guess(mission: BodyTransfer, reference: Solution, depart_days: float)
     x[:, 0] = np.asarray(at.state_model.to_cartesian(at.initial_state()), dtype=float)
     model = at.state_model
     x_model = np.asarray(model.from_cartesian(x), dtype=float)
-    if hasattr(model, "aligned"):
-        x_model = model.aligned(x_model, at.initial_state())
+    x_model = model.aligned(x_model, at.initial_state())
     u_model = (
         model.from_orbital_frame(x_model, u_frame) if model is not CARTESIAN_3D else CARTESIAN_3D.from_orbital_frame(x, u_frame)
     )
@@ -240,10 +239,7 @@ def solve_dated(mission: BodyTransfer, sail, *, reference: Solution | None = Non
 
 def _objective(solution: Solution) -> float:
     """What the mission minimises, in days: the flight time, or the arrival date."""
-    mission = solution.mission
-    if mission.objective == "arrival":
-        return mission.solved_departure_days + solution.tf_days
-    return solution.tf_days
+    return solution.mission.figure_of_merit_days(solution)
 
 
 #: The largest a0 [mm/s^2] :func:`solve_arriving` tries before it reports that none was found.

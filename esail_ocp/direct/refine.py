@@ -42,7 +42,6 @@ from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.arcs import arcs_for, law_branch
 from esail_ocp.direct.departure import (
-    dated,
     departure_expression,
     initial_state_parameters,
     initial_state_values,
@@ -489,8 +488,7 @@ def _define_phases(b: core.Builder, mission, sail: Sail, phases: list) -> None:
     offset = objective_offset(mission, departure)  # the departure offset, for the earliest arrival
     b.minimize(ca.sum1(d) if offset is None else ca.sum1(d) + offset / t_scale)
     b.output("durations", t_scale * d)
-    if dated(mission):
-        b.output("tf", tf)  # read by solved_mission
+    b.output("tf", tf)  # read by solved_mission (a dated mission's arrival date)
 
 
 def _solve_phases(mission, sail: Sail, phases: list, guess: _Trajectory, options: Mapping) -> _PhaseResult:
@@ -583,9 +581,7 @@ def _departs_on_its_body_orbit(mission) -> bool:
     """Whether a coast at the departure is a later departure date (:func:`_restructure`): a dated
     mission with its date free, no excess speed (a coast then follows the body's own orbit), and
     a date not on its window's end (where a later date is not allowed and a coast may be optimal)."""
-    if not (dated(mission) and mission.free_date and mission.v_inf == 0.0):
-        return False
-    return mission.window_tu - mission.departure_offset_guess() > 1e-6
+    return mission.ends().coast_is_a_later_departure()
 
 
 def _restructure(

@@ -10,7 +10,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
-from esail_ocp import _validate
+from esail_ocp import _validate, contracts
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
@@ -27,7 +27,6 @@ from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess, Rendezvous, Unreachable
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import sail_dynamics_function
-from esail_ocp.models.solar_sail import SolarSail
 from esail_ocp.models.state_model import require_same_state, state_model_of
 from esail_ocp.solution import Solution, TrajectoryResult, find_coast_arcs, throttle_of
 from esail_ocp.transcriptions import get_transcription, uniform_mesh
@@ -167,7 +166,7 @@ def solve(
     _check_interfaces(mission, sail)
     mission.check_sail(sail)
     first = _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start)
-    extras = mission.extra_first_guesses(sail) if guess is None and hasattr(mission, "extra_first_guesses") else []
+    extras = mission.extra_first_guesses(sail) if guess is None else []
     if not extras or first.status == "unreachable":
         return _verified(first)
     # Other starts, the fastest answer kept. An extra start that fails is dropped, not rescued,
@@ -208,40 +207,13 @@ def _verified(solution: Solution) -> Solution:
 
 #: IPOPT iterations allowed to each extra start (:meth:`Rendezvous.extra_first_guesses`).
 EXTRA_START_MAX_ITER = 300
-#: Former name of :attr:`esail_ocp.models.solar_sail.SolarSail.UNIT_NORMAL_TOL`, kept for old code.
-UNIT_NORMAL_TOL = SolarSail.UNIT_NORMAL_TOL
-
-#: What the direct solver asks of a propulsion model and of a mission (docs/method.md, section 5).
-MODEL_INTERFACE = (
-    "direct_parameters",
-    "direct_shape",
-    "parametric_acceleration",
-    "direct_control_set",
-    "relaxed_first",
-    "relaxation_is_exact",
-    "guess_stretches",
-    "guess_is_flown",
-    "guess_steering",
-    "guess_steering_label",
-    "thrust_law_label",
-    "thrust_shape",
-    "acceleration",
-)
-MISSION_INTERFACE = ("initial_state", "terminal_constraints", "target_vector", "initial_guess", "check_sail", "radius_floor_au")
-#: What a propulsion model needs besides MODEL_INTERFACE for a mission in three dimensions.
-MODEL_INTERFACE_3D = ("direct_control_set_3d",)
 
 
 def _check_interfaces(mission, sail) -> None:
-    """``ValueError`` naming what a user-written model or mission lacks, before anything is built."""
-    model_needs = MODEL_INTERFACE + (MODEL_INTERFACE_3D if state_model_of(mission).n_controls == 3 else ())
-    for name, obj, needed in (("sail", sail, model_needs), ("mission", mission, MISSION_INTERFACE)):
-        missing = [attr for attr in needed if not hasattr(obj, attr)]
-        if missing:
-            raise ValueError(
-                f"{name} = {obj!r} is out of range: a {name} for the direct solver needs {', '.join(missing)} "
-                "(see esail_ocp.Sail and esail_ocp.Rendezvous, and docs/method.md, section 5)"
-            )
+    """``ValueError`` naming what a user-written model or mission lacks of its contract
+    (:mod:`esail_ocp.contracts`), before anything is built."""
+    contracts.require(sail, contracts.Propulsion, "sail")
+    contracts.require(mission, contracts.Mission, "mission")
 
 
 def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start) -> Solution:
@@ -260,7 +232,7 @@ def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, ret
     elif isinstance(guess, TrajectoryResult):  # an indirect solution: its trajectory, no multipliers
         require_same_state(guess.mission, mission, "guess")
         guess = guess.as_guess()
-    elif not all(hasattr(guess, name) for name in ("tf", "s", "x", "u", "at")):
+    elif not isinstance(guess, Guess):
         raise ValueError(f"guess = {type(guess).__name__}: must be a Guess, a Solution or an IndirectSolution")
     if guess.x.shape[0] != state.n_states or guess.u.shape[0] != state.n_controls:
         raise ValueError(
@@ -420,13 +392,13 @@ def _compatible_duals(neighbour, problem_key: str):
     """The neighbour's multipliers if it was solved as a problem of exactly this shape, else None."""
     if neighbour is None or neighbour.duals is None:
         return None
-    return neighbour.duals if getattr(neighbour, "problem_key", "") == problem_key else None
+    return neighbour.duals if neighbour.problem_key == problem_key else None
 
 
 def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
     """Everything a plain problem bakes in; the numbers are parameters (:func:`_define_plain`)."""
     state_key = state_model_of(mission).shape_key()
-    mission_key = mission.shape_key() if hasattr(mission, "shape_key") else ""
+    mission_key = mission.shape_key()
     return (
         f"plain | mission={type(mission).__module__}.{type(mission).__qualname__} {mission_key} | state={state_key} "
         f"| {sail.direct_shape()} | method={method} | nodes={nodes} | relaxed={relaxed}"
@@ -435,13 +407,10 @@ def _shape_key(mission, sail, nodes: int, method: str, relaxed: bool) -> str:
 
 def _control_set(b, sail, state, u, model, relaxed: bool) -> list:
     """The propulsion model's direct control set on the controls ``u`` (n_controls, m) of ``state``
-    (in 3D, or in the plane for a model with ``adds_control_variables``, the model may add
-    variables of its own through ``b.variable``)."""
+    (the model may add variables of its own through ``b.variable``: the attitude model does)."""
     if state.n_controls == 3:
         return sail.direct_control_set_3d(u, model, relaxed=relaxed, variable=b.variable)
-    if getattr(sail, "adds_control_variables", False):
-        return sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed, variable=b.variable)
-    return sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed)
+    return sail.direct_control_set(u[0, :], u[1, :], model, relaxed=relaxed, variable=b.variable)
 
 
 def _define_plain(builder: core.Builder, mission, sail, nodes: int, method: str, relaxed: bool) -> None:
@@ -489,9 +458,8 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     t_start = time.perf_counter()
     method = get_transcription(method).name
     problem = plain_problem(mission, sail, nodes, method, relaxed)
-    aligned = getattr(state_model_of(mission), "aligned", None)
-    if aligned is not None:  # an angle state: the guess on the branch of this mission's x(0)
-        guess = Guess(tf=guess.tf, s=guess.s, x=aligned(guess.x, mission.initial_state()), u=guess.u)
+    # an angle state: the guess on the branch of this mission's x(0) (other states: unchanged)
+    guess = Guess(tf=guess.tf, s=guess.s, x=mission.state_model.aligned(guess.x, mission.initial_state()), u=guess.u)
     mesh = uniform_mesh(nodes - 1)
     t_scale = float(guess.tf)
     parameters = {
@@ -510,10 +478,10 @@ def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, nei
     def initial(problem):
         values = {**problem.phase_initial("flight", mesh, lambda s: guess.at(s)[0], lambda s: guess.at(s)[1]), "tf_ratio": 1.0}
         values.update(initial_state_values(mission, guess.x[:, 0]))
-        if state.n_controls == 3 and hasattr(sail, "direct_control_initial_3d"):
-            values.update(sail.direct_control_initial_3d(problem.phase_control_values("flight", values)))
-        elif state.n_controls == 2 and hasattr(sail, "direct_control_initial"):
-            values.update(sail.direct_control_initial(problem.phase_control_values("flight", values)))
+        controls = problem.phase_control_values("flight", values)
+        values.update(
+            sail.direct_control_initial_3d(controls) if state.n_controls == 3 else sail.direct_control_initial(controls)
+        )
         return values
 
     run = problem.solve(parameters, initial, options, lam_g0=duals)

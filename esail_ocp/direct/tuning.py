@@ -24,8 +24,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from esail_ocp.models.state_model import state_model_of
-
 #: Longest mesh interval of the automatic mesh for a free final velocity, days.
 FREE_VELOCITY_MAX_INTERVAL_DAYS = 10.0
 #: Fewest mesh points of the automatic mesh for a free final velocity.
@@ -54,14 +52,9 @@ class Tuning:
 
 
 def has_free_final_velocity(mission) -> bool:
-    """Whether ``mission``'s terminal conditions psi(x(tf)) = 0 leave the final velocity free
-    (fewer than its state model's ``orbit_conditions``; counted by evaluating them at the initial
-    state), or as the mission says (``free_final_velocity``: a dated mission's conditions need its dates)."""
-    said = getattr(mission, "free_final_velocity", None)
-    if said is not None:
-        return bool(said)
-    needed = state_model_of(mission).orbit_conditions
-    return len(mission.terminal_constraints(mission.initial_state())) < needed
+    """Whether ``mission``'s terminal conditions psi(x(tf)) = 0 leave the final velocity free, as
+    the mission says (:meth:`esail_ocp.missions.base.MissionBase.final_velocity_free`)."""
+    return bool(mission.final_velocity_free())
 
 
 def tuning_for(mission) -> Tuning:

@@ -29,6 +29,8 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import AU_M, TU_DAYS, VU_M_S
+from esail_ocp.missions.base import MissionBase
+from esail_ocp.missions.ends import DatedDeparture
 from esail_ocp.missions.ephemeris import Ephemeris, body_ephemeris, ephemeris_state, format_date, mean_longitude, parse_date
 from esail_ocp.missions.orbits import KeplerOrbit
 from esail_ocp.missions.transfer import NEAR_POLAR_DEG, OrbitTransfer
@@ -45,7 +47,7 @@ STATE_MODELS = (CARTESIAN_3D, CYLINDRICAL_3D)
 
 
 @dataclass(frozen=True)
-class BodyTransfer:
+class BodyTransfer(MissionBase):
     """Minimum-time transfer from one body to another on dates (module docstring).
 
     Parameters
@@ -229,10 +231,22 @@ class BodyTransfer:
         )
 
     # -- the mission interface ----------------------------------------------------------------
-    @property
-    def free_final_velocity(self) -> bool:
-        """Whether the arrival leaves the velocity free (a flyby)."""
+    def ends(self) -> DatedDeparture:
+        """The departure from the origin on a date, the arrival at the target's date
+        (:class:`~esail_ocp.missions.ends.DatedDeparture`)."""
+        return DatedDeparture(self)
+
+    def final_velocity_free(self) -> bool:
+        """Whether the arrival leaves the velocity free (a flyby): the conditions need the dates,
+        so the mission says, rather than the default's count at the initial state."""
         return self.flyby
+
+    def figure_of_merit_days(self, solution) -> float:
+        """What the mission minimises, in days: the flight time, or for the earliest arrival the
+        arrival date (TDB days from J2000) of the solved mission."""
+        if self.objective == "arrival":
+            return solution.mission.solved_departure_days + solution.tf_days
+        return solution.tf_days
 
     @property
     def name(self) -> str:

@@ -20,6 +20,7 @@ from esail_ocp.analytic.radial import distance as radial_distance
 from esail_ocp.analytic.radial import escape as radial_escape
 from esail_ocp.analytic.radial import resonance as radial_resonance
 from esail_ocp.constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
+from esail_ocp.missions.base import MissionBase
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import PLANAR_POLAR, PolarState, circular_state, sail_dynamics
 
@@ -85,7 +86,7 @@ class Guess:
 
 
 @dataclass(frozen=True)
-class Rendezvous:
+class Rendezvous(MissionBase):
     """Minimum-time coplanar circle-to-circle rendezvous.
 
     Mengali et al. 2008, Eqs. (18)-(19) and (25): start on a circular orbit of radius ``r0_au``
@@ -322,7 +323,7 @@ def _energy(x):
 
 
 @dataclass(frozen=True)
-class _ParkingOrbitMission:
+class _ParkingOrbitMission(MissionBase):
     """Common part of the minimum-time missions that start from a parking orbit.
 
     The thrust is switched on at the orbit's ``theta0_deg``; the final polar angle is free. The

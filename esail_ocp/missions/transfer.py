@@ -31,6 +31,8 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import AU_M, VU_M_S
+from esail_ocp.missions.base import MissionBase
+from esail_ocp.missions.ends import FixedDeparture, OrbitDeparture
 from esail_ocp.missions.orbits import KeplerOrbit, arrival_residuals_on, plane_residuals_on, state_on
 from esail_ocp.missions.planar import Guess, Rendezvous, full_thrust
 from esail_ocp.models.cartesian3d import CARTESIAN_3D, local_frame
@@ -65,7 +67,7 @@ NEAR_POLAR_DEG = 60.0
 
 
 @dataclass(frozen=True)
-class OrbitTransfer:
+class OrbitTransfer(MissionBase):
     """Minimum-time transfer from a departure orbit to a target orbit (module docstring).
 
     Parameters
@@ -262,6 +264,11 @@ class OrbitTransfer:
         return replace(self, departure_anomaly_deg=anomaly_deg, departure_longitude_deg=longitude_deg)
 
     # -- the mission interface ----------------------------------------------------------------
+
+    def ends(self) -> FixedDeparture:
+        """The departure orbit with its anomaly free (:class:`~esail_ocp.missions.ends.OrbitDeparture`)
+        where :attr:`free_departure`, else x(0) given."""
+        return OrbitDeparture(self) if self.free_departure else FixedDeparture(self)
 
     @property
     def name(self) -> str:

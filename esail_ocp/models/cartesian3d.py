@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s, canonical_to_mm_s2
+from esail_ocp.models.base import StateModelBase
 from esail_ocp.models.components import angle_from_first_axis, cross, dot, is_symbolic, stack
 
 #: Names of the state components, in order.
@@ -94,7 +95,7 @@ def cartesian_dynamics(x, u, acceleration: Callable):
 
 
 @dataclass(frozen=True)
-class CartesianState3D:
+class CartesianState3D(StateModelBase):
     """The heliocentric Cartesian state model in three dimensions (module docstring).
 
     The interface of :mod:`esail_ocp.models.state_model`. The primer vector is the velocity

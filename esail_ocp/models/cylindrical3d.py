@@ -47,6 +47,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
+from esail_ocp.models.base import StateModelBase
 from esail_ocp.models.cartesian3d import CARTESIAN_3D, _rows, local_frame
 from esail_ocp.models.components import dot, is_symbolic, stack
 
@@ -116,7 +117,7 @@ def _from_frame(u, frame) -> list:
 
 
 @dataclass(frozen=True)
-class CylindricalState3D:
+class CylindricalState3D(StateModelBase):
     """The cylindrical state model in three dimensions (module docstring). The primer vector is
     the velocity costate in the control frame (r_hat, theta_hat, l_hat)."""
 

@@ -33,6 +33,7 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
+from esail_ocp.models.base import PropulsionBase
 from esail_ocp.models.cone3d import DEFAULT_CONE_FORM, ConeLaw3D, check_cone_form, cone_constraints, cone_initial
 from esail_ocp.models.control_law import ArcMode, planar_next_mode
 
@@ -114,7 +115,7 @@ def _law_key(law) -> str:
 
 
 @dataclass(frozen=True)
-class Sail:
+class Sail(PropulsionBase):
     """An E-sail described by its thrust law.
 
     Parameters
@@ -278,7 +279,7 @@ class Sail:
             return p[0] * self.law.ratio(r)
         return power_law_acceleration(r, p[0], p[1])
 
-    def direct_control_set(self, u_r, u_theta, p, relaxed: bool = False) -> list:
+    def direct_control_set(self, u_r, u_theta, p, relaxed: bool = False, variable=None) -> list:
         """The direct control set as Opti constraints on CasADi rows ``u_r``, ``u_theta``.
 
         The cone of :func:`control_set_constraints` with tan(alpha_max) = p[2]. For alpha_max = 0,

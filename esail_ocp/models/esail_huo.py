@@ -48,6 +48,7 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
+from esail_ocp.models.base import PropulsionBase
 from esail_ocp.models.control_law import ArcMode, planar_next_mode
 from esail_ocp.models.esail import KAPPA_DEFAULT, _law_key, power_law_acceleration
 from esail_ocp.models.solar3d import SolarLaw3D
@@ -122,7 +123,7 @@ def _planar_initial(u_r, s) -> tuple[np.ndarray, np.ndarray]:
 
 
 @dataclass(frozen=True)
-class HuoSail:
+class HuoSail(PropulsionBase):
     """An E-sail whose thrust follows from its attitude (Huo, Mengali & Quarta 2018; module docstring).
 
     Parameters
@@ -184,8 +185,8 @@ class HuoSail:
     refinable = True
     #: The propulsion system's name (:data:`esail_ocp.models.solar_sail.PROPULSIONS`).
     propulsion = "esail-huo"
-    #: The direct set adds variables per control sample (throttle, pitch line) in 2D as in 3D.
-    adds_control_variables = True
+    #: The thrust follows from the sail's attitude: the refinement's arcs are the attitude model's.
+    steers_by_attitude = True
     #: The thrust cone is the model's own (asin(1/3), or the pitch limit's), not a parameter.
     cone_is_a_parameter = False
 

@@ -23,6 +23,7 @@ import casadi as ca
 import numpy as np
 
 from esail_ocp.constants import AU_M, VU_M_S, canonical_to_km_s, canonical_to_mm_s2
+from esail_ocp.models.base import StateModelBase
 from esail_ocp.models.components import stack
 
 #: Names of the state components, in order.
@@ -69,7 +70,7 @@ def _cartesian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 @dataclass(frozen=True)
-class PolarState:
+class PolarState(StateModelBase):
     """The planar heliocentric polar state model, x = (r, theta, v_r, v_theta).
 
     Mengali et al. 2008, Eqs. (14)-(17); the interface of :mod:`esail_ocp.models.state_model`.

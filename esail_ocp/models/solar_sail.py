@@ -41,6 +41,7 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
+from esail_ocp.models.base import PropulsionBase
 from esail_ocp.models.control_law import ArcMode
 from esail_ocp.models.esail import ConeLaw, power_law_acceleration
 from esail_ocp.models.solar3d import SolarLaw3D, solar_control_initial_3d, solar_control_set_3d
@@ -112,7 +113,7 @@ PROPULSIONS = ("esail", "esail-huo", "solar-ideal", "solar-optical")
 
 
 @dataclass(frozen=True)
-class SolarSail:
+class SolarSail(PropulsionBase):
     """A flat solar sail described by its characteristic acceleration and optics.
 
     Parameters
@@ -259,7 +260,7 @@ class SolarSail:
         """:meth:`acceleration` with a_c taken from ``p`` (:meth:`direct_parameters`)."""
         return power_law_acceleration(r, p[0], KAPPA_SOLAR)
 
-    def direct_control_set(self, u_r, u_theta, p, relaxed: bool = False) -> list:
+    def direct_control_set(self, u_r, u_theta, p, relaxed: bool = False, variable=None) -> list:
         """:meth:`control_constraints` as Opti constraints on CasADi rows ``u_r``, ``u_theta``."""
         inequalities, equalities = self.control_constraints(u_r, u_theta, relaxed=relaxed)
         return [g <= 0 for g in inequalities] + [h == 0 for h in equalities]

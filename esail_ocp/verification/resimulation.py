@@ -278,8 +278,6 @@ def _compiled_flight(solution: Solution):
         return None
     if solution.t.size < 3 or solution.t.size % 2 == 0:
         return None
-    if not hasattr(solution.sail, "direct_parameters"):
-        return None
     t, u = solution.t, solution.u
     intervals = (t.size - 1) // 2
     coefficients = np.vstack([u[:, 0:-1:2], u[:, 1::2], u[:, 2::2]])

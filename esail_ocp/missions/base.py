@@ -1,0 +1,52 @@
+"""The defaults of the mission contract (:class:`esail_ocp.contracts.Mission`), in one place.
+
+A mission derives from :class:`MissionBase` and overrides what differs: the solvers call every
+member of the contract and never ask whether a mission has one.
+"""
+
+from __future__ import annotations
+
+from esail_ocp.missions.ends import FixedDeparture
+from esail_ocp.models.polar import PLANAR_POLAR
+
+
+class MissionBase:
+    """The optional members of a mission, with their defaults: planar polar, x(0) given, the
+    flight time minimised, no first guesses besides the mission's own.
+
+    Examples
+    --------
+    >>> from esail_ocp import Rendezvous
+    >>> mission = Rendezvous.to_target("mars")
+    >>> mission.shape_key(), mission.extra_first_guesses(None), mission.final_velocity_free()
+    ('', [], False)
+    """
+
+    #: The state model (:mod:`esail_ocp.models.state_model`): planar polar unless the mission says otherwise.
+    state_model = PLANAR_POLAR
+
+    @property
+    def name(self) -> str:
+        """A label for tables and messages: the mission's class name."""
+        return type(self).__name__
+
+    def shape_key(self) -> str:
+        """What a built problem bakes in of the mission beyond its type: nothing."""
+        return ""
+
+    def extra_first_guesses(self, sail) -> list:
+        """First guesses the solver tries besides :meth:`initial_guess`, keeping the fastest: none."""
+        return []
+
+    def ends(self):
+        """The departure and end conditions (:mod:`esail_ocp.missions.ends`): x(0) given."""
+        return FixedDeparture(self)
+
+    def final_velocity_free(self) -> bool:
+        """Whether the terminal conditions psi(x(tf)) = 0 leave the final velocity free: fewer of
+        them than the state model's ``orbit_conditions`` (counted at the initial state)."""
+        return len(self.terminal_constraints(self.initial_state())) < self.state_model.orbit_conditions
+
+    def figure_of_merit_days(self, solution) -> float:
+        """What the mission minimises, in days: the flight time."""
+        return solution.tf_days
