@@ -34,7 +34,7 @@ from esail_ocp.analytic.radial import ParkingOrbit, RadialResult
 from esail_ocp.constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from esail_ocp.direct import DEFAULT_NODES, solve
 from esail_ocp.direct.radial import RadialDirectSolution
-from esail_ocp.direct.refine import RefinedSolution
+from esail_ocp.direct.refined import RefinedSolution
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.indirect import IndirectSolution, ShootingGuess, solve_indirect
 from esail_ocp.missions import (

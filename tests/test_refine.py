@@ -31,8 +31,11 @@ import pytest
 from esail_ocp import Rendezvous, Sail, compare, solve, solve_indirect
 from esail_ocp.cli import main
 from esail_ocp.direct import core
-from esail_ocp.direct.refine import Arc, RefinedSolution, detect_structure, refine
+from esail_ocp.direct.refine import refine
+from esail_ocp.direct.refined import Arc, RefinedSolution
+from esail_ocp.direct.structure import detect_structure
 from esail_ocp.missions import DistanceMission
+from esail_ocp.options import RefineOptions
 from esail_ocp.transcriptions import check_mesh
 
 REL_TF_MAX = 1e-7
@@ -117,8 +120,8 @@ def test_detect_structure_of_the_plain_solution(mars_solution):
 
 
 def test_mesh_refinement_meets_each_tolerance(venus_solution, venus_indirect):
-    loose = refine(venus_solution, tolerance=1e-6)
-    tight = refine(venus_solution, tolerance=1e-11)
+    loose = refine(venus_solution, RefineOptions(tolerance=1e-6))
+    tight = refine(venus_solution, RefineOptions(tolerance=1e-11))
     assert loose.success and tight.success
     assert loose.max_local_error <= 1e-6 and tight.max_local_error <= 1e-11
     assert tight.nodes > loose.nodes
@@ -156,7 +159,7 @@ def test_identical_inputs_give_identical_outputs(venus_solution):
 
 
 def test_refinement_failure_is_reported_with_ipopt_message(mars_solution):
-    failed = refine(mars_solution, ipopt_options={"max_iter": 1}, tolerance=1e-11)
+    failed = refine(mars_solution, RefineOptions(ipopt_options={"max_iter": 1}, tolerance=1e-11))
     assert failed.status == "failed" and failed.tf_days is None
     assert failed.message == "Maximum_Iterations_Exceeded"
     assert "refinement stopped" in failed.hint and failed.steps
@@ -166,7 +169,7 @@ def test_refinement_failure_is_reported_with_ipopt_message(mars_solution):
 
 def test_refinement_out_of_iterations_is_not_converged(mars_solution):
     # one solve cannot both find the structure and meet 1e-11 on the initial mesh
-    failed = refine(mars_solution, tolerance=1e-11, max_iterations=1)
+    failed = refine(mars_solution, RefineOptions(tolerance=1e-11, max_iterations=1))
     assert failed.status == "failed" and failed.message == "Refinement_Not_Converged"
     assert "max_iterations = 1" in failed.hint
 
@@ -182,7 +185,7 @@ def test_refinement_out_of_iterations_is_not_converged(mars_solution):
 )
 def test_bad_refinement_input(mars_solution, kwargs, match):
     with pytest.raises(ValueError, match=match):
-        refine(mars_solution, **kwargs)
+        refine(mars_solution, RefineOptions(**kwargs))
 
 
 def test_refine_rejects_failed_solutions_and_stray_tolerance(mars_solution):
@@ -272,7 +275,9 @@ def test_cli_refine_failure_exit_status(capsys, monkeypatch):
     import esail_ocp.cli.refine as cli_refine
 
     # one multi-phase solve cannot both settle the structure and meet 1e-11
-    monkeypatch.setattr(cli_refine, "refine", lambda solution, tolerance: refine(solution, tolerance=1e-11, max_iterations=1))
+    monkeypatch.setattr(
+        cli_refine, "refine", lambda solution, options: refine(solution, RefineOptions(tolerance=1e-11, max_iterations=1))
+    )
     code = main(["rendezvous", "--target", "mars", "--refine", "--json"])
     captured = capsys.readouterr()
     assert code == 1

@@ -6,7 +6,8 @@ from __future__ import annotations
 import sys
 
 from esail_ocp._validate import in_range
-from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
+from esail_ocp.direct.refine import refine
+from esail_ocp.options import REFINE_TOLERANCE, REFINE_TOLERANCE_RANGE, RefineOptions
 
 
 def add_refine_arguments(parser) -> None:
@@ -21,7 +22,7 @@ def add_refine_arguments(parser) -> None:
         "--tolerance",
         type=float,
         default=None,
-        help=f"with --refine: local-error tolerance, canonical units ({DEFAULT_TOLERANCE:g})",
+        help=f"with --refine: local-error tolerance, canonical units ({REFINE_TOLERANCE:g})",
     )
 
 
@@ -38,7 +39,7 @@ def check_refine_arguments(args) -> None:
         return
     if not args.refine:
         raise ValueError(f"--tolerance = {args.tolerance!r} is out of range: it applies only with --refine")
-    in_range("--tolerance", args.tolerance, *TOLERANCE_RANGE)
+    in_range("--tolerance", args.tolerance, *REFINE_TOLERANCE_RANGE)
 
 
 def require_a0(args, names: tuple, purpose: str) -> None:
@@ -54,7 +55,7 @@ def run_refinement(args, solution):
     """The refined solution when ``--refine`` was given and the plain solve succeeded, else None."""
     if not args.refine or not solution.success:
         return None
-    return refine(solution, tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
+    return refine(solution, RefineOptions() if args.tolerance is None else RefineOptions(tolerance=args.tolerance))
 
 
 def refine_and_check(args, solution, report: dict) -> tuple:

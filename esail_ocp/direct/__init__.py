@@ -3,7 +3,10 @@
 - :mod:`esail_ocp.direct.core`: phases (dynamics, mesh, transcription, duration) and boundary
   conditions built once into an Opti problem, cached, and solved many times with IPOPT;
 - :mod:`esail_ocp.direct.solver`: the minimum-time missions (:func:`solve`), one phase;
-- :mod:`esail_ocp.direct.refine`: the switching-structure refinement, one phase per arc;
+- :mod:`esail_ocp.direct.refine`: the switching-structure refinement, one phase per arc, on
+  :mod:`~esail_ocp.direct.structure` (the arcs, detected and checked),
+  :mod:`~esail_ocp.direct.mesh_refinement` (the local errors), :mod:`~esail_ocp.direct.phases`
+  (the multi-phase problem) and :mod:`~esail_ocp.direct.refined` (what it returns);
 - :mod:`esail_ocp.direct.radial`: the radial-thrust missions, two phases.
 
 The solver module's public names are re-exported here.

@@ -199,10 +199,13 @@ def solve_dated(mission: BodyTransfer, sail, *, reference: Solution | None = Non
     if tolerance is not None and not refined:
         raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")
     if refined:
-        from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, _require_esail
+        from esail_ocp.direct.refine import _require_esail
+        from esail_ocp.options import REFINE_TOLERANCE, RefineOptions
 
         _require_esail(sail, mission)
-        tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
+        refine_options = RefineOptions(
+            tolerance=REFINE_TOLERANCE if tolerance is None else tolerance, ipopt_options=solve_options.get("ipopt_options")
+        )
     if reference is None:
         reference = orbit_to_orbit(mission, sail)
     if not reference.success:
@@ -235,7 +238,7 @@ def solve_dated(mission: BodyTransfer, sail, *, reference: Solution | None = Non
         return best
     from esail_ocp.direct.refine import refine
 
-    return replace(refine(best, tolerance=tolerance, ipopt_options=solve_options.get("ipopt_options")), starts=tuple(starts))
+    return replace(refine(best, refine_options), starts=tuple(starts))
 
 
 def _objective(solution: Solution) -> float:

@@ -143,10 +143,13 @@ def solve(
     if tolerance is not None and not refine:
         raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")
     if refine:
-        from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, _require_esail
+        from esail_ocp.direct.refine import _require_esail
+        from esail_ocp.options import REFINE_TOLERANCE, RefineOptions
 
         _require_esail(sail, mission)
-        tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
+        refine_options = RefineOptions(
+            tolerance=REFINE_TOLERANCE if tolerance is None else tolerance, ipopt_options=ipopt_options
+        )
         plain = solve(
             mission,
             sail,
@@ -162,7 +165,7 @@ def solve(
             return plain
         from esail_ocp.direct.refine import refine as refine_solution
 
-        return refine_solution(plain, tolerance=tolerance, ipopt_options=ipopt_options)
+        return refine_solution(plain, refine_options)
     get_transcription(method)
     _check_interfaces(mission, sail)
     mission.check_sail(sail)

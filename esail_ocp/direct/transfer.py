@@ -120,7 +120,7 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
     -------
     Solution
         The fastest converged start's solution (re-simulated, as every answer of ``solve``), or
-        its :class:`~esail_ocp.direct.refine.RefinedSolution` (the start in ``.plain``), with
+        its :class:`~esail_ocp.direct.refined.RefinedSolution` (the start in ``.plain``), with
         ``starts`` listing every start (:class:`DepartureStart`); if none converged, the first
         start's failure with that list.
 
@@ -151,10 +151,13 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
             )
         return solve(mission, sail, **solve_options)
     if refined:
-        from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, _require_esail
+        from esail_ocp.direct.refine import _require_esail
+        from esail_ocp.options import REFINE_TOLERANCE, RefineOptions
 
         _require_esail(sail, mission)
-        tolerance = _validate.in_range("tolerance", DEFAULT_TOLERANCE if tolerance is None else tolerance, *TOLERANCE_RANGE)
+        refine_options = RefineOptions(
+            tolerance=REFINE_TOLERANCE if tolerance is None else tolerance, ipopt_options=options.get("ipopt_options")
+        )
     if longitudes_deg is None:
         longitudes = DEFAULT_DEPARTURE_LONGITUDES_DEG
     elif np.ndim(longitudes_deg) != 1 or np.size(longitudes_deg) == 0:
@@ -179,4 +182,4 @@ def solve_transfer(mission, sail, *, longitudes_deg=None, **solve_options) -> So
         return best
     from esail_ocp.direct.refine import refine
 
-    return replace(refine(best, tolerance=tolerance, ipopt_options=options.get("ipopt_options")), starts=tuple(starts))
+    return replace(refine(best, refine_options), starts=tuple(starts))

@@ -27,10 +27,12 @@ import pandas as pd
 
 from esail_ocp import _validate
 from esail_ocp.direct import solve
-from esail_ocp.direct.refine import RefinedSolution, continue_refined, refine
+from esail_ocp.direct.refine import continue_refined, refine
+from esail_ocp.direct.refined import RefinedSolution
 from esail_ocp.indirect import IndirectSolution, solve_indirect
 from esail_ocp.missions import Guess, Rendezvous
 from esail_ocp.models.esail import Sail
+from esail_ocp.options import RefineOptions
 
 #: Refined direct and indirect flight times must agree to this for a candidate to count (docs/refinement.md).
 CONFIRM_REL_TF = 1e-7
@@ -201,7 +203,10 @@ def solve_point(rf_au: float, sail: Sail, families: Sequence[RefinedSolution], r
     for k, family in enumerate(families):
         t0 = time.perf_counter()
         refined = continue_refined(
-            family, mission, guess=scaled_guess(family, rf_au), ipopt_options={"max_iter": CONTINUATION_MAX_ITER}
+            family,
+            mission,
+            guess=scaled_guess(family, rf_au),
+            options=RefineOptions(tolerance=family.tolerance, ipopt_options={"max_iter": CONTINUATION_MAX_ITER}),
         )
         # a family that merged into one already found needs no second indirect check
         if refined.success and any(
