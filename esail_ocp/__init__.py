@@ -30,7 +30,8 @@ Orbit-to-orbit transfers in three dimensions, the departure longitude scanned:
 
 from esail_ocp import _moved
 from esail_ocp._version import __version__ as __version__
-from esail_ocp.analytic.radial import ParkingOrbit, RadialResult
+from esail_ocp.analytic.parking import ParkingOrbit
+from esail_ocp.analytic.radial import RadialResult
 from esail_ocp.constants import AU_M, GM_SUN_M3_S2, TU_DAYS
 from esail_ocp.direct import DEFAULT_NODES, solve
 from esail_ocp.direct.radial import RadialDirectSolution

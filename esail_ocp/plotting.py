@@ -269,7 +269,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         exist, the target orbit's segment Pp-Pa, the jettison point Pj and the points Pa, Pb where
         a line below beta* meets the well.
     """
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic.well import aphelion, energy_line, well_energy
 
     orbit, kappa, tan = result.orbit, result.kappa, result.tangency
     fig, ax = _axes(ax, (7, 5))
@@ -279,7 +279,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         x_hi = max(x_hi, 1.15 * np.log(result.jettison_au / orbit.r0_au))
     x_lo = -0.75 if result.mission == "distance" and result.target.get("distance_au", 2) < orbit.r0_au else -0.1
     x = np.linspace(x_lo, x_hi, 800)
-    well = radial.well_energy(x, orbit)
+    well = well_energy(x, orbit)
     floor = min(well.min(), orbit.energy0) - 0.1
     ax.plot(x, well, color="k", lw=1.5, label=r"well boundary $\tilde{\mathcal{E}}_w$ (Eq. 15)")
     ax.fill_between(x, floor, well, color="0.85", label="forbidden region")
@@ -292,7 +292,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         xs = np.linspace(0.0, x_hi, 400)
         ax.plot(
             xs,
-            radial.energy_line(xs, tan.beta_star, orbit, kappa),
+            energy_line(xs, tan.beta_star, orbit, kappa),
             color="C3",
             lw=0.8,
             ls="--",
@@ -300,22 +300,22 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         )
     if beta is not None and (tan.x_t is None or abs(beta - tan.beta_star) > 1e-12 * tan.beta_star):
         x_end = x_hi
-        r_a = radial.aphelion(beta, orbit, kappa)
+        r_a = aphelion(beta, orbit, kappa)
         if r_a is not None:
             x_end = np.log(r_a / orbit.r0_au)
-            e_a = radial.well_energy(x_end, orbit)
+            e_a = well_energy(x_end, orbit)
             ax.plot([x_end], [e_a], "^", color="C0")
             ax.annotate(r"$P_a$", (x_end, e_a), textcoords="offset points", xytext=(4, 6))
             xs_b = np.linspace(x_end, x_hi, 400)
-            F = radial.energy_line(xs_b, beta, orbit, kappa) - radial.well_energy(xs_b, orbit)
+            F = energy_line(xs_b, beta, orbit, kappa) - well_energy(xs_b, orbit)
             k = np.flatnonzero((F[:-1] < 0) & (F[1:] >= 0))
             if k.size:
                 xb = xs_b[k[0]]
-                ax.plot([xb], [radial.well_energy(xb, orbit)], "v", color="C0")
-                ax.annotate(r"$P_b$", (xb, radial.well_energy(xb, orbit)), textcoords="offset points", xytext=(4, -14))
-                ax.plot(xs_b, radial.energy_line(xs_b, beta, orbit, kappa), color="C0", lw=0.8, ls=":")
+                ax.plot([xb], [well_energy(xb, orbit)], "v", color="C0")
+                ax.annotate(r"$P_b$", (xb, well_energy(xb, orbit)), textcoords="offset points", xytext=(4, -14))
+                ax.plot(xs_b, energy_line(xs_b, beta, orbit, kappa), color="C0", lw=0.8, ls=":")
         xs = np.linspace(0.0, x_end, 400)
-        ax.plot(xs, radial.energy_line(xs, beta, orbit, kappa), color="C0", lw=1.5, label=rf"energy line, $\beta = {beta:.6f}$")
+        ax.plot(xs, energy_line(xs, beta, orbit, kappa), color="C0", lw=1.5, label=rf"energy line, $\beta = {beta:.6f}$")
     if result.target_energy is not None and result.target_apsides_au is not None:
         xp, xa = (np.log(r / orbit.r0_au) for r in result.target_apsides_au)
         ax.plot([xp, xa], [result.target_energy] * 2, color="C2", lw=2, label="target Keplerian orbit")
@@ -323,7 +323,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
             ax.annotate(name, (xv, result.target_energy), textcoords="offset points", xytext=(2, 6), color="C2")
     if result.jettison_au:
         xj = np.log(result.jettison_au / orbit.r0_au)
-        ej = radial.energy_line(xj, result.beta_min, orbit, kappa) if result.beta_min else None
+        ej = energy_line(xj, result.beta_min, orbit, kappa) if result.beta_min else None
         if ej is not None:
             ax.plot([xj], [ej], "D", color="C1", label=f"jettison, r = {result.jettison_au:.4g} AU")
     ax.axhline(0.0, color="0.5", lw=0.6)

@@ -17,8 +17,8 @@ import sys
 
 import numpy as np
 
-from esail_ocp.analytic import radial
-from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.analytic import radial, trajectory
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.direct.radial import RadialDirectSolution, solve_distance
 from esail_ocp.models.esail import KAPPA_DEFAULT
 
@@ -78,7 +78,7 @@ def plot(solution: RadialDirectSolution, path: str) -> None:
     plot_energy_plane(radial.distance(R, solution.orbit, kappa=solution.kappa), ax=ax_e)
     plot_radial_trajectory(solution, ax=ax_t, label=f"thrust on, beta = {solution.beta_min:.6f}")
     jet = solution.x[:, np.flatnonzero(solution.phase == 0)[-1]]
-    ax_t.plot(*radial.keplerian_orbit_xy(jet), color="C1", lw=1.0, ls="--", label="Keplerian orbit after the jettison")
+    ax_t.plot(*trajectory.keplerian_orbit_xy(jet), color="C1", lw=1.0, ls="--", label="Keplerian orbit after the jettison")
     ax_t.plot([jet[0] * np.cos(jet[1])], [jet[0] * np.sin(jet[1])], "D", color="C1")
     ax_t.set_title(f"transfer to R = {R:g} AU (jettison at R)")
     ax_t.legend(loc="upper right", fontsize=8)

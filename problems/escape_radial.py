@@ -6,7 +6,7 @@ to the potential well, beta* = 0.203632 (Eq. (20)), r_t = 3.512862 r0 (Eq. (21))
 infimum: at beta* the spacecraft creeps towards the unstable circular orbit r_t for ever, so the
 direct (collocation) problem bounds the powered time and its answer falls towards beta* from
 above as the bound grows. The closed-form analysis gives that bounded answer too
-(:func:`esail_ocp.analytic.radial.escape_beta_for_time`, a quadrature), so each bound is checked.
+(:func:`esail_ocp.analytic.flight_times.escape_beta_for_time`, a quadrature), so each bound is checked.
 
 Run: ``python problems/escape_radial.py [figure.png]``
 """
@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import sys
 
-from esail_ocp.analytic import radial
-from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.analytic import flight_times, radial
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.direct.radial import RadialDirectSolution, solve_escape
 
 #: The paper's minimum dimensionless acceleration to escape from a circular orbit of 1 AU.
@@ -55,7 +55,7 @@ def main(figure_path: str | None = None) -> RadialDirectSolution:
         solution = solve_escape(orbit, kappa=kappa, max_powered_days=bound, nodes=inputs["nodes"])
         if not solution.success:
             raise RuntimeError(f"direct escape solve failed for the {bound:g}-day bound: {solution.message}")
-        exact = radial.escape_beta_for_time(bound, orbit, kappa)
+        exact = flight_times.escape_beta_for_time(bound, orbit, kappa)
         print(
             f"  {bound:9.0f} {solution.beta_min:12.8f} {exact:17.8f} {(solution.beta_min - exact) / exact:10.2e} "
             f"{solution.beta_min - tan.beta_star:13.3e}"

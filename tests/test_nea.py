@@ -22,8 +22,8 @@ import pandas as pd
 import pytest
 
 from esail_ocp import Sail, compare, solve, solve_indirect
-from esail_ocp.analytic import radial
-from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.analytic import flight_times
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.cli import main
 from esail_ocp.data.catalogues import read_catalogue
 from esail_ocp.missions import NodalFlybyMission, Unreachable
@@ -367,7 +367,7 @@ def test_radial_thrust_flyby_time_is_the_quadrature():
     orbit, k, beta = ParkingOrbit(), sail.kappa, sail.a0
     gap = 0.5 - 0.5 / mission.a_k_au  # E~_k - E~0 (Eq. (34))
     r_j = math.exp(math.log1p((1 - k) * gap / beta) / (1 - k))  # g(x_j) = gap / beta
-    t_quad = radial.powered_time_days(beta, r_j, orbit, k) + radial.coast_time_days(
+    t_quad = flight_times.powered_time_days(beta, r_j, orbit, k) + flight_times.coast_time_days(
         r_j, mission.node_au, -0.5 / mission.a_k_au, orbit
     )
     direct = solve(mission, sail)

@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from esail_ocp.analytic import radial
-from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.analytic import flight_times, radial, trajectory, well
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.constants import ACC_UNIT_M_S2
 
 CIRCLE = ParkingOrbit()
@@ -24,7 +24,7 @@ MERCURY = ParkingOrbit(0.3870989, 0.2056307)  # paper section 3.2
 
 # -- section 3.1: escape from a circular orbit ------------------------------------------------------
 def test_tangency_eq20_eq21():
-    tan = radial.tangency(CIRCLE, kappa=1.0)
+    tan = well.tangency(CIRCLE, kappa=1.0)
     assert tan.beta_star == pytest.approx(0.203632, abs=1e-6)  # Eq. (20)
     assert tan.x_t == pytest.approx(1.256431, abs=1e-6)  # Eq. (20)
     assert tan.r_t_au == pytest.approx(3.512862, abs=1e-6)  # Eq. (21)
@@ -38,12 +38,12 @@ def test_tangency_point_is_an_unstable_equilibrium():
     side, 2 exp(-2 r~) - 3 exp(-3 r~) - beta exp(-r~), is r d r''/dr (its units, mu / r0^2, are an
     acceleration's). d r''/dr itself is 0.0349 / r_t = 0.00993 mu / r0^3. Both are positive:
     the non-Keplerian orbit is unstable."""
-    tan = radial.tangency(CIRCLE, kappa=1.0)
-    assert radial.radial_acceleration(tan.r_t_au, tan.beta_star, CIRCLE, 1.0) == pytest.approx(0.0, abs=1e-12)
+    tan = well.tangency(CIRCLE, kappa=1.0)
+    assert well.radial_acceleration(tan.r_t_au, tan.beta_star, CIRCLE, 1.0) == pytest.approx(0.0, abs=1e-12)
     h = 1e-5
     d_dr = (
-        radial.radial_acceleration(tan.r_t_au + h, tan.beta_star, CIRCLE, 1.0)
-        - radial.radial_acceleration(tan.r_t_au - h, tan.beta_star, CIRCLE, 1.0)
+        well.radial_acceleration(tan.r_t_au + h, tan.beta_star, CIRCLE, 1.0)
+        - well.radial_acceleration(tan.r_t_au - h, tan.beta_star, CIRCLE, 1.0)
     ) / (2 * h)
     assert tan.r_t_au * d_dr == pytest.approx(0.0349, abs=5e-5)
     x = tan.x_t  # Eq. (23) typed from the paper
@@ -54,9 +54,9 @@ def test_tangency_point_is_an_unstable_equilibrium():
 
 def test_escape_distance_at_1p1_beta_star():
     """Fig. 3 caption and text: beta = 1.1 beta* = 0.223995, escape at r_e ~ 9.3 r0 (Eq. (24))."""
-    beta = 1.1 * radial.tangency(CIRCLE, 1.0).beta_star
+    beta = 1.1 * well.tangency(CIRCLE, 1.0).beta_star
     assert beta == pytest.approx(0.223995, abs=1e-6)
-    assert radial.escape_distance(beta, CIRCLE, 1.0) == pytest.approx(9.3, abs=0.05)
+    assert well.escape_distance(beta, CIRCLE, 1.0) == pytest.approx(9.3, abs=0.05)
     assert radial.motion(beta, CIRCLE, 1.0)["case"] == "escape"
 
 
@@ -65,13 +65,13 @@ def test_jettison_distance_eq25_matches_its_formula():
     beta, v = 0.25, 10.0
     v_c = v * 1e3 / math.sqrt(ACC_UNIT_M_S2 * 1.495978707e11)  # canonical speed
     expected = math.exp((v_c**2 + 1.0) / (2.0 * beta))  # r0 = r_earth = 1, mu = 1
-    assert radial.escape_distance(beta, CIRCLE, 1.0, v_inf_km_s=v) == pytest.approx(expected, rel=1e-12)
+    assert well.escape_distance(beta, CIRCLE, 1.0, v_inf_km_s=v) == pytest.approx(expected, rel=1e-12)
 
 
 def test_aphelion_below_beta_star():
     """Fig. 5 caption and text: beta = 0.9 beta* = 0.183269, aphelion r_a ~ 2.06 r0; Fig. 4(b):
     r'' < 0 at the aphelion for beta in (0, beta*)."""
-    beta = 0.9 * radial.tangency(CIRCLE, 1.0).beta_star
+    beta = 0.9 * well.tangency(CIRCLE, 1.0).beta_star
     assert beta == pytest.approx(0.183269, abs=1e-6)
     m = radial.motion(beta, CIRCLE, 1.0)
     assert m["case"] == "bounded"
@@ -91,8 +91,8 @@ def test_escape_result_is_an_infimum():
 # -- section 3.2: elliptic parking orbits -------------------------------------------------------------
 def test_earth_and_mercury_beta_star_min():
     """Section 3.2: Earth's orbit beta*_min ~ 0.201 (1.19 mm/s^2); Mercury's ~ 0.449 (2.662 mm/s^2)."""
-    earth, th_e = radial.beta_star_min(EARTH.a_au, EARTH.e0, kappa=1.0)
-    mercury, th_m = radial.beta_star_min(MERCURY.a_au, MERCURY.e0, kappa=1.0)
+    earth, th_e = well.beta_star_min(EARTH.a_au, EARTH.e0, kappa=1.0)
+    mercury, th_m = well.beta_star_min(MERCURY.a_au, MERCURY.e0, kappa=1.0)
     assert th_e == 0.0 and th_m == 0.0  # the minimum is at switch-on at perihelion (Fig. 7(a))
     assert earth == pytest.approx(0.201, abs=5e-4)
     assert radial.escape(EARTH, 1.0).a0_min_mm_s2 == pytest.approx(1.19, abs=5e-3)
@@ -105,9 +105,9 @@ def test_beta_star_grows_with_theta0():
     """Fig. 7(a) text: for a given (p0, e0), beta* increases with theta0 in [0, 180] deg."""
     for e0 in (0.1, 0.3, 0.5):
         a = 1.0 / (1.0 - e0**2)  # p0 = 1
-        betas = [radial.tangency(ParkingOrbit(a, e0, th), 1.0).beta_star for th in range(0, 181, 15)]
+        betas = [well.tangency(ParkingOrbit(a, e0, th), 1.0).beta_star for th in range(0, 181, 15)]
         assert np.all(np.diff(betas) > 0)
-    circular = [radial.tangency(ParkingOrbit(1.0, 0.0, th), 1.0).beta_star for th in (0, 90, 180)]
+    circular = [well.tangency(ParkingOrbit(1.0, 0.0, th), 1.0).beta_star for th in (0, 90, 180)]
     assert np.ptp(circular) == 0.0  # independent of theta0 on a circle
 
 
@@ -127,8 +127,8 @@ def test_eq26_fit_disagrees_with_the_papers_own_mercury_value():
 def test_theta0_symmetry():
     """Section 3.2 confines theta0 to [0, 180] 'for symmetry reasons': theta0 and 360 - theta0 agree."""
     for th in (30.0, 100.0):
-        a = radial.tangency(ParkingOrbit(1.2, 0.3, th), 1.0).beta_star
-        b = radial.tangency(ParkingOrbit(1.2, 0.3, 360.0 - th), 1.0).beta_star
+        a = well.tangency(ParkingOrbit(1.2, 0.3, th), 1.0).beta_star
+        b = well.tangency(ParkingOrbit(1.2, 0.3, 360.0 - th), 1.0).beta_star
         assert a == pytest.approx(b, rel=1e-12)
 
 
@@ -242,10 +242,10 @@ def test_energy_line_matches_integrated_energy(kappa, orbit):
     """Eq. (9) generalised: the energy along an integrated thrust-on trajectory equals the
     closed-form energy line at the same distance (the package's dynamics, DOP853 at 1e-11)."""
     beta = 0.3
-    traj = radial.propagate(beta, orbit, kappa, t_days=400.0, samples=50)
+    traj = trajectory.propagate(beta, orbit, kappa, t_days=400.0, samples=50)
     r, vr, vt = traj.x[0], traj.x[2], traj.x[3]
     energy = (0.5 * (vr**2 + vt**2) - 1.0 / r) * orbit.r0_au  # E~ = E / (mu / r0)
-    line = radial.energy_line(np.log(r / orbit.r0_au), beta, orbit, kappa)
+    line = well.energy_line(np.log(r / orbit.r0_au), beta, orbit, kappa)
     assert np.max(np.abs(energy - line)) < 1e-9
     # and the angular momentum is kept (Eq. (2))
     assert np.ptp(r * vt) < 1e-10
@@ -255,8 +255,8 @@ def test_energy_line_matches_integrated_energy(kappa, orbit):
 def test_quadrature_time_matches_integration(kappa):
     """powered_time_days (quadrature of dr / v_r) against the integrated trajectory's arrival time."""
     beta, R = 0.25, 2.5
-    t_quad = radial.powered_time_days(beta, R, CIRCLE, kappa)
-    traj = radial.propagate(beta, CIRCLE, kappa, t_days=1.2 * t_quad, jettison_au=R, samples=4000)
+    t_quad = flight_times.powered_time_days(beta, R, CIRCLE, kappa)
+    traj = trajectory.propagate(beta, CIRCLE, kappa, t_days=1.2 * t_quad, jettison_au=R, samples=4000)
     t_event = traj.t_days[np.argmax(traj.phase == 1)]
     assert t_event == pytest.approx(t_quad, rel=1e-8)
 
@@ -264,8 +264,8 @@ def test_quadrature_time_matches_integration(kappa):
 def test_kappa_7_6_tangency_is_a_tangency():
     """New result (no paper value): at beta*, F = E~ - E~_w and dF/dx vanish at x_t, F > 0 elsewhere."""
     k = 7.0 / 6.0
-    tan = radial.tangency(CIRCLE, k)
-    F = lambda x: radial.energy_line(x, tan.beta_star, CIRCLE, k) - radial.well_energy(x, CIRCLE)  # noqa: E731
+    tan = well.tangency(CIRCLE, k)
+    F = lambda x: well.energy_line(x, tan.beta_star, CIRCLE, k) - well.well_energy(x, CIRCLE)  # noqa: E731
     assert F(tan.x_t) == pytest.approx(0.0, abs=1e-14)
     assert (F(tan.x_t + 1e-5) - F(tan.x_t - 1e-5)) / 2e-5 == pytest.approx(0.0, abs=1e-9)
     xs = np.linspace(1e-3, 10, 2000)
@@ -276,7 +276,7 @@ def test_kappa_2_has_no_tangency_and_case_a_everywhere():
     """kappa = 2 from a circle, derived by hand from Eqs. (14)-(15) with g(x) = 1 - exp(-x):
     (E~_w - E~0) / g = (1 - exp(-x)) / 2 rises for ever, so beta* = 1/2 is reached only as
     r -> infinity, and every distance is case a with beta_min = (1 - r0 / R) / 2."""
-    tan = radial.tangency(CIRCLE, 2.0)
+    tan = well.tangency(CIRCLE, 2.0)
     assert tan.x_t is None and tan.beta_star == pytest.approx(0.5, rel=1e-12)
     for R in (1.524, 5.2, 30.0):
         r = radial.distance(R, kappa=2.0)
@@ -290,12 +290,12 @@ def test_tangency_at_the_switch_on_point():
     beta* = e0 / r0 = 0.9 / 1.9, tangency at P0 itself. Checked by integration: 1.001 beta*
     escapes, 0.999 beta* falls inwards and never gets beyond r0."""
     orbit = ParkingOrbit(1.0, 0.9, 180.0)
-    tan = radial.tangency(orbit, 1.0)
+    tan = well.tangency(orbit, 1.0)
     assert tan.beta_star == pytest.approx(0.9 / 1.9, rel=1e-12) and tan.x_t == 0.0
-    up = radial.propagate(1.001 * tan.beta_star, orbit, 1.0, t_days=6000.0)
+    up = trajectory.propagate(1.001 * tan.beta_star, orbit, 1.0, t_days=6000.0)
     energy = 0.5 * (up.x[2] ** 2 + up.x[3] ** 2) - 1.0 / up.x[0]
     assert energy[-1] > 0.0
-    down = radial.propagate(0.999 * tan.beta_star, orbit, 1.0, t_days=6000.0)
+    down = trajectory.propagate(0.999 * tan.beta_star, orbit, 1.0, t_days=6000.0)
     assert down.x[0].max() <= orbit.r0_au * (1 + 1e-9)
 
 
@@ -328,7 +328,7 @@ def test_targets_next_to_the_parking_orbit_keep_their_digits(R):
         (lambda: radial.escape(kappa=0.0), "kappa"),
         (lambda: radial.escape(kappa=float("nan")), "kappa"),
         (lambda: radial.escape(v_inf_km_s=-1.0), "v_inf_km_s"),
-        (lambda: radial.aphelion(float("nan"), CIRCLE), "beta"),
+        (lambda: well.aphelion(float("nan"), CIRCLE), "beta"),
         (lambda: radial.distance(1e17), "distance_au"),
         (lambda: radial.distance(1.0 + 1e-12), "distance_au"),
         (lambda: radial.resonance(1e25), "ratio"),

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import pytest
 
-from esail_ocp.analytic import radial
-from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.analytic import flight_times, radial, well
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.direct import radial as radial_direct
 
 KAPPAS = [1.0, 7.0 / 6.0]  # the third paper's law, and the package default (new results)
@@ -62,14 +62,14 @@ def test_resonance_attained(kappa, ratio):
 @pytest.mark.parametrize("kappa", KAPPAS, ids=["k1", "k7_6"])
 def test_escape_approaches_beta_star_from_above(kappa):
     """docs/method.md, section 9: beta* is an infimum. With the thrust-on time bounded by T the direct
-    answer equals the closed-form beta(T) (quadrature, radial.escape_beta_for_time) and falls
+    answer equals the closed-form beta(T) (quadrature, flight_times.escape_beta_for_time) and falls
     towards beta* from above as T grows."""
-    beta_star = radial.tangency(ParkingOrbit(), kappa).beta_star
+    beta_star = well.tangency(ParkingOrbit(), kappa).beta_star
     previous = float("inf")
     for T in (730.0, 1461.0, 2922.0):
         direct = radial_direct.solve_escape(kappa=kappa, max_powered_days=T, nodes=201)
         assert direct.success and direct.bound_active
-        assert direct.beta_min == pytest.approx(radial.escape_beta_for_time(T, ParkingOrbit(), kappa), rel=REL)
+        assert direct.beta_min == pytest.approx(flight_times.escape_beta_for_time(T, ParkingOrbit(), kappa), rel=REL)
         assert beta_star < direct.beta_min < previous
         previous = direct.beta_min
     assert (previous - beta_star) / beta_star < 0.06
@@ -83,7 +83,7 @@ def test_elliptic_escape_approaches_beta_star(kappa):
     for T, nodes in ((300.0, 201), (600.0, 301)):  # Mercury's orbit winds fast: a finer mesh
         direct = radial_direct.solve_escape(orbit, kappa, max_powered_days=T, nodes=nodes)
         assert direct.success, direct.message
-        assert direct.beta_min == pytest.approx(radial.escape_beta_for_time(T, orbit, kappa), rel=REL)
+        assert direct.beta_min == pytest.approx(flight_times.escape_beta_for_time(T, orbit, kappa), rel=REL)
         assert beta_star < direct.beta_min < previous
         previous = direct.beta_min
 
@@ -94,7 +94,7 @@ def test_elliptic_escape_approaches_beta_star(kappa):
 def test_infimum_cases_approach_beta_star(solve, arg):
     """Targets beyond r_t (paper cases 4.2 and 5.2): beta* is not attained; the direct answer
     with a growing bound on the thrust-on time lies above beta* and approaches it."""
-    beta_star = radial.tangency(ParkingOrbit(), 1.0).beta_star
+    beta_star = well.tangency(ParkingOrbit(), 1.0).beta_star
     betas = []
     for T in (1000.0, 2000.0, 3000.0):
         direct = solve(arg, kappa=1.0, max_powered_days=T, nodes=201)
@@ -128,7 +128,7 @@ def test_a_wrong_converged_answer_is_not_reported_as_optimal():
     passage is not resolved, and IPOPT converges to beta = 1.58, eight times the infimum beta*.
     Re-integrating each mesh interval exposes it; the solve must either fail with that reason or
     give an answer just above beta*."""
-    beta_star = radial.tangency(ParkingOrbit(), 1.0).beta_star
+    beta_star = well.tangency(ParkingOrbit(), 1.0).beta_star
     direct = radial_direct.solve_distance(0.52, kappa=1.0)
     if direct.success:
         assert beta_star < direct.beta_min < 1.01 * beta_star

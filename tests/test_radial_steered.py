@@ -14,8 +14,8 @@ import math
 import pytest
 
 from esail_ocp import Sail, compare, solve, solve_indirect
-from esail_ocp.analytic import radial
-from esail_ocp.analytic.radial import ParkingOrbit
+from esail_ocp.analytic import flight_times, radial, well
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
 
 MISSIONS = {
@@ -54,15 +54,15 @@ def test_radial_thrust_time_is_the_quadrature(name):
     sail = Sail(a0_mm_s2=2.0, alpha_max_deg=0.0)
     orbit, beta, k = ParkingOrbit(), sail.a0, sail.kappa
     if isinstance(mission, EscapeMission):
-        r_end = radial.escape_distance(beta, orbit, k)
+        r_end = well.escape_distance(beta, orbit, k)
     elif isinstance(mission, DistanceMission):
         r_end = mission.distance_au
     else:
         gap = -0.5 / mission.a_k_au - orbit.energy0  # E~ target - E~0 (r0 = 1)
-        b = radial.slope(beta, orbit, k)
+        b = well.slope(beta, orbit, k)
         x = math.log1p((1 - k) * gap / b) / (1 - k)  # g(x) = gap / b, the generalised Eq. (40)
         r_end = math.exp(x)
-    t_quad = radial.powered_time_days(beta, r_end, orbit, k)
+    t_quad = flight_times.powered_time_days(beta, r_end, orbit, k)
     direct = solve(mission, sail)
     indirect = solve_indirect(mission, sail, direct)
     assert direct.success and indirect.success
@@ -99,7 +99,7 @@ def test_slow_radial_escape_near_beta_star_is_resolved():
     automatic mesh (intervals of at most 10 days for these missions) matches the quadrature."""
     sail = Sail(a0_mm_s2=1.5, alpha_max_deg=0.0)
     orbit = ParkingOrbit()
-    t_quad = radial.powered_time_days(sail.a0, radial.escape_distance(sail.a0, orbit, sail.kappa), orbit, sail.kappa)
+    t_quad = flight_times.powered_time_days(sail.a0, well.escape_distance(sail.a0, orbit, sail.kappa), orbit, sail.kappa)
     direct = solve(EscapeMission(), sail)
     assert direct.success and direct.nodes >= 190
     assert direct.tf_days == pytest.approx(t_quad, rel=1e-6)

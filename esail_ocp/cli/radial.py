@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from esail_ocp.analytic import radial
+from esail_ocp.analytic import parking, radial, well
 from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, require_a0, run_refinement
 from esail_ocp.direct import radial as radial_direct
 from esail_ocp.direct import solve
@@ -206,7 +206,7 @@ def run(args) -> int:
         "the minimum-time version's sail (the closed form is radial thrust)",
     )
     sail = _sail(args) if args.a0_mm_s2 is not None else None
-    orbit = radial.ParkingOrbit(args.a_au, args.e0, args.theta0_deg)
+    orbit = parking.ParkingOrbit(args.a_au, args.e0, args.theta0_deg)
     result = _analysis(args, orbit)
     out = {"case": result.case, **result.to_dict()}
     status = EXIT_OK if result.reachable else EXIT_FAILED
@@ -326,7 +326,7 @@ def demo() -> int:
                 f"direct {direct.beta_min:.7f} (relative difference {(direct.beta_min - analytic.beta_min) / analytic.beta_min:+.1e}), "
                 f"jettison at {direct.jettison_au:.4f} AU"
             )
-    tan = radial.tangency(radial.ParkingOrbit(), 1.0)
+    tan = well.tangency(parking.ParkingOrbit(), 1.0)
     print(
         f"  escape from 1 AU: beta* = {tan.beta_star:.6f} (paper 0.203632), an infimum: never attained, approached "
         "as the flight time grows"

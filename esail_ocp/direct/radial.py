@@ -34,7 +34,9 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from esail_ocp import _validate
-from esail_ocp.analytic.radial import KAPPA_MAX, V_INF_MAX_KM_S, ParkingOrbit, parse_ratio
+from esail_ocp.analytic.parking import ParkingOrbit
+from esail_ocp.analytic.radial import parse_ratio
+from esail_ocp.analytic.well import KAPPA_MAX, V_INF_MAX_KM_S
 from esail_ocp.constants import AU_M, TU_DAYS, VU_M_S, canonical_to_km_s, canonical_to_mm_s2, days_to_tu
 from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS

@@ -15,10 +15,12 @@ from typing import ClassVar
 import numpy as np
 
 from esail_ocp import _validate
-from esail_ocp.analytic.radial import V_INF_MAX_KM_S, ParkingOrbit, parse_ratio, ratio_label, tangency
+from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.analytic.radial import distance as radial_distance
 from esail_ocp.analytic.radial import escape as radial_escape
+from esail_ocp.analytic.radial import parse_ratio, ratio_label
 from esail_ocp.analytic.radial import resonance as radial_resonance
+from esail_ocp.analytic.well import V_INF_MAX_KM_S, tangency
 from esail_ocp.constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import PLANAR_POLAR, PolarState, circular_state, sail_dynamics

@@ -470,10 +470,10 @@ def _draw_js_fig1(table, p):
 
 # -- Mengali, Quarta & Aliasi 2012: Figs. 4, 7, 8 and Table 1 (kappa = 1) -------------------------------
 def _mqa_fig4_table(p, backend, workers, progress=False):
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic import parking, radial, well
 
-    orbit, kappa = radial.ParkingOrbit(), float(p["kappa"])
-    b_star = radial.tangency(orbit, kappa).beta_star
+    orbit, kappa = parking.ParkingOrbit(), float(p["kappa"])
+    b_star = well.tangency(orbit, kappa).beta_star
     rows = []
     for f in p["beta_fraction"]:
         m = radial.motion(float(f) * b_star, orbit, kappa)
@@ -487,7 +487,7 @@ def _mqa_fig4_table(p, backend, workers, progress=False):
             }
         )
     table = pd.DataFrame(rows)
-    r_a = radial.aphelion(0.9 * b_star, orbit, kappa)
+    r_a = well.aphelion(0.9 * b_star, orbit, kappa)
     ok = bool(table["aphelion_r0"].notna().all() and (table["aphelion_accel"] < 0).all())
     return (
         table,
@@ -508,13 +508,13 @@ def _draw_mqa_fig4(table, p):
 
 
 def _mqa_fig7_table(p, backend, workers, progress=False):
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic import parking, well
 
     kappa, p0 = float(p["kappa"]), float(p["p0_au"])
     rows = []
     for e0 in p["e0"]:
         for th in p["theta0_deg"]:
-            tan = radial.tangency(radial.ParkingOrbit(p0 / (1.0 - float(e0) ** 2), float(e0), float(th)), kappa)
+            tan = well.tangency(parking.ParkingOrbit(p0 / (1.0 - float(e0) ** 2), float(e0), float(th)), kappa)
             rows.append({"p0_au": p0, "e0": float(e0), "theta0_deg": float(th), "beta_star": tan.beta_star, "r_t_tilde": tan.x_t})
     table = pd.DataFrame(rows)
     rising = all(
@@ -565,13 +565,13 @@ def _draw_mqa_fig7(table, p):
 
 
 def _mqa_fig8_table(p, backend, workers, progress=False):
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic import well
 
     kappa = float(p["kappa"])
     rows = []
     for p0 in p["p0_au"]:
         for e0 in p["e0"]:
-            beta, theta0 = radial.beta_star_min(float(p0) / (1.0 - float(e0) ** 2), float(e0), kappa)
+            beta, theta0 = well.beta_star_min(float(p0) / (1.0 - float(e0) ** 2), float(e0), kappa)
             rows.append(
                 {
                     "p0_au": float(p0),

@@ -127,7 +127,7 @@ FIG18_PERCENT = tuple(np.round(np.linspace(0.0, 100.0, 201), 2))
 
 def fig18_table(p, backend=None, workers=None, progress=False):
     """beta_min and r_j against the cumulative percent of reachable asteroids, one curve per q."""
-    from esail_ocp.analytic.radial import work
+    from esail_ocp.analytic.well import work
     from esail_ocp.data.catalogues import read_catalogue
     from esail_ocp.studies.nea import nodal_study
 

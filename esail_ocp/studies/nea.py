@@ -43,7 +43,9 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import _validate
-from esail_ocp.analytic.radial import RATIO_MAX, ParkingOrbit, parse_ratio, ratio_label, resonance, tangency, work
+from esail_ocp.analytic.parking import ParkingOrbit
+from esail_ocp.analytic.radial import RATIO_MAX, parse_ratio, ratio_label, resonance
+from esail_ocp.analytic.well import tangency, work
 from esail_ocp.constants import TU_DAYS, canonical_to_mm_s2
 from esail_ocp.data.catalogues import Catalogue, read_catalogue
 from esail_ocp.models.esail import KAPPA_DEFAULT
@@ -340,7 +342,7 @@ def _case_b_fraction(rows: pd.DataFrame) -> float | None:
 def _prepare(catalogue, q, kappa):
     """The checked inputs of a study: kappa, the q values, the elements, the Catalogue (or None)
     and the tangency of the 1 AU circle for this kappa (computed once per study)."""
-    from esail_ocp.analytic.radial import _kappa
+    from esail_ocp.analytic.well import _kappa
 
     kappa = _kappa(kappa)
     qs = _check_q(q)
