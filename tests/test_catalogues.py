@@ -1,5 +1,6 @@
 """NEA catalogue readers: the shipped GTOC5 and MPC files read whole, spot values against the files'
-own text, the designation rule, and malformed input (esail_ocp.data.catalogues).
+own text, the designation rule, and malformed input (esail_ocp.data: catalogues, designations,
+validation, table).
 
 The counts are those of esail_ocp/data/README.md: GTOC5 7075 bodies (5656 at MJD 55400, the oldest
 at MJD 44222); MPC 40874 records of which 3 are Orbit_type "Distant Object" (not NEAs) and 40813
@@ -22,17 +23,15 @@ import pandas as pd
 import pytest
 
 from esail_ocp.data.catalogues import (
-    COLUMNS,
     MPC_ACKNOWLEDGEMENT,
     SHIPPED,
-    Catalogue,
-    Designation,
-    parse_designation,
     read_catalogue,
     read_gtoc5,
     read_mpc,
     read_sbdb,
 )
+from esail_ocp.data.designations import Designation, parse_designation
+from esail_ocp.data.table import COLUMNS, Catalogue
 
 GTOC5_HEADER = (
     "Epoch\ta         \te          \ti         \tw          \tNode       \tM          \tName\n"

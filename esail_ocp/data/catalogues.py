@@ -26,33 +26,15 @@ whatever the source, so that the study and the asteroid missions never see a fil
 
 The provenance, counts and pitfalls above are those of ``esail_ocp/data/README.md``.
 
-Every reader returns a :class:`Catalogue`: one row per NEA with the columns :data:`COLUMNS`
-(angles in degrees as in the files, the epoch as MJD = JD - 2400000.5), how many records were
-skipped or excluded and why, and the credit ``notice`` that must go with the data wherever it is
-shown or shipped (for MPC data, :data:`MPC_ACKNOWLEDGEMENT`).
+Every reader returns a :class:`~esail_ocp.data.table.Catalogue`: one row per NEA with the columns
+:data:`~esail_ocp.data.table.COLUMNS` (angles in degrees as in the files, the epoch as
+MJD = JD - 2400000.5), how many records were skipped or excluded and why, and the credit ``notice``
+that must go with the data wherever it is shown or shipped (for MPC data,
+:data:`MPC_ACKNOWLEDGEMENT`).
 
-Designation rule
-----------------
-One rule reads every designation, in the files and in queries (:func:`parse_designation`):
-whitespace is stripped and collapsed and case is ignored. A text is
-``[NUMBER] [NAME] [(PROVISIONAL)]``:
-
-- a whole text that is a provisional or survey designation (``2002 AT15``, ``1990 TR``,
-  ``A898 PA``, ``5025 P-L``, ``2010 T-1``; patterns ``NNNN L[L][digits]``, ``LNNN LL`` and
-  ``N... P-L|T-1|T-2|T-3``) is a provisional designation, never a number and a name: ``2002 AT15``
-  is not number 2002 named "AT15";
-- a leading integer, bare or parenthesised (``433``, ``(433)``), is the number;
-- a parenthesised provisional designation (``(2002 AT15)``, the ``(1990 TR)`` of
-  ``5646 (1990 TR)``, the ``(A898 PA)`` of SBDB's ``433 Eros (A898 PA)``) is the provisional
-  designation;
-- what remains (``Eros``) is the name.
-
-A query is matched on its number if it has one, else on its provisional designation (against the
-body's principal designation and, in MPC data, its ``Other_desigs``), else on its name; every other
-part it gives must agree with the body where the body's value is known. So ``433``, ``(433)``,
-``433 Eros`` and ``eros`` find Eros, and ``2002 AT15`` finds the body GTOC5 writes
-``(2002 AT15)`` and the MPC numbers 401925, in both shipped files. A query that cannot be parsed
-is matched as a name.
+Designations are read by one rule, in the files and in queries (``433``, ``(433)``, ``433 Eros``,
+``eros``, ``2002 AT15``): that of :mod:`esail_ocp.data.designations`. The elements are checked and
+the NEA rule applied by :mod:`esail_ocp.data.validation`, the same for every format.
 
 Credits
 -------
@@ -68,27 +50,19 @@ import csv
 import gzip
 import io
 import json
-import math
 import os
-import re
 import zlib
-from dataclasses import dataclass, field
-from functools import cached_property
 from importlib import resources
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-import numpy as np
-import pandas as pd
+from esail_ocp.data.designations import _normalise
+from esail_ocp.data.table import Catalogue
+from esail_ocp.data.validation import _build, _Format, _Records
 
 __all__ = [
-    "COLUMNS",
     "MPC_ACKNOWLEDGEMENT",
-    "NEO_PERIHELION_AU",
     "SHIPPED",
-    "Catalogue",
-    "Designation",
-    "parse_designation",
     "read_catalogue",
     "read_gtoc5",
     "read_mpc",
@@ -118,564 +92,18 @@ SBDB_NOTICE = (
 )
 """The credit for data exported from JPL's Small-Body Database."""
 
-NEO_PERIHELION_AU = 1.3
-"""A near-Earth object has perihelion distance q < 1.3 AU (the JPL/CNEOS NEO definition)."""
-
 NEA_ORBIT_TYPES = ("Atira", "Aten", "Apollo", "Amor")
 """The MPC ``Orbit_type`` values of NEAs; a record with any other type is excluded."""
 
-COLUMNS = (
-    "designation",
-    "number",
-    "name",
-    "provisional",
-    "epoch_mjd",
-    "a_au",
-    "e",
-    "i_deg",
-    "node_deg",
-    "argp_deg",
-    "mean_anomaly_deg",
-    "orbit_class",
-)
-"""The columns of :attr:`Catalogue.elements`, in order."""
-
 JD_MINUS_MJD = 2400000.5
-
-# The seven orbital quantities, in the order the internal arrays hold them.
-_ELEMENTS = ("epoch", "a", "e", "i", "node", "argp", "M")
-_ELEMENT_COLUMNS = ("epoch_mjd", "a_au", "e", "i_deg", "node_deg", "argp_deg", "mean_anomaly_deg")
 
 _GTOC5_FIELDS = ("Epoch(MJD)", "a(AU)", "e", "i(deg)", "Node(deg)", "w(deg)", "M(deg)")  # canonical order
 _GTOC5_COLUMNS = 8
 _MPC_KEYS = ("Epoch", "a", "e", "i", "Node", "Peri", "M")
 _SBDB_KEYS = ("epoch", "a", "e", "i", "om", "w", "ma")
 _SBDB_REQUIRED = ("full_name", "a", "e", "i", "om", "w", "ma")
-
-# Provisional designations: modern "2002 AT15" / "1990 TR" (a year 1800-2099, a half-month letter
-# A-Y without I, an optional second letter without I, a cycle count), the old form "A898 PA", and
-# the Palomar-Leiden and Trojan survey designations "5025 P-L", "2010 T-1". Matched on upper case.
-# The year range keeps "3271 Ul" (number 3271, named Ul) a number and a name.
-_PROVISIONAL_PATTERN = r"(?:18|19|20)\d\d [A-HJ-Y][A-HJ-Z]?\d*|[A-Z]\d{3} [A-Z]{2}|\d+ (?:P-L|T-1|T-2|T-3)"
-_PROVISIONAL = re.compile(_PROVISIONAL_PATTERN, re.IGNORECASE)
-# The common shapes in one match, "[(]433[)] Name (2002 AT15)" with every part optional and a name
-# that starts with a letter (a fast path: 40874 MPC records are parsed on every read). Anything it
-# does not match goes through the step-by-step rule below, which gives the same answer or the error.
-_COMMON_SHAPE = re.compile(
-    r"(?P<whole>" + _PROVISIONAL_PATTERN + r")|"
-    r"(?:(?:\((?P<n1>[1-9]\d*)\)|(?P<n2>[1-9]\d*))(?= |$))? ?"
-    r"(?P<name>[^\W\d_][^()]*?)?"
-    r"(?: ?\((?P<prov>" + _PROVISIONAL_PATTERN + r")\))?",
-    re.IGNORECASE,
-)
-_LEADING_NUMBER = re.compile(r"\((\d+)\)(?= |$)|(\d+)(?= |$)")
-_TRAILING_PARENTHESES = re.compile(r"(.*?) ?\(([^()]*)\)")
-
-
-# ---------------------------------------------------------------------------------------------
-# Designations
-
-
-@dataclass(frozen=True)
-class Designation:
-    """A minor-planet designation split into its parts (see the module's designation rule).
-
-    Attributes
-    ----------
-    number : int or None
-        The permanent number (433 for Eros).
-    name : str or None
-        The name, as written (``"Eros"``).
-    provisional : str or None
-        The provisional or survey designation, upper case (``"2002 AT15"``, ``"5025 P-L"``).
-    """
-
-    number: int | None
-    name: str | None
-    provisional: str | None
-
-    @property
-    def label(self) -> str:
-        """The display label: ``"433 Eros"``, ``"5646 (1990 TR)"``, ``"2002 AT15"``."""
-        if self.number is not None:
-            if self.name is not None:
-                return f"{self.number} {self.name}"
-            if self.provisional is not None:
-                return f"{self.number} ({self.provisional})"
-            return str(self.number)
-        if self.name is not None:
-            return self.name if self.provisional is None else f"{self.name} ({self.provisional})"
-        return str(self.provisional)
-
-
-def _normalise(text: str) -> str:
-    return " ".join(text.split())
-
-
-def _is_provisional(text: str) -> bool:
-    return _PROVISIONAL.fullmatch(text) is not None
-
-
-def parse_designation(text: str) -> Designation:
-    """Split a designation into number, name and provisional designation.
-
-    The one rule used for the files and for queries (module docstring, "Designation rule"):
-    whitespace is stripped and collapsed; a whole provisional or survey designation
-    (``2002 AT15``, ``A898 PA``, ``5025 P-L``) is a provisional designation; otherwise a leading
-    integer, bare or parenthesised, is the number, a trailing parenthesised provisional
-    designation is the provisional designation, and what remains is the name.
-
-    Parameters
-    ----------
-    text : str
-        E.g. ``"433 Eros"``, ``"(433)"``, ``"5646 (1990 TR)"``, ``"(2002 AT15)"``,
-        ``"   433 Eros (A898 PA)"`` (SBDB), ``"Eros"``.
-
-    Returns
-    -------
-    Designation
-
-    Raises
-    ------
-    ValueError
-        If ``text`` is not a non-empty string, if its parentheses hold something other than a
-        provisional designation, or if what would be the name has no letter.
-
-    Examples
-    --------
-    >>> parse_designation("5646 (1990 TR)")
-    Designation(number=5646, name=None, provisional='1990 TR')
-    >>> parse_designation("2002 at15")
-    Designation(number=None, name=None, provisional='2002 AT15')
-    """
-    if not isinstance(text, str):
-        raise ValueError(f"text = {text!r} is out of range: must be a designation string such as '433 Eros'")
-    s = _normalise(text)
-    if not s:
-        raise ValueError(f"text = {text!r} is out of range: must be a non-empty designation such as '433 Eros'")
-    m = _COMMON_SHAPE.fullmatch(s)
-    if m:
-        whole, n1, n2, name, provisional = m.groups()
-        if whole is not None:  # "2002 AT15" is a provisional designation, not 2002 + "AT15"
-            return Designation(None, None, s.upper())
-        if name is None or not _is_provisional(name):
-            number = n1 or n2
-            return Designation(
-                None if number is None else int(number), name, None if provisional is None else provisional.upper()
-            )
-    return _parse_step_by_step(s, text)
-
-
-def _parse_step_by_step(s: str, text: str) -> Designation:
-    """The designation rule applied part by part to the normalised text ``s``."""
-    number = None
-    rest = s
-    m = _LEADING_NUMBER.match(s)
-    if m:
-        number = int(m.group(1) or m.group(2))
-        if number == 0:
-            raise ValueError(f"cannot parse designation {text!r}: minor-planet numbers start at 1")
-        rest = s[m.end() :].lstrip()
-    provisional = None
-    m = _TRAILING_PARENTHESES.fullmatch(rest)
-    if m:
-        inner = _normalise(m.group(2))
-        if not _is_provisional(inner):
-            raise ValueError(
-                f"cannot parse designation {text!r}: '({inner})' is not a provisional or survey "
-                "designation such as (2002 AT15), (A898 PA) or (5025 P-L)"
-            )
-        provisional = inner.upper()
-        rest = m.group(1).strip()
-    elif rest and _is_provisional(rest):
-        provisional = rest.upper()
-        rest = ""
-    name = rest or None
-    if name is not None and ("(" in name or ")" in name or not any(c.isalpha() for c in name)):
-        raise ValueError(
-            f"cannot parse designation {text!r}: expected [number] [name] [(provisional designation)], "
-            "e.g. '433 Eros', '5646 (1990 TR)' or '(2002 AT15)'"
-        )
-    return Designation(number, name, provisional)
-
-
-# ---------------------------------------------------------------------------------------------
-# The catalogue
-
-
-def _empty_rejected() -> pd.DataFrame:
-    return pd.DataFrame(
-        {
-            "location": pd.Series([], dtype="int64"),
-            "designation": pd.Series([], dtype=object),
-            "reason": pd.Series([], dtype=object),
-        }
-    )
-
-
-@dataclass(frozen=True, eq=False)
-class Catalogue:
-    """Orbital elements of a population of near-Earth asteroids, as read from one file.
-
-    Attributes
-    ----------
-    elements : pandas.DataFrame
-        One row per NEA, columns :data:`COLUMNS` in that order: ``designation`` (display label,
-        e.g. ``"433 Eros"``, ``"5646 (1990 TR)"``, ``"2002 AT15"``), ``number`` (``Int64``, <NA> if
-        unnumbered), ``name`` and ``provisional`` (str or None), ``epoch_mjd``, ``a_au``, ``e``,
-        ``i_deg``, ``node_deg`` (longitude of the ascending node), ``argp_deg`` (argument of
-        perihelion), ``mean_anomaly_deg`` (floats; angles J2000 ecliptic, as in the file) and
-        ``orbit_class`` (str or None: the MPC ``Orbit_type``, the SBDB ``class``; None for GTOC5).
-        The text columns have dtype ``object`` so that a missing value stays ``None``.
-    source : str
-        ``"gtoc5"`` or ``"mpc"`` for the shipped files, otherwise the path read.
-    format : str
-        ``"gtoc5"``, ``"mpc"`` or ``"sbdb"``.
-    skipped_malformed : int
-        Records skipped as malformed (only with ``skip_malformed=True``).
-    excluded_not_nea : int
-        Well-formed records excluded because they are not NEAs.
-    rejected : pandas.DataFrame
-        One row per skipped or excluded record: ``location`` (1-based line number in a text file,
-        counting the header; 0-based record index in a JSON file), ``designation`` (the label, or
-        the raw text, if known) and ``reason``.
-    notice : str
-        The credit that must accompany the data wherever it is shown or shipped: the MPC
-        acknowledgement for MPC data, the GTOC5 source and its MIT licence notice, a JPL SSD credit
-        for SBDB data.
-    other_designations : tuple of tuple of str
-        Per row of ``elements``, the body's other provisional designations (MPC ``Other_desigs``);
-        empty when the source has none. :meth:`find` matches them too.
-    """
-
-    elements: pd.DataFrame = field(repr=False)
-    source: str
-    format: str
-    skipped_malformed: int
-    excluded_not_nea: int
-    rejected: pd.DataFrame = field(repr=False)
-    notice: str = field(repr=False)
-    other_designations: tuple[tuple[str, ...], ...] = field(default=(), repr=False)
-
-    def __repr__(self) -> str:
-        return (
-            f"Catalogue(format={self.format!r}, source={self.source!r}, n_bodies={self.n_bodies}, "
-            f"skipped_malformed={self.skipped_malformed}, excluded_not_nea={self.excluded_not_nea})"
-        )
-
-    @property
-    def n_bodies(self) -> int:
-        """Number of NEAs, ``len(elements)``."""
-        return len(self.elements)
-
-    def to_dataframe(self) -> pd.DataFrame:
-        """A copy of :attr:`elements`."""
-        return self.elements.copy()
-
-    # Lookup tables, built on first use (the frozen instance's __dict__ holds the cache).
-    @cached_property
-    def _numbers(self) -> np.ndarray:
-        return self.elements["number"].fillna(-1).to_numpy(dtype=np.int64)
-
-    @cached_property
-    def _names(self) -> np.ndarray:
-        return np.array([None if n is None else n.casefold() for n in self.elements["name"]], dtype=object)
-
-    @cached_property
-    def _provisional_index(self) -> dict[str, list[int]]:
-        index: dict[str, list[int]] = {}
-        others = self.other_designations or ((),) * self.n_bodies
-        for k, (principal, other) in enumerate(zip(self.elements["provisional"], others)):
-            for desig in {principal, *other} - {None}:
-                index.setdefault(desig, []).append(k)
-        return index
-
-    @cached_property
-    def _has_provisional(self) -> np.ndarray:
-        mask = np.zeros(self.n_bodies, dtype=bool)
-        for rows in self._provisional_index.values():
-            mask[rows] = True
-        return mask
-
-    def _with_provisional(self, provisional: str) -> np.ndarray:
-        mask = np.zeros(self.n_bodies, dtype=bool)
-        mask[self._provisional_index.get(provisional, [])] = True
-        return mask
-
-    def _match(self, d: Designation) -> np.ndarray:
-        name = None if d.name is None else d.name.casefold()
-        if d.number is not None:
-            mask = self._numbers == d.number
-        elif d.provisional is not None:
-            mask = self._with_provisional(d.provisional)
-            if name is not None and not mask.any():
-                # "Eros (A898 PA)" in a file that records no provisional designation for Eros:
-                # the name, with the designation agreeing where the body has one
-                return (self._names == name) & (~self._has_provisional | mask)
-        else:
-            return self._names == name
-        # The other parts must agree where the body's value is known.
-        if name is not None:
-            known = self._names != None  # noqa: E711 (elementwise on an object array)
-            mask &= ~known | (self._names == name)
-        if d.provisional is not None and d.number is not None:
-            mask &= ~self._has_provisional | self._with_provisional(d.provisional)
-        return mask
-
-    def find(self, query: str) -> pd.DataFrame:
-        """The rows whose designation matches ``query`` (possibly none).
-
-        The rule (the module's "Designation rule"): whitespace is stripped and collapsed and case
-        is ignored. A query that is a whole provisional or survey designation (``2002 AT15``,
-        ``1990 TR``, ``A898 PA``, ``5025 P-L``), also in parentheses (``(2002 AT15)``), matches
-        the body's provisional designation (in MPC data, also its ``Other_desigs``); a bare
-        integer (``433``, ``(433)``) matches the number; ``NUMBER NAME`` or ``NUMBER (DESIG)``
-        (``433 Eros``, ``5646 (1990 TR)``) matches the number and, where the body's name or
-        provisional designation is known, requires it to agree; anything else (``Eros``) matches
-        the name.
-
-        Parameters
-        ----------
-        query : str
-
-        Returns
-        -------
-        pandas.DataFrame
-            A copy of the matching rows of :attr:`elements` (index kept).
-        """
-        q = _check_query(query)
-        try:
-            d = parse_designation(q)
-        except ValueError:
-            d = Designation(None, q, None)  # "anything else matches the name"
-        mask = self._match(d)
-        if not mask.any() and d.number is None and d.name is None and d.provisional is not None:
-            # a whole text of the provisional shape that no body carries may still be a 4-digit
-            # number and a short name ("2002 Eu" style): try that reading too
-            number, _, rest = _normalise(q).partition(" ")
-            if number.isdigit() and rest.isalpha():
-                mask = self._match(Designation(int(number), rest, None))
-        return self.elements[mask].copy()
-
-    def get(self, query: str) -> pd.Series:
-        """The one row whose designation matches ``query`` (the rule of :meth:`find`).
-
-        Parameters
-        ----------
-        query : str
-
-        Returns
-        -------
-        pandas.Series
-            The row, indexed by :data:`COLUMNS`.
-
-        Raises
-        ------
-        ValueError
-            If no body matches, or more than one does (the message lists the candidates).
-        """
-        rows = self.find(query)
-        if len(rows) == 1:
-            return rows.iloc[0]
-        if rows.empty:
-            raise ValueError(
-                f"query = {query!r}: no body of the {self.format} catalogue {self.source!r} matches it "
-                "(numbers match '433' or '(433)', provisional designations '2002 AT15', names 'Eros')"
-            )
-        shown = [f"{d} (epoch MJD {t:g})" for d, t in zip(rows["designation"][:10], rows["epoch_mjd"][:10])]
-        more = f", ... ({len(rows) - 10} more)" if len(rows) > 10 else ""
-        raise ValueError(
-            f"query = {query!r} is ambiguous in the {self.format} catalogue {self.source!r}: "
-            f"{len(rows)} bodies match: {', '.join(shown)}{more}"
-        )
-
-
-def _check_query(query) -> str:
-    if not isinstance(query, str) or not query.strip():
-        raise ValueError(f"query = {query!r} is out of range: must be a designation such as '433 Eros', '433' or '2002 AT15'")
-    return _normalise(query)
-
-
-# ---------------------------------------------------------------------------------------------
-# Reading
-
-
-@dataclass
-class _Records:
-    """What a reader extracts before the common validation: parallel lists, one entry per record."""
-
-    kind: str  # "line" or "record": how a location is named in a message
-    location: list[int] = field(default_factory=list)
-    designation: list[Any] = field(default_factory=list)  # text for parse_designation, or None
-    values: list[list[Any]] = field(default_factory=lambda: [[] for _ in _ELEMENTS])  # raw, per element
-    epoch_offset: list[float] = field(default_factory=list)  # subtracted from the epoch: JD -> MJD
-    orbit_class: list[Any] = field(default_factory=list)
-    # Per record: True = not an NEA (with the reason below), False = an NEA, None = decide by q.
-    not_nea: list[bool | None] = field(default_factory=list)
-    not_nea_reason: list[str | None] = field(default_factory=list)
-    other: list[tuple[str, ...]] = field(default_factory=list)
-    # Records rejected while being read (wrong column count, not a JSON object): (location, designation, reason).
-    malformed: list[tuple[int, Any, str]] = field(default_factory=list)
-
-
-def _to_float(x) -> float:
-    if type(x) is float:
-        return x
-    if isinstance(x, bool) or x is None:
-        return math.nan
-    if isinstance(x, (int, str)):
-        try:
-            return float(x)
-        except ValueError:
-            return math.nan
-        except OverflowError:  # an integer beyond the float range
-            return math.inf
-    return math.nan
-
-
-def _floats(raw: list) -> np.ndarray:
-    """The values as floats, NaN where missing or not a number (the reason is found later)."""
-    if set(map(type, raw)) <= {float, int}:  # JSON numbers: one conversion (bool is not int here)
-        try:
-            return np.array(raw, dtype=float)
-        except OverflowError:
-            pass
-    return np.array([_to_float(x) for x in raw], dtype=float)
-
-
-def _value_problem(name: str, raw, value: float, element: str) -> str | None:
-    """Why one raw value is not acceptable, or None."""
-    if raw is None or (isinstance(raw, str) and not raw.strip()):
-        return f"{name} is missing"
-    if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
-        return f"{name} = {raw!r} is not a number"
-    if math.isnan(value) and not (isinstance(raw, float) or raw.strip().lower() in ("nan", "+nan", "-nan")):
-        return f"{name} = {raw!r} is not a number"
-    if not math.isfinite(value):
-        return f"{name} = {raw!r} is not finite"
-    if element == "a" and not value > 0.0:
-        return f"{name} = {raw!r} is out of range: must be > 0 AU"
-    if element == "e" and not 0.0 <= value < 1.0:
-        return f"{name} = {raw!r} is out of range: must be in [0, 1) (a closed orbit)"
-    if element == "i" and not 0.0 <= value <= 180.0:
-        return f"{name} = {raw!r} is out of range: must be in [0, 180] deg"
-    return None
-
-
-def _build(
-    rec: _Records, fmt: str, source: str, label: str, names: Sequence[str], notice: str, skip_malformed: bool
-) -> Catalogue:
-    """Validate the extracted records, apply the NEA rule and assemble the Catalogue."""
-    n = len(rec.location)
-    # Designations: one parse per record, the same rule as queries.
-    parsed: list[Designation | None] = [None] * n
-    problems: dict[int, str] = {}
-    # A record its source already classes as no NEA (an MPC "Distant Object", an SBDB comet or
-    # neo = "N") is left out as such, whatever its designation's or elements' form.
-    flagged = np.array([flag is True for flag in rec.not_nea], dtype=bool)
-    for k, text in enumerate(rec.designation):
-        if flagged[k]:
-            try:  # for the label in ``rejected`` only
-                parsed[k] = None if text is None else parse_designation(text)
-            except ValueError:
-                pass
-            continue
-        if text is None:
-            problems[k] = "no designation"
-            continue
-        try:
-            parsed[k] = parse_designation(text)
-        except ValueError as exc:
-            problems[k] = str(exc)
-    # Elements: build the arrays, check them vectorised, and explain only the failures.
-    arrays = [_floats(raw) for raw in rec.values]
-    epoch, a, e, i = arrays[0], arrays[1], arrays[2], arrays[3]
-    with np.errstate(invalid="ignore"):
-        bad = ~np.isfinite(np.vstack(arrays)).all(axis=0) if n else np.zeros(0, dtype=bool)
-        bad |= ~(a > 0.0) | ~(e >= 0.0) | ~(e < 1.0) | ~(i >= 0.0) | ~(i <= 180.0)
-    for k in np.flatnonzero(bad & ~flagged):
-        for j, element in enumerate(_ELEMENTS):
-            why = _value_problem(names[j], rec.values[j][k], float(arrays[j][k]), element)
-            if why is not None:
-                problems.setdefault(k, why)
-                break
-
-    def shown(k: int):
-        return parsed[k].label if parsed[k] is not None else rec.designation[k]
-
-    malformed = list(rec.malformed) + [(rec.location[k], shown(k), why) for k, why in problems.items()]
-    malformed.sort(key=lambda r: r[0])
-    if malformed and not skip_malformed:
-        loc, desig, why = malformed[0]
-        where = (f"line {loc}" if rec.kind == "line" else f"record {loc} (0-based)") + (
-            f" ({desig})" if desig and str(desig) not in why else ""
-        )
-        raise ValueError(
-            f"{label}: {where}: {why}; {len(malformed)} malformed record(s) in all (pass skip_malformed=True to skip them)"
-        )
-
-    good = np.ones(n, dtype=bool)
-    good[list(problems)] = False
-    # NEA rule: the source's own classification where it has one, otherwise q = a (1 - e) < 1.3 AU.
-    with np.errstate(invalid="ignore"):
-        q = a * (1.0 - e)
-    undecided = np.array([flag is None for flag in rec.not_nea], dtype=bool)
-    with np.errstate(invalid="ignore"):
-        by_q = good & undecided & (q >= NEO_PERIHELION_AU)
-    out = by_q | (good & flagged)
-    excluded: list[tuple[int, Any, str]] = []
-    for k in np.flatnonzero(out):
-        why = (
-            f"perihelion distance q = a (1 - e) = {q[k]:.6g} AU >= {NEO_PERIHELION_AU} AU: not a near-Earth object"
-            if by_q[k]
-            else rec.not_nea_reason[k]
-        )
-        excluded.append((rec.location[k], shown(k), why))
-    good &= ~out
-
-    keep = np.flatnonzero(good)
-    if keep.size == 0:
-        raise ValueError(
-            f"{label}: no near-Earth asteroid left to read ({n + len(rec.malformed)} record(s): "
-            f"{len(malformed)} malformed, {len(excluded)} not NEAs)"
-        )
-    kept = [parsed[k] for k in keep]
-    offset = np.asarray(rec.epoch_offset, dtype=float)[keep]
-    columns: dict[str, Any] = {
-        "designation": pd.Series([d.label for d in kept], dtype=object),
-        "number": pd.array([d.number for d in kept], dtype="Int64"),
-        "name": pd.Series([d.name for d in kept], dtype=object),
-        "provisional": pd.Series([d.provisional for d in kept], dtype=object),
-        "epoch_mjd": epoch[keep] - offset,
-    }
-    for column, values in zip(_ELEMENT_COLUMNS[1:], arrays[1:]):
-        columns[column] = values[keep]
-    columns["orbit_class"] = pd.Series([rec.orbit_class[k] for k in keep], dtype=object)
-    elements = pd.DataFrame(columns, columns=list(COLUMNS))
-
-    rejected = sorted(malformed + excluded, key=lambda r: r[0])
-    rejected_df = (
-        _empty_rejected()
-        if not rejected
-        else pd.DataFrame(
-            {
-                "location": pd.Series([r[0] for r in rejected], dtype="int64"),
-                "designation": pd.Series([r[1] for r in rejected], dtype=object),
-                "reason": pd.Series([r[2] for r in rejected], dtype=object),
-            }
-        )
-    )
-    other = tuple(rec.other[k] for k in keep) if any(rec.other) else ()
-    return Catalogue(
-        elements=elements,
-        source=source,
-        format=fmt,
-        skipped_malformed=len(malformed),
-        excluded_not_nea=len(excluded),
-        rejected=rejected_df,
-        notice=notice,
-        other_designations=other,
-    )
+_GTOC5 = _Format("gtoc5", _GTOC5_FIELDS, GTOC5_NOTICE)
+_MPC = _Format("mpc", _MPC_KEYS, MPC_ACKNOWLEDGEMENT)
 
 
 def _read_bytes(path) -> tuple[bytes, Path]:
@@ -766,7 +194,7 @@ def _gtoc5(text: str, source: str, label: str, skip_malformed: bool) -> Catalogu
     rec.not_nea = [False] * n  # the competition's target list, read as given
     rec.not_nea_reason = [None] * n
     rec.other = [()] * n
-    return _build(rec, "gtoc5", source, label, _GTOC5_FIELDS, GTOC5_NOTICE, skip_malformed)
+    return _build(rec, _GTOC5, source, label, skip_malformed)
 
 
 def read_gtoc5(path, *, skip_malformed: bool = False) -> Catalogue:
@@ -833,7 +261,7 @@ def _mpc(records, source: str, label: str, skip_malformed: bool) -> Catalogue:
         for t in types
     ]
     rec.other = [_other_desigs(r.get("Other_desigs")) for r in dicts]
-    return _build(rec, "mpc", source, label, _MPC_KEYS, MPC_ACKNOWLEDGEMENT, skip_malformed)
+    return _build(rec, _MPC, source, label, skip_malformed)
 
 
 def _mpc_designation(r: dict) -> str | None:
@@ -954,8 +382,7 @@ def _sbdb(
         )
         rec.other.append(())
     epoch_name = "epoch_mjd" if j_epoch is None else "epoch" if j_mjd is None else "epoch (or epoch_mjd)"
-    names = [epoch_name, *_SBDB_KEYS[1:]]
-    return _build(rec, "sbdb", source, label, names, SBDB_NOTICE, skip_malformed)
+    return _build(rec, _Format("sbdb", (epoch_name, *_SBDB_KEYS[1:]), SBDB_NOTICE), source, label, skip_malformed)
 
 
 def _sbdb_json(obj, source: str, label: str, skip_malformed: bool) -> Catalogue:

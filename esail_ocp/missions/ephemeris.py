@@ -379,7 +379,7 @@ def body_ephemeris(name: str, catalogue=None) -> Ephemeris:
     name : str
         A planet (``"mars"``; ``"earth"`` is the Earth-Moon barycentre) or a designation the
         catalogue matches (``"433 Eros"``, ``"433"``, ``"Eros"``, ``"2002 AT15"``).
-    catalogue : esail_ocp.data.catalogues.Catalogue, optional
+    catalogue : esail_ocp.data.table.Catalogue, optional
         Where to look for an asteroid (default: the shipped MPC catalogue, whose epochs are recent).
 
     Returns

@@ -368,7 +368,7 @@ def body_orbit(name: str, catalogue=None) -> KeplerOrbit:
     name : str
         A planet ("mars") or a designation the catalogue matches ("433 Eros", "433", "Eros",
         "2002 AT15").
-    catalogue : esail_ocp.data.catalogues.Catalogue, optional
+    catalogue : esail_ocp.data.table.Catalogue, optional
         Where to look for an asteroid (default: the shipped MPC catalogue).
 
     Returns
