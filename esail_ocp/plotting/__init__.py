@@ -27,6 +27,7 @@ from esail_ocp.plotting.solutions import (
     plot_transfer_orbit,
 )
 from esail_ocp.plotting.studies import (
+    CurveStyle,
     plot_aphelion_curves,
     plot_cumulative_curves,
     plot_curves,
@@ -41,6 +42,7 @@ from esail_ocp.plotting.studies import (
 )
 
 __all__ = [
+    "CurveStyle",
     "check_figure_path",
     "plot_aphelion_curves",
     "plot_attitude_history",

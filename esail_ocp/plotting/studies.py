@@ -9,6 +9,8 @@ curves (Mengali et al. 2012, Figs. 17 and 18).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -152,9 +154,31 @@ def plot_model_comparison(table, title: str = ""):
     return fig
 
 
-def plot_curves(
-    table, x: str, y: str, group: str, *, xlabel: str, ylabel: str, group_label: str, title: str = "", styles=None, ax=None
-):
+@dataclass(frozen=True)
+class CurveStyle:
+    """How :func:`plot_curves` labels and draws its curves.
+
+    Parameters
+    ----------
+    xlabel, ylabel : str
+        Axis labels, with units.
+    group_label : str
+        Legend label format, e.g. ``"T_e = {:g} eV"``.
+    title : str
+        The axes' title.
+    styles : sequence of str
+        Line styles, one per group in order (the papers draw in black and white); empty: solid
+        lines in matplotlib's colours.
+    """
+
+    xlabel: str
+    ylabel: str
+    group_label: str
+    title: str = ""
+    styles: tuple = ()
+
+
+def plot_curves(table, x: str, y: str, group: str, *, style: CurveStyle, ax=None):
     """One line of ``y`` against ``x`` per value of ``group``: the papers' parametric figures.
 
     Parameters
@@ -162,12 +186,8 @@ def plot_curves(
     table : pandas.DataFrame
     x, y, group : str
         Columns.
-    xlabel, ylabel : str
-        Axis labels, with units.
-    group_label : str
-        Legend label format, e.g. ``"T_e = {:g} eV"``.
-    styles : sequence of str, optional
-        Line styles, one per group in order (the papers draw in black and white).
+    style : CurveStyle
+        The axis labels, the legend's label format, the title and the line styles.
     ax : matplotlib Axes, optional
 
     Returns
@@ -175,11 +195,12 @@ def plot_curves(
     matplotlib Figure
     """
     fig, ax = figure_axes(ax, (6.5, 4.5))
+    styles = style.styles
     for k, (value, curve) in enumerate(table.groupby(group, sort=False)):
         curve = curve.sort_values(x)
-        style = styles[k % len(styles)] if styles else "-"
-        ax.plot(curve[x], curve[y], style, label=group_label.format(value))
-    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+        line_style = styles[k % len(styles)] if styles else "-"
+        ax.plot(curve[x], curve[y], line_style, label=style.group_label.format(value))
+    ax.set(xlabel=style.xlabel, ylabel=style.ylabel, title=style.title)
     ax.title.set_fontsize(10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

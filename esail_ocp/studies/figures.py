@@ -450,20 +450,22 @@ def _js_fig1_table(p, backend, workers, progress=False):
 
 
 def _draw_js_fig1(table, p):
-    from esail_ocp.plotting import plot_curves
+    from esail_ocp.plotting import CurveStyle, plot_curves
 
     return plot_curves(
         table,
         "v0_kv",
         "force_nN_m",
         "te_ev",
-        xlabel="V0 [kV]",
-        ylabel="dF/dz [nN/m]",
-        group_label="T_e = {:g} eV",
-        styles=("-k", ":k", "--k"),
-        title=(
-            f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
-            f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"
+        style=CurveStyle(
+            xlabel="V0 [kV]",
+            ylabel="dF/dz [nN/m]",
+            group_label="T_e = {:g} eV",
+            styles=("-k", ":k", "--k"),
+            title=(
+                f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
+                f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"
+            ),
         ),
     )
 
@@ -528,7 +530,7 @@ def _mqa_fig7_table(p, backend, workers, progress=False):
 
 
 def _draw_mqa_fig7(table, p):
-    from esail_ocp.plotting import plot_curves, subplots
+    from esail_ocp.plotting import CurveStyle, plot_curves, subplots
 
     fig, (ax_b, ax_x) = subplots(
         1,
@@ -544,22 +546,26 @@ def _draw_mqa_fig7(table, p):
         "theta0_deg",
         "beta_star",
         "e0",
-        xlabel="initial polar angle theta0 [deg]",
-        ylabel="beta*",
-        title="(a) dimensionless characteristic acceleration",
+        style=CurveStyle(
+            xlabel="initial polar angle theta0 [deg]",
+            ylabel="beta*",
+            title="(a) dimensionless characteristic acceleration",
+            **common,
+        ),
         ax=ax_b,
-        **common,
     )
     plot_curves(
         table,
         "theta0_deg",
         "r_t_tilde",
         "e0",
-        xlabel="initial polar angle theta0 [deg]",
-        ylabel="r~_t = ln(r_t / r0)",
-        title="(b) non-Keplerian orbit dimensionless radius",
+        style=CurveStyle(
+            xlabel="initial polar angle theta0 [deg]",
+            ylabel="r~_t = ln(r_t / r0)",
+            title="(b) non-Keplerian orbit dimensionless radius",
+            **common,
+        ),
         ax=ax_x,
-        **common,
     )
     return fig
 
@@ -599,18 +605,20 @@ def _mqa_fig8_table(p, backend, workers, progress=False):
 
 
 def _draw_mqa_fig8(table, p):
-    from esail_ocp.plotting import plot_curves
+    from esail_ocp.plotting import CurveStyle, plot_curves
 
     fig = plot_curves(
         table,
         "e0",
         "beta_star_min",
         "p0_au",
-        xlabel="parking orbit eccentricity e0",
-        ylabel="beta*_min",
-        group_label="p0 = {:g} AU",
-        styles=("-k", "--k", "-.k", ":k"),
-        title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}",
+        style=CurveStyle(
+            xlabel="parking orbit eccentricity e0",
+            ylabel="beta*_min",
+            group_label="p0 = {:g} AU",
+            styles=("-k", "--k", "-.k", ":k"),
+            title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}",
+        ),
     )
     ax = fig.axes[0]
     for p0, g in table.groupby("p0_au"):
