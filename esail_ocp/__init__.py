@@ -28,7 +28,6 @@ Orbit-to-orbit transfers in three dimensions, the departure longitude scanned:
 12
 """
 
-from esail_ocp import _moved
 from esail_ocp._version import __version__ as __version__
 from esail_ocp.analytic.radial import ParkingOrbit, RadialResult
 from esail_ocp.constants import AU_M, GM_SUN_M3_S2, TU_DAYS
@@ -85,5 +84,3 @@ __all__ = [
     "solve_indirect",
     "solve_transfer",
 ]
-
-_moved.install()  # the module paths before the subpackages (esail_ocp.thrust, ...) still import

@@ -65,30 +65,3 @@ print("ok")
 def test_importing_plotting_keeps_the_users_backend_and_figures(tmp_path):
     proc = subprocess.run([sys.executable, "-c", IMPORT_PLOTTING], cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stdout + proc.stderr
-
-
-OLD_PATHS = """
-import importlib, warnings
-from esail_ocp._moved import MOVED
-for old, new in MOVED.items():
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        module = importlib.import_module(old)
-    assert module is importlib.import_module(new), (old, module)
-    assert module.__name__ == new and module.__spec__.name == new, (old, module.__spec__)
-    assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught), (old, caught)
-from esail_ocp.refine import refine
-from esail_ocp.direct.refine import refine as new_refine
-assert refine is new_refine
-import esail_ocp.compare  # the old module, whose name is also the function's: the function stays
-from esail_ocp.compare import compare as function
-assert callable(esail_ocp.compare) and function is esail_ocp.compare and esail_ocp.compare.__module__ == "esail_ocp.verification.comparison"
-print("ok", len(MOVED))
-"""
-
-
-def test_the_module_paths_before_the_subpackages_still_import(tmp_path):
-    """``import esail_ocp.thrust`` and the like (the layout before the subpackages) give the module
-    that replaced each, the same object with its own name, and a DeprecationWarning naming it."""
-    proc = subprocess.run([sys.executable, "-c", OLD_PATHS], cwd=tmp_path, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0 and proc.stdout.startswith("ok 20"), proc.stdout + proc.stderr
