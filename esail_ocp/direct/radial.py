@@ -93,7 +93,7 @@ class RadialDirectSolution:
         IPOPT's return status (or the package's own, e.g. ``"Mesh_Too_Coarse"``).
     beta_min : float or None
         Minimum dimensionless characteristic acceleration (None unless optimal), the closed
-        form's :attr:`esail_ocp.analytic.radial.RadialResult.beta_min`; ``beta`` is its old name.
+        form's :attr:`esail_ocp.analytic.radial.RadialResult.beta_min`.
     jettison_au : float or None
         Sun distance at the end of the powered phase.
     powered_days, coast_days : float or None
@@ -111,13 +111,12 @@ class RadialDirectSolution:
         Samples of both phases in time order: time, canonical state (4, m) and phase index
         (0 powered, 1 coast).
     max_position_error_km, max_velocity_error_m_s : float or None
-        (named like :class:`esail_ocp.verification.resimulation.Resimulation`'s; formerly
-        ``max_position_deviation_km``, ``max_velocity_deviation_m_s``, still readable.)
         Largest distance between the collocated trajectory and the same beta and phase durations
-        re-integrated with DOP853 (rtol 1e-12). Shown, not judged: near the unstable circular
-        orbit r_t a re-integration amplifies any difference. The solve is failed instead when one
-        mesh interval re-integrated from its start node misses the next node by more than
-        ``RESIM_RTOL`` times the largest Sun distance.
+        re-integrated with DOP853 (rtol 1e-12), named like those of
+        :class:`esail_ocp.verification.resimulation.Resimulation`. Shown, not judged: near the
+        unstable circular orbit r_t a re-integration amplifies any difference. The solve is failed
+        instead when one mesh interval re-integrated from its start node misses the next node by
+        more than ``RESIM_RTOL`` times the largest Sun distance.
     hint : str
         What to change when the solve failed; empty otherwise.
 
@@ -156,21 +155,6 @@ class RadialDirectSolution:
     @property
     def success(self) -> bool:
         return self.status == "optimal"
-
-    @property
-    def max_position_deviation_km(self) -> float | None:
-        """The old name of :attr:`max_position_error_km`."""
-        return self.max_position_error_km
-
-    @property
-    def max_velocity_deviation_m_s(self) -> float | None:
-        """The old name of :attr:`max_velocity_error_m_s`."""
-        return self.max_velocity_error_m_s
-
-    @property
-    def beta(self) -> float | None:
-        """The old name of :attr:`beta_min`."""
-        return self.beta_min
 
     @property
     def a0_mm_s2(self) -> float | None:
