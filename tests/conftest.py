@@ -1,5 +1,6 @@
 """Shared fixtures: the paper's two cases are solved once per test session (once per xdist worker),
-directly, indirectly and refined."""
+directly, indirectly and refined; the shipped NEA catalogues, read once per test module. Shared
+constants and checks that are not fixtures are in tests/helpers.py."""
 
 from __future__ import annotations
 
@@ -119,6 +120,22 @@ def venus_refined(venus_solution):
 def mars_refined_indirect(mars_solution, mars_refined):
     """The indirect extremal seeded from the refined Earth-Mars solution."""
     return solve_indirect(mars_solution.mission, mars_solution.sail, mars_refined)
+
+
+# The shipped catalogues, for tests/test_catalogues.py and test_nea.py (test_catalogues.py times its
+# own read of mpc instead).
+@pytest.fixture(scope="module")
+def gtoc5():
+    from esail_ocp.data.catalogues import read_catalogue
+
+    return read_catalogue("gtoc5")
+
+
+@pytest.fixture(scope="module")
+def mpc():
+    from esail_ocp.data.catalogues import read_catalogue
+
+    return read_catalogue("mpc")
 
 
 def copy_tracked_tree(dest):

@@ -109,16 +109,13 @@ MPC_RECORDS = {
 ELEMENT_COLUMNS = ("a_au", "e", "i_deg", "node_deg", "argp_deg", "mean_anomaly_deg")
 
 
-@pytest.fixture(scope="module")
-def gtoc5() -> Catalogue:
-    return read_catalogue("gtoc5")
-
-
+# gtoc5: the GTOC5 catalogue, a fixture of tests/conftest.py
 _MPC_READ_CPU_S: list[float] = []
 
 
 @pytest.fixture(scope="module")
 def mpc() -> Catalogue:
+    """The MPC catalogue, its read timed (this module's own, in place of tests/conftest.py's)."""
     start = time.process_time()
     cat = read_catalogue("mpc")
     _MPC_READ_CPU_S.append(time.process_time() - start)

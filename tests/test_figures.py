@@ -28,6 +28,8 @@ import pytest
 from esail_ocp.cli import main
 from esail_ocp.studies.figures import FIGURES, reproduce
 
+from helpers import NEA_FIGURES  # the near-Earth-asteroid figures are tested beside their study (tests/test_nea.py)
+
 #: Figures cheap enough to reproduce at full size in the default run (a few seconds each).
 QUICK = ("fig9", "fig10", "fig11", "js2007-fig1", "mqa2012-fig4", "mqa2012-fig7", "mqa2012-fig8", "mqa2012-table1")
 #: Of those, the ones drawn on a smaller grid in the default run, with the same checks; full size under
@@ -47,8 +49,6 @@ MODELS_COARSE = {"alpha_max_deg": (math.degrees(math.asin(1.0 / 3.0)), 20.0), "a
 
 
 def test_every_figure_is_tested():
-    from test_nea import NEA_FIGURES  # the near-Earth-asteroid figures are tested beside their study
-
     assert set(QUICK) | set(COARSE) | {"fig8b", "esail-models"} | set(NEA_FIGURES) == set(FIGURES)
 
 

@@ -25,7 +25,6 @@ from esail_ocp import Sail, compare, solve, solve_indirect
 from esail_ocp.analytic import radial
 from esail_ocp.analytic.radial import ParkingOrbit
 from esail_ocp.cli import main
-from esail_ocp.data.catalogues import read_catalogue
 from esail_ocp.missions import NodalFlybyMission, Unreachable
 from esail_ocp.studies.figures import FIGURES, reproduce
 from esail_ocp.studies.figures_nea import (
@@ -46,15 +45,7 @@ from esail_ocp.studies.nea import (
     unreachable_counts,
 )
 
-
-@pytest.fixture(scope="module")
-def gtoc5():
-    return read_catalogue("gtoc5")
-
-
-@pytest.fixture(scope="module")
-def mpc():
-    return read_catalogue("mpc")
+from helpers import NEA_FIGURES
 
 
 @pytest.fixture(scope="module")
@@ -381,7 +372,6 @@ def test_radial_thrust_flyby_time_is_the_quadrature():
 
 
 # -- figures, command line, benchmark --------------------------------------------------------------
-NEA_FIGURES = ("mqa2012-fig17", "mqa2012-fig18", "mqa2012-table2")
 
 
 @pytest.mark.parametrize("name", NEA_FIGURES)

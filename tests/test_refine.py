@@ -7,8 +7,8 @@ Reference values and tolerances:
   * docs/method.md, section 10: refined direct and indirect flight times agree to <= 1e-7
     relative, thrust switch times to <= 1e-3 days, and the re-simulated final-state error
     (largest |psi_i| of the terminal constraints, canonical) is <= 1e-6 after refinement; on the
-    paper cases and the 12-case grid of tests/test_indirect.py (Mars and Venus, a0 in {0.2, 1, 6}
-    mm/s^2, alpha_max in {20, 35} deg).
+    paper cases and the first 12 cases of the design grid of tests/helpers.py (Mars and Venus,
+    a0 in {0.2, 1, 6} mm/s^2, alpha_max in {20, 35} deg).
   * Mengali, Quarta & Janhunen 2008, "Numerical Simulations": 587 days to Mars and 327 days to
     Venus at a0 = 0.5 mm/s^2, alpha_max = 20 deg, a thrust-coast-thrust structure (Fig. 9 for
     Mars); whole days, tolerance 1 day.
@@ -20,7 +20,6 @@ Reference values and tolerances:
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 
@@ -35,11 +34,11 @@ from esail_ocp.direct.refine import Arc, RefinedSolution, detect_structure, refi
 from esail_ocp.missions import DistanceMission
 from esail_ocp.transcriptions import check_mesh
 
+from helpers import REFINED_IN_TEST_REFINE, check_design_point
+
 REL_TF_MAX = 1e-7
 SWITCH_DAYS_MAX = 1e-3
 FINAL_STATE_ERROR_MAX = 1e-6
-
-GRID = list(itertools.product(["mars", "venus"], [0.2, 1.0, 6.0], [20.0, 35.0]))
 
 
 def check_against_indirect(refined: RefinedSolution, indirect) -> None:
@@ -66,13 +65,12 @@ def test_paper_cases_refined(case, paper_tf_days, request):
     assert abs(refined.tf_days - indirect.tf_days) < 1e-2 * plain_error
 
 
-@pytest.mark.parametrize("target, a0, alpha_max", GRID, ids=lambda v: str(v))
+@pytest.mark.parametrize("target, a0, alpha_max", REFINED_IN_TEST_REFINE, ids=lambda v: str(v))
 def test_design_grid_refined_meets_indirect(target, a0, alpha_max):
-    """Also the design-grid checks of tests/test_indirect.py (check_design_point: the acceptance
-    criteria of the plain direct solution against the indirect one, and the collocation-error
-    bound) on the same plain solve and indirect solve, which that file does not repeat for GRID."""
-    from test_indirect import check_design_point
-
+    """Also the design-grid checks of tests/test_indirect.py (check_design_point, tests/helpers.py:
+    the acceptance criteria of the plain direct solution against the indirect one, and the
+    collocation-error bound) on the same plain solve and indirect solve, which that file does not
+    repeat for these points."""
     mission, sail = Rendezvous.to_target(target), Sail(a0, alpha_max)
     refined = solve(mission, sail, refine=True)
     plain = getattr(refined, "plain", refined)  # a failed plain solve is returned unrefined

@@ -4,6 +4,7 @@ matplotlib only in the plotting module) run in every default test run."""
 
 from __future__ import annotations
 
+import ast
 import shutil
 import subprocess
 import sys
@@ -47,6 +48,34 @@ def test_no_import_cycle():
             if imported != "esail_ocp" and graph.chain_exists(importer=imported, imported=module):
                 cycles.append(f"{module} <-> {imported}")
     assert not cycles, cycles
+
+
+def _modules_imported(tree: ast.AST) -> set[str]:
+    """The names an import statement of a module's code mentions, at any depth (inside functions
+    too): the parts of a dotted module path and the names imported from it (``import a.b``: a and
+    b; ``from a import b``: a and b; ``from . import b``: b)."""
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            names = [node.module or ""] + [alias.name for alias in node.names]
+        else:
+            continue
+        found |= {part for name in names for part in name.split(".") if part}
+    return found
+
+
+def test_no_test_module_imports_another():
+    """Shared fixtures are in tests/conftest.py, shared constants and checks in tests/helpers.py:
+    a test module may then be renamed, moved or run alone without breaking another."""
+    paths = sorted((ROOT / "tests").glob("*.py"))
+    test_modules = {path.stem for path in paths if path.stem.startswith("test_")}
+    offenders = []
+    for path in paths:
+        imported = _modules_imported(ast.parse(path.read_text(encoding="utf-8"), filename=str(path)))
+        offenders += [f"tests/{path.name} imports {name}" for name in sorted(imported & test_modules - {path.stem})]
+    assert not offenders, "; ".join(offenders)
 
 
 IMPORT_PLOTTING = """
