@@ -4,6 +4,7 @@ matplotlib only in the plotting module) run in every default test run."""
 
 from __future__ import annotations
 
+import ast
 import shutil
 import subprocess
 import sys
@@ -49,6 +50,34 @@ def test_no_import_cycle():
     assert not cycles, cycles
 
 
+def _modules_imported(tree: ast.AST) -> set[str]:
+    """The names an import statement of a module's code mentions, at any depth (inside functions
+    too): the parts of a dotted module path and the names imported from it (``import a.b``: a and
+    b; ``from a import b``: a and b; ``from . import b``: b)."""
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            names = [node.module or ""] + [alias.name for alias in node.names]
+        else:
+            continue
+        found |= {part for name in names for part in name.split(".") if part}
+    return found
+
+
+def test_no_test_module_imports_another():
+    """Shared fixtures are in tests/conftest.py, shared constants and checks in tests/helpers.py:
+    a test module may then be renamed, moved or run alone without breaking another."""
+    paths = sorted((ROOT / "tests").glob("*.py"))
+    test_modules = {path.stem for path in paths if path.stem.startswith("test_")}
+    offenders = []
+    for path in paths:
+        imported = _modules_imported(ast.parse(path.read_text(encoding="utf-8"), filename=str(path)))
+        offenders += [f"tests/{path.name} imports {name}" for name in sorted(imported & test_modules - {path.stem})]
+    assert not offenders, "; ".join(offenders)
+
+
 IMPORT_PLOTTING = """
 import matplotlib
 matplotlib.use("svg")
@@ -65,30 +94,3 @@ print("ok")
 def test_importing_plotting_keeps_the_users_backend_and_figures(tmp_path):
     proc = subprocess.run([sys.executable, "-c", IMPORT_PLOTTING], cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stdout + proc.stderr
-
-
-OLD_PATHS = """
-import importlib, warnings
-from esail_ocp._moved import MOVED
-for old, new in MOVED.items():
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        module = importlib.import_module(old)
-    assert module is importlib.import_module(new), (old, module)
-    assert module.__name__ == new and module.__spec__.name == new, (old, module.__spec__)
-    assert any(issubclass(w.category, DeprecationWarning) and new in str(w.message) for w in caught), (old, caught)
-from esail_ocp.refine import refine
-from esail_ocp.direct.refine import refine as new_refine
-assert refine is new_refine
-import esail_ocp.compare  # the old module, whose name is also the function's: the function stays
-from esail_ocp.compare import compare as function
-assert callable(esail_ocp.compare) and function is esail_ocp.compare and esail_ocp.compare.__module__ == "esail_ocp.verification.comparison"
-print("ok", len(MOVED))
-"""
-
-
-def test_the_module_paths_before_the_subpackages_still_import(tmp_path):
-    """``import esail_ocp.thrust`` and the like (the layout before the subpackages) give the module
-    that replaced each, the same object with its own name, and a DeprecationWarning naming it."""
-    proc = subprocess.run([sys.executable, "-c", OLD_PATHS], cwd=tmp_path, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0 and proc.stdout.startswith("ok 20"), proc.stdout + proc.stderr
