@@ -10,8 +10,9 @@ from __future__ import annotations
 import ast
 import re
 import sys
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "esail_ocp"
@@ -149,7 +150,9 @@ if __name__ == "__main__":
         f"| attribute probes in {', '.join(SOLVERS)}, solution.py | {len(probes())} | "
         f"<= {PROBES_AT_MOST} (test_the_solvers_probe_no_more_attributes_than_the_bound) |"
     )
-    print(f"| largest module | {largest} ({lines[largest]} lines) | <= {MAX_MODULE_LINES} (test_no_module_is_longer_than_the_bound) |")
+    print(
+        f"| largest module | {largest} ({lines[largest]} lines) | <= {MAX_MODULE_LINES} (test_no_module_is_longer_than_the_bound) |"
+    )
     if "-v" in sys.argv:
         for name, n in long_parameter_lists():
             print(f"  {n:3d}  {name}")
