@@ -25,6 +25,7 @@ import time
 from esail_ocp import OrbitTransfer, Rendezvous, Sail, solve
 from esail_ocp.missions.orbits import KeplerOrbit
 from esail_ocp.models.cartesian3d import CARTESIAN_3D
+from esail_ocp.options import SolveOptions
 
 #: The 3D solve should take no more than this multiple of the planar one.
 TARGET_RATIO = 3.0
@@ -32,7 +33,7 @@ TARGET_RATIO = 3.0
 
 def timed(mission, sail) -> tuple[float, int, float, float]:
     t0 = time.perf_counter()
-    s = solve(mission, sail, nodes=101)
+    s = solve(mission, sail, SolveOptions(nodes=101))
     if not s.success:
         raise SystemExit(f"{mission.name}: {s.message}")
     return time.perf_counter() - t0, s.iterations, s.timings["ipopt_s"], s.tf_days

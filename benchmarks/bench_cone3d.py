@@ -31,10 +31,11 @@ import time
 import numpy as np
 
 from esail_ocp import Sail
-from esail_ocp.direct.solver import solve
+from esail_ocp.direct import solve
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit, planet
 from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.models.cone3d import CONE_FORMS
+from esail_ocp.options import SolveOptions
 
 #: Iterations and wall time [s] allowed to each solve: a form that needs more is counted as
 #: failing (the "pair" form needs at most 414 iterations and 17 s on these cases).
@@ -78,7 +79,7 @@ def run(form: str, strategy: str, mission, sail_numbers) -> dict:
     sail = Sail(*sail_numbers, cone_form=form)
     t0 = time.perf_counter()
     options = {"max_iter": MAX_ITER, "max_wall_time": MAX_WALL_S, "mu_strategy": strategy}
-    s = solve(mission, sail, retries=False, ipopt_options=options)
+    s = solve(mission, sail, SolveOptions(ipopt_options=options, retries=False))
     row = {
         "form": form,
         "strategy": strategy,

@@ -24,6 +24,7 @@ import time
 import pandas as pd
 
 from esail_ocp import Rendezvous, Sail, solve, solve_indirect
+from esail_ocp.options import SolveOptions
 
 GRID = list(itertools.product(["mars", "venus"], [0.2, 1.0, 6.0], [20.0, 35.0])) + [("mars", 3.0, 27.5), ("venus", 3.0, 27.5)]
 PAPER = [("mars", 0.5, 20.0), ("venus", 0.5, 20.0)]
@@ -37,7 +38,7 @@ def run_case(target: str, a0: float, alpha_max: float) -> dict:
     row = {"target": target, "a0_mm_s2": a0, "alpha_max_deg": alpha_max, "direct_status": direct.status}
     if not direct.success:
         return {**row, "indirect_status": "not_attempted"}
-    finer = solve(mission, sail, nodes=2 * direct.nodes - 1)
+    finer = solve(mission, sail, SolveOptions(nodes=2 * direct.nodes - 1))
     t0 = time.perf_counter()
     indirect = solve_indirect(mission, sail, direct)
     t_indirect = time.perf_counter() - t0

@@ -36,6 +36,7 @@ import pandas as pd
 from esail_ocp import Rendezvous, Sail, solve, solve_indirect
 from esail_ocp.direct.refine import refine
 from esail_ocp.io import write_atomic
+from esail_ocp.options import SolveOptions
 
 PAPER = [("mars", 0.5, 20.0), ("venus", 0.5, 20.0)]
 GRID = list(itertools.product(["mars", "venus"], [0.2, 1.0, 6.0], [20.0, 35.0]))
@@ -95,7 +96,7 @@ def warm_start_case(target: str, a0: float, alpha_max: float) -> dict:
     out = {"case": f"{target} {a0:g} -> {1.1 * a0:g} mm/s^2 {alpha_max:g} deg"}
     for label, dual in (("primal", False), ("primal_dual", True)):
         t0 = time.perf_counter()
-        s = solve(mission, sail, guess=base, dual_warm_start=dual)
+        s = solve(mission, sail, SolveOptions(dual_warm_start=dual), guess=base)
         out[f"{label}_s"] = time.perf_counter() - t0
         out[f"{label}_iterations"] = s.iterations if s.success else None
         out[f"{label}_tf_days"] = s.tf_days

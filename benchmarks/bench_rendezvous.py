@@ -42,6 +42,7 @@ from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
 from esail_ocp.models.esail import control_set_constraints
 from esail_ocp.models.polar import polar_dynamics
+from esail_ocp.options import SolveOptions
 from esail_ocp.verification import resimulation
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -62,7 +63,7 @@ def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float, float]
         core.clear_memory()
         resimulation._FLIGHTS.clear()  # the compiled re-simulation too: nothing built in this process
         t0 = time.perf_counter()
-        solution = solve(mission, sail, nodes=DEFAULT_NODES)
+        solution = solve(mission, sail, SolveOptions(nodes=DEFAULT_NODES))
         elapsed = time.perf_counter() - t0
         t1 = time.perf_counter()
         cache.flush()
@@ -175,9 +176,9 @@ def main() -> dict:
         os.environ.pop(cache.ENV_VAR, None)
     else:
         os.environ[cache.ENV_VAR] = saved_cache
-    plain = solve(mission, sail, nodes=DEFAULT_NODES)
+    plain = solve(mission, sail, SolveOptions(nodes=DEFAULT_NODES))
     # Accuracy yardstick: the same transcription on a mesh four times as fine.
-    reference = solve(mission, sail, nodes=4 * intervals + 1)
+    reference = solve(mission, sail, SolveOptions(nodes=4 * intervals + 1))
     ref_tf = reference.tf_days
     error = lambda tf: abs(tf - ref_tf) / ref_tf  # noqa: E731
     print(

@@ -223,7 +223,7 @@ class Solution(TrajectoryResult):
     starts : tuple
         Where several first guesses were solved and the fastest kept
         (:func:`esail_ocp.direct.transfer.solve_transfer`), each of them and what it found
-        (:class:`esail_ocp.direct.transfer.DepartureStart`); empty otherwise.
+        (:class:`esail_ocp.direct.multistart.StartResult`); empty for a single solve.
 
     Examples
     --------

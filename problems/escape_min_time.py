@@ -17,6 +17,7 @@ import sys
 
 from esail_ocp import Sail, Solution, compare, solve, solve_indirect
 from esail_ocp.missions import EscapeMission
+from esail_ocp.options import SolveOptions
 
 #: No published value: the figure of merit is checked direct against indirect instead.
 REFERENCE = None
@@ -37,7 +38,7 @@ def figure_of_merit(result: Solution) -> float:
 def main(figure_path: str | None = None) -> Solution:
     """Solve both ways, print the comparison, optionally write the figure; return the direct Solution."""
     mission, sail = setup()
-    direct = solve(mission, sail, nodes=NODES)
+    direct = solve(mission, sail, SolveOptions(nodes=NODES))
     if not direct.success:
         raise RuntimeError(f"direct escape solve failed: {direct.message}: {direct.hint}")
     indirect = solve_indirect(mission, sail, direct)

@@ -21,6 +21,7 @@ import itertools
 import numpy as np
 
 from esail_ocp import solve
+from esail_ocp.options import SolveOptions
 
 RESIDUAL_MAX = 1e-9
 REL_TF_MAX = 1e-4
@@ -57,6 +58,6 @@ def check_design_point(mission, sail, direct, indirect):
     """The design grid's checks of a direct solution and the indirect one seeded from it."""
     check_extremal(direct, indirect)
     # The indirect tf is below the direct one, or above it by no more than the collocation error.
-    finer = solve(mission, sail, nodes=2 * direct.nodes - 1)
+    finer = solve(mission, sail, SolveOptions(nodes=2 * direct.nodes - 1))
     collocation_error = 2.0 * abs(direct.tf_days - finer.tf_days)
     assert indirect.tf_days <= direct.tf_days + collocation_error

@@ -211,8 +211,7 @@ def test_solve_indirect_takes_mission_and_sail_from_the_guess():
 
 
 def test_former_names_still_work_and_say_so():
-    from esail_ocp import direct, solve_indirect
-    from esail_ocp.models.solar_sail import SolarSail
+    from esail_ocp import solve_indirect
     from esail_ocp.studies import propulsion
 
     direct_solution = solve(Rendezvous.to_target("venus"), PAPER)
@@ -228,8 +227,6 @@ def test_former_names_still_work_and_say_so():
         propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.5, 0.6), bracket_mm_s2=(0.4, 0.6))
     with pytest.warns(DeprecationWarning, match="bracket_mm_s2"), pytest.raises(ValueError, match="bracket_mm_s2"):
         propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))  # read under the old name
-    assert propulsion.SOLAR_GUESS_STRETCHES == SolarSail.guess_stretches
-    assert propulsion.EXTRA_START_MAX_ITER == direct.EXTRA_START_MAX_ITER
 
 
 def test_former_names_of_the_wire_density_and_payload_fractions_still_work_and_say_so():

@@ -19,9 +19,9 @@ import pytest
 
 from esail_ocp.cli import main
 from esail_ocp.constants import TU_DAYS
+from esail_ocp.direct import solve
 from esail_ocp.direct.dated import phased_guess, solve_arriving, solve_dated
 from esail_ocp.direct.refine import refine
-from esail_ocp.direct.solver import solve
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.indirect.shooting import Shooting, costates_from_direct, solve_indirect
 from esail_ocp.missions.dated import BodyTransfer, body_transfer

@@ -28,6 +28,7 @@ from esail_ocp.models.esail_huo import (
     sail_thrust,
     throttle_and_pitch,
 )
+from esail_ocp.options import RefineOptions, SolveOptions
 
 RNG = np.random.default_rng(18)
 
@@ -442,7 +443,7 @@ def test_refined_and_indirect_agree_on_the_papers_rendezvous(target, a0, pitch_m
     from esail_ocp import Rendezvous, solve, solve_indirect
 
     sail = HuoSail(a0, pitch_max_deg=pitch_max_deg)
-    refined = solve(Rendezvous.to_target(target), sail, refine=True)
+    refined = solve(Rendezvous.to_target(target), sail, SolveOptions(refine=RefineOptions()))
     assert refined.success, refined.message
     assert refined.max_local_error <= refined.tolerance
     indirect = solve_indirect(refined)
@@ -460,7 +461,7 @@ def test_earth_mars_at_half_a_mm_s2_the_default_mesh_coasts_where_the_extremal_d
     from esail_ocp import Rendezvous, solve, solve_indirect
 
     mission, sail = Rendezvous.to_target("mars"), HuoSail(0.5)
-    refined = solve(mission, sail, refine=True)
+    refined = solve(mission, sail, SolveOptions(refine=RefineOptions()))
     assert refined.success, refined.message
     assert len(refined.plain.coast_arcs_days) == 2 and len(refined.coast_arcs_days) == 1
     indirect = solve_indirect(refined)
@@ -475,9 +476,9 @@ def test_earth_mars_at_half_a_mm_s2_on_a_fine_mesh_the_plain_solve_finds_the_ext
     from esail_ocp import Rendezvous, solve, solve_indirect
 
     mission, sail = Rendezvous.to_target("mars"), HuoSail(0.5)
-    indirect = solve_indirect(solve(mission, sail, refine=True))
+    indirect = solve_indirect(solve(mission, sail, SolveOptions(refine=RefineOptions())))
     assert indirect.success, indirect.message
-    fine = solve(mission, sail, nodes=1201)
+    fine = solve(mission, sail, SolveOptions(nodes=1201))
     assert fine.success and fine.tf_days == pytest.approx(indirect.tf_days, rel=1e-4)
     assert len(fine.coast_arcs_days) == 1
 
@@ -494,7 +495,7 @@ def test_a_dive_towards_the_sun_leaves_the_cone_models_escape_spiral():
 
     mission, sail = EscapeMission(), Sail(1.0, math.degrees(WIDEST_CONE))
     spiral = solve(mission, sail)
-    dive = solve(mission, sail, guess=mission.dive_guess(sail, 0.7), refine=True)
+    dive = solve(mission, sail, SolveOptions(refine=RefineOptions()), guess=mission.dive_guess(sail, 0.7))
     assert spiral.success and dive.success, dive.message
     check = solve_indirect(dive)
     assert check.success and dive.tf_days == pytest.approx(check.tf_days, rel=1e-7)
@@ -515,11 +516,11 @@ def test_escape_under_the_attitude_model_is_slower_than_its_cone():
     from esail_ocp.missions.planar import EscapeMission
 
     mission, cone_sail = EscapeMission(), Sail(1.0, math.degrees(WIDEST_CONE))
-    attitude = solve(mission, HuoSail(1.0), refine=True)
+    attitude = solve(mission, HuoSail(1.0), SolveOptions(refine=RefineOptions()))
     assert attitude.success, attitude.message
     check = solve_indirect(attitude)
     assert check.success and attitude.tf_days == pytest.approx(check.tf_days, rel=1e-7)
-    dive = solve(mission, cone_sail, guess=mission.dive_guess(cone_sail, 0.7), refine=True)
+    dive = solve(mission, cone_sail, SolveOptions(refine=RefineOptions()), guess=mission.dive_guess(cone_sail, 0.7))
     assert dive.success and dive.tf_days < attitude.tf_days
 
 
@@ -530,8 +531,12 @@ def test_the_pitch_limits_edge_in_three_dimensions():
     from esail_ocp import KeplerOrbit, OrbitTransfer, Rendezvous, solve, solve_indirect
 
     sail = HuoSail(2.0, pitch_max_deg=45.0)
-    planar = solve(Rendezvous.to_target("venus"), sail, refine=True)
-    spatial = solve(OrbitTransfer(KeplerOrbit(0.723332, 0.0, name="circle"), departure_anomaly_deg=0.0), sail, refine=True)
+    planar = solve(Rendezvous.to_target("venus"), sail, SolveOptions(refine=RefineOptions()))
+    spatial = solve(
+        OrbitTransfer(KeplerOrbit(0.723332, 0.0, name="circle"), departure_anomaly_deg=0.0),
+        sail,
+        SolveOptions(refine=RefineOptions()),
+    )
     assert planar.success and spatial.success, spatial.message
     assert "edge" in {arc.kind for arc in spatial.arcs}
     assert spatial.tf_days == pytest.approx(planar.tf_days, rel=1e-8)

@@ -23,6 +23,7 @@ from esail_ocp import Rendezvous, Sail, solve
 from esail_ocp.cli import main
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.indirect import INDIRECT_COLUMNS, ShootingGuess, costates_from_direct, solve_indirect
+from esail_ocp.options import RefineOptions, SolveOptions
 from esail_ocp.verification.comparison import COMPARISON_COLUMNS, compare
 
 from helpers import (  # the acceptance criteria, shared with tests/test_refine.py
@@ -246,7 +247,7 @@ def test_bad_arguments(mars_solution, mars_indirect):
     for tf in (-1.0, 0.0, math.inf, 1e5):  # 1e5 TU: an integration of minutes, not a mission
         with pytest.raises(ValueError, match="tf"):
             ShootingGuess([1, 0, 1, 1], tf, [0, 0, 0])
-    failed_direct = solve(mission, sail, ipopt_options={"max_iter": 2})
+    failed_direct = solve(mission, sail, SolveOptions(ipopt_options={"max_iter": 2}))
     with pytest.raises(ValueError, match="status"):
         solve_indirect(mission, sail, failed_direct)
     with pytest.raises(ValueError, match="mission"):
@@ -313,7 +314,7 @@ def test_multiple_shooting_extremal_is_adopted_when_the_single_shot_fails():
     converges and is adopted. Checks (docs/method.md, section 10): residual < 1e-9 and |H - 1| <= 1e-8; the
     refined direct flight time within 1e-7."""
     mission, sail = Rendezvous(rf_au=3.9), Sail(0.5, 30.0)
-    refined = solve(mission, sail, refine=True)
+    refined = solve(mission, sail, SolveOptions(refine=RefineOptions()))
     assert refined.success, refined.hint
     indirect = solve_indirect(mission, sail, refined)
     assert indirect.success, indirect.attempts
@@ -330,7 +331,7 @@ def test_overflowing_saltation_is_a_failure_not_an_exception():
     variational state at a nearly grazing switch and solve_ivp raised. It must end as a failed
     status with the attempts listed."""
     mission, sail = Rendezvous(rf_au=2.7), Sail(0.5, 30.0)
-    direct = solve(mission, sail, nodes=101)
+    direct = solve(mission, sail, SolveOptions(nodes=101))
     result = solve_indirect(mission, sail, direct)
     assert result.status in ("optimal", "failed") and result.attempts
     if not result.success:

@@ -16,6 +16,8 @@ import math
 import numpy as np
 import pytest
 
+from esail_ocp.options import RefineOptions, SolveOptions
+
 hypothesis = pytest.importorskip("hypothesis")
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
@@ -161,7 +163,9 @@ RENDEZVOUS_CASES = dict(
 def _rendezvous_case(a0, alpha, kappa, rf, max_iter=500):
     if abs(rf - 1.0) < 0.05:
         rf += 0.1
-    _finite_if_optimal(solve(Rendezvous(rf_au=rf), Sail(a0, alpha, kappa=kappa), ipopt_options={"max_iter": max_iter}))
+    _finite_if_optimal(
+        solve(Rendezvous(rf_au=rf), Sail(a0, alpha, kappa=kappa), SolveOptions(ipopt_options={"max_iter": max_iter}))
+    )
 
 
 def _rendezvous_case_capped(a0, alpha, kappa, rf):
@@ -190,7 +194,7 @@ def test_parking_orbit_solve_is_finite_failed_or_unreachable(kind, a0, alpha, ta
         mission = DistanceMission(target if abs(target - 1.0) > 0.05 else 1.2)
     else:
         mission = ResonanceMission(target if abs(target - 1.0) > 0.05 else 1.2)
-    solution = solve(mission, Sail(a0, alpha), ipopt_options={"max_iter": 500})
+    solution = solve(mission, Sail(a0, alpha), SolveOptions(ipopt_options={"max_iter": 500}))
     if solution.status == "unreachable":
         assert "unreachable" in solution.hint and solution.tf_days is None
     else:
@@ -234,7 +238,11 @@ def _refinement_case(a0, alpha, rf, tolerance):
     """A refined solution marked optimal is finite, meets its tolerance and stays near the plain one."""
     if abs(rf - 1.0) < 0.05:
         rf += 0.1
-    solution = solve(Rendezvous(rf_au=rf), Sail(a0, alpha), ipopt_options={"max_iter": 500}, refine=True, tolerance=tolerance)
+    solution = solve(
+        Rendezvous(rf_au=rf),
+        Sail(a0, alpha),
+        SolveOptions(ipopt_options={"max_iter": 500}, refine=RefineOptions(tolerance=tolerance)),
+    )
     _finite_if_optimal(solution)
     if solution.success and hasattr(solution, "plain"):
         assert solution.max_local_error <= tolerance

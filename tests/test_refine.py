@@ -34,7 +34,7 @@ from esail_ocp.direct.refine import refine
 from esail_ocp.direct.refined import Arc, RefinedSolution
 from esail_ocp.direct.structure import detect_structure
 from esail_ocp.missions import DistanceMission
-from esail_ocp.options import RefineOptions
+from esail_ocp.options import RefineOptions, SolveOptions
 from esail_ocp.transcriptions import check_mesh
 
 from helpers import REFINED_IN_TEST_REFINE, check_design_point
@@ -75,7 +75,7 @@ def test_design_grid_refined_meets_indirect(target, a0, alpha_max):
     collocation-error bound) on the same plain solve and indirect solve, which that file does not
     repeat for these points."""
     mission, sail = Rendezvous.to_target(target), Sail(a0, alpha_max)
-    refined = solve(mission, sail, refine=True)
+    refined = solve(mission, sail, SolveOptions(refine=RefineOptions()))
     plain = getattr(refined, "plain", refined)  # a failed plain solve is returned unrefined
     assert plain.success, plain.message
     indirect = solve_indirect(mission, sail, plain)
@@ -100,7 +100,7 @@ def test_refined_costates_and_comparison(mars_solution, mars_refined, mars_refin
 def test_steered_parking_orbit_mission_is_refined():
     """Refinement is mission-generic: a minimum-time distance mission with a cone-edge / free structure."""
     mission, sail = DistanceMission(2.0), Sail(0.5, 20.0)
-    refined = solve(mission, sail, refine=True)
+    refined = solve(mission, sail, SolveOptions(refine=RefineOptions()))
     indirect = solve_indirect(mission, sail, refined.plain)
     check_against_indirect(refined, indirect)
     assert "free" in [a.kind for a in refined.arcs]
@@ -150,8 +150,8 @@ def test_identical_inputs_give_identical_outputs(venus_solution):
     assert np.array_equal(a.x, b.x)
     # the plain solve too, also when the retry policy runs (max_iter 36 fails first)
     for options in (None, {"max_iter": 36}):
-        first = solve(venus_solution.mission, venus_solution.sail, ipopt_options=options)
-        again = solve(venus_solution.mission, venus_solution.sail, ipopt_options=options)
+        first = solve(venus_solution.mission, venus_solution.sail, SolveOptions(ipopt_options=options))
+        again = solve(venus_solution.mission, venus_solution.sail, SolveOptions(ipopt_options=options))
         assert first.status == again.status and first.attempts == again.attempts
         assert first.tf_days == again.tf_days and np.array_equal(first.x, again.x)
 
@@ -187,14 +187,18 @@ def test_bad_refinement_input(mars_solution, kwargs, match):
 
 
 def test_refine_rejects_failed_solutions_and_stray_tolerance(mars_solution):
-    failed = solve(mars_solution.mission, mars_solution.sail, ipopt_options={"max_iter": 2}, retries=False)
+    failed = solve(mars_solution.mission, mars_solution.sail, SolveOptions(ipopt_options={"max_iter": 2}, retries=False))
     with pytest.raises(ValueError, match="solution.status"):
         refine(failed)
-    with pytest.raises(ValueError, match="tolerance"):
-        solve(mars_solution.mission, mars_solution.sail, tolerance=1e-8)
+    with pytest.raises(ValueError, match="refine = 1e-08"):  # a tolerance where the refinement's options belong
+        solve(mars_solution.mission, mars_solution.sail, SolveOptions(refine=1e-8))
     # a plain failure is returned as it is
     assert (
-        solve(mars_solution.mission, mars_solution.sail, refine=True, ipopt_options={"max_iter": 2}, retries=False).status
+        solve(
+            mars_solution.mission,
+            mars_solution.sail,
+            SolveOptions(ipopt_options={"max_iter": 2}, retries=False, refine=RefineOptions()),
+        ).status
         == "failed"
     )
 
@@ -239,12 +243,12 @@ def test_warm_start_from_a_neighbour_uses_its_multipliers(mars_solution):
     """Primal-dual warm start: same answer as a cold start (to IPOPT's tolerance), fewer iterations."""
     sail = Sail(0.55, 20.0)
     warm = solve(mars_solution.mission, sail, guess=mars_solution)
-    primal = solve(mars_solution.mission, sail, guess=mars_solution, dual_warm_start=False)
+    primal = solve(mars_solution.mission, sail, SolveOptions(dual_warm_start=False), guess=mars_solution)
     assert warm.dual_warm_start and not primal.dual_warm_start
     assert warm.tf_days == pytest.approx(primal.tf_days, rel=1e-9)
     assert warm.iterations < primal.iterations
     # another mesh: the multipliers do not fit, so only the trajectory is used
-    other = solve(mars_solution.mission, sail, guess=mars_solution, nodes=121)
+    other = solve(mars_solution.mission, sail, SolveOptions(nodes=121), guess=mars_solution)
     assert other.success and not other.dual_warm_start
 
 

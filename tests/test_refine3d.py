@@ -23,6 +23,7 @@ from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.models.cartesian3d import CARTESIAN_3D
 from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
 from esail_ocp.models.polar import PLANAR_POLAR
+from esail_ocp.options import RefineOptions, SolveOptions
 
 ALPHA_MAX = math.radians(30.0)
 
@@ -129,9 +130,9 @@ def test_coplanar_refined_3d_is_the_refined_planar(target, radius_au, a0, alpha_
     edges have no sign); the 3D indirect solution seeded from the refined one agrees with it to
     1e-7 (measured: 3.4e-9, 1.2e-9, 4.7e-9; 1.2e-8)."""
     sail = Sail(a0, alpha_max)
-    planar = solve(Rendezvous.to_target(target), sail, refine=True)
+    planar = solve(Rendezvous.to_target(target), sail, SolveOptions(refine=RefineOptions()))
     mission = OrbitTransfer(KeplerOrbit(radius_au, 0.0, name="circle"), departure_anomaly_deg=0.0, state_model=state_model)
-    spatial = solve(mission, sail, refine=True)
+    spatial = solve(mission, sail, SolveOptions(refine=RefineOptions()))
     assert planar.success and spatial.success, (planar.hint, spatial.hint)
     assert spatial.tf_days == pytest.approx(planar.tf_days, rel=1e-6)
     assert [a.kind for a in spatial.arcs] == [a.kind for a in planar.arcs]
@@ -164,10 +165,12 @@ def test_inclined_refined_transfers_meet_the_indirect_solution(target, a0, alpha
     1.7e-8) and <= 1e-7 refined at tolerance 1e-10 (measured 4.7e-10, 8.1e-9, 1.2e-9);
     re-simulated final_state_error <= 1e-6 (measured <= 1.5e-7)."""
     mission = OrbitTransfer(target)
-    refined = solve_transfer(mission, Sail(a0, alpha_max), longitudes_deg=(start_deg,), refine=True, tolerance=1e-10)
+    refined = solve_transfer(
+        mission, Sail(a0, alpha_max), SolveOptions(refine=RefineOptions(tolerance=1e-10)), longitudes_deg=(start_deg,)
+    )
     assert refined.success, refined.hint
     plain = refined.plain
-    assert [s.start_longitude_deg for s in refined.starts] == [start_deg]
+    assert [s.start for s in refined.starts] == [start_deg]
     indirect = solve_indirect(refined)
     assert indirect.success, indirect.message
     assert plain.tf_days == pytest.approx(indirect.tf_days, rel=1e-4)

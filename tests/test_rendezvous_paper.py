@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, solve
+from esail_ocp.options import SolveOptions
 from esail_ocp.solution import DATAFRAME_COLUMNS
 
 
@@ -79,13 +80,13 @@ def test_mesh_convergence(target, mars_solution, venus_solution):
     """tf changes by < 1e-4 relative between the default mesh and one twice as fine."""
     default = mars_solution if target == "mars" else venus_solution
     assert default.nodes == DEFAULT_NODES
-    fine = solve(Rendezvous.to_target(target), Sail(0.5, 20), nodes=2 * (DEFAULT_NODES - 1) + 1)
+    fine = solve(Rendezvous.to_target(target), Sail(0.5, 20), SolveOptions(nodes=2 * (DEFAULT_NODES - 1) + 1))
     assert fine.status == "optimal"
     assert abs(fine.tf_days - default.tf_days) / fine.tf_days < 1e-4
 
 
 def test_solver_failure_is_reported_not_a_flight_time():
-    sol = solve(Rendezvous.to_target("mars"), Sail(0.5, 20), ipopt_options={"max_iter": 3})
+    sol = solve(Rendezvous.to_target("mars"), Sail(0.5, 20), SolveOptions(ipopt_options={"max_iter": 3}))
     assert sol.status == "failed" and not sol.success
     assert sol.message == "Maximum_Iterations_Exceeded"  # IPOPT's own return status
     assert sol.tf_days is None
@@ -98,7 +99,7 @@ def test_solver_failure_is_reported_not_a_flight_time():
 
 def test_too_coarse_mesh_is_not_trusted():
     # a0 = 0.05 mm/s^2 to Mars spirals ~10 times: 100 intervals are < 20 per revolution.
-    sol = solve(Rendezvous.to_target("mars"), Sail(0.05, 20), nodes=101)
+    sol = solve(Rendezvous.to_target("mars"), Sail(0.05, 20), SolveOptions(nodes=101))
     assert sol.status == "failed" and sol.message == "Mesh_Too_Coarse" and sol.tf_days is None
     assert "nodes >=" in sol.hint
 
@@ -134,6 +135,6 @@ def test_resimulation_meets_paper_tolerance(target, mars_solution, venus_solutio
 def test_resimulation_refuses_failed_solution():
     from esail_ocp.verification.resimulation import resimulate
 
-    failed = solve(Rendezvous.to_target("mars"), Sail(0.5, 20), ipopt_options={"max_iter": 3})
+    failed = solve(Rendezvous.to_target("mars"), Sail(0.5, 20), SolveOptions(ipopt_options={"max_iter": 3}))
     with pytest.raises(ValueError, match="status = 'failed'"):
         resimulate(failed)

@@ -31,6 +31,7 @@ from esail_ocp.cli import main
 from esail_ocp.direct.refine import refine
 from esail_ocp.indirect.pmp import pmp_system
 from esail_ocp.models.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, SailOptics, SolarSail, solar_payload_fraction
+from esail_ocp.options import RefineOptions, SolveOptions
 from esail_ocp.studies.propulsion import crossover_acceleration, make_sail, min_time, payload_comparison
 
 ALPHA = np.radians(np.linspace(-89.0, 89.0, 37))
@@ -256,7 +257,7 @@ def test_bad_input_is_refused():
     with pytest.raises(ValueError, match="refine"):
         refine(solution)
     with pytest.raises(ValueError, match="refine"):
-        solve(Rendezvous.to_target("venus"), SolarSail(0.5), refine=True)
+        solve(Rendezvous.to_target("venus"), SolarSail(0.5), SolveOptions(refine=RefineOptions()))
 
 
 def test_command_line_propulsion(capsys):

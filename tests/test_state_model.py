@@ -24,6 +24,7 @@ from esail_ocp.missions.base import MissionBase
 from esail_ocp.models.base import StateModelBase
 from esail_ocp.models.polar import PLANAR_POLAR, circular_state, polar_dynamics
 from esail_ocp.models.state_model import state_model_of
+from esail_ocp.options import RefineOptions, SolveOptions
 
 # -- the planar polar model ------------------------------------------------------------------
 
@@ -206,7 +207,7 @@ def cartesian_mars():
     # where r changes slowly, so the collocation's error is larger than in polar ones on the same
     # mesh; on the default 100 intervals the re-simulated arrival misses Mars' orbit by some 400 km,
     # beyond the paper's 100 km.
-    direct = solve(mission, sail, nodes=201)
+    direct = solve(mission, sail, SolveOptions(nodes=201))
     return mission, sail, direct, solve_indirect(direct)
 
 
@@ -287,4 +288,4 @@ def test_refinement_and_guesses_check_the_state_model(mars_solution):
         state_model = NoInPlaneSteering()
 
     with pytest.raises(ValueError, match="in_plane_steering"):
-        solve(Mission(polar), Sail(0.5, 20.0), refine=True)
+        solve(Mission(polar), Sail(0.5, 20.0), SolveOptions(refine=RefineOptions()))

@@ -115,11 +115,11 @@ def test_the_departure_scan_keeps_the_fastest_and_lists_every_start():
     sail = Sail(1.0, 30.0)
     best = solve_transfer(mission, sail, longitudes_deg=(0.0, 90.0, 180.0))
     assert best.success
-    assert [s.start_longitude_deg for s in best.starts] == [0.0, 90.0, 180.0]
+    assert [s.start for s in best.starts] == [0.0, 90.0, 180.0]
     found = [s.tf_days for s in best.starts if s.status == "optimal"]
     assert found and best.tf_days == min(found)
     assert all(s.fixed_tf_days is not None and s.fixed_tf_days >= s.tf_days for s in best.starts)
-    assert best.to_dict()["starts"][0]["start_longitude_deg"] == 0.0
+    assert best.to_dict()["starts"][0]["start"] == 0.0
     assert "solution" not in best.to_dict()["starts"][0]
     single = solve(mission, sail)  # the anomaly free from the first guess: the slower optimum
     for solution in (best, single):
@@ -205,7 +205,7 @@ def test_cli_transfer_json_lists_the_starts_and_the_indirect_check(capsys, tmp_p
     report = json.loads(capsys.readouterr().out)
     assert report["status"] == "optimal"
     tried = report["departure_longitudes_tried"]
-    assert [t["start_longitude_deg"] for t in tried] == [0.0, 90.0]
+    assert [t["start"] for t in tried] == [0.0, 90.0]
     assert report["tf_days"] == min(t["tf_days"] for t in tried if t["status"] == "optimal")
     assert 0.0 <= report["departure_longitude_deg"] < 360.0
     assert report["indirect"]["status"] == "optimal"

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from esail_ocp import Guess, Rendezvous, Sail, solve
+from esail_ocp.options import SolveOptions
 
 
 @pytest.mark.parametrize(
@@ -56,12 +57,12 @@ def test_unknown_target():
 @pytest.mark.parametrize("nodes", [0, 5, 10, 50.5, True])
 def test_too_few_nodes(nodes):
     with pytest.raises(ValueError, match="nodes"):
-        solve(Rendezvous.to_target("mars"), Sail(0.5, 20), nodes=nodes)
+        solve(Rendezvous.to_target("mars"), Sail(0.5, 20), SolveOptions(nodes=nodes))
 
 
 def test_unknown_method():
     with pytest.raises(ValueError, match="method = 'euler'.*hermite-simpson"):
-        solve(Rendezvous.to_target("mars"), Sail(0.5, 20), method="euler")
+        solve(Rendezvous.to_target("mars"), Sail(0.5, 20), SolveOptions(method="euler"))
 
 
 def test_rendezvous_needs_steering():
@@ -106,4 +107,4 @@ def test_failed_solution_without_trajectory_is_no_guess():
 
 def test_bad_ipopt_option():
     with pytest.raises(ValueError, match="ipopt_options"):
-        solve(Rendezvous.to_target("mars"), Sail(0.5, 20), ipopt_options={"max_iter": -3})
+        solve(Rendezvous.to_target("mars"), Sail(0.5, 20), SolveOptions(ipopt_options={"max_iter": -3}))

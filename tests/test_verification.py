@@ -10,6 +10,7 @@ import math
 
 from esail_ocp import DistanceMission, Rendezvous, Sail, solve
 from esail_ocp.constants import AU_M, VU_M_S
+from esail_ocp.options import SolveOptions
 from esail_ocp.verification.resimulation import resimulate
 
 
@@ -28,7 +29,9 @@ def test_optimal_solution_carries_its_verification():
 
 
 def test_failed_solution_has_no_verification():
-    failed = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), ipopt_options={"max_iter": 3})
+    failed = solve(
+        Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), SolveOptions(ipopt_options={"max_iter": 3})
+    )
     assert not failed.success and failed.verification is None
     assert failed.to_dict()["verification"] is None
 
@@ -47,18 +50,20 @@ def test_retry_policy_rescues_a_failed_solve_and_says_so():
     lists both tries."""
     sail = Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
     mission = Rendezvous.to_target("mars")
-    assert not solve(mission, sail, ipopt_options={"max_iter": 26}, retries=False).success
-    rescued = solve(mission, sail, ipopt_options={"max_iter": 26})
+    assert not solve(mission, sail, SolveOptions(ipopt_options={"max_iter": 26}, retries=False)).success
+    rescued = solve(mission, sail, SolveOptions(ipopt_options={"max_iter": 26}))
     assert rescued.success and len(rescued.attempts) == 2
     assert "Maximum_Iterations_Exceeded" in rescued.attempts[0] and "adaptive" in rescued.attempts[1]
     assert rescued.to_dict()["attempts"] == list(rescued.attempts)
     # the policy is deterministic: the same inputs give the same answer, bit for bit
-    again = solve(mission, sail, ipopt_options={"max_iter": 26})
+    again = solve(mission, sail, SolveOptions(ipopt_options={"max_iter": 26}))
     assert again.tf_days == rescued.tf_days and again.attempts == rescued.attempts
 
 
 def test_when_every_retry_fails_the_hint_lists_them():
-    failed = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), ipopt_options={"max_iter": 3})
+    failed = solve(
+        Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), SolveOptions(ipopt_options={"max_iter": 3})
+    )
     assert not failed.success and failed.message == "Maximum_Iterations_Exceeded"
     assert len(failed.attempts) == 4 and "Tried:" in failed.hint
     for description in ("adaptive", "last iterate", "stretched"):

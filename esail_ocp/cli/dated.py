@@ -11,11 +11,14 @@ smallest a0 that makes it, ``--a0-mm-s2`` being where the search starts
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
-from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving, solve_dated
+from esail_ocp.direct import solve
+from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving
 from esail_ocp.missions.dated import body_transfer
 from esail_ocp.missions.ephemeris import parse_date
+from esail_ocp.options import SolveOptions
 from esail_ocp.studies.departures import scan_departures
 
 EXIT_OK = 0
@@ -100,12 +103,13 @@ def run_dated(args, sail) -> int:
     arrive = parse_date(args.arrive, "--arrive") if args.arrive is not None else None
     if arrive is not None and arrive <= mission.depart_days:
         raise ValueError(f"--arrive = {args.arrive!r} is out of range: must be after the departure (--depart {args.depart})")
-    options = {"nodes": args.nodes, "ipopt_options": {"max_iter": args.max_iter} if args.max_iter else None}
+    options = SolveOptions(nodes=args.nodes, ipopt_options={"max_iter": args.max_iter} if args.max_iter else None)
     reference = orbit_to_orbit(mission, sail)
+    mission = replace(mission, reference_solution=reference)
     if arrive is None:
-        solution = solve_dated(mission, sail, reference=reference, **options)
+        solution = solve(mission, sail, options)
     else:
-        solution = solve_arriving(mission, sail, arrive, reference=reference, **options)
+        solution = solve_arriving(mission, sail, arrive, options=options)
     report = solution.to_dict()
     report["orbit_to_orbit_tf_days"] = reference.tf_days
     report["departure_dates_tried"] = [start.to_dict() for start in solution.starts]
@@ -136,8 +140,8 @@ def run_dated(args, sail) -> int:
             print(f"  flyby relative speed {report['flyby_relative_speed_km_s']:.3f} km/s")
         print(f"  orbit to orbit (no phasing): {reference.tf_days:.3f} days")
         for start in solution.starts:
-            found = f"{start.tf_days:.3f} days, departs {start.departure_date}" if start.tf_days else start.message
-            print(f"  start on {start.start_date[:10]}: {found}")
+            found = f"{start.tf_days:.3f} days, departs {start.found}" if start.tf_days else start.message
+            print(f"  start on {start.start[:10]}: {found}")
         if scan is not None:
             for point in scan.scan_list():
                 found = f"{point['tf_days']:.3f} days" if point["tf_days"] is not None else point["status"]

@@ -28,6 +28,7 @@ from esail_ocp.io import check_output_path
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
 from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
 from esail_ocp.models.solar_sail import PROPULSIONS
+from esail_ocp.options import SolveOptions
 from esail_ocp.studies.propulsion import make_sail
 
 EXIT_OK = 0
@@ -120,7 +121,9 @@ def run(args) -> int:
     mission = mission_of(args)
     mission.check_sail(sail)
     options = {"max_iter": args.max_iter} if args.max_iter else None
-    solution = solve_transfer(mission, sail, longitudes_deg=args.longitudes_deg, nodes=args.nodes, ipopt_options=options)
+    solution = solve_transfer(
+        mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options), longitudes_deg=args.longitudes_deg
+    )
     report = solution.to_dict()
     report["departure_longitude_deg"] = departure_longitude_deg(solution) if solution.success else None
     report["departure_longitudes_tried"] = [start.to_dict() for start in solution.starts]
@@ -136,11 +139,11 @@ def run(args) -> int:
         )
         for start in solution.starts:
             found = (
-                f"{start.tf_days:.3f} days, departs at {start.departure_longitude_deg:.2f} deg"
+                f"{start.tf_days:.3f} days, departs at {start.found:.2f} deg"
                 if start.tf_days
                 else start.message
             )
-            print(f"  start at {start.start_longitude_deg:g} deg: {found}")
+            print(f"  start at {start.start:g} deg: {found}")
         print(f"  re-simulated: largest terminal-condition residual {check.final_state_error:.1e} (canonical)")
         if refined is not None and refined.success:
             print(refined_line(refined))

@@ -2,7 +2,8 @@
 
 - :mod:`esail_ocp.direct.core`: phases (dynamics, mesh, transcription, duration) and boundary
   conditions built once into an Opti problem, cached, and solved many times with IPOPT;
-- :mod:`esail_ocp.direct.solver`: the minimum-time missions (:func:`solve`), one phase;
+- :mod:`esail_ocp.direct.multistart`: the verb, :func:`solve`: every start a mission supplies, the best kept;
+- :mod:`esail_ocp.direct.solver`: one solve of the minimum-time problem (:func:`solve_one`), one phase;
 - :mod:`esail_ocp.direct.refine`: the switching-structure refinement, one phase per arc, on
   :mod:`~esail_ocp.direct.structure` (the arcs, detected and checked),
   :mod:`~esail_ocp.direct.mesh_refinement` (the local errors), :mod:`~esail_ocp.direct.phases`
@@ -12,10 +13,10 @@
 The solver module's public names are re-exported here.
 """
 
+from esail_ocp.direct.multistart import StartResult, solve
 from esail_ocp.direct.solver import (
     AUTO_INTERVALS_PER_REV,
     DEFAULT_NODES,
-    EXTRA_START_MAX_ITER,
     MAX_AUTO_NODES,
     MIN_INTERVALS_PER_REV,
     MIN_NODES,
@@ -23,19 +24,20 @@ from esail_ocp.direct.solver import (
     RETRY_POLICY,
     WARM_START_OPTIONS,
     plain_problem,
-    solve,
+    solve_one,
 )
 
 __all__ = [
     "AUTO_INTERVALS_PER_REV",
     "DEFAULT_NODES",
-    "EXTRA_START_MAX_ITER",
     "MAX_AUTO_NODES",
     "MIN_INTERVALS_PER_REV",
     "MIN_NODES",
     "OBJECTIVE_SCALE",
     "RETRY_POLICY",
     "WARM_START_OPTIONS",
+    "StartResult",
     "plain_problem",
     "solve",
+    "solve_one",
 ]

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import replace
-from typing import Mapping
+from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
 
-from esail_ocp import _validate, contracts
+from esail_ocp import contracts
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS
@@ -24,17 +23,15 @@ from esail_ocp.direct.departure import (
     terminal_expression,
 )
 from esail_ocp.direct.tuning import tuning_for
-from esail_ocp.missions import Guess, Rendezvous, Unreachable
-from esail_ocp.models.esail import Sail
+from esail_ocp.missions import Guess, Unreachable
 from esail_ocp.models.polar import sail_dynamics_function
 from esail_ocp.models.state_model import require_same_state, state_model_of
+from esail_ocp.options import SolveOptions
 from esail_ocp.solution import Solution, TrajectoryResult, find_coast_arcs, throttle_of
 from esail_ocp.transcriptions import get_transcription, uniform_mesh
 
 #: Fewest mesh points chosen automatically (intervals + 1); Earth-Mars and Earth-Venus use it.
 DEFAULT_NODES = 101
-#: Fewest mesh points accepted.
-MIN_NODES = 11
 #: Mesh intervals per revolution about the Sun chosen automatically for many-revolution spirals.
 AUTO_INTERVALS_PER_REV = 40
 #: Below this many intervals per revolution a converged NLP is not trusted (reported as failed).
@@ -55,139 +52,46 @@ def _nodes_for(revolutions: float) -> int:
     return max(DEFAULT_NODES, int(np.ceil(AUTO_INTERVALS_PER_REV * revolutions)) + 1)
 
 
-def solve(
-    mission: Rendezvous,
-    sail: Sail,
-    *,
-    nodes: int | None = None,
-    method: str = "hermite-simpson",
-    guess: Guess | TrajectoryResult | None = None,
-    ipopt_options: Mapping | None = None,
-    verbose: bool = False,
-    retries: bool = True,
-    refine: bool = False,
-    tolerance: float | None = None,
-    dual_warm_start: bool = True,
-) -> Solution:
-    """Solve the minimum-time problem of ``mission`` for ``sail`` by direct collocation.
+def solve_one(mission, sail, options: SolveOptions, guess: Guess | TrajectoryResult | None = None) -> Solution:
+    """One direct solve of ``mission`` for ``sail`` from one first guess, not yet re-simulated.
+
+    :func:`esail_ocp.solve` is the verb: it checks the input, solves every start the mission
+    supplies through this function (:mod:`esail_ocp.direct.multistart`), keeps the best,
+    re-simulates it (:func:`verified`) and refines it when asked.
 
     Parameters
     ----------
-    mission : Rendezvous
-        Boundary conditions and terminal constraints.
-    sail : Sail
-        Thrust law and thrust-cone half-angle.
-    nodes : int, optional
-        Mesh points (>= 11); the mesh has ``nodes - 1`` uniform intervals. By default
-        ``DEFAULT_NODES``, or 40 intervals per revolution about the Sun for long spirals (the
-        guess's revolutions, then the solution's); beyond ``MAX_AUTO_NODES`` the solve is not
-        attempted and the returned failure says which nodes to pass.
-    method : str
-        Transcription, a key of :data:`esail_ocp.transcriptions.TRANSCRIPTIONS`.
+    mission, sail
+        The mission and its propulsion model (checked by :func:`esail_ocp.solve`).
+    options : SolveOptions
+        Mesh, transcription, IPOPT options, retries, warm start.
     guess : Guess, Solution or IndirectSolution, optional
-        Initial guess; by default the mission's own (:meth:`Rendezvous.initial_guess`) and, for a
-        solar sail on a rendezvous, the extra starts of :meth:`Rendezvous.extra_first_guesses`
-        too, the fastest answer kept (its problem has local optima with feathered arcs). A solved
-        neighbour makes a good guess (continuation). A neighbouring :class:`Solution` of the same
-        kind of mission on the same mesh also gives its constraint multipliers: a primal-dual
-        warm start (:data:`WARM_START_OPTIONS`), which typically saves a third to a half of the
-        IPOPT iterations; ``Solution.dual_warm_start`` says whether it was used.
-    ipopt_options : mapping, optional
-        IPOPT options overriding :data:`IPOPT_DEFAULTS`, e.g. ``{"max_iter": 50}``.
-    verbose : bool
-        Print IPOPT's iteration log.
-    retries : bool
-        When IPOPT fails, try again by :data:`RETRY_POLICY` (another barrier strategy, more
-        iterations from the last iterate, a stretched guess), keeping every option the caller
-        set. The Solution's ``attempts`` lists what was tried; if all fail, the first failure is
-        returned with that list in its hint. The policy is deterministic: identical inputs give
-        identical outputs.
-    refine : bool
-        Refine the converged solution to its switching structure and a local-error tolerance
-        (:func:`esail_ocp.direct.refine.refine`) and return the :class:`~esail_ocp.direct.refine.RefinedSolution`
-        (its ``plain`` is this solve). A failed refinement is returned as such, with status
-        ``"failed"``; a failed plain solve is returned unrefined.
-    tolerance : float, optional
-        With ``refine``: the local-error tolerance, canonical, in [1e-11, 1e-3]
-        (default :data:`esail_ocp.direct.refine.DEFAULT_TOLERANCE`).
-    dual_warm_start : bool
-        Use a neighbouring Solution's multipliers when its NLP has the same shape (default);
-        False starts the multipliers from IPOPT's own initialisation (primal warm start only).
+        The first guess; by default the mission's own (``mission.initial_guess(sail)``). A
+        neighbouring :class:`Solution` of the same problem shape also gives its constraint
+        multipliers: a primal-dual warm start (:data:`WARM_START_OPTIONS`).
 
     Returns
     -------
-    Solution or RefinedSolution
-        A :class:`~esail_ocp.RefinedSolution` (a Solution with the arcs, switch times and the
-        refinement's history) with ``refine=True`` and a successful plain solve, else a
-        :class:`Solution`: ``status == "optimal"`` with ``tf_days`` set when IPOPT converged;
-        ``status == "unreachable"`` (reason in ``hint``) when the mission's first-guess flight
-        never meets the target (e.g. radial thrust below beta*); otherwise ``status == "failed"``,
-        ``message`` holding IPOPT's return status, ``tf_days = None``.
-        A converged solution on a mesh with fewer than ``MIN_INTERVALS_PER_REV`` intervals per
-        revolution is also reported as failed (message ``Mesh_Too_Coarse``).
+    Solution
+        ``status == "optimal"`` with ``tf_days`` set when IPOPT converged; ``"unreachable"``
+        (reason in ``hint``) when the mission's first-guess flight never meets the target;
+        otherwise ``"failed"`` with IPOPT's return status in ``message``. A converged solution on a
+        mesh with fewer than :data:`MIN_INTERVALS_PER_REV` intervals per revolution is reported as
+        failed (``Mesh_Too_Coarse``), and one beyond :data:`MAX_AUTO_NODES` is not attempted.
 
     Examples
     --------
-    Earth to Mars, the first paper's case (Mengali et al. 2008, "Numerical Simulations": 587 days):
-
-    >>> from esail_ocp import Rendezvous, Sail, solve
-    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
-    >>> sol.status, round(sol.tf_days)
-    ('optimal', 587)
-    >>> sol.verification.terminal_radius_error_km < 100  # re-simulated: within the paper's 100 km
-    True
+    >>> from esail_ocp import Rendezvous, Sail
+    >>> from esail_ocp.options import SolveOptions
+    >>> one = solve_one(Rendezvous.to_target("mars"), Sail(0.5, 20.0), SolveOptions())
+    >>> one.status, round(one.tf_days), one.verification is None
+    ('optimal', 587, True)
     """
-    if nodes is not None:
-        nodes = _validate.integer_at_least("nodes", nodes, MIN_NODES)
-    if tolerance is not None and not refine:
-        raise ValueError(f"tolerance = {tolerance!r} is out of range: it applies only with refine=True")
-    if refine:
-        from esail_ocp.direct.refine import _require_esail
-        from esail_ocp.options import REFINE_TOLERANCE, RefineOptions
-
-        _require_esail(sail, mission)
-        refine_options = RefineOptions(
-            tolerance=REFINE_TOLERANCE if tolerance is None else tolerance, ipopt_options=ipopt_options
-        )
-        plain = solve(
-            mission,
-            sail,
-            nodes=nodes,
-            method=method,
-            guess=guess,
-            ipopt_options=ipopt_options,
-            verbose=verbose,
-            retries=retries,
-            dual_warm_start=dual_warm_start,
-        )
-        if not plain.success:
-            return plain
-        from esail_ocp.direct.refine import refine as refine_solution
-
-        return refine_solution(plain, refine_options)
-    get_transcription(method)
-    _check_interfaces(mission, sail)
-    mission.check_sail(sail)
-    first = _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start)
-    extras = mission.extra_first_guesses(sail) if guess is None else []
-    if not extras or first.status == "unreachable":
-        return _verified(first)
-    # Other starts, the fastest answer kept. An extra start that fails is dropped, not rescued,
-    # and it fails fast: from a poor start IPOPT can spend thousands of iterations in
-    # restoration before it reports infeasibility.
-    extra_options = {"max_iter": EXTRA_START_MAX_ITER, **(ipopt_options or {})}
-    candidates = [first] + [
-        _solve_from(mission, sail, nodes, method, g, extra_options, verbose, False, dual_warm_start) for g in extras
-    ]
-    good = [c for c in candidates if c.success]
-    best = min(good, key=lambda c: c.tf_days) if good else first
-    verified = _verified(best)  # only the answer kept is flown again: the others are discarded
-    # the time of every start, not only the kept one's
-    spent = sum(c.timings.get("total_s", 0.0) for c in candidates if c is not best) + verified.timings.get("total_s", 0.0)
-    return replace(verified, timings={**verified.timings, "starts": len(candidates), "all_starts_s": spent})
+    get_transcription(options.method)
+    return _solve_from(mission, sail, options, guess)
 
 
-def _verified(solution: Solution) -> Solution:
+def verified(solution: Solution) -> Solution:
     """A converged ``solution`` with its re-simulation attached (its time in ``timings``); any other as it is.
 
     Every answer verifies itself: the control history flown again by an independent integrator,
@@ -195,6 +99,16 @@ def _verified(solution: Solution) -> Solution:
     intermediate solves (a solar sail's relaxed problem, the starts not kept), whose flights were
     thrown away: with a kink in the thrust law (a sail turning edge-on) the compiled flight's error
     estimate is not met and DOP853 takes seconds.
+
+    Parameters
+    ----------
+    solution : Solution
+        A direct solution.
+
+    Returns
+    -------
+    Solution
+        With ``verification`` set where it converged.
     """
     if not solution.success or solution.verification is not None:
         return solution
@@ -208,29 +122,41 @@ def _verified(solution: Solution) -> Solution:
     return replace(solution, verification=verification, timings=timings)
 
 
-#: IPOPT iterations allowed to each extra start (:meth:`Rendezvous.extra_first_guesses`).
-EXTRA_START_MAX_ITER = 300
-
-
-def _check_interfaces(mission, sail) -> None:
+def check_interfaces(mission, sail) -> None:
     """``ValueError`` naming what a user-written model or mission lacks of its contract
-    (:mod:`esail_ocp.contracts`), before anything is built."""
+    (:mod:`esail_ocp.contracts`), before anything is built.
+
+    Parameters
+    ----------
+    mission, sail
+        The mission and the propulsion model given to :func:`esail_ocp.solve`.
+    """
     contracts.require(sail, contracts.Propulsion, "sail")
     contracts.require(mission, contracts.Mission, "mission")
 
 
-def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, dual_warm_start) -> Solution:
-    """:func:`solve` from one first guess (the mission's own when ``guess`` is None)."""
+@dataclass(frozen=True)
+class _Posed:
+    """A problem posed on a mesh: what every solve of the retry policy shares."""
+
+    mission: object
+    sail: object
+    nodes: int
+
+
+def _solve_from(mission, sail, options: SolveOptions, guess) -> Solution:
+    """:func:`solve_one` (the mission's own first guess when ``guess`` is None)."""
+    method = options.method
     if guess is None:
         try:
             guess = mission.initial_guess(sail)
         except Unreachable as exc:
-            return _empty_failure(mission, sail, method, 0, status="unreachable", message="Unreachable", hint=str(exc))
+            return _empty_failure(_Posed(mission, sail, 0), method, status="unreachable", message="Unreachable", hint=str(exc))
     neighbour = None
     state = state_model_of(mission)
     if isinstance(guess, Solution):
         require_same_state(guess.mission, mission, "guess")
-        neighbour = guess if dual_warm_start and guess.duals is not None else None
+        neighbour = guess if options.dual_warm_start and guess.duals is not None else None
         guess = guess.as_guess()
     elif isinstance(guess, TrajectoryResult):  # an indirect solution: its trajectory, no multipliers
         require_same_state(guess.mission, mission, "guess")
@@ -242,8 +168,8 @@ def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, ret
             f"guess shapes x {guess.x.shape}, u {guess.u.shape} are out of range: the mission's state model "
             f"({state.shape_key()}) needs ({state.n_states}, n) and ({state.n_controls}, n)"
         )
-    if nodes is not None:
-        return _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour)
+    if options.nodes is not None:
+        return _solve_retrying(_Posed(mission, sail, options.nodes), options, guess, neighbour)
 
     # Automatic mesh: enough intervals for the revolutions the guess predicts ...
     auto = _nodes_for(state.revolutions(guess.x))
@@ -253,18 +179,18 @@ def _solve_from(mission, sail, nodes, method, guess, ipopt_options, verbose, ret
         auto = max(auto, int(np.ceil(guess.tf * TU_DAYS / tuning.max_interval_days)) + 1)
     auto = max(auto, tuning.min_nodes or DEFAULT_NODES)
     if auto > MAX_AUTO_NODES:
-        return _not_attempted(mission, sail, method, auto, state.revolutions(guess.x))
-    solution = _solve_retrying(mission, sail, auto, method, guess, ipopt_options, verbose, retries, neighbour)
+        return _not_attempted(_Posed(mission, sail, auto), method, state.revolutions(guess.x))
+    solution = _solve_retrying(_Posed(mission, sail, auto), options, guess, neighbour)
     # ... and once more if the optimum turned out to wind more than predicted.
     if solution.message == "Mesh_Too_Coarse":
         auto = _nodes_for(state.revolutions(solution.x))
         if auto > MAX_AUTO_NODES:
-            return _not_attempted(mission, sail, method, auto, state.revolutions(solution.x))
-        solution = _solve_retrying(mission, sail, auto, method, solution.as_guess(), ipopt_options, verbose, retries)
+            return _not_attempted(_Posed(mission, sail, auto), method, state.revolutions(solution.x))
+        solution = _solve_retrying(_Posed(mission, sail, auto), options, solution.as_guess())
     return solution
 
 
-#: What :func:`solve` tries, in order, after IPOPT fails: (description, IPOPT options, start).
+#: What :func:`solve_one` tries, in order, after IPOPT fails: (description, IPOPT options, start).
 #: Options the caller set are never overridden. Starts: the same guess, the failed attempt's
 #: last iterate, or the guess with its flight time stretched by 30 %.
 RETRY_POLICY = (
@@ -274,7 +200,7 @@ RETRY_POLICY = (
 )
 
 
-def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None) -> Solution:
+def _solve_retrying(posed: _Posed, options: SolveOptions, guess, neighbour=None) -> Solution:
     """:func:`_solve_retrying_once`; for a model with ``relaxed_first`` (a solar sail), the relaxed
     problem first, then the exact one where the model says the relaxed answer is not exact.
 
@@ -287,37 +213,36 @@ def _solve_retrying(mission, sail, nodes, method, guess, ipopt_options, verbose,
     at alpha_max = 90 deg). Where the relaxed optimum still has |n| < 1 somewhere (a cone
     bound, or a degenerate primer), it is polished with |n| = 1 from there.
     """
+    sail = posed.sail
     if not sail.relaxed_first:
-        return _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour)
-    relaxed = _solve_retrying_once(mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour, relaxed=True)
+        return _solve_retrying_once(posed, options, guess, neighbour)
+    relaxed = _solve_retrying_once(posed, options, guess, neighbour, relaxed=True)
     if not relaxed.success or sail.relaxation_is_exact(relaxed.u):
         return relaxed
-    return _solve_retrying_once(mission, sail, nodes, method, relaxed.as_guess(), ipopt_options, verbose, retries, relaxed=False)
+    return _solve_retrying_once(posed, options, relaxed.as_guess())
 
 
-def _solve_retrying_once(
-    mission, sail, nodes, method, guess, ipopt_options, verbose, retries, neighbour=None, relaxed: bool = False
-) -> Solution:
+def _solve_retrying_once(posed: _Posed, options: SolveOptions, guess, neighbour=None, relaxed: bool = False) -> Solution:
     """:func:`_solve_once`, then the retry policy while IPOPT keeps failing.
 
     Only the first attempt is warm-started from ``neighbour``'s multipliers: the retries are
     meant to start differently.
     """
-    first = _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour, relaxed)
-    if first.success or not retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted", "Outside_Ephemeris"):
+    first = _solve_once(posed, options, guess, neighbour, relaxed)
+    if first.success or not options.retries or first.message in ("Mesh_Too_Coarse", "Not_Attempted", "Outside_Ephemeris"):
         return first
-    user = dict(ipopt_options or {})
+    user = dict(options.ipopt_options or {})
     asked = "the caller's options" if user else "the default options"
     attempts = [f"IPOPT with {asked}: {first.message}"]
     last = first
-    tuned = tuning_for(mission).ipopt_options.get("mu_strategy", "monotone")
-    for description, options, start in RETRY_POLICY:
-        if options.get("mu_strategy") == "adaptive" and tuned == "adaptive":
+    tuned = tuning_for(posed.mission).ipopt_options.get("mu_strategy", "monotone")
+    for description, retry, start in RETRY_POLICY:
+        if retry.get("mu_strategy") == "adaptive" and tuned == "adaptive":
             # The problem's own setting was the adaptive update already: the other one is the retry.
             description = description.replace("adaptive barrier", "monotone barrier").replace("adaptive", "monotone")
-            options = {**options, "mu_strategy": "monotone"}
-        merged = {**options, **user}  # the caller's settings win
-        kept = sorted(k for k in options if k in user)
+            retry = {**retry, "mu_strategy": "monotone"}
+        merged = {**retry, **user}  # the caller's settings win
+        kept = sorted(k for k in retry if k in user)
         if start == "last iterate":
             # a failed iterate can end with a flight time that is no guess (IPOPT leaves the
             # bounds' interior only for a last infeasible point, e.g. tf < 0): that retry is skipped
@@ -328,9 +253,9 @@ def _solve_retrying_once(
             start_guess = Guess(tf=1.3 * guess.tf, s=guess.s, x=guess.x, u=guess.u)
         else:
             start_guess = guess
-        if all(merged.get(k) == (ipopt_options or {}).get(k, IPOPT_DEFAULTS.get(k)) for k in merged) and start == "guess":
+        if all(merged.get(k) == user.get(k, IPOPT_DEFAULTS.get(k)) for k in merged) and start == "guess":
             continue  # nothing would change
-        attempt = _solve_once(mission, sail, nodes, method, start_guess, merged, verbose, relaxed=relaxed)
+        attempt = _solve_once(posed, replace(options, ipopt_options=merged), start_guess, relaxed=relaxed)
         note = f" (kept the caller's {', '.join(kept)})" if kept else ""
         attempts.append(f"{description}{note}: {attempt.message}")
         if attempt.success:
@@ -341,19 +266,21 @@ def _solve_retrying_once(
     return replace(first, attempts=tuple(attempts), hint=f"{first.hint}. Tried: {tried}")
 
 
-def _not_attempted(mission, sail, method, needed_nodes: int, revolutions: float) -> Solution:
-    """A failed Solution for a spiral too long for the automatic mesh."""
+def _not_attempted(posed: _Posed, method: str, revolutions: float) -> Solution:
+    """A failed Solution for a spiral too long for the automatic mesh (``posed.nodes`` the mesh it needs)."""
+    needed_nodes = posed.nodes
     hint = (
         f"the transfer spirals about {revolutions:.0f} times around the Sun and needs about "
         f"{needed_nodes} nodes, more than the automatic limit of {MAX_AUTO_NODES}; pass "
         f"nodes={needed_nodes} explicitly (slow), or raise a0_mm_s2 or alpha_max_deg"
     )
-    return _empty_failure(mission, sail, method, needed_nodes, status="failed", message="Not_Attempted", hint=hint)
+    return _empty_failure(posed, method, status="failed", message="Not_Attempted", hint=hint)
 
 
-def _empty_failure(mission, sail, method, nodes: int, *, status: str, message: str, hint: str) -> Solution:
+def _empty_failure(posed: _Posed, method: str, *, status: str, message: str, hint: str) -> Solution:
     """A Solution without a trajectory: not attempted, or the target is unreachable."""
     empty = np.zeros((0,))
+    mission, sail, nodes = posed.mission, posed.sail, posed.nodes
     state = state_model_of(mission)
     return Solution(
         status=status,
@@ -450,16 +377,18 @@ def plain_problem(mission, sail, nodes: int, method: str = "hermite-simpson", re
     )
 
 
-def _solve_once(mission, sail, nodes, method, guess, ipopt_options, verbose, neighbour=None, relaxed: bool = False) -> Solution:
-    """One IPOPT solve on a mesh of ``nodes`` points (the problem built once per shape)."""
+def _solve_once(posed: _Posed, solve_options: SolveOptions, guess, neighbour=None, relaxed: bool = False) -> Solution:
+    """One IPOPT solve on a mesh of ``posed.nodes`` points (the problem built once per shape)."""
+    mission, sail, nodes = posed.mission, posed.sail, posed.nodes
+    ipopt_options = solve_options.ipopt_options
     options = dict(IPOPT_DEFAULTS)
     options.update(tuning_for(mission).ipopt_options)  # the problem's own settings, below the user's
-    if verbose:
+    if solve_options.verbose:
         options["print_level"] = 5
     options.update(ipopt_options or {})
 
     t_start = time.perf_counter()
-    method = get_transcription(method).name
+    method = get_transcription(solve_options.method).name
     problem = plain_problem(mission, sail, nodes, method, relaxed)
     # an angle state: the guess on the branch of this mission's x(0) (other states: unchanged)
     guess = Guess(tf=guess.tf, s=guess.s, x=mission.state_model.aligned(guess.x, mission.initial_state()), u=guess.u)

@@ -7,6 +7,7 @@ member of the contract and never ask whether a mission has one.
 from __future__ import annotations
 
 from esail_ocp.missions.ends import FixedDeparture
+from esail_ocp.missions.starts import EXTRA_START_MAX_ITER, GuessStart
 from esail_ocp.models.polar import PLANAR_POLAR
 
 
@@ -37,6 +38,32 @@ class MissionBase:
     def extra_first_guesses(self, sail) -> list:
         """First guesses the solver tries besides :meth:`initial_guess`, keeping the fastest: none."""
         return []
+
+    def starts(self, sail, reference=None) -> list:
+        """Where :func:`esail_ocp.solve` starts (:mod:`esail_ocp.missions.starts`): the mission's own
+        first guess, then each of :meth:`extra_first_guesses` (capped at
+        :data:`~esail_ocp.missions.starts.EXTRA_START_MAX_ITER` iterations, without retries: an
+        extra start that fails is dropped, not rescued).
+
+        Parameters
+        ----------
+        sail
+            The propulsion model.
+        reference : Solution, optional
+            The solution of :meth:`reference` (unused here).
+
+        Returns
+        -------
+        list
+            The starts, the first one first.
+        """
+        extras = self.extra_first_guesses(sail)
+        own = GuessStart("first guess", self)
+        return [own] + [GuessStart(f"extra {k + 1}", self, g, EXTRA_START_MAX_ITER, False) for k, g in enumerate(extras)]
+
+    def reference(self):
+        """A mission whose solution :meth:`starts` needs (a dated mission's orbit-to-orbit optimum): none."""
+        return None
 
     def ends(self):
         """The departure and end conditions (:mod:`esail_ocp.missions.ends`): x(0) given."""

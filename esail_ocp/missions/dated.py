@@ -23,7 +23,7 @@ The mission knows nothing about the transcription or the solver.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -33,6 +33,7 @@ from esail_ocp.missions.base import MissionBase
 from esail_ocp.missions.ends import DatedDeparture
 from esail_ocp.missions.ephemeris import Ephemeris, body_ephemeris, ephemeris_state, format_date, mean_longitude, parse_date
 from esail_ocp.missions.orbits import KeplerOrbit
+from esail_ocp.missions.phasing import DateStart, phasing_dates
 from esail_ocp.missions.transfer import NEAR_POLAR_DEG, OrbitTransfer
 from esail_ocp.models.cartesian3d import CARTESIAN_3D
 from esail_ocp.models.components import stack
@@ -72,6 +73,13 @@ class BodyTransfer(MissionBase):
     state_model : CartesianState3D or CylindricalState3D, optional
         The coordinates (:class:`~esail_ocp.missions.transfer.OrbitTransfer`'s rule: cylindrical
         unless a body's orbit is near-polar).
+    start_dates_days : sequence of float, optional
+        The departure dates (TDB days from J2000, in the window) :func:`esail_ocp.solve` starts
+        from (:class:`~esail_ocp.missions.phasing.DateStart`); by default the phasing dates of the
+        orbit-to-orbit optimum (:func:`~esail_ocp.missions.phasing.phasing_dates`), or the fixed date.
+    reference_solution : Solution, optional
+        The orbit-to-orbit optimum the phased guesses are turned from (:meth:`reference`'s
+        solution); solved by :func:`esail_ocp.solve` when not given.
     solved_departure_days, solved_tf, solved_v_inf : optional
         The dates and the excess velocity of a solution (set by :meth:`solved`), read by the end
         conditions when no others are given; ``solved_tf`` canonical, ``solved_v_inf`` the
@@ -90,6 +98,8 @@ class BodyTransfer(MissionBase):
     solved_departure_days: float | None = None
     solved_tf: float | None = None
     solved_v_inf: tuple | None = None
+    start_dates_days: tuple | None = None
+    reference_solution: object = field(default=None, repr=False, compare=False)
 
     #: Dates enter the end conditions (:mod:`esail_ocp.direct.departure` reads this).
     dated = True
@@ -116,6 +126,15 @@ class BodyTransfer(MissionBase):
                 "objective = 'arrival' is out of range with window_days = 0: with a fixed departure date the earliest "
                 "arrival is the shortest flight (objective = 'flight_time')"
             )
+        if self.start_dates_days is not None:
+            dates = tuple(_validate.finite("start_dates_days", d) for d in np.ravel(self.start_dates_days))
+            end = self.depart_days + window
+            if not dates or any(not self.depart_days <= d <= end for d in dates):
+                raise ValueError(
+                    f"start_dates_days = {self.start_dates_days!r} is out of range: must be at least one date in the window "
+                    f"[{format_date(self.depart_days)}, {format_date(end)}]"
+                )
+            object.__setattr__(self, "start_dates_days", dates)
         if self.departure_guess_days is not None:
             guess = _validate.finite("departure_guess_days", self.departure_guess_days)
             if not self.depart_days <= guess <= self.depart_days + window:
@@ -231,6 +250,40 @@ class BodyTransfer(MissionBase):
         )
 
     # -- the mission interface ----------------------------------------------------------------
+    def reference(self) -> OrbitTransfer | None:
+        """The orbit-to-orbit transfer between the bodies' orbits at the window's middle (a planet's
+        mean orbit), departure and arrival points free: the phasing's reference, and the lower
+        bound the dated transfers approach (docs/method.md, section 22); None when
+        :attr:`reference_solution` is given."""
+        if self.reference_solution is not None:
+            return None
+        origin, target = self.orbits_at(self.depart_days + 0.5 * self.window_days)
+        return OrbitTransfer(target=target, departure=origin)
+
+    def starts(self, sail, reference=None) -> list:
+        """Where :func:`esail_ocp.solve` starts: on each of :attr:`start_dates_days`, by default the
+        phasing dates of the orbit-to-orbit optimum ``reference`` (for a fixed date, that date),
+        from the optimum turned to depart from the origin (:class:`~esail_ocp.missions.phasing.DateStart`).
+
+        Parameters
+        ----------
+        sail
+            The propulsion model.
+        reference : Solution, optional
+            The solution of :meth:`reference` (or :attr:`reference_solution`).
+
+        Returns
+        -------
+        list
+            The starts, one per date.
+        """
+        reference = self.reference_solution if reference is None else reference
+        if self.start_dates_days is not None:
+            dates = self.start_dates_days
+        else:
+            dates = [self.depart_days] if not self.free_date else phasing_dates(self, reference)
+        return [DateStart(self, day, reference) for day in dates]
+
     def ends(self) -> DatedDeparture:
         """The departure from the origin on a date, the arrival at the target's date
         (:class:`~esail_ocp.missions.ends.DatedDeparture`)."""

@@ -35,6 +35,7 @@ from esail_ocp.missions.base import MissionBase
 from esail_ocp.missions.ends import FixedDeparture, OrbitDeparture
 from esail_ocp.missions.orbits import KeplerOrbit, arrival_residuals_on, plane_residuals_on, state_on
 from esail_ocp.missions.planar import Guess, Rendezvous, full_thrust
+from esail_ocp.missions.starts import START_MAX_ITER
 from esail_ocp.models.cartesian3d import CARTESIAN_3D, local_frame
 from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
 
@@ -90,6 +91,10 @@ class OrbitTransfer(MissionBase):
         Where a free departure anomaly starts (the first guess), and the departure point of a
         fixed one is not taken from it: the angle [deg] in the departure plane from the target's
         ascending node on it (:meth:`departure_anomaly_at`).
+    start_longitudes_deg : sequence of float, optional
+        The departure longitudes [deg] from the target's ascending node that :func:`esail_ocp.solve`
+        starts from when the departure anomaly is free (:class:`LongitudeStart`); by default
+        :data:`DEFAULT_DEPARTURE_LONGITUDES_DEG`.
     state_model : CartesianState3D or CylindricalState3D, optional
         The coordinates the problem is posed in: :data:`esail_ocp.models.cylindrical3d.CYLINDRICAL_3D`
         (the planar polar model's conditioning: about half the Cartesian model's IPOPT iterations,
@@ -108,7 +113,7 @@ class OrbitTransfer(MissionBase):
     >>> mission.departure.a_au, mission.free_departure
     (1.0, True)
 
-    ``esail_ocp.solve_transfer(mission, sail)`` solves it from several departure longitudes.
+    ``esail_ocp.solve(mission, sail)`` solves it from several departure longitudes.
     """
 
     target: KeplerOrbit
@@ -118,7 +123,7 @@ class OrbitTransfer(MissionBase):
     arrival: str = "orbit"
     inclination_deg: float | None = None
     departure_longitude_deg: float = 0.0
-
+    start_longitudes_deg: tuple | None = None
     state_model: object = None
     _reference: float = field(init=False, repr=False, compare=False, default=0.0)
 
@@ -135,6 +140,14 @@ class OrbitTransfer(MissionBase):
         object.__setattr__(
             self, "departure_longitude_deg", _validate.finite("departure_longitude_deg", self.departure_longitude_deg)
         )
+        if self.start_longitudes_deg is not None:
+            starts = self.start_longitudes_deg
+            if np.ndim(starts) != 1 or np.size(starts) == 0:
+                raise ValueError(f"start_longitudes_deg = {starts!r} is out of range: must be a sequence of at least one angle")
+            valid = "finite angles in degrees"
+            object.__setattr__(
+                self, "start_longitudes_deg", tuple(_validate.finite("start_longitudes_deg", v, valid) for v in starts)
+            )
         if self.arrival_anomaly_deg is not None and self.arrival != "orbit":
             raise ValueError(
                 f"arrival_anomaly_deg = {self.arrival_anomaly_deg!r} is out of range with arrival = {self.arrival!r}: "
@@ -264,6 +277,28 @@ class OrbitTransfer(MissionBase):
         return replace(self, departure_anomaly_deg=anomaly_deg, departure_longitude_deg=longitude_deg)
 
     # -- the mission interface ----------------------------------------------------------------
+
+    def starts(self, sail, reference=None) -> list:
+        """Where :func:`esail_ocp.solve` starts: with the departure anomaly free, at each of
+        :attr:`start_longitudes_deg` (held, then released: :class:`LongitudeStart`); with it fixed,
+        the mission's own first guess.
+
+        Parameters
+        ----------
+        sail
+            The propulsion model.
+        reference : Solution, optional
+            Unused (an orbit transfer needs none).
+
+        Returns
+        -------
+        list
+            The starts.
+        """
+        if not self.free_departure:
+            return super().starts(sail)
+        longitudes = self.start_longitudes_deg or DEFAULT_DEPARTURE_LONGITUDES_DEG
+        return [LongitudeStart(self, longitude) for longitude in longitudes]
 
     def ends(self) -> FixedDeparture:
         """The departure orbit with its anomaly free (:class:`~esail_ocp.missions.ends.OrbitDeparture`)
@@ -473,3 +508,40 @@ class OrbitTransfer(MissionBase):
             "first_guess_longitude_deg": self.departure_longitude_deg,
             "state_model": self.state_model.shape_key(),
         }
+
+
+@dataclass(frozen=True)
+class LongitudeStart:
+    """An orbit transfer started at a departure longitude: held there, then released.
+
+    Parameters
+    ----------
+    transfer : OrbitTransfer
+        The transfer, its departure anomaly free.
+    longitude_deg : float
+        The start's departure longitude from the target's ascending node [deg].
+    """
+
+    transfer: object
+    longitude_deg: float
+    max_iter: int | None = START_MAX_ITER
+    retries: bool = False
+
+    @property
+    def start(self) -> float:
+        """The start's longitude [deg]."""
+        return self.longitude_deg
+
+    def first(self) -> tuple:
+        """The transfer with its departure held at the longitude, from its own first guess."""
+        return self.transfer.fixed_at_longitude(self.longitude_deg), None
+
+    def release(self, held) -> tuple:
+        """The departure anomaly released from the held solution (or, where it failed, from the
+        mission's first guess)."""
+        return self.transfer.with_departure_longitude(self.longitude_deg), held if held.success else None
+
+    def found(self, solution) -> float:
+        """The departure longitude [deg, 0-360) the start converged to."""
+        mission = solution.mission
+        return mission.departure_longitude_of(mission.departure_anomaly_of(solution.x[:, 0]))

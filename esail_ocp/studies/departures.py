@@ -27,8 +27,8 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import _validate
+from esail_ocp.direct import solve
 from esail_ocp.direct.dated import orbit_to_orbit, phased_guess, solve_dated
-from esail_ocp.direct.solver import solve
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.io import check_table_path, read_table, write_table
 from esail_ocp.missions.dated import BodyTransfer, body_transfer

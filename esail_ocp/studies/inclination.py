@@ -26,12 +26,13 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import _validate
-from esail_ocp.direct.solver import solve
+from esail_ocp.direct import solve
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.indirect import solve_indirect
 from esail_ocp.missions.orbits import KeplerOrbit
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, OrbitTransfer
 from esail_ocp.models.esail import Sail
+from esail_ocp.options import SolveOptions
 
 #: Largest |direct - indirect| / indirect flight time of a confirmed point (docs/method.md, section 10).
 CONFIRMATION_TOLERANCE = 1e-4
@@ -178,10 +179,8 @@ def inclination_sweep(
             solve(
                 mission.with_departure_longitude(departure_longitude_deg(f)),
                 sail,
+                SolveOptions(nodes=nodes, ipopt_options={"max_iter": CONTINUATION_MAX_ITER}, retries=False),
                 guess=f,
-                nodes=nodes,
-                ipopt_options={"max_iter": CONTINUATION_MAX_ITER},
-                retries=False,
             )
             for f in followed
         ]
@@ -192,7 +191,7 @@ def inclination_sweep(
             check = _checked(solution)
         if not found or not _confirmed(check):
             # no family continued, or the fastest is not an extremal: scan this point afresh
-            scanned = solve_transfer(mission, sail, longitudes_deg=longitudes_deg, nodes=nodes)
+            scanned = solve_transfer(mission, sail, SolveOptions(nodes=nodes), longitudes_deg=longitudes_deg)
             from_scan = _distinct([s.solution for s in scanned.starts], families)
             scan_check = _checked(from_scan[0]) if from_scan else None
             # the scan's answer unless the continued one is the faster of two unconfirmed answers

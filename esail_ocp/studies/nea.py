@@ -50,6 +50,7 @@ from esail_ocp.constants import TU_DAYS, canonical_to_mm_s2
 from esail_ocp.data.catalogues import read_catalogue
 from esail_ocp.data.table import Catalogue
 from esail_ocp.models.esail import KAPPA_DEFAULT
+from esail_ocp.options import SolveOptions
 
 #: Period ratios q T_n / T_0 at or below this are infeasible (as in :func:`esail_ocp.analytic.radial.resonance`).
 FEASIBLE_RATIO_MIN = 1.0 + 1e-9
@@ -768,7 +769,7 @@ def steered_flyby(
             )
             continue
         mission = NodalFlybyMission(ratio=ratio, node_au=r_node)
-        direct = solve(mission, sail, nodes=nodes)
+        direct = solve(mission, sail, SolveOptions(nodes=nodes))
         if not direct.success:
             attempts.append(NodeAttempt(label, r_node, direct.status, None, None, None, None, direct.hint or str(direct.message)))
             continue

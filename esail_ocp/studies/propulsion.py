@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from typing import Mapping
 
 from esail_ocp import _validate
-from esail_ocp import direct as _direct
 from esail_ocp.direct import solve
 from esail_ocp.missions import Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
@@ -61,13 +60,6 @@ def make_sail(
         )
     limit = next((v for v in (pitch_max_deg, alpha_max_deg) if v is not None), 20.0)
     return SolarSail(a0_mm_s2, limit, IDEAL_OPTICS if propulsion == "solar-ideal" else JPL_SQUARE_SAIL)
-
-
-#: Former names, kept for code written against them: the extra starts' iteration cap
-#: (:data:`esail_ocp.direct.EXTRA_START_MAX_ITER`) and a solar sail's guess stretches
-#: (:attr:`esail_ocp.models.solar_sail.SolarSail.guess_stretches`).
-EXTRA_START_MAX_ITER = _direct.EXTRA_START_MAX_ITER
-SOLAR_GUESS_STRETCHES = SolarSail.guess_stretches
 
 
 def min_time(mission: Rendezvous, sail, **solve_options):

@@ -20,6 +20,7 @@ from esail_ocp.indirect import solve_indirect
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, OrbitTransfer
 from esail_ocp.models.esail import Sail
+from esail_ocp.options import RefineOptions, SolveOptions
 
 #: Local-error tolerance of the refinement (canonical): 1e-10, one decade below the default, so
 #: that the refined flight times meet the indirect ones to well inside 1e-7 (docs/method.md,
@@ -131,7 +132,7 @@ def checked_transfer(mission, sail, *, longitudes_deg=None, tolerance: float = T
     CheckedTransfer
     """
     longitudes = DEFAULT_DEPARTURE_LONGITUDES_DEG if longitudes_deg is None else longitudes_deg
-    refined = solve_transfer(mission, sail, longitudes_deg=longitudes, refine=True, tolerance=tolerance)
+    refined = solve_transfer(mission, sail, SolveOptions(refine=RefineOptions(tolerance=tolerance)), longitudes_deg=longitudes)
     plain = getattr(refined, "plain", None) or refined  # a scan that found nothing is returned unrefined
     if not plain.success:
         return CheckedTransfer(plain, None, None)
