@@ -41,7 +41,6 @@ __all__ = [
     "OPTICAL_NEWTON_STEPS",
     "ArcMode",
     "PMPSystem",
-    "SolarPMPSystem",
     "arc_control",
     "hamiltonian",
     "mode_of",
@@ -204,10 +203,6 @@ def _control_law(sail, state_model):
             )
         return law()
     return sail.control_law()
-
-
-#: The solar sail's system is the same class with the solar sail's law (the old name).
-SolarPMPSystem = PMPSystem
 
 
 def pmp_system(sail, state_model=PLANAR_POLAR) -> PMPSystem:
