@@ -21,7 +21,7 @@ import numpy as np
 
 from esail_ocp import HuoSail, Rendezvous, Solution, solve, solve_indirect
 from esail_ocp.direct.refine import refine
-from esail_ocp.indirect.shooting import costates_from_direct
+from esail_ocp.indirect.costates import costates_from_direct
 from esail_ocp.models.polar import PLANAR_POLAR
 
 #: No published value: each step is compared with its indirect solution.

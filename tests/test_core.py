@@ -211,19 +211,10 @@ def test_solve_indirect_takes_mission_and_sail_from_the_guess():
 
 
 def test_former_names_still_work_and_say_so():
-    from esail_ocp import direct, solve_indirect
+    from esail_ocp import direct
     from esail_ocp.models.solar_sail import SolarSail
     from esail_ocp.studies import propulsion
 
-    direct_solution = solve(Rendezvous.to_target("venus"), PAPER)
-    with pytest.warns(DeprecationWarning, match="max_iterations"):
-        old = solve_indirect(direct_solution.mission, direct_solution.sail, direct_solution, max_iter=1)
-    new = solve_indirect(direct_solution, max_iterations=1)
-    assert old.residual == new.residual  # the same solve under either name
-    with pytest.warns(DeprecationWarning, match="tolerance"):
-        solve_indirect(direct_solution, tol=1e-6)
-    with pytest.raises(ValueError, match="tol = 1e-06 and tolerance = 1e-08 both given"):
-        solve_indirect(direct_solution, tol=1e-6, tolerance=1e-8)  # an old and a new name at once: which?
     with pytest.raises(ValueError, match="bracket_mm_s2"):
         propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.5, 0.6), bracket_mm_s2=(0.4, 0.6))
     with pytest.warns(DeprecationWarning, match="bracket_mm_s2"), pytest.raises(ValueError, match="bracket_mm_s2"):

@@ -23,7 +23,7 @@ from esail_ocp.direct.dated import phased_guess, solve_arriving, solve_dated
 from esail_ocp.direct.refine import refine
 from esail_ocp.direct.solver import solve
 from esail_ocp.direct.transfer import solve_transfer
-from esail_ocp.indirect.shooting import Shooting, costates_from_direct, solve_indirect
+from esail_ocp.indirect import Shooting, costates_from_direct, solve_indirect
 from esail_ocp.missions.dated import BodyTransfer, body_transfer
 from esail_ocp.missions.ephemeris import body_ephemeris, ephemeris_state, parse_date
 from esail_ocp.missions.orbits import planet

@@ -24,6 +24,7 @@ from esail_ocp import Rendezvous, Sail, solve
 from esail_ocp.cli import main
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.indirect import INDIRECT_COLUMNS, ShootingGuess, costates_from_direct, solve_indirect
+from esail_ocp.options import IndirectOptions
 from esail_ocp.verification.comparison import COMPARISON_COLUMNS, compare
 
 RESIDUAL_MAX = 1e-9
@@ -116,13 +117,13 @@ def test_comparison_table(mars_solution, mars_indirect):
 def test_comparison_rejects_failed_or_mismatched(mars_solution, venus_solution, mars_indirect):
     with pytest.raises(ValueError, match="different problems"):
         compare(venus_solution, mars_indirect)
-    failed = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, max_iterations=1)
+    failed = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, options=IndirectOptions(max_iterations=1))
     with pytest.raises(ValueError, match="indirect.status"):
         compare(mars_solution, failed)
 
 
 def test_non_converged_shooting_is_reported_not_a_number(mars_solution):
-    result = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, max_iterations=1)
+    result = solve_indirect(mars_solution.mission, mars_solution.sail, mars_solution, options=IndirectOptions(max_iterations=1))
     assert result.status == "failed" and result.tf_days is None
     assert math.isfinite(result.residual) and result.residual > 1e-10
     assert "Newton" in result.message and result.hint
@@ -142,7 +143,9 @@ GARBAGE = dict(lam0=[0.0, 0.0, -1.0, 0.1], tf=10.0, nu=[0.0, 0.0, 0.0])  # the p
 def test_garbage_guess_fails_cleanly(mars_solution):
     """Nothing can be matched from a guess that coasts: a failed status, not a number. Two Newton
     iterations (the small variant: the default 40 take half a minute of failing line searches)."""
-    result = solve_indirect(mars_solution.mission, mars_solution.sail, ShootingGuess(**GARBAGE), max_iterations=2)
+    result = solve_indirect(
+        mars_solution.mission, mars_solution.sail, ShootingGuess(**GARBAGE), options=IndirectOptions(max_iterations=2)
+    )
     assert result.status == "failed" and result.tf_days is None
     assert result.residual > 1e-3
     assert result.attempts and "single shot" in result.attempts[0]
@@ -175,8 +178,8 @@ def test_stalled_continuation_keeps_the_single_shot_result(mars_solution, mars_i
     single shot's, with its own residual, not an intermediate sail's."""
     mission, sail = mars_solution.mission, Sail(1.0, 25.0)
     bad = ShootingGuess(lam0=[0.0, 0.0, -1.0, 0.1], tf=10.0, nu=[0.0, 0.0, 0.0])
-    alone = solve_indirect(mission, sail, bad, max_iterations=1)
-    result = solve_indirect(mission, sail, bad, neighbour=mars_indirect, max_iterations=1)
+    alone = solve_indirect(mission, sail, bad, options=IndirectOptions(max_iterations=1))
+    result = solve_indirect(mission, sail, bad, neighbour=mars_indirect, options=IndirectOptions(max_iterations=1))
     assert result.status == "failed" and result.tf_days is None
     assert "stalled" in result.attempts[-1]
     assert result.residual == alone.residual
@@ -200,7 +203,8 @@ def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect, a
     central differences take 64 propagations) from the direct solution: its Jacobian against central
     differences (as the single-shooting one in test_pmp), and the same extremal as the single
     shot (the two solve the same equations; tf to 1e-9 relative)."""
-    from esail_ocp.indirect.shooting import Shooting, _multiple_then_single
+    from esail_ocp.indirect.shooting import Shooting
+    from esail_ocp.indirect.strategies import _multiple_then_single
 
     shooting = Shooting(mars_solution.mission, mars_solution.sail)
     est = costates_from_direct(mars_solution)
@@ -220,7 +224,9 @@ def test_multiple_shooting_jacobian_and_solution(mars_solution, mars_indirect, a
         e[k] = 1e-6 * max(1.0, abs(P[k]))
         fd[:, k] = (shooting.multiple_residual(P + e, fractions) - shooting.multiple_residual(P - e, fractions)) / (2 * e[k])
     assert np.max(np.abs(jac - fd)) <= 1e-6 * np.max(np.abs(jac))
-    p, norm, _, message, steps, multiple = _multiple_then_single(shooting, mars_solution, 1e-10, 40)
+    p, norm, _, message, steps, multiple = _multiple_then_single(
+        shooting, mars_solution, IndirectOptions(tolerance=1e-10, max_iterations=40)
+    )
     assert norm < 1e-10 and message == "converged" and len(steps) == 2 and multiple is not None
     assert p[4] * TU_DAYS == pytest.approx(mars_indirect.tf_days, rel=1e-9)
 
@@ -248,7 +254,7 @@ def test_singular_arc_is_named_in_the_hint(max_iterations):
     direct = solve(mission, sail)
     partial = (direct.throttle > 0.05) & (direct.throttle < 0.95)
     assert partial.mean() > 0.2  # the direct solution itself is not bang-bang here
-    result = solve_indirect(mission, sail, direct, max_iterations=max_iterations)
+    result = solve_indirect(mission, sail, direct, options=IndirectOptions(max_iterations=max_iterations))
     assert result.status == "failed" and result.tf_days is None
     assert "singular" in result.hint
 
@@ -256,9 +262,11 @@ def test_singular_arc_is_named_in_the_hint(max_iterations):
 def test_bad_arguments(mars_solution, mars_indirect):
     mission, sail = mars_solution.mission, mars_solution.sail
     with pytest.raises(ValueError, match="tol"):
-        solve_indirect(mission, sail, mars_solution, tolerance=0.0)
+        solve_indirect(mission, sail, mars_solution, options=IndirectOptions(tolerance=0.0))
     with pytest.raises(ValueError, match="max_iter"):
-        solve_indirect(mission, sail, mars_solution, max_iterations=0)
+        solve_indirect(mission, sail, mars_solution, options=IndirectOptions(max_iterations=0))
+    with pytest.raises(ValueError, match="options"):
+        solve_indirect(mission, sail, mars_solution, options={"tolerance": 1e-9})
     with pytest.raises(ValueError, match="guess"):
         solve_indirect(mission, sail, "mars")
     with pytest.raises(ValueError, match="nu"):

@@ -13,8 +13,12 @@ import pytest
 
 from esail_ocp import Rendezvous, Sail, ShootingGuess, solve, solve_indirect
 from esail_ocp.constants import TU_DAYS
+from esail_ocp.indirect.costates import costates_from_direct
 from esail_ocp.indirect.pmp import ArcMode, PMPSystem, hamiltonian, optimal_control
-from esail_ocp.indirect.shooting import Shooting, _law_violation, _Propagation, costates_from_direct
+from esail_ocp.indirect.propagation import _Propagation
+from esail_ocp.indirect.result import _law_violation
+from esail_ocp.indirect.shooting import Shooting
+from esail_ocp.options import IndirectOptions
 
 RNG = np.random.default_rng(20081)
 
@@ -147,7 +151,7 @@ def test_costate_estimate_against_the_extremal(mars_solution, mars_indirect):
 def test_zero_primer_vector_fails_instead_of_hanging(mars_solution):
     """lambda_v = 0: no thrust direction exists; the shot must end, not integrate NaNs for ever."""
     guess = ShootingGuess(lam0=[1.0, 0.0, 0.0, 0.0], tf=10.0, nu=[0.0, 0.0, 0.0])
-    result = solve_indirect(mars_solution.mission, mars_solution.sail, guess, max_iterations=3)
+    result = solve_indirect(mars_solution.mission, mars_solution.sail, guess, options=IndirectOptions(max_iterations=3))
     assert result.status == "failed" and result.tf_days is None
 
 
@@ -182,7 +186,7 @@ def test_nonfinite_right_hand_side_ends_the_shot(mars_solution):
     ends the propagation with a message instead."""
     shooting = Shooting(mars_solution.mission, mars_solution.sail)
     z, mode = ca.SX.sym("z", 8), ca.SX.sym("mode", 3)
-    shooting._f_dense = ca.Function("nan_rhs", [z, mode], [z * np.nan])  # what the integration evaluates
+    shooting.propagator._f_dense = ca.Function("nan_rhs", [z, mode], [z * np.nan])  # what the integration evaluates
     prop = shooting.propagate(np.array([1.0, 0.0, 1.0, 1.0]), 1.0)
     assert not prop.ok and "non-finite" in prop.message
 
@@ -190,11 +194,12 @@ def test_nonfinite_right_hand_side_ends_the_shot(mars_solution):
 def test_buffered_evaluation_equals_the_function_call(mars_solution):
     """The integrator's buffered right-hand side (no argument conversion) returns exactly what the
     CasADi Function call does, state-costate and STM alike, as a new array each time."""
-    from esail_ocp.indirect.shooting import _Buffered
+    from esail_ocp.indirect.propagation import _Buffered
 
     shooting = Shooting(mars_solution.mission, mars_solution.sail)
     rng = np.random.default_rng(1)
-    for f, size in ((shooting._f_dense, 8), (shooting._f_stm, 8 + 64)):
+    propagator = shooting.propagator
+    for f, size in ((propagator._f_dense, 8), (propagator._f_stm, 8 + 64)):
         fast = _Buffered(f)
         for mode in ((1.0, 1.0, 0.0), (0.0, 0.0, 0.0), (1.0, -1.0, 1.0)):
             y = rng.normal(size=size)
@@ -203,6 +208,6 @@ def test_buffered_evaluation_equals_the_function_call(mars_solution):
             first = fast(y, mode)
             assert np.array_equal(first, expected)
             assert fast(y, mode) is not first
-    assert np.array_equal(_Buffered(shooting._f_dense)(y[:8], mode), np.asarray(shooting._f(y[:8], mode)).ravel())
+    assert np.array_equal(_Buffered(propagator._f_dense)(y[:8], mode), np.asarray(propagator._f(y[:8], mode)).ravel())
     with pytest.raises(ValueError, match="dense"):  # lambda_theta' is structurally zero: it would be read shifted
-        _Buffered(shooting._f)
+        _Buffered(propagator._f)

@@ -27,11 +27,12 @@ from esail_ocp.cli.refine import (
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
 from esail_ocp.direct import solve
 from esail_ocp.direct.refine import refine
-from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS, solve_indirect
+from esail_ocp.indirect import solve_indirect
 from esail_ocp.io import check_output_path, check_table_path, write_csv
 from esail_ocp.missions import TARGETS_AU, Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
 from esail_ocp.models.solar_sail import PROPULSIONS
+from esail_ocp.options import INDIRECT_MAX_ITERATIONS, IndirectOptions
 from esail_ocp.studies.propulsion import make_sail, min_time
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -96,8 +97,8 @@ def _build_parser() -> argparse.ArgumentParser:
         "--indirect-max-iter",  # its former name
         dest="indirect_max_iterations",
         type=_positive_int,
-        default=DEFAULT_MAX_ITERATIONS,
-        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS}); --indirect-max-iter is its former name",
+        default=INDIRECT_MAX_ITERATIONS,
+        help=f"Newton iterations of the shooting ({INDIRECT_MAX_ITERATIONS}); --indirect-max-iter is its former name",
     )
     add_refine_arguments(ren)
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -332,7 +333,7 @@ def _indirect(solution, max_iter: int):
     """The shooting solution seeded by ``solution``'s costates; None when the direct solve failed."""
     if not solution.success:
         return None
-    return solve_indirect(solution, max_iterations=max_iter)
+    return solve_indirect(solution, options=IndirectOptions(max_iterations=max_iter))
 
 
 def _arcs(solution) -> str:
@@ -362,7 +363,7 @@ def _demo(args) -> int:
             f"build + solve {solution.build_time_s + solution.solve_time_s:.2f} s; re-simulation misses the "
             f"target orbit by {check.terminal_radius_error_km:.1f} km, {check.terminal_velocity_error_m_s * 1e3:.1f} mm/s"
         )
-        indirect = _indirect(solution, DEFAULT_MAX_ITERATIONS)
+        indirect = _indirect(solution, INDIRECT_MAX_ITERATIONS)
         if indirect.success:
             print(
                 f"               indirect check (Pontryagin shooting): tf = {indirect.tf_days:8.3f} days, relative "

@@ -7,6 +7,7 @@ import sys
 
 from esail_ocp._validate import in_range
 from esail_ocp.direct.refine import DEFAULT_TOLERANCE, TOLERANCE_RANGE, refine
+from esail_ocp.options import IndirectOptions
 
 
 def add_refine_arguments(parser) -> None:
@@ -72,7 +73,11 @@ def refine_and_check(args, solution, report: dict) -> tuple:
         write_csv(best.to_dataframe(), args.csv)
     indirect = None
     if args.indirect:
-        indirect = solve_indirect(best, max_iterations=args.indirect_max_iterations) if solution.success else None
+        indirect = (
+            solve_indirect(best, options=IndirectOptions(max_iterations=args.indirect_max_iterations))
+            if solution.success
+            else None
+        )
         indirect_report(report, solution, refined, indirect)
     return refined, indirect
 

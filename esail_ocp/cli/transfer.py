@@ -23,11 +23,11 @@ from esail_ocp.cli.refine import (
     refined_line,
 )
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
-from esail_ocp.indirect import DEFAULT_MAX_ITERATIONS
 from esail_ocp.io import check_output_path
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
 from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
 from esail_ocp.models.solar_sail import PROPULSIONS
+from esail_ocp.options import INDIRECT_MAX_ITERATIONS
 from esail_ocp.studies.propulsion import make_sail
 
 EXIT_OK = 0
@@ -75,8 +75,8 @@ def add_parser(sub, positive_int) -> None:
     p.add_argument(
         "--indirect-max-iterations",
         type=positive_int,
-        default=DEFAULT_MAX_ITERATIONS,
-        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS})",
+        default=INDIRECT_MAX_ITERATIONS,
+        help=f"Newton iterations of the shooting ({INDIRECT_MAX_ITERATIONS})",
     )
     add_refine_arguments(p)
     add_dated_arguments(p)
