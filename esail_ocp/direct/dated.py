@@ -28,7 +28,7 @@ from esail_ocp.direct.solver import solve
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.missions.dated import BodyTransfer
 from esail_ocp.missions.ephemeris import ephemeris_state, format_date
-from esail_ocp.missions.planar import Guess
+from esail_ocp.missions.guess import Guess
 from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.models.cartesian3d import CARTESIAN_3D
 from esail_ocp.solution import Solution

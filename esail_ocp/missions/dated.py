@@ -369,7 +369,7 @@ class BodyTransfer:
         """A first guess: the orbit-to-orbit spiral (:meth:`OrbitTransfer.initial_guess`) from the
         origin's state at the guess's date towards the target's orbit; its phasing with the target
         is not matched (:func:`esail_ocp.direct.dated.solve_dated` picks dates where it nearly is)."""
-        from esail_ocp.missions.planar import Guess
+        from esail_ocp.missions.guess import Guess
 
         guess = self.orbit_transfer().initial_guess(sail, n)
         x = np.asarray(guess.x, dtype=float)

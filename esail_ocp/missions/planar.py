@@ -1,9 +1,13 @@
-"""Mission definitions: boundary conditions, terminal constraints and initial guesses.
+"""The second and third papers' missions: minimum time from a parking orbit.
 
-A mission knows where the trajectory starts, which terminal conditions psi(x(tf)) = 0 it must
-meet, and how to draw a first guess of the trajectory for a given sail. It knows nothing about
-the transcription or the solver; the direct solver (:mod:`esail_ocp.direct`) poses it as a
-minimum-time problem.
+Mengali, Quarta & Janhunen 2012 (with Aliasi for the nodal flyby): the sail is switched on at a
+point of a Keplerian parking orbit (:class:`esail_ocp.analytic.radial.ParkingOrbit`) and flies
+to one scalar terminal condition psi(x(tf)) = 0 (an energy, a distance, a period) or, for the
+nodal flyby, to a distance with an energy, the final polar angle free. A mission knows where the
+trajectory starts, which terminal conditions it must meet, and how to draw a first guess of the
+trajectory for a given sail (:mod:`esail_ocp.missions.first_guess`). It knows nothing about the
+transcription or the solver; the direct solver (:mod:`esail_ocp.direct`) poses it as a
+minimum-time problem. The first paper's rendezvous is :mod:`esail_ocp.missions.rendezvous`.
 """
 
 from __future__ import annotations
@@ -19,301 +23,11 @@ from esail_ocp.analytic.radial import V_INF_MAX_KM_S, ParkingOrbit, parse_ratio,
 from esail_ocp.analytic.radial import distance as radial_distance
 from esail_ocp.analytic.radial import escape as radial_escape
 from esail_ocp.analytic.radial import resonance as radial_resonance
-from esail_ocp.constants import AU_M, R_MARS_AU, R_VENUS_AU, TU_DAYS, VU_M_S
+from esail_ocp.constants import AU_M, TU_DAYS, VU_M_S
+from esail_ocp.missions.first_guess import MAX_GUESS_TU, assemble, fly, full_thrust
+from esail_ocp.missions.guess import Guess, Unreachable
 from esail_ocp.models.esail import Sail
-from esail_ocp.models.polar import PLANAR_POLAR, PolarState, circular_state, sail_dynamics
-
-#: The paper's target radii, Mengali et al. 2008, section "Numerical Simulations".
-TARGETS_AU = {"mars": R_MARS_AU, "venus": R_VENUS_AU}
-
-
-@dataclass(frozen=True)
-class Guess:
-    """A first guess on a normalised time grid s = t / tf in [0, 1].
-
-    Parameters
-    ----------
-    tf : float
-        Flight time, canonical units.
-    s : ndarray (n,)
-        Normalised times, increasing from 0 to 1.
-    x : ndarray (n_states, n)
-        States at ``s`` (canonical), in the mission's state model (planar polar: (4, n)).
-    u : ndarray (n_controls, n)
-        Controls at ``s`` (planar polar: (u_r, u_theta), (2, n)).
-
-    Examples
-    --------
-    The direct solver's own first guess for Earth to Mars, handed back to it:
-
-    >>> from esail_ocp import Rendezvous, Sail, solve
-    >>> mission, sail = Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
-    >>> guess = mission.initial_guess(sail)
-    >>> guess.x.shape  # planar polar state (r, theta, v_r, v_theta) on 201 samples
-    (4, 201)
-    >>> solve(mission, sail, guess=guess).status
-    'optimal'
-    """
-
-    tf: float
-    s: np.ndarray
-    x: np.ndarray
-    u: np.ndarray
-
-    def __post_init__(self) -> None:
-        _validate.positive("guess.tf", self.tf)
-        s, x, u = (np.asarray(a, dtype=float) for a in (self.s, self.x, self.u))
-        n = s.shape[0] if s.ndim == 1 else -1
-        if n < 2 or x.ndim != 2 or u.ndim != 2 or x.shape[1] != n or u.shape[1] != n or min(x.shape[0], u.shape[0]) < 1:
-            raise ValueError(
-                f"guess shapes s {s.shape}, x {x.shape}, u {u.shape} are invalid: must be (n,), (n_states, n), "
-                "(n_controls, n) with n >= 2 (planar polar: (4, n) and (2, n))"
-            )
-        if not (np.all(np.isfinite(s)) and np.all(np.isfinite(x)) and np.all(np.isfinite(u))):
-            raise ValueError("guess contains NaN or inf values: every s, x and u sample must be finite")
-        if np.any(np.diff(s) <= 0) or abs(s[0]) > 1e-9 or abs(s[-1] - 1.0) > 1e-9:
-            raise ValueError(f"guess.s = [{s[0]:g} ... {s[-1]:g}] is invalid: must increase strictly from 0 to 1")
-        object.__setattr__(self, "s", s)
-        object.__setattr__(self, "x", x)
-        object.__setattr__(self, "u", u)
-
-    def at(self, s_new: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """States and controls linearly interpolated at normalised times ``s_new``."""
-        x = np.vstack([np.interp(s_new, self.s, row) for row in self.x])
-        u = np.vstack([np.interp(s_new, self.s, row) for row in self.u])
-        return x, u
-
-
-@dataclass(frozen=True)
-class Rendezvous:
-    """Minimum-time coplanar circle-to-circle rendezvous.
-
-    Mengali et al. 2008, Eqs. (18)-(19) and (25): start on a circular orbit of radius ``r0_au``
-    with theta(0) = 0 (a C3 = 0 Earth escape when r0 = 1 AU), end on the circular orbit of radius
-    ``rf_au`` with the final polar angle free.
-
-    Parameters
-    ----------
-    rf_au : float
-        Target orbit radius in AU, finite, > 0 and different from ``r0_au``.
-    r0_au : float
-        Departure orbit radius in AU, finite and > 0; 1 AU by default.
-
-    Examples
-    --------
-    The first paper's targets (Mengali et al. 2008, "Numerical Simulations"):
-
-    >>> from esail_ocp import Rendezvous
-    >>> Rendezvous.to_target("mars").rf_au, Rendezvous.to_target("venus").rf_au
-    (1.52368, 0.723332)
-    >>> Rendezvous(rf_au=2.0).r0_au  # from the 1 AU circle by default
-    1.0
-    """
-
-    rf_au: float
-    r0_au: float = 1.0
-
-    #: The final polar angle is left free (Eq. (25)): lambda_theta(tf) = 0.
-    theta_free: ClassVar[bool] = True
-    #: The state the mission is posed in (:mod:`esail_ocp.models.state_model`).
-    state_model: ClassVar[PolarState] = PLANAR_POLAR
-
-    def __post_init__(self) -> None:
-        r0 = _validate.positive("r0_au", self.r0_au)
-        rf = _validate.positive("rf_au", self.rf_au)
-        if abs(rf - r0) <= 1e-9 * r0:
-            raise ValueError(
-                f"rf_au = {self.rf_au!r} is out of range: must differ from r0_au = {r0!r} "
-                "(a rendezvous with the departure orbit takes no time)"
-            )
-        object.__setattr__(self, "r0_au", r0)
-        object.__setattr__(self, "rf_au", rf)
-
-    @classmethod
-    def to_target(cls, target: str, r0_au: float = 1.0) -> "Rendezvous":
-        """Rendezvous with one of the paper's targets.
-
-        Parameters
-        ----------
-        target : str
-            ``"mars"`` (1.52368 AU) or ``"venus"`` (0.723332 AU), case-insensitive.
-        r0_au : float
-            Departure orbit radius in AU.
-
-        Returns
-        -------
-        Rendezvous
-        """
-        key = str(target).lower()
-        if key not in TARGETS_AU:
-            raise ValueError(f"target = {target!r} is not known: must be one of {sorted(TARGETS_AU)}")
-        return cls(rf_au=TARGETS_AU[key], r0_au=r0_au)
-
-    @property
-    def name(self) -> str:
-        """Short description, e.g. ``"rendezvous 1 AU -> 1.52368 AU"``."""
-        return f"rendezvous {self.r0_au:g} AU -> {self.rf_au:g} AU"
-
-    def check_sail(self, sail: Sail) -> None:
-        """Raise ``ValueError`` if ``sail`` cannot fly this mission at all.
-
-        Under purely radial thrust (alpha_max = 0) the angular momentum r v_theta is conserved
-        (Eq. (17) with sin(alpha) = 0), so no circle-to-circle transfer exists.
-        """
-        if sail.alpha_max_deg <= 0.0:
-            raise ValueError(
-                f"alpha_max_deg = {sail.alpha_max_deg!r} is out of range for a rendezvous: must be > 0 "
-                "(with radial thrust only the angular momentum is conserved and no circle-to-circle "
-                "transfer exists; the radial-thrust missions are escape, distance and resonant orbit)"
-            )
-
-    @property
-    def radius_floor_au(self) -> float:
-        """Lower bound on r imposed by the direct solver: a guard against r = 0, never active."""
-        return 0.1 * min(self.r0_au, self.rf_au)
-
-    def initial_state(self) -> np.ndarray:
-        """Eq. (19): circular orbit at r0 with theta = 0, as (r, theta, v_r, v_theta), canonical."""
-        return circular_state(self.r0_au)
-
-    def target_vector(self) -> np.ndarray:
-        """The numbers of the terminal conditions: (rf, sqrt(1/rf)), canonical."""
-        return np.array([self.rf_au, math.sqrt(1.0 / self.rf_au)])
-
-    def terminal_constraints(self, xf, target=None) -> list:
-        """Terminal conditions psi(x(tf)) = 0 of Eq. (25); theta(tf) is free.
-
-        Parameters
-        ----------
-        xf : sequence, ndarray or CasADi column
-            Final state (r, theta, v_r, v_theta), canonical.
-        target : sequence or CasADi column, optional
-            :meth:`target_vector`, or symbols in its place (a built direct problem takes the
-            target as a parameter).
-
-        Returns
-        -------
-        list
-            [r - rf, v_r, v_theta - sqrt(1/rf)], same element type as ``xf``.
-        """
-        rf, v_circ = self.target_vector() if target is None else (target[0], target[1])
-        return [xf[0] - rf, xf[2], xf[3] - v_circ]
-
-    def terminal_miss(self, xf) -> tuple[float, float]:
-        """How far the state ``xf`` (canonical) is from the target orbit.
-
-        Returns
-        -------
-        (radius_error_km, velocity_error_m_s) : tuple of float
-            |r - rf| in km, and the distance of (v_r, v_theta) from the circular velocity in m/s;
-            the paper solved these to 100 km and 0.1 m/s.
-        """
-        r_err, vr_err, vt_err = (float(v) for v in self.terminal_constraints(np.asarray(xf, dtype=float)))
-        return abs(r_err) * AU_M * 1e-3, math.hypot(vr_err, vt_err) * VU_M_S
-
-    def flight_time_estimate(self, sail: Sail) -> float:
-        """Rough flight time (canonical) used to scale the problem and seed the guess.
-
-        Two bounds, combined: the slow-spiral time when only the circumferential thrust
-        component a0 sin(alpha_max) (1/r)^kappa changes the orbit (Gauss' equation for a
-        circular orbit, da/dt = 2 a^(3/2) a_theta), and the time to cover |rf - r0| with
-        bang-bang radial acceleration when the thrust is large. It is only a scale, never a
-        result.
-        """
-        r0, rf, k = self.r0_au, self.rf_au, sail.kappa
-        a_theta = sail.a0 * max(sail.transverse_fraction(), math.sin(math.radians(2.0)))
-        p = k - 0.5
-        try:
-            integral = math.log(rf / r0) if abs(p) < 1e-9 else (rf**p - r0**p) / p
-            t_spiral = abs(integral) / (2.0 * a_theta)
-            t_direct = 2.0 * math.sqrt(abs(rf - r0) / sail.acceleration(0.5 * (r0 + rf)))
-            return math.hypot(t_spiral, t_direct)
-        except (OverflowError, ZeroDivisionError):
-            return math.inf
-
-    def initial_guess(self, sail: Sail, n: int = 201) -> Guess:
-        """The first guess of the direct solver: :meth:`spiral_guess`, or for a solar sail the
-        spiral flown at its angle of largest circumferential thrust until r = rf (when it gets
-        there within ten flight-time estimates)."""
-        guess = self.spiral_guess(sail, n)
-        if sail.guess_is_flown:
-            # The spiral flown at the angle of largest circumferential thrust is dynamically
-            # consistent and, for a sail with many local optima, closer to the optimum.
-            t_reach, path = _fly(self.initial_state(), guess.u[:, 0], sail, lambda x: x[0] - self.rf_au, 10.0 * guess.tf)
-            if t_reach is not None:
-                return Guess(tf=t_reach, s=guess.s, x=path(guess.s * t_reach), u=guess.u)
-        return guess
-
-    def extra_first_guesses(self, sail: Sail) -> list:
-        """First guesses :func:`esail_ocp.solve` tries besides :meth:`initial_guess`, keeping the
-        fastest answer: :meth:`spiral_guess` with its flight time stretched by each of the sail's
-        ``guess_stretches`` (none for an E-sail, 1, 2 and 3 for a solar sail)."""
-        if not sail.guess_stretches:
-            return []
-        base = self.spiral_guess(sail)
-        return [Guess(tf=base.tf * k, s=base.s, x=base.x, u=base.u) for k in sail.guess_stretches]
-
-    def spiral_guess(self, sail: Sail, n: int = 201) -> Guess:
-        """A spiral from r0 to rf, circular speed along the way, thrust on at ``sail.guess_angle()``.
-
-        The radius follows a smoothstep in normalised time, so v_r vanishes at both ends as the
-        boundary conditions require; theta integrates the local circular angular rate; the
-        flight time is :meth:`flight_time_estimate`.
-        """
-        tf = self.flight_time_estimate(sail)
-        if not math.isfinite(tf) or tf > 1e6:
-            raise ValueError(
-                f"kappa = {sail.kappa!r} with a0_mm_s2 = {sail.a0_mm_s2!r} leaves no usable thrust between "
-                f"{self.r0_au:g} and {self.rf_au:g} AU (estimated flight time {tf:.3g} TU): use a smaller kappa "
-                "or a larger a0_mm_s2"
-            )
-        s = np.linspace(0.0, 1.0, n)
-        blend = 3.0 * s**2 - 2.0 * s**3
-        r = self.r0_au + (self.rf_au - self.r0_au) * blend
-        v_r = (self.rf_au - self.r0_au) * (6.0 * s - 6.0 * s**2) / tf
-        v_theta = np.sqrt(1.0 / r)
-        rate = v_theta / r
-        theta = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(s) * tf)])
-        # Raising the orbit needs prograde circumferential thrust, lowering it retrograde.
-        alpha = math.copysign(sail.guess_angle(), self.rf_au - self.r0_au)
-        u = np.repeat(full_thrust(sail, alpha)[:, None], n, axis=1)
-        return Guess(tf=tf, s=s, x=np.vstack([r, theta, v_r, v_theta]), u=u)
-
-    def to_dict(self) -> dict:
-        """The mission's parameters, JSON-ready."""
-        return {"mission": "rendezvous", "r0_au": self.r0_au, "rf_au": self.rf_au}
-
-
-def full_thrust(sail, alpha: float) -> np.ndarray:
-    """The control (2,) of full thrust at angle ``alpha`` [rad] from the Sun line: the model's
-    ``full_thrust`` where it has one (the attitude model, whose full thrust is shorter off the Sun
-    line), else the unit vector (cos alpha, sin alpha)."""
-    own = getattr(sail, "full_thrust", None)
-    return np.asarray(own(alpha), dtype=float) if callable(own) else np.array([math.cos(alpha), math.sin(alpha)])
-
-
-class Unreachable(ValueError):
-    """The sail cannot reach the target at all; the message says why.
-
-    Examples
-    --------
-    With radial thrust the angular momentum is kept, so no coast orbit from the 1 AU circle
-    comes inside 0.5 AU (Mengali et al. 2012, Eq. (30)): the direct solver says so, with no number.
-
-    >>> from esail_ocp import DistanceMission, Sail, Unreachable, solve
-    >>> sol = solve(DistanceMission(distance_au=0.4), Sail(a0_mm_s2=1.0, alpha_max_deg=0.0))
-    >>> sol.status, sol.tf_days
-    ('unreachable', None)
-    >>> try:
-    ...     DistanceMission(distance_au=0.4).initial_guess(Sail(a0_mm_s2=1.0, alpha_max_deg=0.0))
-    ... except Unreachable as exc:
-    ...     print("unreachable:", "Eq. (30)" in str(exc))
-    unreachable: True
-    """
-
-
-#: Longest first-guess integration for the parking-orbit missions, canonical (~64 years).
-MAX_GUESS_TU = 400.0
+from esail_ocp.models.polar import PLANAR_POLAR, PolarState
 
 
 def _energy(x):
@@ -388,16 +102,16 @@ class _ParkingOrbitMission:
         else:
             first = psi
         steer = sail.guess_steering(u_thrust, self._steering_sign())
-        t1, sol1 = _fly(x0, steer, sail, first, MAX_GUESS_TU)
+        t1, sol1 = fly(x0, steer, sail, first, MAX_GUESS_TU)
         if t1 is None:
             raise Unreachable(self._unreachable_reason(sail, u_thrust))
         arcs = [(t1, sol1, steer)]
         if two_phase:
-            t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, psi, MAX_GUESS_TU)
+            t2, sol2 = fly(sol1(t1), np.zeros(2), sail, psi, MAX_GUESS_TU)
             if t2 is None:
                 raise Unreachable(self._unreachable_reason(sail, u_thrust))
             arcs.append((t2, sol2, np.zeros(2)))
-        return _assemble(arcs, n)
+        return assemble(arcs, n)
 
     def dive_guess(self, sail: Sail, perihelion_au: float, n: int = 201) -> Guess:
         """A first guess that falls towards the Sun before it climbs: full thrust at the cone edge
@@ -442,17 +156,17 @@ class _ParkingOrbitMission:
         angle = sail.guess_angle()
         retro = sail.guess_steering(full_thrust(sail, -angle), -1.0)
         pro = sail.guess_steering(full_thrust(sail, angle), 1.0)
-        t1, sol1 = _fly(x0, retro, sail, lambda x: _perihelion(x) - rp, MAX_GUESS_TU)
+        t1, sol1 = fly(x0, retro, sail, lambda x: _perihelion(x) - rp, MAX_GUESS_TU)
         if t1 is None:
             raise Unreachable(f"unreachable by the dive: retrograde thrust does not bring the perihelion to {rp:g} AU")
         # coast to the perihelion: v_r crossing zero upwards
-        t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, lambda x: x[2], MAX_GUESS_TU, direction=1.0)
+        t2, sol2 = fly(sol1(t1), np.zeros(2), sail, lambda x: x[2], MAX_GUESS_TU, direction=1.0)
         if t2 is None:
             raise Unreachable(f"unreachable by the dive: no perihelion after the dive to {rp:g} AU")
-        t3, sol3 = _fly(sol2(t2), pro, sail, lambda x: float(self.terminal_constraints(x)[0]), MAX_GUESS_TU)
+        t3, sol3 = fly(sol2(t2), pro, sail, lambda x: float(self.terminal_constraints(x)[0]), MAX_GUESS_TU)
         if t3 is None:
             raise Unreachable(f"unreachable by the dive: the climb from {rp:g} AU does not reach the {self.name} target")
-        return _assemble([(t1, sol1, retro), (t2, sol2, np.zeros(2)), (t3, sol3, pro)], n)
+        return assemble([(t1, sol1, retro), (t2, sol2, np.zeros(2)), (t3, sol3, pro)], n)
 
     def _unreachable_reason(self, sail: Sail, u_thrust: np.ndarray) -> str:
         within = f"does not reach the {self.name} target within {MAX_GUESS_TU * TU_DAYS / 365.25:.0f} years"
@@ -821,10 +535,10 @@ class NodalFlybyMission(_ParkingOrbitMission):
         angles = (sail.guess_angle(), 0.0) if self.ratio > 1.0 else (-sail.guess_angle(),)
         for alpha in dict.fromkeys(angles):
             u_thrust = full_thrust(sail, alpha)
-            t1, sol1 = _fly(x0, u_thrust, sail, energy, MAX_GUESS_TU)
+            t1, sol1 = fly(x0, u_thrust, sail, energy, MAX_GUESS_TU)
             if t1 is None:
                 continue
-            t2, sol2 = _fly(sol1(t1), np.zeros(2), sail, radius, coast_max)
+            t2, sol2 = fly(sol1(t1), np.zeros(2), sail, radius, coast_max)
             if t2 is not None and (best is None or t1 + t2 < best[0] + best[2]):
                 best = (t1, sol1, t2, sol2, u_thrust)
         if best is None:
@@ -875,49 +589,8 @@ def _orbit_label(orbit: ParkingOrbit) -> str:
     return f"a = {orbit.a_au:g} AU, e0 = {orbit.e0:g}, theta0 = {orbit.theta0_deg:g} deg"
 
 
-def _assemble(arcs: list, n: int) -> Guess:
-    """A Guess of ``n`` samples from flown arcs [(duration, dense solution, control)], one after
-    another (a control fixed, or a function of the state)."""
-    tf = sum(a[0] for a in arcs)
-    s = np.linspace(0.0, 1.0, n)
-    t = s * tf
-    x, u = np.empty((4, n)), np.empty((2, n))
-    start, done = 0.0, np.zeros(n, dtype=bool)
-    for k, (duration, sol, control) in enumerate(arcs):
-        last = k == len(arcs) - 1
-        on = ~done & ((t <= start + duration) | last)  # a sample on a boundary belongs to the earlier arc
-        done |= on
-        x[:, on] = sol(np.minimum(t[on] - start, duration))
-        u[:, on] = np.stack([control(xk) for xk in x[:, on].T], axis=1) if callable(control) else np.asarray(control)[:, None]
-        start += duration
-    return Guess(tf=tf, s=s, x=x, u=u)
-
-
 def _perihelion(x) -> float:
     """The osculating perihelion [AU] of the planar polar state ``x`` (canonical; mu = 1)."""
     h = x[0] * x[3]
     e = math.sqrt(max(1.0 + 2.0 * float(_energy(x)) * h * h, 0.0))
     return h * h / (1.0 + e)
-
-
-def _fly(x0, u, sail: Sail, event, t_max, direction: float = 0.0):
-    """Integrate with the control ``u`` (fixed, or a function of the state) until ``event(x)``
-    changes sign (in ``direction`` if given: +1 upwards, -1 downwards), or ``t_max``."""
-    from scipy.integrate import solve_ivp
-
-    def rhs(_t, x):
-        return sail_dynamics(x, u(x) if callable(u) else u, sail)
-
-    def ev(_t, x):
-        return event(x)
-
-    def fell(_t, x):  # a spiral into the Sun is not a guess
-        return x[0] - 0.02
-
-    ev.terminal = True
-    ev.direction = direction
-    fell.terminal = True
-    out = solve_ivp(rhs, (0.0, t_max), x0, method="DOP853", rtol=1e-10, atol=1e-12, events=[ev, fell], dense_output=True)
-    if out.status != 1 or out.t_events[0].size == 0:
-        return None, None
-    return float(out.t_events[0][0]), out.sol

@@ -31,8 +31,10 @@ import numpy as np
 
 from esail_ocp import _validate
 from esail_ocp.constants import AU_M, VU_M_S
+from esail_ocp.missions.first_guess import full_thrust
+from esail_ocp.missions.guess import Guess
 from esail_ocp.missions.orbits import KeplerOrbit, arrival_residuals_on, plane_residuals_on, state_on
-from esail_ocp.missions.planar import Guess, Rendezvous, full_thrust
+from esail_ocp.missions.rendezvous import Rendezvous
 from esail_ocp.models.cartesian3d import CARTESIAN_3D, local_frame
 from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
 
