@@ -233,24 +233,9 @@ def test_former_names_still_work_and_say_so():
     assert direct.UNIT_NORMAL_TOL == SolarSail.UNIT_NORMAL_TOL
 
 
-def test_former_names_of_the_wire_density_and_payload_fractions_still_work_and_say_so():
-    from esail_ocp.models import physics
+def test_former_names_of_the_payload_fractions_still_work_and_say_so():
     from esail_ocp.studies.propulsion import payload_comparison
 
-    # MQJ Eq. (10) at their defaults; rho_w = 8000 kg/m^3 differs from the default 4000, so an
-    # ignored keyword would show.
-    new = physics.acceleration_1au_m_s2(20e3, 10e-6, 0.0, rho_w_kg_m3=8000.0)
-    with pytest.warns(DeprecationWarning, match="rho_w_kg_m3"):
-        old = physics.acceleration_1au_m_s2(20e3, 10e-6, 0.0, rho_w=8000.0)
-    assert old == new != physics.acceleration_1au_m_s2(20e3, 10e-6, 0.0)
-    with pytest.warns(DeprecationWarning, match="rho_w_kg_m3"):
-        assert physics.tether_mass_per_length_kg_m(10e-6, rho_w=8000.0) == physics.tether_mass_per_length_kg_m(
-            10e-6, rho_w_kg_m3=8000.0
-        )
-    with pytest.raises(ValueError, match="rho_w = 4000.0 and rho_w_kg_m3 = 4000.0 both given"):
-        physics.wire_budget(12e3, 10e-6, rho_w=4000.0, rho_w_kg_m3=4000.0)
-    with pytest.raises(ValueError, match="rho_w_kg_m3 = -1"):
-        physics.optimal_voltage_v(10e-6, rho_w_kg_m3=-1.0)
     p = payload_comparison()
     with pytest.warns(DeprecationWarning, match="esail_payload_fraction"):
         assert p.esail == p.esail_payload_fraction

@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
+from esail_ocp.models import design as D
+from esail_ocp.models import mass_budget as M
 from esail_ocp.models import physics as P
 
 WIND = P.SolarWind()  # n = 7.3 cm^-3, T_e = 12 eV, v = 400 km/s (J&S Fig. 1, MQJ Eqs. 2-3)
@@ -57,7 +59,7 @@ def test_oml_current_and_gun_power():
     assert current == pytest.approx(1.96e-9, abs=0.005e-9)  # printed to 3 digits
     total = 4.3 * current * 1550e3
     assert total == pytest.approx(13e-3, abs=0.5e-3)  # printed to 2 digits
-    assert P.gun_power_w(20e3, 10e-6, 1550e3) == pytest.approx(290.0, abs=5.0)  # "about 290 W"
+    assert M.gun_power_w(20e3, 10e-6, 1550e3) == pytest.approx(290.0, abs=5.0)  # "about 290 W"
 
 
 def test_effective_radius_and_heating_time():
@@ -86,13 +88,13 @@ def test_section_6_budget():
     v_f = 119 km/s reproduce only with J&S's rounded sheath radius r0 = 20 m (Eq. 3 gives
     19.06 m and hence 7.99 mm/s^2 and 116 km/s): we test both, citing the cause.
     """
-    b = P.wire_budget(12e3, 10e-6)
+    b = M.wire_budget(12e3, 10e-6)
     assert b.body_mass_per_length_kg_m == pytest.approx(4.4e-6, abs=0.05e-6)  # Eq. (17)
     assert b.wire_mass_per_length_kg_m == pytest.approx(1.26e-6, abs=0.005e-6)  # Eq. (18)
     # Eq. (19) with Eq. (3)'s r0 = 19.06 m: 7.99 mm/s^2 (recomputed by hand from Eqs. 3, 8, 17-19
     # with CODATA constants, independently of this package)
     assert b.a0_m_s2 == pytest.approx(7.99e-3, abs=0.01e-3)
-    b20 = P.wire_budget(12e3, 10e-6, r0_m=20.0)
+    b20 = M.wire_budget(12e3, 10e-6, r0_m=20.0)
     assert b20.a0_m_s2 == pytest.approx(8.4e-3, abs=0.05e-3)  # printed 8.4 (ours 8.35)
     assert b20.final_speed_m_s() == pytest.approx(119e3, abs=0.5e3)  # Eq. (15)
     # equal payload mass halves a0: 4.2 mm/s^2 and 82 km/s (ours 4.18 and 81.3; from the
@@ -101,7 +103,7 @@ def test_section_6_budget():
     assert b20.final_speed_m_s(payload_ratio=1.0) == pytest.approx(82e3, abs=1e3)
     assert P.asymptotic_speed_m_s(4.2e-3, 7 / 6, 1.496e11, 5.93e-3) == pytest.approx(81.6e3, abs=0.1e3)
     # with J&S's 0.6 correction on the force: 60 km/s
-    b06 = P.wire_budget(12e3, 10e-6, k_force=0.6 * P.K_FORCE, r0_m=20.0)
+    b06 = M.wire_budget(12e3, 10e-6, k_force=0.6 * P.K_FORCE, r0_m=20.0)
     assert b06.final_speed_m_s(payload_ratio=1.0) == pytest.approx(60e3, abs=1e3)
     # "2100 km and 2.6 kg of wire": the wire mass is consistent (2100 km x 1.2566 mg/m = 2.64 kg)
     assert 2100e3 * b.wire_mass_per_length_kg_m == pytest.approx(2.6, abs=0.05)
@@ -133,27 +135,27 @@ def test_seven_sixths_law_within_4_percent():
 def test_optimal_voltage_and_acceleration_fits(rw_um):
     """MQJ Eq. (11): the quadratic fit is within 1.5 % of V*(r_w) on [5, 30] um; Eq. (12): the
     rational fit of the optimal acceleration ("accurately approximated"; we allow 1 %)."""
-    v_star = P.optimal_voltage_v(rw_um * 1e-6)
-    assert v_star == pytest.approx(P.optimal_voltage_fit_v(rw_um), rel=0.015)
-    a_star = P.acceleration_1au_m_s2(v_star, rw_um * 1e-6, 0.0)
-    assert a_star == pytest.approx(P.optimal_acceleration_fit_m_s2(rw_um, 0.0), rel=0.01)
+    v_star = M.optimal_voltage_v(rw_um * 1e-6)
+    assert v_star == pytest.approx(M.optimal_voltage_fit_v(rw_um), rel=0.015)
+    a_star = M.acceleration_1au_m_s2(v_star, rw_um * 1e-6, 0.0)
+    assert a_star == pytest.approx(M.optimal_acceleration_fit_m_s2(rw_um, 0.0), rel=0.01)
     # and V* is a maximum of Eq. (10)
     for factor in (0.97, 1.03):
-        assert P.acceleration_1au_m_s2(factor * v_star, rw_um * 1e-6, 0.0) < a_star
+        assert M.acceleration_1au_m_s2(factor * v_star, rw_um * 1e-6, 0.0) < a_star
 
 
 def test_payload_fraction_and_tether_length_example():
     """MQJ: r_w = 10 um and a0 = 0.5 mm/s^2 give eta ~ 72.3 % (Eq. 12); m_pay = 100 kg at that eta
     needs 1550 km of tether, 15.5 km for each of 100 tethers (Eq. 13)."""
-    eta = 1.0 - 0.5e-3 / P.optimal_acceleration_fit_m_s2(10.0, 0.0)
+    eta = 1.0 - 0.5e-3 / M.optimal_acceleration_fit_m_s2(10.0, 0.0)
     assert eta == pytest.approx(0.723, abs=0.0005)
-    design = P.SailDesign(10.0, "optimal", payload_fraction=0.723, payload_kg=100.0, tethers=100)
+    design = D.SailDesign(10.0, "optimal", payload_fraction=0.723, payload_kg=100.0, tethers=100)
     out = design.summary()
     assert out["a0_mm_s2"] == pytest.approx(0.5, abs=0.002)
     assert out["total_tether_length_km"] == pytest.approx(1550.0, rel=0.01)  # printed to 3 digits
     assert out["tether_length_each_km"] == pytest.approx(15.5, rel=0.01)
     # the inverse: payload mass and length given, eta recovered
-    back = P.SailDesign(10.0, "optimal", payload_kg=100.0, tether_length_km=out["total_tether_length_km"])
+    back = D.SailDesign(10.0, "optimal", payload_kg=100.0, tether_length_km=out["total_tether_length_km"])
     assert back.eta == pytest.approx(0.723, rel=1e-9)
 
 
@@ -172,7 +174,7 @@ def test_continuation_keeps_the_thrust_law():
     mission = Rendezvous.to_target("mars")
     plain = Sail(1.26, 30.0)
     neighbour = solve_indirect(mission, plain, solve(mission, plain))
-    full = P.SailDesign(10.0, "optimal", payload_fraction=0.3).sail(30.0, full_physics=True)
+    full = D.SailDesign(10.0, "optimal", payload_fraction=0.3).sail(30.0, full_physics=True)
     with pytest.raises(ValueError, match="thrust law"):
         solve_indirect(mission, full, solve(mission, full), neighbour=neighbour)
 
@@ -182,7 +184,7 @@ def test_full_physics_law_drives_the_indirect_solver_too():
     indirect agree (to 1e-4, docs/method.md, section 10) with the full-physics law as with the 7/6 law."""
     from esail_ocp import solve_indirect
 
-    sail = P.SailDesign(10.0, "optimal", payload_fraction=0.723).sail(20.0, full_physics=True)
+    sail = D.SailDesign(10.0, "optimal", payload_fraction=0.723).sail(20.0, full_physics=True)
     mission = Rendezvous.to_target("venus")
     direct = solve(mission, sail)
     indirect = solve_indirect(mission, sail, direct)
@@ -191,7 +193,7 @@ def test_full_physics_law_drives_the_indirect_solver_too():
 
 
 def test_design_gives_a_sail_and_full_physics_mission():
-    design = P.SailDesign(10.0, "optimal", payload_fraction=0.723)
+    design = D.SailDesign(10.0, "optimal", payload_fraction=0.723)
     sail = design.sail(20.0)
     assert isinstance(sail, Sail) and sail.law is None and sail.a0_mm_s2 == pytest.approx(design.a0_mm_s2)
     full = design.sail(20.0, full_physics=True)
@@ -216,23 +218,25 @@ def test_design_gives_a_sail_and_full_physics_mission():
         lambda: P.oml_current_per_length_a_m(20e3, N0, math.inf),
         lambda: P.effective_radius_m(10e-6, 0.01, 0),
         lambda: P.heating_doubling_time_s(15e3, 10e-6, 20.0, 0.0),
-        lambda: P.tether_length_m(-100.0, 0.7, 1e-4),
-        lambda: P.SailDesign(-10.0, payload_fraction=0.5),
-        lambda: P.SailDesign(10.0, voltage_kv=0.0, payload_fraction=0.5),
-        lambda: P.SailDesign(10.0, payload_fraction=1.0),
-        lambda: P.SailDesign(10.0, payload_kg=100.0),  # neither eta nor the length
-        lambda: P.SailDesign(10.0, payload_kg=0.0, tether_length_km=100.0),
-        lambda: P.WireBudget(1, 1, 1, 1).final_speed_m_s(payload_ratio=-1.0),
+        lambda: M.tether_length_m(-100.0, 0.7, 1e-4),
+        lambda: D.SailDesign(-10.0, payload_fraction=0.5),
+        lambda: D.SailDesign(10.0, voltage_kv=0.0, payload_fraction=0.5),
+        lambda: D.SailDesign(10.0, payload_fraction=1.0),
+        lambda: D.SailDesign(10.0, payload_kg=100.0),  # neither eta nor the length
+        lambda: D.SailDesign(10.0, payload_kg=0.0, tether_length_km=100.0),
+        lambda: M.WireBudget(1, 1, 1, 1).final_speed_m_s(payload_ratio=-1.0),
         lambda: P.force_per_length_n_m(np.array([15e3, -1.0]), N0, 12.0, 4e5, 10e-6),  # one bad entry
         lambda: P.force_per_length_n_m(15e3, np.array([N0, np.nan]), 12.0, 4e5, 10e-6),
         lambda: P.force_per_length_n_m(20.0, N0, 12.0, 4e5, 10e-6),  # 20 V: exp() would overflow, force 0
         lambda: P.FullPhysicsLaw(30.0, 10e-6),
-        lambda: P.SailDesign(10.0, payload_fraction=0.0, payload_kg=100.0),  # no payload fits
-        lambda: P.SailDesign(10.0, payload_kg=1e6, tether_length_km=1e-9),  # eta rounds to 1
-        lambda: P.SailDesign(10.0, payload_kg=1e300, tether_length_km=1e-300),
-        lambda: P.SailDesign(10.0, beta_kg_w=1e-6, payload_fraction=0.5),  # V* would sit on the search bound
-        lambda: P.SailDesign(10.0, payload_fraction=0.5, wind=None),
-        lambda: P.optimal_voltage_v(10e-6, wind=P.SolarWind(n_cm3=1e-30)),
+        lambda: D.SailDesign(10.0, payload_fraction=0.0, payload_kg=100.0),  # no payload fits
+        lambda: D.SailDesign(10.0, payload_kg=1e6, tether_length_km=1e-9),  # eta rounds to 1
+        lambda: D.SailDesign(10.0, payload_kg=1e300, tether_length_km=1e-300),
+        lambda: D.SailDesign(10.0, mass=M.MassModel(beta_kg_w=1e-6), payload_fraction=0.5),  # V* would sit on the search bound
+        lambda: D.SailDesign(10.0, payload_fraction=0.5, wind=None),
+        lambda: M.optimal_voltage_v(10e-6, wind=P.SolarWind(n_cm3=1e-30)),
+        lambda: M.MassModel(rho_w_kg_m3=-1.0),
+        lambda: D.SailDesign(10.0, payload_fraction=0.5, mass=None),
     ],
 )
 def test_bad_physical_inputs_raise(call):

@@ -211,7 +211,9 @@ def _voltage(text: str):
 
 
 def _design(args) -> int:
-    from esail_ocp.models.physics import SailDesign, SolarWind
+    from esail_ocp.models.design import SailDesign
+    from esail_ocp.models.mass_budget import MassModel
+    from esail_ocp.models.physics import SolarWind
 
     rendezvous_options = {
         "--full-physics": args.full_physics or None,
@@ -230,9 +232,7 @@ def _design(args) -> int:
         payload_kg=args.payload_kg,
         tether_length_km=args.tether_length_km,
         tethers=args.tethers,
-        k_t=args.k_t,
-        beta_kg_w=args.beta_kg_w,
-        rho_w_kg_m3=args.rho_w_kg_m3,
+        mass=MassModel(args.k_t, args.beta_kg_w, args.rho_w_kg_m3),
         wind=wind,
     )
     report = design.summary()
