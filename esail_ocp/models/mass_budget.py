@@ -128,7 +128,7 @@ class MassModel:
     >>> MassModel()
     MassModel(k_t=4.3, beta_kg_w=0.25, rho_w_kg_m3=4000.0)
     >>> heavier = MassModel(rho_w_kg_m3=8000.0)  # a denser wire: a lower a0 at 20 kV, 10 um
-    >>> acceleration_1au_m_s2(20e3, 10e-6, 0.0, heavier) < acceleration_1au_m_s2(20e3, 10e-6, 0.0)
+    >>> bool(acceleration_1au_m_s2(20e3, 10e-6, 0.0, heavier) < acceleration_1au_m_s2(20e3, 10e-6, 0.0))
     True
     """
 
