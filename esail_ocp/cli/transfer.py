@@ -137,11 +137,7 @@ def run(args) -> int:
             f"from the target's node ({solution.iterations} IPOPT iterations)"
         )
         for start in solution.starts:
-            found = (
-                f"{start.tf_days:.3f} days, departs at {start.found:.2f} deg"
-                if start.tf_days
-                else start.message
-            )
+            found = f"{start.tf_days:.3f} days, departs at {start.found:.2f} deg" if start.tf_days else start.message
             print(f"  start at {start.start:g} deg: {found}")
         print(f"  re-simulated: largest terminal-condition residual {check.final_state_error:.1e} (canonical)")
         if refined is not None and refined.success:

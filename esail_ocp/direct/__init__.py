@@ -19,13 +19,13 @@ from esail_ocp.direct.solver import (
     DEFAULT_NODES,
     MAX_AUTO_NODES,
     MIN_INTERVALS_PER_REV,
-    MIN_NODES,
     OBJECTIVE_SCALE,
     RETRY_POLICY,
     WARM_START_OPTIONS,
     plain_problem,
     solve_one,
 )
+from esail_ocp.options import MIN_NODES
 
 __all__ = [
     "AUTO_INTERVALS_PER_REV",

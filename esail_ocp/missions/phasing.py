@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from esail_ocp.missions.ephemeris import ephemeris_state, format_date
-from esail_ocp.missions.planar import Guess
+from esail_ocp.missions.guess import Guess
 from esail_ocp.models.cartesian3d import CARTESIAN_3D
 
 #: The phasing is searched on a grid of this step [days].
