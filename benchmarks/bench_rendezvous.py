@@ -76,9 +76,9 @@ def esail_ocp_run(mission: Rendezvous, sail: Sail) -> tuple[float, float, float]
 #: Run in a new process: import, then one solve of Earth-Mars; prints its timings as JSON.
 NEW_PROCESS_SOLVE = """
 import json, time
-from esail_ocp import DEFAULT_NODES, Rendezvous, Sail, solve
+from esail_ocp import Rendezvous, Sail, solve
 t0 = time.perf_counter()
-solution = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), nodes=DEFAULT_NODES)
+solution = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))  # DEFAULT_NODES: the same call in both trees
 total = time.perf_counter() - t0
 print(json.dumps({"total_s": total, "iterations": solution.iterations, "tf_days": solution.tf_days,
                   "timings": getattr(solution, "timings", {})}))

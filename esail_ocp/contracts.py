@@ -12,7 +12,9 @@ model: a body states its required method and inherits the optional ones):
 
 What a mission's departure and end conditions are (a fixed state, a departure orbit with its
 anomaly free, a body on a date free in a window, with a launcher's excess speed) is an object the
-mission returns, :meth:`Mission.ends` (:mod:`esail_ocp.missions.ends`).
+mission returns, :meth:`Mission.ends` (:mod:`esail_ocp.missions.ends`). Where a problem has local
+optima, the mission also says where to start, :meth:`Mission.starts`; one multi-start driver
+(:mod:`esail_ocp.direct.multistart`) solves them all and keeps the best.
 
 docs/method.md, section 5 describes the contracts in the method's terms.
 """
@@ -200,6 +202,12 @@ class Mission(Protocol):
 
     def ends(self) -> MissionEnds:
         """The departure and end conditions (a fixed state by default)."""
+
+    def starts(self, sail: Propulsion, reference=None) -> list:
+        """Where a multi-start solve starts (:mod:`esail_ocp.missions.starts`; the mission's own first guess by default)."""
+
+    def reference(self):
+        """A mission whose solution :meth:`starts` needs (a dated mission's orbit-to-orbit optimum), or None."""
 
     def final_velocity_free(self) -> bool:
         """Whether the terminal conditions leave the final velocity free."""

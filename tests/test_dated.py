@@ -20,14 +20,14 @@ import pytest
 from esail_ocp.cli import main
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct import solve
-from esail_ocp.direct.dated import phased_guess, solve_arriving, solve_dated
+from esail_ocp.direct.dated import solve_arriving, solve_dated
 from esail_ocp.direct.refine import refine
-from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.indirect import Shooting, costates_from_direct, solve_indirect
 from esail_ocp.missions.dated import BodyTransfer, body_transfer
 from esail_ocp.missions.ephemeris import body_ephemeris, ephemeris_state, parse_date
 from esail_ocp.missions.orbits import planet
-from esail_ocp.missions.transfer import OrbitTransfer
+from esail_ocp.missions.phasing import phased_guess
+from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, OrbitTransfer
 from esail_ocp.models.esail import Sail
 from esail_ocp.studies.departures import best_departures, nearest_asteroids, scan_departures
 
@@ -46,9 +46,24 @@ def mean_orbit_optimum():
     """The orbit-to-orbit minimum from the Earth's J2000 mean orbit to Mars's, 1 mm/s^2, 20 deg,
     departure and arrival points free (twelve starts, the 3D issue's default)."""
     sail = Sail(a0_mm_s2=1.0, alpha_max_deg=20.0)
-    solution = solve_transfer(OrbitTransfer(target=planet("mars"), departure=planet("earth")), sail)
+    solution = solve(OrbitTransfer(target=planet("mars"), departure=planet("earth")), sail)  # the verb: the mission's starts
     assert solution.success
     return solution
+
+
+def test_the_verb_starts_an_orbit_transfer_at_every_longitude(mean_orbit_optimum):
+    """``solve(OrbitTransfer)`` starts at the twelve default longitudes (held, then released) and
+    keeps the fastest: the orbit-to-orbit minimum of docs/method.md, section 22 (427.628 days,
+    to its 1e-3 days), never slower than the single start that ``solve`` made before."""
+    starts = mean_orbit_optimum.starts
+    assert [s.start for s in starts] == list(DEFAULT_DEPARTURE_LONGITUDES_DEG)
+    converged = [s.tf_days for s in starts if s.status == "optimal"]
+    assert mean_orbit_optimum.tf_days == min(converged)
+    assert mean_orbit_optimum.tf_days == pytest.approx(427.628, abs=1e-3)
+    mission, sail = OrbitTransfer(target=planet("mars"), departure=planet("earth")), mean_orbit_optimum.sail
+    single = solve(mission, sail, guess=mission.initial_guess(sail))  # what solve(OrbitTransfer) did: free from the first guess
+    assert single.success and single.starts == ()
+    assert mean_orbit_optimum.tf_days <= single.tf_days * (1.0 + 1e-9)
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +87,17 @@ def _check_against_indirect(plain, refined, indirect):
     assert abs(indirect.mission.solved_departure_days - refined.mission.solved_departure_days) <= 1.0 / 24.0
     # H is constant along the extremal at 1 - nu . dpsi/dtf, not 1: the target moves
     assert indirect.max_hamiltonian_error <= 1e-8
+
+
+def test_the_verb_solves_a_dated_window_from_phased_starts(mars_window, mean_orbit_optimum):
+    """``solve(BodyTransfer)`` starts on the phasing dates of the orbit-to-orbit optimum (before,
+    ``solve`` used the unphased spiral and ``solve_dated`` the phased starts): the window's best,
+    docs/method.md, section 22's table (429.3451 days, to its 1e-4 days)."""
+    plain, _, _ = mars_window
+    assert plain.starts and all(isinstance(s.start, str) and s.start.startswith("20") for s in plain.starts)
+    assert plain.tf_days == min(s.tf_days for s in plain.starts if s.status == "optimal")
+    assert plain.tf_days == pytest.approx(429.3451, abs=1e-4)
+    assert plain.tf_days >= mean_orbit_optimum.tf_days
 
 
 def test_mars_window_direct_against_indirect(mars_window):

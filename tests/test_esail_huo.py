@@ -494,7 +494,7 @@ def test_a_dive_towards_the_sun_leaves_the_cone_models_escape_spiral():
     from esail_ocp.missions.planar import EscapeMission
 
     mission, sail = EscapeMission(), Sail(1.0, math.degrees(WIDEST_CONE))
-    spiral = solve(mission, sail)
+    spiral = solve(mission, sail, SolveOptions(multi_start=False))  # the spiral start alone
     dive = solve(mission, sail, SolveOptions(refine=RefineOptions()), guess=mission.dive_guess(sail, 0.7))
     assert spiral.success and dive.success, dive.message
     check = solve_indirect(dive)

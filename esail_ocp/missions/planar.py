@@ -29,6 +29,7 @@ from esail_ocp.constants import AU_M, TU_DAYS, VU_M_S
 from esail_ocp.missions.base import MissionBase
 from esail_ocp.missions.first_guess import MAX_GUESS_TU, assemble, fly, full_thrust
 from esail_ocp.missions.guess import Guess, Unreachable
+from esail_ocp.missions.starts import GuessStart
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.polar import PLANAR_POLAR, PolarState
 
@@ -212,6 +213,12 @@ class _ParkingOrbitMission(MissionBase):
         return 0.0, value / math.hypot(xf[2], xf[3]) * VU_M_S
 
 
+#: Perihelia [AU] of the dive starts of a steered escape (:meth:`EscapeMission.starts`): 0.7 AU
+#: reaches the fast extremal from the 1 AU circle (docs/method.md, section 20; a dive to 0.3 AU
+#: converged to slower solutions).
+DIVE_PERIHELIA_AU = (0.7,)
+
+
 @dataclass(frozen=True)
 class EscapeMission(_ParkingOrbitMission):
     """Minimum-time escape from the Sun: reach the energy V_inf^2 / 2.
@@ -255,6 +262,39 @@ class EscapeMission(_ParkingOrbitMission):
 
     def _radial_analysis(self, kappa: float):
         return radial_escape(self.orbit, kappa, self.v_inf_km_s)
+
+    def starts(self, sail: Sail, reference=None) -> list:
+        """Where :func:`esail_ocp.solve` starts: the prograde spiral (:meth:`initial_guess`) and,
+        for a sail that can steer, the dive towards the Sun to each of :data:`DIVE_PERIHELIA_AU`
+        that lies inside the parking orbit (:meth:`dive_guess`): steered escape has local optima,
+        and the dive's is about twice as fast at 1 mm/s^2 (docs/method.md, section 20). A dive
+        whose flight never escapes is not a start.
+
+        Parameters
+        ----------
+        sail : Sail
+            The propulsion model.
+        reference : Solution, optional
+            Unused (an escape needs none).
+
+        Returns
+        -------
+        list
+            The spiral's start first, then the dives'.
+        """
+        own = super().starts(sail)
+        if sail.alpha_max <= 0.0:
+            return own  # radial thrust cannot turn retrograde
+        start = _perihelion(self.initial_state())
+        dives = []
+        for rp in DIVE_PERIHELIA_AU:
+            if not self.radius_floor_au < rp < start:
+                continue
+            try:
+                dives.append(GuessStart(f"dive to {rp:g} AU", self, self.dive_guess(sail, rp)))
+            except Unreachable:
+                continue
+        return own + dives
 
     def target_vector(self) -> np.ndarray:
         """The number of the terminal condition: (V_inf^2 / 2,), canonical."""
