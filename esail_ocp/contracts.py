@@ -142,6 +142,11 @@ class MissionEnds(Protocol):
     """A mission's departure and end conditions, as the direct problem is built on them
     (:mod:`esail_ocp.missions.ends`: a fixed state, a departure orbit, a dated body)."""
 
+    #: Whether dates enter the end conditions (the indirect shooting's departure unknowns are dates then).
+    dated: bool
+    #: Whether x(0) moves along a departure orbit with a free anomaly.
+    free_anomaly: bool
+
     def departure(self, b, state):
         """x(0) (and the date and excess velocity where they are free) of a problem being built by ``b``."""
 

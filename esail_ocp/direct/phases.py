@@ -141,7 +141,7 @@ def _phases_key(mission, sail: Sail, phases: list) -> str:
     """Everything a multi-phase problem bakes in: the arcs' kinds and signs and mesh sizes."""
     arcs = ", ".join(f"{p.arc.kind}{p.arc.sign:+g}:{p.mesh.size - 1}" for p in phases)
     state_key = state_model_of(mission).shape_key()
-    mission_key = mission.shape_key() if hasattr(mission, "shape_key") else ""
+    mission_key = mission.shape_key()
     return (
         f"refine | mission={type(mission).__module__}.{type(mission).__qualname__} {mission_key} | state={state_key} "
         f"| {sail.direct_shape()} | arcs=[{arcs}]"

@@ -37,6 +37,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from esail_ocp import contracts
 from esail_ocp.constants import TU_DAYS
 from esail_ocp.direct.arcs import arcs_for
 from esail_ocp.direct.mesh_refinement import local_errors, refine_mesh, uniform_phase_mesh
@@ -163,11 +164,11 @@ def continue_refined(
     """
     if not isinstance(previous, RefinedSolution) or not previous.success:
         raise ValueError(f"previous = {type(previous).__name__} is out of range: must be a successful RefinedSolution")
-    if not (callable(getattr(mission, "initial_state", None)) and callable(getattr(mission, "terminal_constraints", None))):
+    if not isinstance(mission, contracts.Mission):  # the contract's members, checked at the boundary
         raise ValueError(
             f"mission = {mission!r} is out of range: must be a mission with initial_state() and terminal_constraints()"
         )
-    if sail is not None and not getattr(sail, "refinable", False):
+    if sail is not None and not (isinstance(sail, contracts.Propulsion) and sail.refinable):
         raise ValueError(f"sail = {sail!r} is out of range: must be a propulsion model the refinement knows (a Sail) or None")
     if guess is not None and not isinstance(guess, Guess):
         raise ValueError(f"guess = {type(guess).__name__} is out of range: must be a Guess or None")
@@ -175,7 +176,7 @@ def continue_refined(
     sail = previous.sail if sail is None else sail
 
     def limited(s) -> bool:
-        return getattr(s, "pitch_max", None) is not None
+        return s.pitch_max is not None
 
     if sail.propulsion != previous.sail.propulsion or limited(sail) != limited(previous.sail):
         # the arcs' kinds mean other controls under another model, and a pitch limit's edge
@@ -193,8 +194,7 @@ def continue_refined(
     for arc in previous.arcs:
         scaled = Arc(arc.kind, arc.sign, arc.start_days * scale, arc.end_days * scale)
         phases.append(Phase(scaled, uniform_phase_mesh(arc, density)))
-    aligned = getattr(state_model_of(mission), "aligned", None)
-    x = guess.x if aligned is None else aligned(guess.x, mission.initial_state())  # x(0)'s branch of theta
+    x = state_model_of(mission).aligned(guess.x, mission.initial_state())  # x(0)'s branch of theta
     trajectory = Trajectory(guess.s * guess.tf, x, guess.u)
     options = RefineOptions(tolerance=previous.tolerance) if options is None else options
     return _refine(_Run(mission, sail, previous.method, None, options), phases, trajectory)

@@ -180,7 +180,7 @@ def costates_from_direct(solution: Solution) -> CostateEstimate:
         raise ValueError(f"solution.defect_multipliers give H + nu . dpsi/dtf = {normaliser!r}: must be finite and nonzero")
     scale = 1.0 / normaliser
     lam = scale * raw
-    anomaly = mission.departure_anomaly_of(solution.x[:, 0]) if getattr(mission, "free_departure", False) else None
+    anomaly = mission.departure_anomaly_of(solution.x[:, 0]) if mission.ends().free_anomaly else None
     guess = ShootingGuess(
         lam0=scale * lam0_raw,
         tf=tf,

@@ -35,7 +35,8 @@ ON_BOUND_TU = 1e-6
 
 
 def _dated(mission) -> bool:
-    return bool(getattr(mission, "dated", False))
+    """Whether dates enter ``mission``'s end conditions, as its end-conditions object says."""
+    return mission.ends().dated
 
 
 class Ends:
@@ -61,7 +62,7 @@ class Ends:
             arrival = mission.objective == "arrival"
             self.objective = np.array([1.0 if (k == "departure_offset" and arrival) else 0.0 for k in names])
         else:
-            names = ["departure_anomaly"] if getattr(mission, "free_departure", False) else []
+            names = ["departure_anomaly"] if mission.ends().free_anomaly else []
             self.shift = np.zeros(len(names))
             self.objective = np.zeros(len(names))
         self.names = tuple(names)

@@ -195,13 +195,7 @@ def _control_law(sail, state_model):
     """The sail's PMP law for the state model's controls: ``control_law()`` for the planar pair,
     ``control_law_3d()`` for a direction in three dimensions."""
     if state_model.n_controls == 3:
-        law = getattr(sail, "control_law_3d", None)
-        if law is None:
-            raise ValueError(
-                f"sail = {sail!r} is out of range for the state model {state_model.shape_key()!r}: "
-                "its propulsion model has no control law in three dimensions (control_law_3d)"
-            )
-        return law()
+        return sail.control_law_3d()  # a model without one raises (esail_ocp.models.base.PropulsionBase)
     return sail.control_law()
 
 

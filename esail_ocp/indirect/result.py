@@ -178,7 +178,7 @@ class IndirectSolution(TrajectoryResult):
 
     def _dates(self, ok: bool) -> dict:
         """A dated mission's departure and arrival dates (None unless converged); nothing otherwise."""
-        if not getattr(self.mission, "dated", False):
+        if not self.mission.ends().dated:
             return {}
         return {
             "departure_date": self.mission.departure_date() if ok else None,

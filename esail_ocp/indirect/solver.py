@@ -17,7 +17,7 @@ from esail_ocp.indirect.shooting import Shooting
 from esail_ocp.indirect.strategies import _as_guess, _continuation, _multiple_then_single
 from esail_ocp.models.esail import Sail
 from esail_ocp.options import IndirectOptions
-from esail_ocp.solution import Solution
+from esail_ocp.solution import Solution, TrajectoryResult
 
 
 def solve_indirect(
@@ -78,11 +78,11 @@ def solve_indirect(
     """
     if guess is None and sail is None:  # solve_indirect(solution)
         guess = mission
-        mission, sail = getattr(guess, "mission", None), getattr(guess, "sail", None)
-        if mission is None or sail is None:
+        if not isinstance(guess, TrajectoryResult):  # a direct or an indirect solution carries both
             raise ValueError(
                 f"guess = {type(guess).__name__} carries no mission and sail: call solve_indirect(mission, sail, guess)"
             )
+        mission, sail = guess.mission, guess.sail
     elif guess is None or sail is None:
         raise ValueError("solve_indirect takes (guess) or (mission, sail, guess): got a mission without both sail and guess")
     mission.check_sail(sail)
@@ -157,7 +157,7 @@ def _check_neighbour(mission, sail: Sail, neighbour) -> None:
         neighbour.sail.kappa != sail.kappa
         or neighbour.sail.law != sail.law
         or type(neighbour.sail) is not type(sail)
-        or getattr(neighbour.sail, "pitch_max_deg", None) != getattr(sail, "pitch_max_deg", None)
+        or neighbour.sail.pitch_max_deg != sail.pitch_max_deg
     ):
         raise ValueError(
             f"neighbour.sail = {neighbour.sail!r} is out of range: must have the thrust law of sail = {sail!r} "

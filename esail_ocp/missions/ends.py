@@ -40,6 +40,10 @@ class FixedDeparture:
     """x(0) given (the parameter ``x0``), psi(x(tf)) = 0 on the final state alone, tf minimised."""
 
     mission: object
+    #: Whether dates enter the end conditions (the shooting's departure unknowns are dates then).
+    dated = False
+    #: Whether x(0) moves along a departure orbit with a free anomaly (one unknown of the shooting).
+    free_anomaly = False
 
     def departure(self, b, state) -> Departure:
         """The parameter ``x0``."""
@@ -78,6 +82,8 @@ class FixedDeparture:
 class OrbitDeparture(FixedDeparture):
     """A departure orbit with the anomaly free: x(0) = x_dep(f0), f0 the variable ``departure_anomaly``."""
 
+    free_anomaly = True
+
     def departure(self, b, state) -> Departure:
         """The departure orbit's state at the variable anomaly (the orbit's numbers a parameter)."""
         orbit = b.parameter("departure", self.mission.departure_vector().size)
@@ -97,6 +103,8 @@ class OrbitDeparture(FixedDeparture):
 @dataclass(frozen=True)
 class DatedDeparture(FixedDeparture):
     """A departure from a body on a date (free in a window or fixed), with a launcher's excess velocity."""
+
+    dated = True
 
     def departure(self, b, state) -> Departure:
         """The origin's state at the (variable) date, plus the (variable) excess velocity."""

@@ -49,6 +49,14 @@ class PropulsionBase:
         """Starting values of the model's own 3D control variables: none."""
         return {}
 
+    def control_law_3d(self):
+        """The control law in three dimensions: ``ValueError`` for a model that has none (the
+        E-sail and solar-sail models have theirs)."""
+        raise ValueError(
+            f"sail = {self!r} is out of range for a state model in three dimensions: "
+            "its propulsion model has no control law in three dimensions (control_law_3d)"
+        )
+
     def full_thrust(self, alpha: float) -> np.ndarray:
         """The full-throttle planar control at thrust angle ``alpha`` [rad]: (cos alpha, sin alpha)."""
         return np.array([np.cos(alpha), np.sin(alpha)])
