@@ -32,7 +32,7 @@ from esail_ocp.io import check_output_path, check_table_path, write_csv
 from esail_ocp.missions import TARGETS_AU, Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
 from esail_ocp.models.solar_sail import PROPULSIONS
-from esail_ocp.studies.propulsion import make_sail, min_time
+from esail_ocp.studies.propulsion import make_sail
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -93,11 +93,10 @@ def _build_parser() -> argparse.ArgumentParser:
     )
     ren.add_argument(
         "--indirect-max-iterations",
-        "--indirect-max-iter",  # its former name
         dest="indirect_max_iterations",
         type=_positive_int,
         default=DEFAULT_MAX_ITERATIONS,
-        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS}); --indirect-max-iter is its former name",
+        help=f"Newton iterations of the shooting ({DEFAULT_MAX_ITERATIONS})",
     )
     add_refine_arguments(ren)
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -281,7 +280,7 @@ def _rendezvous(args) -> int:
     options = {"max_iter": args.max_iter} if args.max_iter else None
     check_refine_arguments(args)
     # a solar sail's problem has local optima with feathered arcs: several first guesses
-    solution = min_time(mission, sail, nodes=args.nodes, ipopt_options=options)
+    solution = solve(mission, sail, nodes=args.nodes, ipopt_options=options)
     report = solution.to_dict()
     refined = run_refinement(args, solution)
     if refined is not None:
@@ -391,7 +390,8 @@ def _demo(args) -> int:
 
 
 def _sweep(args) -> int:
-    from esail_ocp.studies.sweep import sweep
+    from esail_ocp.options import Execution
+    from esail_ocp.studies.sweep import SweepOptions, sweep
 
     rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
     if args.alpha_max_deg is None and "esail-huo" not in args.propulsion:
@@ -417,15 +417,13 @@ def _sweep(args) -> int:
         )
     if args.out:
         check_table_path("--out", args.out)
+    execution = Execution(
+        backend=args.backend, workers=args.workers, scheduler=args.scheduler, progress=args.progress, out=args.out
+    )
     table = sweep(
         grid,
-        indirect=args.indirect,
-        refine=args.refine,
-        out=args.out,
-        backend=args.backend,
-        workers=args.workers,
-        scheduler=args.scheduler,
-        progress=args.progress,
+        options=SweepOptions(indirect=args.indirect, refine=args.refine),
+        execution=execution,
         retry_failed=args.retry_failed,
     )
     columns = [
@@ -454,6 +452,7 @@ def _sweep(args) -> int:
 
 
 def _reproduce(args) -> int:
+    from esail_ocp.options import Execution
     from esail_ocp.studies.figures import FIGURES, reproduce
 
     if args.list or not (args.name or args.all):
@@ -482,9 +481,8 @@ def _reproduce(args) -> int:
             else None
         )
         try:
-            result = reproduce(
-                name, args.out, backend="serial" if args.serial else "processes", progress=args.progress, parameters=parameters
-            )
+            execution = Execution(backend="serial" if args.serial else "processes", progress=args.progress)
+            result = reproduce(name, args.out, parameters=parameters, execution=execution)
         except RuntimeError as exc:  # a solve that failed with nothing to draw; with --all, go on
             print(f"esail-ocp reproduce {name}: {exc}", file=sys.stderr)
             status = EXIT_SOLVE_FAILED

@@ -99,16 +99,18 @@ def run(args) -> int:
     from esail_ocp._validate import positive
     from esail_ocp.data.catalogues import read_catalogue
     from esail_ocp.io import check_table_path, write_table
-    from esail_ocp.studies.nea import nodal_study, steered_flyby
+    from esail_ocp.studies.flyby import steered_flyby
+    from esail_ocp.studies.nea import nodal_study
 
     values = [positive("--a0-max-mm-s2", v) for v in args.a0_max_mm_s2]
     if args.a0_mm_s2 is not None and args.name is None:
         raise ValueError("--a0-mm-s2 = {!r} needs --name: the steered flyby is solved for one asteroid".format(args.a0_mm_s2))
     require_a0(args, ("alpha_max_deg", "pitch_max_deg"), "the steered flyby's sail")
+    sail = None
     if args.a0_mm_s2 is not None:  # a bad sail is refused before the catalogue is read
         if args.propulsion == "esail" and args.alpha_max_deg is not None:
             positive("alpha_max_deg", args.alpha_max_deg)  # the steered flyby needs a cone (0: the radial study)
-        make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, args.kappa, pitch_max_deg=args.pitch_max_deg)
+        sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, args.kappa, pitch_max_deg=args.pitch_max_deg)
     out = check_table_path("--out", args.out) if args.out is not None else None
     catalogue = read_catalogue(args.catalogue, skip_malformed=args.skip_malformed)
     study = nodal_study(catalogue, q=args.q, kappa=args.kappa)
@@ -125,21 +127,13 @@ def run(args) -> int:
             "argp_deg": float(body["argp_deg"]),
             "rows": [{k: _finite(v) for k, v in r.items()} for r in rows[list(_BODY_COLUMNS)].to_dict("records")],
         }
-        if args.a0_mm_s2 is not None:
+        if sail is not None:
             flights = []
             for q in study.q:
                 if abs(float(rows[np.isclose(rows["q"], q)]["period_ratio"].iloc[0]) - 1.0) <= 1e-9:
                     flights.append({"q": q, "status": "not posed: q T_n = T_0, the parking orbit's own period"})
                     continue
-                flight = steered_flyby(
-                    body,
-                    q,
-                    args.a0_mm_s2,
-                    args.alpha_max_deg,
-                    args.kappa,
-                    propulsion=args.propulsion,
-                    pitch_max_deg=args.pitch_max_deg,
-                )
+                flight = steered_flyby(body, q, sail)
                 flights.append(flight.to_dict())
                 # exit 1 when no node converged, or when an indirect check of a converged one failed
                 if not flight.success or any(a.tf_days is not None and a.indirect_status != "optimal" for a in flight.attempts):

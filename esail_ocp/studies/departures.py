@@ -7,9 +7,10 @@ continued from its solution at the previous date (turned to depart from where th
 (:func:`esail_ocp.direct.dated.orbit_to_orbit`) may begin a new family: local optima are followed
 as :mod:`esail_ocp.studies.families` follows those of Fig. 13, up to :data:`MAX_FAMILIES`, and
 every candidate is checked by the indirect solution. The window is cut into stretches run as
-independent tasks (:mod:`esail_ocp.studies.tasks`: serially, on every core or on Dask); a family
-is followed within its stretch. With ``out``, the table is written whole after every stretch and
-a stopped scan resumes at the dates it lacks.
+independent tasks (:mod:`esail_ocp.studies.tasks`: serially, on every core or on Dask, as an
+:class:`esail_ocp.options.Execution` says); a family is followed within its stretch. With an
+``out`` file, the table is written whole after every stretch and a stopped scan resumes at the
+dates it lacks.
 
 :func:`best_departures`: for each of many targets, the best departure date in a window and its
 flight time (:func:`esail_ocp.direct.dated.solve_dated`), one task per target, as one table;
@@ -21,7 +22,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -34,6 +34,7 @@ from esail_ocp.io import check_table_path, read_table, write_table
 from esail_ocp.missions.dated import BodyTransfer, body_transfer
 from esail_ocp.missions.ephemeris import body_ephemeris, format_date, parse_date
 from esail_ocp.missions.transfer import OrbitTransfer
+from esail_ocp.options import Execution
 from esail_ocp.solution import Solution
 from esail_ocp.studies.tasks import run_tasks
 
@@ -181,18 +182,42 @@ def _scan_stretch(task: tuple) -> tuple[list, Solution | None]:
 FAMILY_BLOCK = 1000
 
 
+@dataclass(frozen=True)
+class ScanOptions:
+    """How :func:`scan_departures` checks its candidates and cuts its window.
+
+    Parameters
+    ----------
+    indirect : bool
+        Check every candidate by the indirect solution (default).
+    stretches : int, optional
+        How many stretches the window is cut into: by default one serially (the families are then
+        followed across the whole window), else one per worker (>= 1).
+
+    Examples
+    --------
+    >>> ScanOptions(stretches=4).indirect
+    True
+    """
+
+    indirect: bool = True
+    stretches: int | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.indirect, bool):
+            raise ValueError(f"indirect = {self.indirect!r} is out of range: must be True or False")
+        if self.stretches is not None:
+            object.__setattr__(self, "stretches", _validate.integer_at_least("stretches", self.stretches, 1))
+
+
 def scan_departures(
     mission: BodyTransfer,
     sail,
     *,
     step_days: float = 10.0,
     reference: Solution | None = None,
-    indirect: bool = True,
-    out: str | Path | None = None,
-    backend: str = "serial",
-    workers: int | None = None,
-    scheduler: str | None = None,
-    stretches: int | None = None,
+    options: ScanOptions | None = None,
+    execution: Execution | None = None,
 ) -> DepartureScan:
     """The minimum flight time at each departure date of ``mission``'s window (module docstring).
 
@@ -206,21 +231,19 @@ def scan_departures(
         The grid's step [days], in [0.1, window].
     reference : Solution, optional
         The orbit-to-orbit optimum (:func:`esail_ocp.direct.dated.orbit_to_orbit`), computed if not given.
-    indirect : bool
-        Check every candidate by the indirect solution (default).
-    out : path, optional
-        CSV or Parquet file of the table, written whole after every stretch; if it exists, its
-        dates are kept and the scan resumes at the others.
-    backend, workers, scheduler
-        Where the stretches run (:func:`esail_ocp.studies.tasks.run_tasks`).
-    stretches : int, optional
-        How many stretches the window is cut into: by default one serially (the families are then
-        followed across the whole window), else one per worker.
+    options : ScanOptions, optional
+        The indirect check (on by default) and the stretches the window is cut into.
+    execution : Execution, optional
+        Where the stretches run (:func:`esail_ocp.studies.tasks.run_tasks`; default serially).
+        Its ``out``: a CSV or Parquet file of the table, written whole after every stretch; if
+        it exists, its dates are kept and the scan resumes at the others.
 
     Returns
     -------
     DepartureScan
     """
+    options = ScanOptions() if options is None else options
+    execution = Execution() if execution is None else execution
     if not isinstance(mission, BodyTransfer) or not mission.free_date:
         raise ValueError(f"mission = {mission!r} is out of range: must be a BodyTransfer with a window (window_days > 0)")
     step = _validate.in_range("step_days", step_days, 0.1, mission.window_days)
@@ -230,6 +253,7 @@ def scan_departures(
         raise RuntimeError(f"the orbit-to-orbit reference failed ({reference.message}): no scan without its guesses")
     days = mission.depart_days + np.arange(0.0, mission.window_days + 1e-9, step)
     done = pd.DataFrame(columns=list(SCAN_COLUMNS))
+    out = execution.out
     if out is not None:
         out = check_table_path("out", out)
         if out.exists() and out.stat().st_size > 0:
@@ -238,10 +262,9 @@ def scan_departures(
             if missing:
                 raise ValueError(f"out = {str(out)!r} holds another table: it has no column(s) {missing}")
     todo = [float(d) for d in days if not np.any(np.isclose(done["depart_days"].astype(float), d, atol=1e-6))]
-    count = stretches or (1 if backend == "serial" else (workers or _cores()))
-    count = _validate.integer_at_least("stretches", count, 1)
+    count = options.stretches or (1 if execution.backend == "serial" else (execution.workers or _cores()))
     pieces = [list(p) for p in np.array_split(np.array(todo), min(count, max(len(todo), 1))) if len(p)]
-    tasks = [(mission, sail, reference, piece, indirect, (k + 1) * FAMILY_BLOCK) for k, piece in enumerate(pieces)]
+    tasks = [(mission, sail, reference, piece, options.indirect, (k + 1) * FAMILY_BLOCK) for k, piece in enumerate(pieces)]
     tables = [done] if not done.empty else []
     best = [None]
 
@@ -253,7 +276,7 @@ def scan_departures(
         if out is not None:
             write_table(_sorted(tables), out)
 
-    run_tasks(_scan_stretch, tasks, record, backend=backend, workers=workers, scheduler=scheduler)
+    run_tasks(_scan_stretch, tasks, record, execution, "scan")
     table = _sorted(tables) if tables else pd.DataFrame(columns=list(SCAN_COLUMNS))
     return DepartureScan(mission, table, reference.tf_days, best[0])
 
@@ -334,10 +357,7 @@ def best_departures(
     origin: str = "earth",
     depart: str = "2030-01-01",
     window_days: float = 800.0,
-    out: str | Path | None = None,
-    backend: str = "serial",
-    workers: int | None = None,
-    scheduler: str | None = None,
+    execution: Execution | None = None,
 ) -> pd.DataFrame:
     """The best departure date in a window and its flight time, for each target.
 
@@ -349,10 +369,10 @@ def best_departures(
         The propulsion model.
     origin, depart, window_days
         The departure body and window (ISO date, days).
-    out : path, optional
-        CSV or Parquet table written whole after every target; if it exists, its targets are kept.
-    backend, workers, scheduler
-        One task per target (:func:`esail_ocp.studies.tasks.run_tasks`).
+    execution : Execution, optional
+        Where the targets run, one task each (:func:`esail_ocp.studies.tasks.run_tasks`; default
+        serially). Its ``out``: a CSV or Parquet table written whole after every target; if it
+        exists, its targets are kept.
 
     Returns
     -------
@@ -360,6 +380,7 @@ def best_departures(
         One row per target (:data:`TARGET_COLUMNS`), in the order given; a target that failed or
         whose input was invalid has its status and message, and the search goes on.
     """
+    execution = Execution() if execution is None else execution
     names = [str(t) for t in targets]
     if not names:
         raise ValueError("targets = [] is out of range: must name at least one body")
@@ -368,6 +389,7 @@ def best_departures(
     origin_body = body_ephemeris(origin)
     origin_body.check_time(np.array([parse_date(depart, "depart"), parse_date(depart, "depart") + window_days]))
     rows: dict[str, dict] = {}
+    out = execution.out
     if out is not None:
         out = check_table_path("out", out)
         if out.exists() and out.stat().st_size > 0:
@@ -381,7 +403,7 @@ def best_departures(
             write_table(pd.DataFrame([rows[n] for n in names if n in rows], columns=list(TARGET_COLUMNS)), out)
 
     tasks = [(origin, name, depart, window_days, sail) for name in todo]
-    run_tasks(_best_departure, tasks, record, backend=backend, workers=workers, scheduler=scheduler)
+    run_tasks(_best_departure, tasks, record, execution, "targets")
     return pd.DataFrame([rows[n] for n in names], columns=list(TARGET_COLUMNS))
 
 
@@ -423,6 +445,7 @@ def nearest_asteroids(count: int = 100, catalogue=None, max_synodic_days: float 
 
 __all__ = [
     "DepartureScan",
+    "ScanOptions",
     "best_departures",
     "nearest_asteroids",
     "scan_departures",

@@ -258,9 +258,9 @@ def follow_families(
     max_families = _validate.integer_at_least("max_families", max_families, 0)
     bar = None
     if progress:
-        from esail_ocp.studies.sweep import progress_bar
+        from esail_ocp.studies.tasks import progress_bar
 
-        bar = progress_bar(len(rf_values), "r_f")
+        bar = progress_bar(len(rf_values), "reproduce", "r_f")
     families, candidates = [], []
     for rf in rf_values:
         found = solve_point(rf, sail, families, r0_au=r0_au)

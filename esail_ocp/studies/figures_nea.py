@@ -1,7 +1,8 @@
 """Mengali, Quarta & Aliasi 2012, section 6: Figs. 17 and 18 and Table 2, on a real NEA catalogue.
 
 The builders of ``esail-ocp reproduce mqa2012-fig17 | mqa2012-fig18 | mqa2012-table2``
-(registered in :data:`esail_ocp.studies.figures.FIGURES`). Each runs :mod:`esail_ocp.studies.nea` on the catalogue
+(declared in :mod:`esail_ocp.studies.figures_mqa2012`, registered in
+:data:`esail_ocp.studies.figures.FIGURES`). Each runs :mod:`esail_ocp.studies.nea` on the catalogue
 named by the ``catalogue`` parameter: ``"gtoc5"`` (the default, the list closest to the paper's
 population) or ``"mpc"`` (today's), or a path.
 
@@ -75,7 +76,7 @@ def _catalogue_label(study) -> str:
     return f"{study.source}, {study.n_bodies} NEAs"
 
 
-def fig17_table(p, backend=None, workers=None, progress=False):
+def fig17_table(p, execution=None):
     """Unreachable asteroids against q, with the paper's q = 1 and 2 and its asymptote."""
     from esail_ocp.data.catalogues import read_catalogue
     from esail_ocp.studies.nea import unreachable_counts
@@ -125,7 +126,7 @@ def draw_fig17(table, p):
 FIG18_PERCENT = tuple(np.round(np.linspace(0.0, 100.0, 201), 2))
 
 
-def fig18_table(p, backend=None, workers=None, progress=False):
+def fig18_table(p, execution=None):
     """beta_min and r_j against the cumulative percent of reachable asteroids, one curve per q."""
     from esail_ocp.analytic.radial import work
     from esail_ocp.data.catalogues import read_catalogue
@@ -214,7 +215,7 @@ def draw_fig18(table, p):
     return fig
 
 
-def table2_table(p, backend=None, workers=None, progress=False):
+def table2_table(p, execution=None):
     """Reachable asteroids with a0_min <= x for each q, beside the paper's Table 2."""
     from esail_ocp.data.catalogues import read_catalogue
     from esail_ocp.studies.nea import nodal_study

@@ -20,6 +20,7 @@ Every converged answer is checked by the indirect solution seeded by its costate
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +33,8 @@ from esail_ocp.indirect import solve_indirect
 from esail_ocp.missions.orbits import KeplerOrbit
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, OrbitTransfer
 from esail_ocp.models.esail import Sail
+from esail_ocp.options import MIN_NODES, Execution
+from esail_ocp.studies.tasks import run_chains
 
 #: Largest |direct - indirect| / indirect flight time of a confirmed point (docs/method.md, section 10).
 CONFIRMATION_TOLERANCE = 1e-4
@@ -129,16 +132,47 @@ def _distinct(solutions: list, limit: int) -> list:
     return kept[:limit]
 
 
+@dataclass(frozen=True)
+class InclinationOptions:
+    """How :func:`inclination_sweep` solves and follows its points.
+
+    Parameters
+    ----------
+    longitudes_deg : sequence of float
+        Departure longitudes the first point (and any point whose continuations all fail) is
+        scanned from.
+    nodes : int, optional
+        Mesh points of every solve (default: the solver's automatic mesh; >= 11).
+    families : int
+        Distinct local optima of a scan continued side by side (>= 1).
+    verbose : bool
+        Print each point as it is done.
+
+    Examples
+    --------
+    >>> InclinationOptions(longitudes_deg=(0.0, 90.0)).families
+    3
+    """
+
+    longitudes_deg: tuple = DEFAULT_DEPARTURE_LONGITUDES_DEG
+    nodes: int | None = None
+    families: int = DEFAULT_FAMILIES
+    verbose: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "longitudes_deg", tuple(self.longitudes_deg))
+        if self.nodes is not None:
+            object.__setattr__(self, "nodes", _validate.integer_at_least("nodes", self.nodes, MIN_NODES))
+        object.__setattr__(self, "families", _validate.integer_at_least("families", self.families, 1))
+
+
 def inclination_sweep(
     inclinations_deg,
+    sail: Sail | None = None,
     *,
-    a0_mm_s2: float = 1.0,
-    alpha_max_deg: float = 30.0,
     radius_au: float = 1.0,
-    longitudes_deg=DEFAULT_DEPARTURE_LONGITUDES_DEG,
-    nodes: int | None = None,
-    families: int = DEFAULT_FAMILIES,
-    verbose: bool = False,
+    options: InclinationOptions | None = None,
+    execution: Execution | None = None,
 ) -> InclinationSweep:
     """Minimum-time transfers from the 1 AU circle to a circle of each inclination, by continuation.
 
@@ -147,81 +181,95 @@ def inclination_sweep(
     inclinations_deg : sequence of float
         The target's inclinations [deg], each in (0, 180], swept in the order given (continuation
         works best in small steps).
-    a0_mm_s2, alpha_max_deg : float
-        The E-sail (:class:`esail_ocp.Sail`).
+    sail : Sail, optional
+        The E-sail (default ``Sail(1.0, 30.0)``: 1 mm/s^2, a 30-deg cone).
     radius_au : float
         The target circle's radius [AU].
-    longitudes_deg : sequence of float
-        Departure longitudes the first point (and any point whose continuations all fail) is
-        scanned from.
-    nodes : int, optional
-        Mesh points of every solve (default: the solver's automatic mesh).
-    families : int
-        Distinct local optima of a scan continued side by side (>= 1).
-    verbose : bool
-        Print each point as it is done.
+    options : InclinationOptions, optional
+        The scans' departure longitudes, the mesh, the families followed and the printing.
+    execution : Execution, optional
+        Where the sweep runs (:func:`esail_ocp.studies.tasks.run_chains`): it is one continuation
+        chain, so serially (default) or, given a scheduler, as Dask tasks; ``progress`` shows a
+        bar over the inclinations. It writes no table (``out`` is refused): its families cannot
+        be resumed from one.
 
     Returns
     -------
     InclinationSweep
     """
+    options = InclinationOptions() if options is None else options
+    execution = Execution() if execution is None else execution
+    sail = Sail(1.0, 30.0) if sail is None else sail
+    if execution.out is not None:
+        raise ValueError(
+            f"out = {str(execution.out)!r} is out of range: an inclination sweep writes no table (its families cannot be resumed)"
+        )
     values = [_validate.in_range("inclinations_deg", v, 0.0, 180.0, low_open=True) for v in inclinations_deg]
     if not values:
         raise ValueError(f"inclinations_deg = {inclinations_deg!r} is out of range: must name at least one inclination")
     radius = _validate.positive("radius_au", radius_au)
-    families = _validate.integer_at_least("families", families, 1)
-    sail = Sail(a0_mm_s2, alpha_max_deg)
-    points, followed = [], []
-    for inclination in values:
-        mission = OrbitTransfer(KeplerOrbit(radius, 0.0, inclination, name=f"circle at {inclination:g} deg"))
-        continued = [
-            solve(
-                mission.with_departure_longitude(departure_longitude_deg(f)),
-                sail,
-                guess=f,
-                nodes=nodes,
-                ipopt_options={"max_iter": CONTINUATION_MAX_ITER},
-                retries=False,
-            )
-            for f in followed
-        ]
-        found, start = _distinct(continued, families), "continuation"
-        if found:
-            family_tf = tuple(c.tf_days for c in continued)
-            solution = found[0]
-            check = _checked(solution)
-        if not found or not _confirmed(check):
-            # no family continued, or the fastest is not an extremal: scan this point afresh
-            scanned = solve_transfer(mission, sail, longitudes_deg=longitudes_deg, nodes=nodes)
-            from_scan = _distinct([s.solution for s in scanned.starts], families)
-            scan_check = _checked(from_scan[0]) if from_scan else None
-            # the scan's answer unless the continued one is the faster of two unconfirmed answers
-            if from_scan and (not found or _confirmed(scan_check) or from_scan[0].tf_days < solution.tf_days):
-                solution, found, start, check = from_scan[0], from_scan, "scan" if not found else "rescan", scan_check
-                family_tf = tuple(f.tf_days for f in found)
-            elif not found:
-                solution, start, check = scanned, "scan", _checked(scanned)
-                family_tf = ()
-        followed = found
-        status, indirect_tf, difference = check
-        point = InclinationPoint(
-            inclination,
-            solution.status,
-            solution.message,
-            solution.tf_days,
-            departure_longitude_deg(solution) if solution.success else None,
-            solution.iterations,
-            start,
-            family_tf,
-            status,
-            indirect_tf,
-            difference,
+    points: list = [None] * len(values)
+
+    def record(k: int, point: InclinationPoint) -> None:
+        points[k] = point
+
+    step = functools.partial(_inclination_step, (sail, radius, options))
+    run_chains(step, values, [list(range(len(values)))], record, execution, "inclination")
+    return InclinationSweep(tuple(points), float(sail.a0_mm_s2), float(sail.alpha_max_deg), radius)
+
+
+def _inclination_step(context: tuple, inclination: float, followed):
+    """One inclination: its point, and the families the next one continues."""
+    sail, radius, options = context
+    nodes, families = options.nodes, options.families
+    followed = [] if followed is None else followed
+    mission = OrbitTransfer(KeplerOrbit(radius, 0.0, inclination, name=f"circle at {inclination:g} deg"))
+    continued = [
+        solve(
+            mission.with_departure_longitude(departure_longitude_deg(f)),
+            sail,
+            guess=f,
+            nodes=nodes,
+            ipopt_options={"max_iter": CONTINUATION_MAX_ITER},
+            retries=False,
         )
-        points.append(point)
-        if verbose:
-            print(
-                f"  i = {inclination:g} deg ({start}): tf = {point.tf_days} days, indirect {point.indirect_tf_days}, "
-                f"families {point.family_tf_days}",
-                flush=True,
-            )
-    return InclinationSweep(tuple(points), float(a0_mm_s2), float(alpha_max_deg), radius)
+        for f in followed
+    ]
+    found, start = _distinct(continued, families), "continuation"
+    if found:
+        family_tf = tuple(c.tf_days for c in continued)
+        solution = found[0]
+        check = _checked(solution)
+    if not found or not _confirmed(check):
+        # no family continued, or the fastest is not an extremal: scan this point afresh
+        scanned = solve_transfer(mission, sail, longitudes_deg=options.longitudes_deg, nodes=nodes)
+        from_scan = _distinct([s.solution for s in scanned.starts], families)
+        scan_check = _checked(from_scan[0]) if from_scan else None
+        # the scan's answer unless the continued one is the faster of two unconfirmed answers
+        if from_scan and (not found or _confirmed(scan_check) or from_scan[0].tf_days < solution.tf_days):
+            solution, found, start, check = from_scan[0], from_scan, "scan" if not found else "rescan", scan_check
+            family_tf = tuple(f.tf_days for f in found)
+        elif not found:
+            solution, start, check = scanned, "scan", _checked(scanned)
+            family_tf = ()
+    status, indirect_tf, difference = check
+    point = InclinationPoint(
+        inclination,
+        solution.status,
+        solution.message,
+        solution.tf_days,
+        departure_longitude_deg(solution) if solution.success else None,
+        solution.iterations,
+        start,
+        family_tf,
+        status,
+        indirect_tf,
+        difference,
+    )
+    if options.verbose:
+        print(
+            f"  i = {inclination:g} deg ({start}): tf = {point.tf_days} days, indirect {point.indirect_tf_days}, "
+            f"families {point.family_tf_days}",
+            flush=True,
+        )
+    return point, found

@@ -24,17 +24,13 @@ depends on the asteroid only through a, e and w, so the whole catalogue is one v
 :func:`esail_ocp.analytic.radial.resonance`, the reference the vectorised pass is tested and benchmarked
 against.
 
-Beyond the paper, :func:`steered_flyby` solves the minimum-time version with a steered sail
-(alpha_max > 0) at a given a0, direct and indirect: arrive at r = r_node with the energy of the
-resonant orbit, each node in range tried, the faster kept.
-
-Plain numpy and pandas, except :func:`steered_flyby`, which calls the solvers.
+Beyond the paper, :func:`esail_ocp.studies.flyby.steered_flyby` solves the minimum-time version
+with a steered sail (alpha_max > 0), with the solvers; this module is plain numpy and pandas.
 """
 
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 from numbers import Real
 from typing import Iterable, Sequence
@@ -149,8 +145,20 @@ def parse_q(q) -> float:
     return value
 
 
-def _elements(catalogue) -> tuple[pd.DataFrame, Catalogue | None]:
-    """The catalogue's elements (designation, a_au, e, argp_deg) and the Catalogue, if any."""
+def checked_elements(catalogue) -> tuple[pd.DataFrame, Catalogue | None]:
+    """The catalogue's elements (designation, a_au, e, argp_deg), checked, and the Catalogue, if any.
+
+    Parameters
+    ----------
+    catalogue : str, path, Catalogue or pandas.DataFrame
+        A catalogue to read (:func:`esail_ocp.data.catalogues.read_catalogue`), one read, or a
+        table with ``a_au``, ``e`` and ``argp_deg`` columns (and ``designation``).
+
+    Returns
+    -------
+    (pandas.DataFrame, Catalogue or None)
+        The elements, and the Catalogue they came from (None for a table).
+    """
     if isinstance(catalogue, (str, bytes)) or hasattr(catalogue, "__fspath__"):
         catalogue = read_catalogue(catalogue)
     if isinstance(catalogue, Catalogue):
@@ -344,7 +352,7 @@ def _prepare(catalogue, q, kappa):
 
     kappa = _kappa(kappa)
     qs = _check_q(q)
-    elements, cat = _elements(catalogue)
+    elements, cat = checked_elements(catalogue)
     _check_period_ratios(elements, qs)
     return kappa, qs, elements, cat, tangency(ParkingOrbit(), kappa)
 
@@ -516,7 +524,7 @@ def nodal_study_per_body(catalogue, q=1.0, kappa: float = KAPPA_DEFAULT) -> pd.D
         ``a0_min_mm_s2``, ``jettison_au``, ``r_p_au``, ``r_a_au``.
     """
     qs = _check_q(q)
-    elements, _ = _elements(catalogue)
+    elements, _ = checked_elements(catalogue)
     _check_period_ratios(elements, qs)
     r_asc, r_desc = node_distances(elements["a_au"], elements["e"], elements["argp_deg"])
     designations = elements["designation"] if "designation" in elements else pd.Series(np.arange(len(elements)).astype(str))
@@ -552,241 +560,3 @@ def nodal_study_per_body(catalogue, q=1.0, kappa: float = KAPPA_DEFAULT) -> pd.D
                     )
             rows.append(row)
     return pd.DataFrame(rows)
-
-
-# -- beyond the paper: the steered minimum-time flyby -----------------------------------------------
-@dataclass(frozen=True)
-class NodeAttempt:
-    """One node tried by :func:`steered_flyby`.
-
-    Attributes
-    ----------
-    node : str
-        ``"ascending"`` or ``"descending"``.
-    node_au : float
-        Its Sun distance, Eq. (41).
-    status : str
-        The direct solve's status (``"optimal"``, ``"failed"``, ``"unreachable"``).
-    tf_days : float or None
-        The direct flight time.
-    indirect_status : str or None
-        ``"optimal"`` or ``"failed"``; None when the indirect check was not run.
-    relative_difference_tf : float or None
-        (indirect - direct) / direct flight time, as :attr:`esail_ocp.Comparison.relative_difference_tf`.
-    final_state_error : float or None
-        Largest terminal-constraint residual of the re-simulated direct control (canonical).
-    hint : str
-        Why the attempt failed, where it did.
-    """
-
-    node: str
-    node_au: float
-    status: str
-    tf_days: float | None
-    indirect_status: str | None
-    relative_difference_tf: float | None
-    final_state_error: float | None
-    hint: str = ""
-
-    def to_dict(self) -> dict:
-        return dict(self.__dict__)
-
-
-@dataclass(frozen=True)
-class SteeredFlyby:
-    """The minimum-time nodal flyby of one asteroid with a steered sail (alpha_max > 0).
-
-    Attributes
-    ----------
-    designation : str
-    q : float
-    period_ratio : float
-        q T_n / T_0.
-    sail
-        The :class:`esail_ocp.models.esail.Sail`.
-    radial : RadialResult
-        The paper's radial-thrust answer for the same orbit (beta_min, r_j), for comparison.
-    attempts : tuple of NodeAttempt
-        Each node in range, solved direct and indirect.
-    best : NodeAttempt or None
-        The fastest attempt whose direct solve converged.
-    direct, indirect
-        The best node's :class:`~esail_ocp.solution.Solution` and
-        :class:`~esail_ocp.indirect.IndirectSolution` (None when nothing converged).
-    elapsed_s : float
-    """
-
-    designation: str
-    q: float
-    period_ratio: float
-    sail: object
-    radial: object = field(repr=False)
-    attempts: tuple
-    best: NodeAttempt | None
-    direct: object = field(repr=False)
-    indirect: object = field(repr=False)
-    elapsed_s: float = 0.0
-
-    @property
-    def success(self) -> bool:
-        return self.best is not None
-
-    @property
-    def tf_days(self) -> float | None:
-        return None if self.best is None else self.best.tf_days
-
-    def to_dict(self) -> dict:
-        """JSON-ready summary (the trajectories are in :meth:`to_dataframe`)."""
-        return {
-            "designation": self.designation,
-            "q": self.q,
-            "q_label": ratio_label(self.q),
-            "period_ratio": self.period_ratio,
-            "propulsion": self.sail.propulsion,
-            "a0_mm_s2": self.sail.a0_mm_s2,
-            # the attitude model's cone is its own, not an input: null
-            "alpha_max_deg": None if self.sail.propulsion == "esail-huo" else self.sail.alpha_max_deg,
-            "pitch_max_deg": getattr(self.sail, "pitch_max_deg", None),
-            "kappa": self.sail.kappa,
-            "radial_a0_min_mm_s2": self.radial.a0_min_mm_s2,
-            "radial_jettison_au": self.radial.jettison_au,
-            "best_node": None if self.best is None else self.best.node,
-            "tf_days": self.tf_days,
-            "attempts": [a.to_dict() for a in self.attempts],
-            "elapsed_s": self.elapsed_s,
-        }
-
-    def to_dataframe(self) -> pd.DataFrame:
-        """The best node's direct time histories (:meth:`Solution.to_dataframe`)."""
-        if self.direct is None:
-            raise ValueError(f"no solution to tabulate: no node converged ({[a.hint for a in self.attempts]})")
-        return self.direct.to_dataframe()
-
-
-def steered_flyby(
-    body,
-    q,
-    a0_mm_s2: float,
-    alpha_max_deg: float | None = None,
-    kappa: float = KAPPA_DEFAULT,
-    *,
-    propulsion: str = "esail",
-    pitch_max_deg: float | None = None,
-    catalogue="gtoc5",
-    indirect: bool = True,
-    nodes: int | None = None,
-) -> SteeredFlyby:
-    """Minimum-time nodal flyby of one asteroid with a steered E-sail, direct and indirect.
-
-    From the 1 AU circle, arrive at r = r_node with the energy of the orbit of period q T_n
-    (:class:`esail_ocp.missions.NodalFlybyMission`; angular momentum and polar angle free). Each
-    node (Eq. (41)) that some coast orbit of that energy can pass is tried, and the fastest
-    converged one is kept. Every direct solve is re-simulated (``final_state_error``) and, with
-    ``indirect``, checked by the Pontryagin shooting seeded from its costate estimates.
-
-    Parameters
-    ----------
-    body : str or pandas.Series
-        A designation (the rule of :mod:`esail_ocp.data.catalogues`: ``"433 Eros"``, ``"433"``,
-        ``"Eros"``, ``"2002 AT15"``) looked up in ``catalogue``, or a row with ``a_au``, ``e``,
-        ``argp_deg`` (and ``designation``).
-    q : float or str
-        Resonance ratio T_k / T_n; q T_n may be below T_0 (one year): the steered sail then lowers
-        its energy by retrograde thrust (with radial thrust alone the paper calls it infeasible).
-    a0_mm_s2 : float
-        The sail's acceleration at 1 AU (the attitude model's a_c).
-    alpha_max_deg : float, optional
-        Its cone: in (0, 90) (with 0, the paper's radial analysis applies), 20 when
-        not given; none with the attitude model, whose cone is its own.
-    kappa : float
-        Thrust-law exponent.
-    propulsion : str
-        ``"esail"`` (the cone model) or ``"esail-huo"`` (the attitude model, Huo et al. 2018,
-        ``a0_mm_s2`` its a_c).
-    pitch_max_deg : float, optional
-        The attitude model's pitch limit (none by default).
-    catalogue
-        Where ``body`` is looked up when it is a designation.
-    indirect : bool
-        Also solve each node by the indirect method.
-    nodes : int, optional
-        Mesh points of the direct solve (automatic by default).
-
-    Returns
-    -------
-    SteeredFlyby
-    """
-    from esail_ocp.direct import solve
-    from esail_ocp.indirect import solve_indirect
-    from esail_ocp.missions import NodalFlybyMission
-    from esail_ocp.studies.propulsion import make_sail
-    from esail_ocp.verification.comparison import compare
-
-    if propulsion not in ("esail", "esail-huo"):
-        raise ValueError(f"propulsion = {propulsion!r} is out of range: must be 'esail' or 'esail-huo'")
-    if propulsion == "esail":
-        alpha_max_deg = 20.0 if alpha_max_deg is None else alpha_max_deg
-        _validate.in_range("alpha_max_deg", alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)
-    sail = make_sail(propulsion, a0_mm_s2, alpha_max_deg, kappa, pitch_max_deg=pitch_max_deg)
-    qv = parse_q(q)
-    if isinstance(body, str):
-        cat = catalogue if isinstance(catalogue, Catalogue) else read_catalogue(catalogue)
-        row = cat.get(body)
-    elif isinstance(body, pd.Series):
-        row = body
-    else:
-        raise ValueError(f"body = {body!r} is out of range: must be a designation or a catalogue row")
-    checked, _ = _elements(pd.DataFrame([row]).reset_index(drop=True))  # a_au, e, argp_deg present and in range
-    a, e, argp = (float(checked[c].iloc[0]) for c in ("a_au", "e", "argp_deg"))
-    name = str(row.get("designation", body if isinstance(body, str) else "asteroid"))
-    ratio = qv * a**1.5
-    if abs(ratio - 1.0) <= 1e-9:
-        raise ValueError(
-            f"q = {q!r} is out of range for {name}: q T_n / T_0 = {ratio:.9g} must differ from 1 (the parking orbit's own period)"
-        )
-    started = time.perf_counter()
-    radial_answer = resonance(ratio, kappa=kappa)
-    a_k = ratio ** (2.0 / 3.0)
-    r_asc, r_desc = (float(v) for v in node_distances(a, e, argp))
-    attempts, best, best_pair = [], None, (None, None)
-    for label, r_node in (("ascending", r_asc), ("descending", r_desc)):
-        if r_node > 2.0 * a_k:  # no orbit of energy -1/(2 a_k) goes beyond its aphelion bound 2 a_k
-            attempts.append(
-                NodeAttempt(
-                    label,
-                    r_node,
-                    "unreachable",
-                    None,
-                    None,
-                    None,
-                    None,
-                    f"the node at {r_node:.4g} AU lies beyond 2 a_k = {2 * a_k:.4g} AU, farther than any orbit of that energy",
-                )
-            )
-            continue
-        mission = NodalFlybyMission(ratio=ratio, node_au=r_node)
-        direct = solve(mission, sail, nodes=nodes)
-        if not direct.success:
-            attempts.append(NodeAttempt(label, r_node, direct.status, None, None, None, None, direct.hint or str(direct.message)))
-            continue
-        ind, rel, ind_status = None, None, None
-        if indirect:
-            ind = solve_indirect(mission, sail, direct)
-            ind_status = "optimal" if ind.success else "failed"
-            rel = compare(direct, ind).relative_difference_tf if ind.success else None
-        attempt = NodeAttempt(
-            label,
-            r_node,
-            direct.status,
-            direct.tf_days,
-            ind_status,
-            rel,
-            direct.verification.final_state_error,
-            "" if ind is None or ind.success else str(ind.message),
-        )
-        attempts.append(attempt)
-        if best is None or attempt.tf_days < best.tf_days:
-            best, best_pair = attempt, (direct, ind)
-    return SteeredFlyby(
-        name, qv, ratio, sail, radial_answer, tuple(attempts), best, best_pair[0], best_pair[1], time.perf_counter() - started
-    )

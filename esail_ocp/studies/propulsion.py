@@ -1,20 +1,19 @@
 """E-sail against solar sail on the same mission: Mengali, Quarta & Janhunen 2008, Figs. 12-13.
 
-:func:`make_sail` builds either propulsion system from the names of the command line;
-:func:`min_time` solves a minimum-time rendezvous from several first guesses and keeps the
-fastest converged one (a solar sail that may feather has many local optima);
+:func:`make_sail` builds either propulsion system from the names of the command line
+(:func:`esail_ocp.solve` solves a solar sail, which may feather and has many local optima, from
+several first guesses and keeps the fastest converged one);
 :func:`crossover_acceleration` finds, by root finding on the flight-time difference, the
 characteristic acceleration beyond which the solar sail is the faster of the two.
 """
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Mapping
 
 from esail_ocp import _validate
-from esail_ocp import direct as _direct
 from esail_ocp.direct import solve
 from esail_ocp.missions import Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
@@ -63,23 +62,6 @@ def make_sail(
     return SolarSail(a0_mm_s2, limit, IDEAL_OPTICS if propulsion == "solar-ideal" else JPL_SQUARE_SAIL)
 
 
-#: Former names, kept for code written against them: the extra starts' iteration cap
-#: (:data:`esail_ocp.direct.EXTRA_START_MAX_ITER`) and a solar sail's guess stretches
-#: (:attr:`esail_ocp.models.solar_sail.SolarSail.guess_stretches`).
-EXTRA_START_MAX_ITER = _direct.EXTRA_START_MAX_ITER
-SOLAR_GUESS_STRETCHES = SolarSail.guess_stretches
-
-
-def min_time(mission: Rendezvous, sail, **solve_options):
-    """The fastest converged direct solution over several first guesses: :func:`esail_ocp.solve`.
-
-    ``solve`` itself now tries the mission's extra first guesses for a solar sail
-    (:meth:`esail_ocp.Rendezvous.extra_first_guesses`) and keeps the fastest; this name is kept
-    so that code written for it goes on working.
-    """
-    return solve(mission, sail, **solve_options)
-
-
 @dataclass(frozen=True)
 class Crossover:
     """The characteristic acceleration where an E-sail and a solar sail fly a mission equally fast.
@@ -118,19 +100,62 @@ class Crossover:
 DEFAULT_BRACKET_MM_S2 = (0.3, 3.0)
 
 
+@dataclass(frozen=True)
+class CrossoverSearch:
+    """Where and how closely :func:`crossover_acceleration` looks for the crossover.
+
+    Parameters
+    ----------
+    bracket_mm_s2 : (float, float)
+        a0 range [mm/s^2] in which to look; the difference must change sign across it.
+    xtol_mm_s2 : float
+        Absolute tolerance of the root [mm/s^2], > 0.
+    known : mapping, optional
+        {a0 [mm/s^2]: (tf_esail_days, tf_solar_days)} already solved for this mission and these
+        sails, e.g. by the sweep whose grid interval is the bracket: those points are not solved
+        again. The flight times must be finite and positive.
+
+    Examples
+    --------
+    >>> CrossoverSearch(bracket_mm_s2=(0.5, 0.6)).xtol_mm_s2
+    0.001
+    >>> CrossoverSearch(bracket_mm_s2=(0.6, 0.5))
+    Traceback (most recent call last):
+    ...
+    ValueError: bracket_mm_s2 = (0.6, 0.5) is out of range: must be (low, high) with 0 < low < high
+    """
+
+    bracket_mm_s2: tuple[float, float] = DEFAULT_BRACKET_MM_S2
+    xtol_mm_s2: float = 1e-3
+    known: Mapping[float, tuple[float, float]] | None = None
+
+    def __post_init__(self) -> None:
+        lo, hi = (_validate.positive("bracket_mm_s2", b) for b in self.bracket_mm_s2)
+        if not lo < hi:
+            raise ValueError(
+                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: must be (low, high) with 0 < low < high"
+            )
+        object.__setattr__(self, "bracket_mm_s2", (lo, hi))
+        object.__setattr__(self, "xtol_mm_s2", _validate.positive("xtol_mm_s2", self.xtol_mm_s2))
+        known = {}
+        for a0, times in dict(self.known or {}).items():
+            if not isinstance(times, (tuple, list)) or len(times) != 2:
+                raise ValueError(f"known[{a0!r}] = {times!r} is out of range: must be (tf_esail_days, tf_solar_days)")
+            tf_e, tf_s = (_validate.positive(f"known[{a0!r}]", tf) for tf in times)
+            known[_validate.positive("known a0_mm_s2", a0)] = (tf_e, tf_s)
+        object.__setattr__(self, "known", MappingProxyType(known))
+
+
 def crossover_acceleration(
     mission: Rendezvous,
     esail_alpha_max_deg: float,
     *,
     solar: str = "solar-optical",
     solar_alpha_max_deg: float = 90.0,
-    bracket_mm_s2: tuple[float, float] = DEFAULT_BRACKET_MM_S2,
-    xtol_mm_s2: float = 1e-3,
     kappa: float = KAPPA_DEFAULT,
-    bracket: tuple[float, float] | None = None,
-    known: Mapping[float, tuple[float, float]] | None = None,
+    search: CrossoverSearch | None = None,
 ) -> Crossover:
-    """Root of tf_esail(a0) - tf_solar(a0) in ``bracket_mm_s2`` (Brent's method, scipy.optimize.brentq).
+    """Root of tf_esail(a0) - tf_solar(a0) in ``search.bracket_mm_s2`` (Brent's method, scipy.optimize.brentq).
 
     Mengali et al. 2008 read 0.55 mm/s^2 (alpha_max = 20 deg) and 1.6 mm/s^2 (30 deg) off their
     Fig. 12 for Earth-Mars, against a solar sail with an optical force model free to orient its
@@ -145,18 +170,11 @@ def crossover_acceleration(
         ``"solar-ideal"`` or ``"solar-optical"``.
     solar_alpha_max_deg : float
         The solar sail's cone bound [deg], in (0, 90].
-    bracket_mm_s2 : (float, float)
-        a0 range [mm/s^2] in which to look; the difference must change sign across it.
-    xtol_mm_s2 : float
-        Absolute tolerance of the root [mm/s^2], > 0.
     kappa : float
         The E-sail's thrust-law exponent.
-    bracket : (float, float), optional
-        The former name of ``bracket_mm_s2``, still accepted (with a ``DeprecationWarning``).
-    known : mapping, optional
-        {a0 [mm/s^2]: (tf_esail_days, tf_solar_days)} already solved for this mission and these
-        sails, e.g. by the sweep whose grid interval is the bracket: those points are not solved
-        again. The flight times must be finite and positive.
+    search : CrossoverSearch, optional
+        The bracket (default :data:`DEFAULT_BRACKET_MM_S2`), the root's tolerance and the flight
+        times already known.
 
     Returns
     -------
@@ -172,24 +190,12 @@ def crossover_acceleration(
         raise ValueError(f"solar = {solar!r} is not known: must be 'solar-ideal' or 'solar-optical'")
     esail_alpha_max_deg = _validate.in_range("esail_alpha_max_deg", esail_alpha_max_deg, 0.0, 90.0, low_open=True, high_open=True)
     solar_alpha_max_deg = _validate.in_range("solar_alpha_max_deg", solar_alpha_max_deg, 0.0, 90.0, low_open=True)
-    if bracket is not None and tuple(bracket_mm_s2) != DEFAULT_BRACKET_MM_S2:
-        raise ValueError(
-            f"bracket = {bracket!r} and bracket_mm_s2 = {bracket_mm_s2!r} both given: bracket is the former name, pass only bracket_mm_s2"
-        )
-    if bracket is not None:
-        warnings.warn("crossover_acceleration(bracket=...) is now bracket_mm_s2=...", DeprecationWarning, stacklevel=2)
-        bracket_mm_s2 = bracket
-    lo, hi = (_validate.positive("bracket_mm_s2", b) for b in bracket_mm_s2)
-    if not lo < hi:
-        raise ValueError(f"bracket_mm_s2 = {tuple(bracket_mm_s2)!r} is out of range: must be (low, high) with 0 < low < high")
-    xtol_mm_s2 = _validate.positive("xtol_mm_s2", xtol_mm_s2)
+    search = CrossoverSearch() if search is None else search
+    lo, hi = search.bracket_mm_s2
+    xtol_mm_s2 = search.xtol_mm_s2
     evaluations: list = []
     seen: dict = {}  # brentq evaluates the bracket's ends again
-    for a0, times in dict(known or {}).items():
-        if not isinstance(times, (tuple, list)) or len(times) != 2:
-            raise ValueError(f"known[{a0!r}] = {times!r} is out of range: must be (tf_esail_days, tf_solar_days)")
-        tf_e, tf_s = (_validate.positive(f"known[{a0!r}]", tf) for tf in times)
-        a0 = _validate.positive("known a0_mm_s2", a0)
+    for a0, (tf_e, tf_s) in search.known.items():
         evaluations.append((a0, tf_e, tf_s))
         seen[a0] = tf_e - tf_s
 
@@ -199,8 +205,8 @@ def crossover_acceleration(
     def difference(a0: float) -> float:
         if a0 in seen:
             return seen[a0]
-        e = min_time(mission, make_sail("esail", a0, esail_alpha_max_deg, kappa))
-        s = min_time(mission, make_sail(solar, a0, solar_alpha_max_deg))
+        e = solve(mission, make_sail("esail", a0, esail_alpha_max_deg, kappa))
+        s = solve(mission, make_sail(solar, a0, solar_alpha_max_deg))
         if not (e.success and s.success):
             failed = e if not e.success else s
             raise _Failed(f"the solve at a0 = {a0:.6g} mm/s^2 failed: {failed.status} ({failed.message})")
@@ -252,8 +258,7 @@ class PayloadComparison:
     sail_loading_g_m2 : float
         Solar sail assembly loading [g/m^2].
     esail_payload_fraction, solar_payload_fraction : float
-        Payload mass over spacecraft mass, in [0, 1) (``esail`` and ``solar``, the former names,
-        still read with a ``DeprecationWarning``).
+        Payload mass over spacecraft mass, in [0, 1).
     """
 
     a0_mm_s2: float
@@ -266,18 +271,6 @@ class PayloadComparison:
     def relative_decrease(self) -> float:
         """(eta_esail - eta_solar) / eta_esail."""
         return (self.esail_payload_fraction - self.solar_payload_fraction) / self.esail_payload_fraction
-
-    @property
-    def esail(self) -> float:
-        """The former name of ``esail_payload_fraction`` (with a ``DeprecationWarning``)."""
-        warnings.warn("PayloadComparison.esail is now esail_payload_fraction", DeprecationWarning, stacklevel=2)
-        return self.esail_payload_fraction
-
-    @property
-    def solar(self) -> float:
-        """The former name of ``solar_payload_fraction`` (with a ``DeprecationWarning``)."""
-        warnings.warn("PayloadComparison.solar is now solar_payload_fraction", DeprecationWarning, stacklevel=2)
-        return self.solar_payload_fraction
 
     def to_dataframe(self):
         """One row: the inputs, both fractions and the decrease."""

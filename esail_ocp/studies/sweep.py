@@ -6,30 +6,34 @@ are visited in a snake order, so that each one differs from the previous one in 
 one step and starts from that solved neighbour (primal-dual warm start, :func:`esail_ocp.solve`).
 The run of the last parameter at fixed leading ones is a continuation chain; each chain starts
 cold, so that chains are independent and every back-end gives the same table.
-A failed point is recorded with its status and the sweep goes on. With ``out`` the table is
-rewritten after every point, whole or not at all, and a rerun skips the points already there.
+A failed point is recorded with its status and the sweep goes on. With an ``out`` file (of the
+:class:`esail_ocp.options.Execution`) the table is rewritten after every point, whole or not at
+all, and a rerun skips the points already there.
 
-Back-ends: serial; the continuation chains (one per value of the leading parameters) spread
-over local processes; or the points as tasks of a Dask cluster (a scheduler address, or a
-LocalCluster), each depending on its chain predecessor. ``progress=True`` shows a tqdm bar; ``esail-ocp sweep`` is the command line.
+Where the points run is the task runner's (:func:`esail_ocp.studies.tasks.run_chains`): serially;
+the continuation chains (one per value of the leading parameters) spread over local processes
+(the default); or the points as tasks of a Dask cluster (a scheduler address, or a LocalCluster),
+each depending on its chain predecessor. ``progress`` shows a tqdm bar; ``esail-ocp sweep`` is
+the command line.
 """
 
 from __future__ import annotations
 
+import functools
 import math
-import os
 import time
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import pandas as pd
 
-from esail_ocp import _validate
 from esail_ocp.direct import solve
 from esail_ocp.io import check_table_path, read_table, write_table
 from esail_ocp.missions import Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
-from esail_ocp.studies.propulsion import make_sail, min_time
+from esail_ocp.options import Execution
+from esail_ocp.studies.propulsion import make_sail
+from esail_ocp.studies.tasks import run_chains
 
 #: Parameters understood by :func:`rendezvous_problem`.
 RENDEZVOUS_PARAMETERS = ("propulsion", "a0_mm_s2", "alpha_max_deg", "pitch_max_deg", "kappa", "rf_au", "r0_au")
@@ -79,10 +83,6 @@ def _key(point: Mapping, names: Sequence[str]) -> tuple:
     return tuple(point[n] if isinstance(point[n], str) else float(point[n]) for n in names)
 
 
-#: Execution back-ends of :func:`sweep`.
-BACKENDS = ("serial", "processes", "dask")
-
-
 def chains(points: list[dict]) -> list[list[int]]:
     """Split a snake-ordered point list into continuation chains: runs of the last parameter.
 
@@ -103,18 +103,45 @@ def chains(points: list[dict]) -> list[list[int]]:
     return out
 
 
+@dataclass(frozen=True)
+class SweepOptions:
+    """What a sweep solves at each point beyond the plain direct solve, and how it starts.
+
+    Parameters
+    ----------
+    indirect : bool
+        Also solve each point indirectly (seeded by the direct solution) and report the difference.
+    refine : bool
+        Refine each direct solution (:func:`esail_ocp.direct.refine.refine`).
+    continuation : bool
+        Start each point from the previous solved one (default); False solves every point cold.
+
+    Examples
+    --------
+    >>> SweepOptions(indirect=True).continuation
+    True
+    """
+
+    indirect: bool = False
+    refine: bool = False
+    continuation: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("indirect", "refine", "continuation"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} = {getattr(self, name)!r} is out of range: must be True or False")
+
+
+#: Where a sweep runs by default: its continuation chains spread over every core.
+DEFAULT_EXECUTION = Execution(backend="processes")
+
+
 def sweep(
     grid: Mapping[str, Sequence],
     *,
     problem: Callable[[Mapping], tuple] = rendezvous_problem,
-    indirect: bool = False,
-    refine: bool = False,
-    out: str | Path | None = None,
-    continuation: bool = True,
-    backend: str = "processes",
-    workers: int | None = None,
-    scheduler: str | None = None,
-    progress: bool = False,
+    options: SweepOptions | None = None,
+    execution: Execution | None = None,
     retry_failed: bool = False,
 ) -> pd.DataFrame:
     """Solve every point of ``grid`` and return one row per point.
@@ -125,32 +152,20 @@ def sweep(
         Parameter name -> values, e.g. ``{"alpha_max_deg": [20, 25], "a0_mm_s2": [0.5, 1, 2]}``.
     problem : callable
         Point (dict) -> (mission, sail); :func:`rendezvous_problem` by default.
-    indirect : bool
-        Also solve each point indirectly (seeded by the direct solution) and report the difference.
-    refine : bool
-        Refine each direct solution (:func:`esail_ocp.direct.refine.refine`).
-    out : path, optional
-        CSV (``.csv``) or Parquet (``.parquet``, needs pyarrow) file holding the table,
-        rewritten atomically after every point. If it exists, the
-        points already in it are kept and not solved again (a stopped sweep resumes).
-    continuation : bool
-        Start each point from the previous solved one (default); False solves every point cold.
-    backend : str
-        ``"processes"`` (default: the continuation chains, :func:`chains`, spread over
-        ``workers`` processes; ``problem`` must then be a module-level function),
-        ``"serial"`` (one chain after another in this process) or ``"dask"``. Rows are written
-        to ``out`` as they arrive. A sweep of one chain runs serially whatever is asked: there is
-        nothing to spread, and starting processes would only cost time.
-    workers : int, optional
-        Processes of the ``"processes"`` back-end (default: every core), or workers of the Dask
-        LocalCluster started when no ``scheduler`` is given.
-    scheduler : str, optional
-        With ``backend="dask"``: the address of a running Dask scheduler
-        (``"tcp://host:8786"``); without it a LocalCluster on loopback is started and closed.
-        Needs ``pip install 'esail-ocp[parallel]'``. Each point is one Dask task that takes its
-        chain predecessor's solution as input; rows are written to ``out`` as points finish.
-    progress : bool
-        Show a progress bar (tqdm, on stderr) over the points still to solve.
+    options : SweepOptions, optional
+        The indirect check, the refinement and the continuation (default: neither check, with
+        continuation).
+    execution : Execution, optional
+        Where the points run (:func:`esail_ocp.studies.tasks.run_chains`); by default
+        :data:`DEFAULT_EXECUTION`, the continuation chains (:func:`chains`) spread over every
+        core (``problem`` must then be a module-level function). ``"serial"`` runs one chain
+        after another in this process, ``"dask"`` each point as a Dask task that takes its chain
+        predecessor's solution as input (needs ``pip install 'esail-ocp[parallel]'``). A sweep
+        of one chain runs serially whatever is asked. ``progress`` shows a tqdm bar (on stderr)
+        over the points still to solve. ``out`` is a CSV (``.csv``) or Parquet (``.parquet``,
+        needs pyarrow) file holding the table, rewritten atomically after every point as points
+        finish; if it exists, the points already in it are kept and not solved again (a stopped
+        sweep resumes).
     retry_failed : bool
         On resuming from ``out``, solve again the points recorded there with a status other
         than ``"optimal"`` (default False: every recorded point counts as finished).
@@ -170,12 +185,15 @@ def sweep(
         A point whose input is invalid has status ``"invalid"`` and the reason in ``message``;
         one whose solve raised a RuntimeError, ``"error"``. Neither stops the sweep.
     """
+    options = SweepOptions() if options is None else options
+    execution = DEFAULT_EXECUTION if execution is None else execution
     names = list(grid)
     if problem is rendezvous_problem:
         unknown = sorted(set(names) - set(RENDEZVOUS_PARAMETERS))
         if unknown:  # a misspelt name is the caller's error, not a failed point
             raise ValueError(f"grid parameters {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
     points = snake_order(grid)
+    out = execution.out
     if retry_failed and out is None:
         raise ValueError("retry_failed = True is out of range: it applies only when resuming from out")
     done: dict[tuple, dict] = {}
@@ -190,120 +208,23 @@ def sweep(
                 if retry_failed and row.get("status") != "optimal":
                     continue
                 done[_key(row, names)] = row
-    if backend not in BACKENDS:
-        raise ValueError(f"backend = {backend!r} is not known: must be one of {list(BACKENDS)}")
-    if workers is not None:
-        workers = _validate.integer_at_least("workers", workers, 1)
     rows: list = [done.get(_key(p, names)) for p in points]
     todo = [[k for k in chain if rows[k] is None] for chain in chains(points)]
-    todo = [chain for chain in todo if chain]
-
-    bar = progress_bar(sum(len(c) for c in todo)) if progress else None
 
     def record(index: int, row: dict) -> None:
         rows[index] = row
         if out is not None:  # finished points only, in grid order, whole or not at all
             write_table(pd.DataFrame([r for r in rows if r is not None]), out)
-        if bar is not None:
-            bar.update(1)
 
-    options = (problem, continuation, indirect, refine)
-    if scheduler is not None and backend != "dask":
-        raise ValueError(f"scheduler = {scheduler!r} is out of range: it applies only with backend='dask'")
-    if backend == "serial" or len(todo) <= 1 and scheduler is None:
-        for chain in todo:
-            for index, row in _run_chain([(k, points[k]) for k in chain], options):
-                record(index, row)
-    elif backend == "processes":
-        _run_processes(todo, points, options, workers or os.cpu_count() or 1, record)
-    else:
-        _run_dask(todo, points, options, workers, scheduler, record)
-    if bar is not None:
-        bar.close()
+    run_chains(functools.partial(_sweep_step, (problem, options)), points, todo, record, execution, "sweep")
     return pd.DataFrame(rows)
 
 
-def progress_bar(total: int, unit: str = "point"):
-    """A tqdm bar on stderr over ``total`` items; ``ValueError`` naming the extra if tqdm is missing."""
-    try:
-        from tqdm import tqdm
-    except ImportError:
-        raise ValueError("progress = True needs tqdm: pip install 'esail-ocp[parallel]'") from None
-    return tqdm(total=total, unit=unit, desc="sweep" if unit == "point" else "reproduce")
-
-
-def _dask_point(index: int, point: dict, options: tuple, previous):
-    """One point as a Dask task: ``previous`` is the (index, row, solution) of its chain predecessor."""
-    problem, continuation, indirect, refine = options
-    neighbour = previous[2] if previous is not None else None
-    row, solution = _solve_point(point, problem, neighbour if continuation else None, indirect, refine)
-    return index, row, solution if solution is not None and solution.success else None
-
-
-def _run_dask(todo: list, points: list, options: tuple, workers, scheduler, record) -> None:
-    """Run the points as Dask tasks (each depending on its chain predecessor), on a scheduler or a LocalCluster."""
-    from esail_ocp.studies.tasks import dask_client
-
-    with dask_client(workers, scheduler) as client:
-        from dask.distributed import as_completed
-
-        futures = []
-        for chain in todo:
-            previous = None
-            for k in chain:  # the predecessor's future is an argument: Dask runs the chain in order
-                previous = client.submit(_dask_point, k, points[k], options, previous, pure=False)
-                futures.append(previous)
-        for future in as_completed(futures):  # rows are recorded as points finish
-            index, row, _ = future.result()
-            record(index, row)
-
-
-def _run_chain(chain: list, options: tuple):
-    """Yield (index, row) for each point of a continuation chain, each from the previous one."""
-    problem, continuation, indirect, refine = options
-    neighbour = None
-    for index, point in chain:
-        row, solution = _solve_point(point, problem, neighbour if continuation else None, indirect, refine)
-        neighbour = solution if solution is not None and solution.success else None
-        yield index, row
-
-
-def _chain_worker(chain: list, options: tuple, queue) -> None:
-    for index, row in _run_chain(chain, options):
-        queue.put((index, row))
-
-
-def _run_processes(todo: list, points: list, options: tuple, workers: int, record) -> None:
-    """Run the chains on a process pool; rows stream back through a queue as points finish."""
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing.managers import SyncManager
-
-    context = mp.get_context("spawn")  # no fork of a process holding CasADi/IPOPT state
-    from esail_ocp.studies.tasks import exit_with_parent
-
-    guard = (exit_with_parent, (os.getpid(),))
-    manager = SyncManager(ctx=context)
-    manager.start(*guard)
-    with (
-        manager,
-        ProcessPoolExecutor(
-            max_workers=min(workers, len(todo)), mp_context=context, initializer=guard[0], initargs=guard[1]
-        ) as pool,
-    ):
-        queue = manager.Queue()
-        futures = [pool.submit(_chain_worker, [(k, points[k]) for k in chain], options, queue) for chain in todo]
-        remaining = sum(len(chain) for chain in todo)
-        while remaining:
-            try:
-                index, row = queue.get(timeout=1.0)
-            except Exception:  # queue.Empty: check that no worker died
-                for f in futures:
-                    if f.done() and f.exception() is not None:
-                        raise RuntimeError(f"a sweep worker failed: {f.exception()!r}") from f.exception()
-                continue
-            record(index, row)
-            remaining -= 1
+def _sweep_step(context: tuple, point: dict, neighbour):
+    """One point of a continuation chain: its row, and the solution its successor starts from."""
+    problem, options = context
+    row, solution = _solve_point(point, problem, neighbour if options.continuation else None, options.indirect, options.refine)
+    return row, solution if solution is not None and solution.success else None
 
 
 def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
@@ -315,7 +236,7 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
         solution = solve(mission, sail, guess=neighbour) if neighbour is not None else solve(mission, sail)
         if neighbour is not None and sail.guess_stretches:
             # a solar sail's local optima: the neighbour's family against the fresh guesses
-            fresh = min_time(mission, sail)
+            fresh = solve(mission, sail)
             if fresh.success and (not solution.success or fresh.tf_days < solution.tf_days):
                 solution = fresh
     except ValueError as exc:  # the point's input is out of range
@@ -364,4 +285,4 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
     return row, solution
 
 
-__all__ = ["BACKENDS", "RENDEZVOUS_PARAMETERS", "chains", "progress_bar", "rendezvous_problem", "snake_order", "sweep"]
+__all__ = ["DEFAULT_EXECUTION", "RENDEZVOUS_PARAMETERS", "SweepOptions", "chains", "rendezvous_problem", "snake_order", "sweep"]
