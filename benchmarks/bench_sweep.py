@@ -33,8 +33,9 @@ import time
 from pathlib import Path
 
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
-from esail_ocp.studies.figures import FIG8_A0_MM_S2, FIG8_ALPHA_MAX_DEG
-from esail_ocp.studies.sweep import sweep
+from esail_ocp.options import Execution
+from esail_ocp.studies.figures_mengali2008 import FIG8_A0_MM_S2, FIG8_ALPHA_MAX_DEG
+from esail_ocp.studies.sweep import SweepOptions, sweep
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _previous_main import PREVIOUS_MAIN, compare_with_previous  # noqa: E402 -- the benchmarks' shared helper
@@ -49,12 +50,18 @@ import esail_ocp
 # The tree's own layout (an editable install may resolve a subpackage missing from an older tree
 # to this one, so the tree is asked, not the import system).
 if (Path(esail_ocp.__file__).parent / "studies").is_dir():
-    from esail_ocp.studies.sweep import sweep
+    from esail_ocp.studies import sweep as module
 else:  # the previous main's flat layout
-    from esail_ocp.sweep import sweep
+    from esail_ocp import sweep as module
 grid = json.loads(sys.argv[1])
 t0 = time.perf_counter()
-table = sweep(grid, indirect=True, continuation=True, backend="serial")
+if hasattr(module, "SweepOptions"):  # the options objects of this tree
+    from esail_ocp.options import Execution
+
+    options = module.SweepOptions(indirect=True, continuation=True)
+    table = module.sweep(grid, options=options, execution=Execution("serial"))
+else:  # a previous main's keywords
+    table = module.sweep(grid, indirect=True, continuation=True, backend="serial")
 print(json.dumps({"wall_s": time.perf_counter() - t0, "optimal": int((table["status"] == "optimal").sum())}))
 """
 
@@ -87,9 +94,9 @@ def warm_overhead(table) -> dict:
     }
 
 
-def run(grid: dict, label: str, **kwargs) -> dict:
+def run(grid: dict, label: str, continuation: bool, execution: Execution) -> dict:
     t0 = time.perf_counter()
-    table = sweep(grid, indirect=True, **kwargs)
+    table = sweep(grid, options=SweepOptions(indirect=True, continuation=continuation), execution=execution)
     wall = time.perf_counter() - t0
     return {
         "mode": label,
@@ -118,13 +125,13 @@ def main() -> dict:
     else:
         grid = {"rf_au": [R_VENUS_AU, R_MARS_AU], "alpha_max_deg": list(FIG8_ALPHA_MAX_DEG), "a0_mm_s2": list(FIG8_A0_MM_S2)}
     rows = [
-        run(grid, "serial, cold", continuation=False, backend="serial"),
-        run(grid, "serial, warm", continuation=True, backend="serial"),
+        run(grid, "serial, cold", False, Execution("serial")),
+        run(grid, "serial, warm", True, Execution("serial")),
     ]
     if not args.quick:  # the quick run leaves the parallel backends to tests/test_sweep.py, which compares their tables
         rows += [
-            run(grid, "processes, warm", continuation=True, backend="processes"),
-            run(grid, "dask, warm", continuation=True, backend="dask", workers=os.cpu_count()),
+            run(grid, "processes, warm", True, Execution("processes")),
+            run(grid, "dask, warm", True, Execution("dask", workers=os.cpu_count())),
         ]
     for r in rows:
         print(

@@ -27,6 +27,7 @@ import time
 
 from esail_ocp.io import write_csv
 from esail_ocp.models.esail import Sail
+from esail_ocp.options import Execution
 from esail_ocp.studies.departures import best_departures, nearest_asteroids
 
 DEPART, WINDOW_DAYS = "2030-01-01", 800.0
@@ -64,7 +65,7 @@ def main(argv=None) -> dict:
     backends = ("processes", "dask", "serial")
     for backend in backends:
         t0 = time.perf_counter()
-        tables[backend] = best_departures(targets, sail, backend=backend, workers=cores, **options)
+        tables[backend] = best_departures(targets, sail, execution=Execution(backend, workers=cores), **options)
         times[backend] = time.perf_counter() - t0
         print(f"{backend:>9}: {times[backend]:8.1f} s", flush=True)
     serial = tables["serial"]

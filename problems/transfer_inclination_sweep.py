@@ -17,7 +17,8 @@ from __future__ import annotations
 import sys
 
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG
-from esail_ocp.studies.inclination import InclinationSweep, inclination_sweep
+from esail_ocp.models.esail import Sail
+from esail_ocp.studies.inclination import InclinationOptions, InclinationSweep, inclination_sweep
 
 #: The target's inclinations [deg].
 INCLINATIONS_DEG = tuple(float(i) for i in range(2, 31, 2))
@@ -36,7 +37,8 @@ def main(
     """Sweep, print the table with its checks, optionally draw; return the sweep."""
     _, a0, alpha_max = setup()
     print(f"Plane change of the 1 AU circle, a0 = {a0:g} mm/s^2, alpha_max = {alpha_max:g} deg")
-    sweep = inclination_sweep(inclinations_deg, a0_mm_s2=a0, alpha_max_deg=alpha_max, longitudes_deg=longitudes_deg, verbose=True)
+    options = InclinationOptions(longitudes_deg=longitudes_deg, verbose=True)
+    sweep = inclination_sweep(inclinations_deg, Sail(a0, alpha_max), options=options)
     table = sweep.to_dataframe()
     columns = ["inclination_deg", "tf_days", "indirect_tf_days", "relative_difference_tf", "departure_longitude_deg", "start"]
     print(table[columns].to_string(index=False))

@@ -213,7 +213,6 @@ def test_solve_indirect_takes_mission_and_sail_from_the_guess():
 def test_former_names_still_work_and_say_so():
     from esail_ocp import direct, solve_indirect
     from esail_ocp.models.solar_sail import SolarSail
-    from esail_ocp.studies import propulsion
 
     direct_solution = solve(Rendezvous.to_target("venus"), PAPER)
     with pytest.warns(DeprecationWarning, match="max_iterations"):
@@ -224,18 +223,11 @@ def test_former_names_still_work_and_say_so():
         solve_indirect(direct_solution, tol=1e-6)
     with pytest.raises(ValueError, match="tol = 1e-06 and tolerance = 1e-08 both given"):
         solve_indirect(direct_solution, tol=1e-6, tolerance=1e-8)  # an old and a new name at once: which?
-    with pytest.raises(ValueError, match="bracket_mm_s2"):
-        propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.5, 0.6), bracket_mm_s2=(0.4, 0.6))
-    with pytest.warns(DeprecationWarning, match="bracket_mm_s2"), pytest.raises(ValueError, match="bracket_mm_s2"):
-        propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))  # read under the old name
-    assert propulsion.SOLAR_GUESS_STRETCHES == SolarSail.guess_stretches
-    assert propulsion.EXTRA_START_MAX_ITER == direct.EXTRA_START_MAX_ITER
     assert direct.UNIT_NORMAL_TOL == SolarSail.UNIT_NORMAL_TOL
 
 
-def test_former_names_of_the_wire_density_and_payload_fractions_still_work_and_say_so():
+def test_former_names_of_the_wire_density_still_work_and_say_so():
     from esail_ocp.models import physics
-    from esail_ocp.studies.propulsion import payload_comparison
 
     # MQJ Eq. (10) at their defaults; rho_w = 8000 kg/m^3 differs from the default 4000, so an
     # ignored keyword would show.
@@ -251,11 +243,6 @@ def test_former_names_of_the_wire_density_and_payload_fractions_still_work_and_s
         physics.wire_budget(12e3, 10e-6, rho_w=4000.0, rho_w_kg_m3=4000.0)
     with pytest.raises(ValueError, match="rho_w_kg_m3 = -1"):
         physics.optimal_voltage_v(10e-6, rho_w_kg_m3=-1.0)
-    p = payload_comparison()
-    with pytest.warns(DeprecationWarning, match="esail_payload_fraction"):
-        assert p.esail == p.esail_payload_fraction
-    with pytest.warns(DeprecationWarning, match="solar_payload_fraction"):
-        assert p.solar == p.solar_payload_fraction
 
 
 def test_a_model_or_mission_without_the_interface_is_refused_by_name():

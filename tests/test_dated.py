@@ -29,6 +29,7 @@ from esail_ocp.missions.ephemeris import body_ephemeris, ephemeris_state, parse_
 from esail_ocp.missions.orbits import planet
 from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.models.esail import Sail
+from esail_ocp.options import Execution
 from esail_ocp.studies.departures import best_departures, nearest_asteroids, scan_departures
 
 #: The issue's Mars window, [2030-01-01, 2032-12-31]: longer than the Earth-Mars synodic period (780 days).
@@ -380,9 +381,7 @@ def test_a_stopped_scan_resumes_on_the_processes_back_end(short_scan, mean_orbit
         mean_orbit_optimum.sail,
         step_days=10.0,
         reference=mean_orbit_optimum,
-        out=out,
-        backend="processes",
-        workers=2,
+        execution=Execution("processes", workers=2, out=out),
     )
     table = resumed.table
     assert len(table["depart_days"].unique()) == 4

@@ -26,6 +26,7 @@ import pandas as pd
 import pytest
 
 from esail_ocp.cli import main
+from esail_ocp.options import Execution
 from esail_ocp.studies.figures import FIGURES, reproduce
 
 #: Figures cheap enough to reproduce at full size in the default run (a few seconds each).
@@ -60,7 +61,7 @@ def test_the_attitude_model_is_never_faster_than_its_cone(tmp_path):
     solver shot from the refinement (1e-7, docs/refinement.md; or the plain solve to 1e-4, docs/
     method.md section 10), and the attitude model adds days (measured +31.0 and +37.8 on
     Earth-Mars, +20.1 and +23.4 on Earth-Venus)."""
-    result = reproduce("esail-models", tmp_path, parameters=MODELS_COARSE, backend="serial")
+    result = reproduce("esail-models", tmp_path, parameters=MODELS_COARSE, execution=Execution("serial"))
     assert result.ok, result.summary
     _check_looks_like_a_paper_figure("esail-models", result, tmp_path)
     added = result.table["days_added"].dropna()
@@ -133,7 +134,7 @@ def test_quick_figures_reproduce_and_pass_their_checks(name, parameters, tmp_pat
 
 @pytest.mark.parametrize("name", sorted(COARSE))
 def test_sweep_figures_on_a_coarse_grid(name, tmp_path, capsys):
-    result = reproduce(name, tmp_path, parameters=COARSE[name], progress=True)
+    result = reproduce(name, tmp_path, parameters=COARSE[name], execution=Execution("processes", progress=True))
     assert result.ok, result.summary
     assert ("reproduce" if name == "fig13" else "sweep") in capsys.readouterr().err  # the tqdm bar
     _check_looks_like_a_paper_figure(name, result, tmp_path)
@@ -207,21 +208,21 @@ def test_reproduce_refuses_bad_parameters(tmp_path, name, parameters, match):
 
 def test_reproduce_refuses_bad_options(tmp_path):
     with pytest.raises(ValueError, match="backend"):
-        reproduce("mqa2012-fig4", tmp_path, backend="threads")
+        reproduce("mqa2012-fig4", tmp_path, execution=Execution("threads"))
     with pytest.raises(ValueError, match="workers"):
-        reproduce("mqa2012-fig4", tmp_path, workers=0)
+        reproduce("mqa2012-fig4", tmp_path, execution=Execution("processes", workers=0))
     with pytest.raises(ValueError, match="out_dir"):
         reproduce("mqa2012-fig4", tmp_path / "missing")
 
 
 def test_a_sweep_figure_whose_points_all_fail_is_reported_not_raised(tmp_path):
     """A sweep in which no point solved has no indirect columns; the summary must still be made."""
-    from esail_ocp.studies import figures
+    from esail_ocp.studies import figures_mengali2008
 
     failed = pd.DataFrame(
         {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5], "status": ["maxiter"], "message": ["x"], "tf_days": [float("nan")]}
     )
-    ok, summary = figures._sweep_summary(failed)
+    ok, summary = figures_mengali2008._sweep_summary(failed)
     assert not ok and "0 of 1 points converged" in summary
     # integer resonance ratios are the printed rows "3", "4", ... and are compared with them
     result = reproduce("mqa2012-table1", tmp_path, parameters={"ratio": (3, "3:2")})
@@ -257,10 +258,10 @@ def test_sweep_curves_of_a_table_without_a_cone():
 
 
 def test_a_sweep_point_is_confirmed_by_its_plain_or_its_refined_agreement():
-    """The figures' check (figures._sweep_summary): a point whose plain solve is 5e-4 from its
+    """The figures' check (figures_mengali2008._sweep_summary): a point whose plain solve is 5e-4 from its
     indirect solution is confirmed when its refinement is within 1e-7 of it (CONFIRM_REL_TF), not
     when the refinement is 1e-6 off; without refined columns the plain bound (1e-4) alone."""
-    from esail_ocp.studies.figures import _sweep_summary
+    from esail_ocp.studies.figures_mengali2008 import _sweep_summary
 
     base = {"status": ["optimal"], "indirect_status": ["optimal"], "relative_difference_tf": [5e-4]}
     assert _sweep_summary(pd.DataFrame({**base, "relative_difference_refined_tf": [1e-8]}))[0]

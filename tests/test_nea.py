@@ -36,13 +36,13 @@ from esail_ocp.studies.figures_nea import (
     TABLE_2_Q,
     population_check,
 )
+from esail_ocp.studies.flyby import steered_flyby
 from esail_ocp.studies.nea import (
     STUDY_COLUMNS,
     nodal_study,
     nodal_study_per_body,
     node_distances,
     resonant_orbits,
-    steered_flyby,
     unreachable_counts,
 )
 
@@ -294,7 +294,7 @@ def test_steered_flyby_of_eros_direct_and_indirect(gtoc5):
     """433 Eros, q = 1, a0 = 1 mm/s^2, alpha_max = 20 deg (kappa = 7/6). No paper gives this: the
     check is the package's independent one, direct against indirect to <= 1e-4 relative (the
     plain direct method's accuracy), and the re-simulated final-state error <= 1e-6 (canonical)."""
-    flight = steered_flyby("433 Eros", 1, a0_mm_s2=1.0, alpha_max_deg=20.0, catalogue=gtoc5)
+    flight = steered_flyby("433 Eros", 1, Sail(a0_mm_s2=1.0, alpha_max_deg=20.0), catalogue=gtoc5)
     assert flight.success and len(flight.attempts) == 2  # both nodes, 1.783 and 1.133 AU, in reach
     for attempt in flight.attempts:
         assert attempt.status == "optimal" and attempt.indirect_status == "optimal", attempt.hint
@@ -329,11 +329,11 @@ def test_nodal_flyby_mission_checks_and_guess():
     weak = solve(NodalFlybyMission(ratio=1.5, node_au=0.6), Sail(a0_mm_s2=0.05, alpha_max_deg=0.0))
     assert weak.status == "unreachable" and "mm/s^2" in weak.hint
     with pytest.raises(ValueError, match="alpha_max_deg"):
-        steered_flyby("433 Eros", 1, 1.0, 0.0)
+        steered_flyby("433 Eros", 1, Sail(1.0, 0.0))
     with pytest.raises(ValueError, match="e = 1.5"):
-        steered_flyby(pd.Series({"a_au": 1.5, "e": 1.5, "argp_deg": 0.0}), 1, 1.0, 20.0)
+        steered_flyby(pd.Series({"a_au": 1.5, "e": 1.5, "argp_deg": 0.0}), 1, Sail(1.0, 20.0))
     with pytest.raises(ValueError, match="missing columns"):
-        steered_flyby(pd.Series({"a_au": 1.5}), 1, 1.0, 20.0)
+        steered_flyby(pd.Series({"a_au": 1.5}), 1, Sail(1.0, 20.0))
     # below T_0 a radial-only sail cannot lower the energy: infeasible, as the paper says
     with pytest.raises(Unreachable, match="infeasible"):
         NodalFlybyMission(ratio=0.9, node_au=0.9).initial_guess(Sail(a0_mm_s2=1.0, alpha_max_deg=0.0))
@@ -343,7 +343,7 @@ def test_steered_flyby_below_one_year_lowers_the_energy(gtoc5):
     """99942 Apophis (GTOC5 line 409: a = 0.9223399 AU) at q = 1: q T_n < T_0, which the paper
     calls infeasible for radial thrust; a steered sail lowers its energy by retrograde thrust.
     Direct and indirect agree to <= 1e-4, re-simulated final-state error <= 1e-6."""
-    flight = steered_flyby("Apophis", 1, a0_mm_s2=1.0, alpha_max_deg=20.0, catalogue=gtoc5)
+    flight = steered_flyby("Apophis", 1, Sail(a0_mm_s2=1.0, alpha_max_deg=20.0), catalogue=gtoc5)
     assert flight.period_ratio == pytest.approx(0.9223399**1.5, rel=1e-12) and flight.period_ratio < 1.0
     assert not flight.radial.reachable  # the paper's radial analysis: infeasible
     assert flight.success

@@ -31,7 +31,7 @@ from esail_ocp.cli import main
 from esail_ocp.direct.refine import refine
 from esail_ocp.indirect.pmp import pmp_system
 from esail_ocp.models.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, SailOptics, SolarSail, solar_payload_fraction
-from esail_ocp.studies.propulsion import crossover_acceleration, make_sail, min_time, payload_comparison
+from esail_ocp.studies.propulsion import CrossoverSearch, crossover_acceleration, make_sail, payload_comparison
 
 ALPHA = np.radians(np.linspace(-89.0, 89.0, 37))
 
@@ -156,7 +156,7 @@ def test_feathered_arc_of_an_optical_sail(a0):
     attitude pushes along the primer; the indirect solver treats it as a coast arc, and the
     direct solution flies alpha = -90 deg there. The 1e-4 direct-indirect criterion (docs/method.md, section 10)."""
     mission, sail = Rendezvous.to_target("mars"), SolarSail(a0, optics=JPL_SQUARE_SAIL)
-    direct = min_time(mission, sail)
+    direct = solve(mission, sail)
     indirect = solve_indirect(mission, sail, direct)
     assert indirect.success, indirect.message
     assert abs(direct.tf_days - indirect.tf_days) <= 1e-4 * indirect.tf_days
@@ -184,7 +184,9 @@ def test_crossover_at_20_deg(tmp_path):
     the difference on each side."""
     # Brent to 1e-2 mm/s^2, five times inside the 0.05 read off the plot: one evaluation (an E-sail
     # and four solar-sail solves) fewer than 5e-3
-    c = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket_mm_s2=(0.45, 0.65), xtol_mm_s2=1e-2)
+    c = crossover_acceleration(
+        Rendezvous.to_target("mars"), 20.0, search=CrossoverSearch(bracket_mm_s2=(0.45, 0.65), xtol_mm_s2=1e-2)
+    )
     assert c.a0_mm_s2 == pytest.approx(0.55, abs=0.05), c.message
     table = c.to_dataframe()
     below, above = table[table["a0_mm_s2"] < c.a0_mm_s2], table[table["a0_mm_s2"] > c.a0_mm_s2]
@@ -196,18 +198,22 @@ def test_crossover_takes_known_ends_without_solving_them():
     not solved again: with both ends known and of one sign (made-up flight times, the E-sail faster
     at both), the answer comes from them alone, without a solve."""
     mars = Rendezvous.to_target("mars")
-    c = crossover_acceleration(mars, 20.0, bracket_mm_s2=(0.5, 0.6), known={0.5: (500.0, 600.0), 0.6: (450.0, 550.0)})
+    c = crossover_acceleration(
+        mars, 20.0, search=CrossoverSearch(bracket_mm_s2=(0.5, 0.6), known={0.5: (500.0, 600.0), 0.6: (450.0, 550.0)})
+    )
     assert c.a0_mm_s2 is None and "the E-sail is faster at both ends" in c.message
     assert [e[0] for e in c.evaluations] == [0.5, 0.6]
     with pytest.raises(ValueError, match="known"):
-        crossover_acceleration(mars, 20.0, known={0.5: (math.nan, 600.0)})
+        crossover_acceleration(mars, 20.0, search=CrossoverSearch(known={0.5: (math.nan, 600.0)}))
     with pytest.raises(ValueError, match="known"):
-        crossover_acceleration(mars, 20.0, known={0.5: 600.0})
+        crossover_acceleration(mars, 20.0, search=CrossoverSearch(known={0.5: 600.0}))
 
 
 @pytest.mark.slow
 def test_crossover_at_30_deg():
-    c = crossover_acceleration(Rendezvous.to_target("mars"), 30.0, bracket_mm_s2=(1.2, 2.0), xtol_mm_s2=5e-3)
+    c = crossover_acceleration(
+        Rendezvous.to_target("mars"), 30.0, search=CrossoverSearch(bracket_mm_s2=(1.2, 2.0), xtol_mm_s2=5e-3)
+    )
     assert c.a0_mm_s2 == pytest.approx(1.6, abs=0.1), c.message
 
 
@@ -222,7 +228,7 @@ def test_min_time_keeps_the_fastest_start_and_flies_only_it_again(monkeypatch):
     original = resimulation.resimulate
     monkeypatch.setattr(resimulation, "resimulate", lambda solution, **kw: flown.append(solution) or original(solution, **kw))
     mission = Rendezvous.to_target("mars")
-    solutions = [min_time(mission, SolarSail(a0)) for a0 in (1.5, 1.6)]
+    solutions = [solve(mission, SolarSail(a0)) for a0 in (1.5, 1.6)]
     assert solutions[1].tf_days <= solutions[0].tf_days * (1 + 1e-6)
     assert len(flown) == 2
     for solution, flight in zip(solutions, flown):
@@ -245,7 +251,7 @@ def test_bad_input_is_refused():
     with pytest.raises(ValueError, match="propulsion"):
         make_sail("ion", 0.5, 20.0)
     with pytest.raises(ValueError, match="bracket"):
-        crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket_mm_s2=(0.6, 0.5))
+        crossover_acceleration(Rendezvous.to_target("mars"), 20.0, search=CrossoverSearch(bracket_mm_s2=(0.6, 0.5)))
     with pytest.raises(ValueError, match="Rendezvous"):
         crossover_acceleration("mars", 20.0)
     with pytest.raises(ValueError, match="esail_alpha_max_deg"):

@@ -19,15 +19,16 @@ import pandas as pd
 import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
-from esail_ocp.studies.sweep import chains, snake_order, sweep
+from esail_ocp.options import Execution
+from esail_ocp.studies.sweep import SweepOptions, chains, snake_order, sweep
 
 GRID = {"alpha_max_deg": [20.0, 30.0], "a0_mm_s2": [0.5, 0.75, 1.0]}
 
 
 @pytest.fixture(scope="module")
 def serial_table():
-    """``sweep(GRID, backend="serial")``, solved once for the tests that need it (per xdist worker)."""
-    return sweep(GRID, backend="serial")
+    """``sweep(GRID, execution=Execution("serial"))``, solved once for the tests that need it (per xdist worker)."""
+    return sweep(GRID, execution=Execution("serial"))
 
 
 def test_snake_order_steps_one_parameter_at_a_time():
@@ -58,7 +59,11 @@ def test_sweep_continues_from_neighbours_and_matches_cold_solves(serial_table):
 
 
 def test_a_failed_point_is_recorded_and_the_sweep_goes_on():
-    table = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, -1.0, 1.0]}, indirect=True, backend="serial")
+    table = sweep(
+        {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, -1.0, 1.0]},
+        options=SweepOptions(indirect=True),
+        execution=Execution("serial"),
+    )
     assert list(table["status"]) == ["optimal", "invalid", "optimal"]
     assert "a0_mm_s2" in table["message"].iloc[1]
     # the direct-indirect agreement on the default mesh (docs/method.md, section 10)
@@ -84,7 +89,10 @@ def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path, backend):
     With the processes back-end (the default) the killed parent's workers are orphaned; the rows
     the parent had recorded are what counts."""
     out = tmp_path / "sweep.csv"
-    code = f"from esail_ocp.studies.sweep import sweep; sweep({GRID!r}, out={str(out)!r}, backend={backend!r})"
+    code = (
+        "from esail_ocp.options import Execution; from esail_ocp.studies.sweep import sweep; "
+        f"sweep({GRID!r}, execution=Execution(backend={backend!r}, out={str(out)!r}))"
+    )
     proc = subprocess.Popen([sys.executable, "-c", code])
     seen = 0
     deadline = time.monotonic() + 120
@@ -107,7 +115,7 @@ def test_stopped_sweep_resumes_without_loss_or_duplicates(tmp_path, backend):
         time.sleep(0.2)
     assert not [pid for pid in helpers if Path(f"/proc/{pid}").exists()], "orphaned sweep workers"
     before = pd.read_csv(out)
-    table = sweep(GRID, out=out, backend="serial")
+    table = sweep(GRID, execution=Execution("serial", out=out))
     after = pd.read_csv(out)
     assert len(table) == len(after) == 6
     assert not after.duplicated(subset=list(GRID)).any()
@@ -122,7 +130,7 @@ def test_out_of_another_sweep_is_refused(tmp_path):
     out = tmp_path / "other.csv"
     pd.DataFrame({"kappa": [1.0], "status": ["optimal"]}).to_csv(out, index=False)
     with pytest.raises(ValueError, match="another sweep"):
-        sweep(GRID, out=out)
+        sweep(GRID, execution=Execution("processes", out=out))
     with pytest.raises(ValueError, match="not known"):
         sweep({"voltage_kv": [20.0]})
     assert Path(out).read_text().startswith("kappa")
@@ -131,13 +139,13 @@ def test_out_of_another_sweep_is_refused(tmp_path):
 def test_process_backend_gives_the_serial_table(serial_table):
     """Chains spread over processes: the same rows, in the same (grid) order, bit for bit."""
     serial = serial_table
-    parallel = sweep(GRID, backend="processes", workers=2)
+    parallel = sweep(GRID, execution=Execution("processes", workers=2))
     columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
     pd.testing.assert_frame_equal(serial[columns], parallel[columns])
     with pytest.raises(ValueError, match="backend"):
-        sweep(GRID, backend="threads")
+        sweep(GRID, execution=Execution("threads"))
     with pytest.raises(ValueError, match="workers"):
-        sweep(GRID, backend="processes", workers=0)
+        sweep(GRID, execution=Execution("processes", workers=0))
 
 
 #: Fig. 8b on the coarse grid of fig8a's coarse test (test_figures.py): 4 of the 48 points, the
@@ -189,12 +197,12 @@ def test_dask_local_cluster_gives_the_serial_table(tmp_path, serial_table):
     pytest.importorskip("dask.distributed", reason="dask[distributed] is part of the [test] extra")
     serial = serial_table
     out = tmp_path / "dask.csv"
-    distributed = sweep(GRID, backend="dask", workers=2, out=out)
+    distributed = sweep(GRID, execution=Execution("dask", workers=2, out=out))
     columns = ["alpha_max_deg", "a0_mm_s2", "status", "tf_days", "iterations", "dual_warm_start"]
     pd.testing.assert_frame_equal(serial[columns], distributed[columns])
     pd.testing.assert_frame_equal(pd.read_csv(out)[columns], serial[columns], check_dtype=False)
     with pytest.raises(ValueError, match="scheduler"):
-        sweep(GRID, scheduler="tcp://127.0.0.1:8786")
+        sweep(GRID, execution=Execution(scheduler="tcp://127.0.0.1:8786"))
 
 
 def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
@@ -234,30 +242,30 @@ def test_parquet_output_resumes_and_bad_suffixes_are_refused(tmp_path):
     pytest.importorskip("pyarrow", reason="pyarrow is part of the [test] extra")
     out = tmp_path / "sweep.parquet"
     grid = {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0]}
-    first = sweep(grid, out=out, backend="serial")
+    first = sweep(grid, execution=Execution("serial", out=out))
     stored = pd.read_parquet(out)
     assert list(stored["status"]) == ["optimal", "optimal"]
     assert stored["tf_days"].iloc[0] == pytest.approx(587.0, abs=1.0)  # Mengali et al. 2008, Mars
-    again = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0, 1.5]}, out=out, backend="serial")
+    again = sweep({"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0, 1.5]}, execution=Execution("serial", out=out))
     assert len(pd.read_parquet(out)) == 3 and not again.duplicated(subset=list(grid)).any()
     # the two points already there were not solved again: their rows are the stored ones
     pd.testing.assert_frame_equal(again.iloc[:2][first.columns].reset_index(drop=True), first, check_dtype=False)
     for bad in ("sweep.xlsx", "sweep"):
         with pytest.raises(ValueError, match="unknown table format"):
-            sweep(grid, out=tmp_path / bad)
+            sweep(grid, execution=Execution("processes", out=tmp_path / bad))
 
 
 def test_retry_failed_solves_recorded_failures_again(tmp_path):
     out = tmp_path / "sweep.csv"
     grid = {"alpha_max_deg": [20.0], "a0_mm_s2": [0.5, 1.0]}
-    sweep(grid, out=out, backend="serial")
+    sweep(grid, execution=Execution("serial", out=out))
     table = pd.read_csv(out)
     table.loc[1, ["status", "tf_days"]] = ["maxiter", float("nan")]  # as a failed point would be stored
     table.to_csv(out, index=False)
-    kept = sweep(grid, out=out, backend="serial")
+    kept = sweep(grid, execution=Execution("serial", out=out))
     assert list(kept["status"]) == ["optimal", "maxiter"]  # by default a recorded point is finished
-    retried = sweep(grid, out=out, backend="serial", retry_failed=True)
+    retried = sweep(grid, execution=Execution("serial", out=out), retry_failed=True)
     assert list(retried["status"]) == ["optimal", "optimal"]
     assert len(pd.read_csv(out)) == 2
     with pytest.raises(ValueError, match="retry_failed"):
-        sweep(grid, backend="serial", retry_failed=True)  # nothing to resume from
+        sweep(grid, execution=Execution("serial"), retry_failed=True)  # nothing to resume from

@@ -267,9 +267,9 @@ def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path)
     plane change (a larger change of the orbit normal needs a larger velocity change: Edelbaum's
     (pi / 2) v Delta i)."""
     from esail_ocp.plotting import plot_inclination_sweep, save_figure
-    from esail_ocp.studies.inclination import inclination_sweep
+    from esail_ocp.studies.inclination import InclinationOptions, inclination_sweep
 
-    sweep = inclination_sweep([4.0, 8.0], longitudes_deg=(0.0, 90.0))
+    sweep = inclination_sweep([4.0, 8.0], options=InclinationOptions(longitudes_deg=(0.0, 90.0)))
     table = sweep.to_dataframe()
     assert list(table["start"]) == ["scan", "continuation"]
     # the first scan found two optima (157.17 and 158.42 days, docs/method.md section 16), both
@@ -284,4 +284,4 @@ def test_inclination_sweep_by_continuation_is_confirmed_and_increasing(tmp_path)
     with pytest.raises(ValueError, match="inclinations_deg = 0.0"):
         inclination_sweep([0.0])
     with pytest.raises(ValueError, match="families = 0"):
-        inclination_sweep([4.0], families=0)
+        inclination_sweep([4.0], options=InclinationOptions(families=0))
