@@ -26,9 +26,9 @@ import time
 from contextlib import contextmanager
 from typing import Callable, Sequence
 
-from esail_ocp.options import BACKENDS, Execution
+from esail_ocp.options import Execution
 
-__all__ = ["BACKENDS", "dask_client", "exit_with_parent", "progress_bar", "run_chains", "run_tasks"]
+__all__ = ["dask_client", "exit_with_parent", "progress_bar", "run_chains", "run_tasks"]
 
 
 def run_tasks(
