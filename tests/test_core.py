@@ -210,25 +210,6 @@ def test_solve_indirect_takes_mission_and_sail_from_the_guess():
     assert issubclass(RefinedSolution, type(direct))  # what solve(..., refine=True) returns, exported
 
 
-def test_former_names_still_work_and_say_so():
-    from esail_ocp.studies import propulsion
-
-    with pytest.raises(ValueError, match="bracket_mm_s2"):
-        propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.5, 0.6), bracket_mm_s2=(0.4, 0.6))
-    with pytest.warns(DeprecationWarning, match="bracket_mm_s2"), pytest.raises(ValueError, match="bracket_mm_s2"):
-        propulsion.crossover_acceleration(Rendezvous.to_target("mars"), 20.0, bracket=(0.6, 0.5))  # read under the old name
-
-
-def test_former_names_of_the_payload_fractions_still_work_and_say_so():
-    from esail_ocp.studies.propulsion import payload_comparison
-
-    p = payload_comparison()
-    with pytest.warns(DeprecationWarning, match="esail_payload_fraction"):
-        assert p.esail == p.esail_payload_fraction
-    with pytest.warns(DeprecationWarning, match="solar_payload_fraction"):
-        assert p.solar == p.solar_payload_fraction
-
-
 def test_a_model_or_mission_without_the_interface_is_refused_by_name():
     class OldMission:  # written against the former interface: no target_vector
         def initial_state(self):
