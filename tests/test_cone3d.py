@@ -105,9 +105,7 @@ def test_every_cone_form_admits_the_cone_and_refuses_outside_it(form):
         u = opti.variable(3, 1)
         opti.set_initial(u, u_value)  # "sqrt" has no derivative at u = 0, IPOPT's default start
         opti.subject_to(u == u_value)
-        for c in cone_constraints(
-            u[0, :], u[1, :], u[2, :], math.tan(ALPHA_MAX), form, variable=lambda n, r, k: opti.variable(r, k)
-        ):
+        for c in cone_constraints(u, math.tan(ALPHA_MAX), form, variable=lambda n, r, k: opti.variable(r, k)):
             opti.subject_to(c)
         opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "max_iter": 200})
         try:
@@ -132,4 +130,4 @@ def test_pair_angle_starts_from_the_guess_and_bad_forms_are_refused():
         Sail(0.5, 20.0, cone_form="cubic")
     with pytest.raises(ValueError, match="variable = None"):
         x = ca.MX.sym("u", 3, 2)
-        cone_constraints(x[0, :], x[1, :], x[2, :], 0.3, "pair")
+        cone_constraints(x, 0.3, "pair")

@@ -24,13 +24,16 @@ SOLVERS = ("direct", "indirect", "verification")
 MAX_MODULE_LINES = 700
 #: Parameters a function may take (self and cls not counted).
 MAX_PARAMETERS = 6
-#: Functions allowed more than MAX_PARAMETERS parameters, at most three, each with why. The
-#: physics formulas take the physical quantities they are written in.
-PARAMETER_EXEMPTIONS = {}
-#: Bounds that only go down as the boundary's redesign proceeds: the counts measured on main when
-#: the bound was last lowered (the closing goal is len(PARAMETER_EXEMPTIONS) and 0).
-LONG_PARAMETER_LISTS_AT_MOST = 29
-PROBES_AT_MOST = 41
+#: Functions allowed more than MAX_PARAMETERS parameters, at most three, each with why (besides
+#: dataclass constructors, which this walk does not see: their parameters are their fields).
+PARAMETER_EXEMPTIONS = {
+    # Janhunen & Sandroos 2007, Eq. (8): the force per length in the plasma's own quantities (density,
+    # speed, electron temperature, as arrays along the distance), the tether's voltage and radius, K and r0.
+    "esail_ocp.models.physics:force_per_length_n_m": "a physical formula in its own quantities",
+    # Janhunen & Sandroos 2007, section 6: the wire budget at a voltage, of the wire's density, the
+    # gun's power per mass and Eq. (8)'s own options.
+    "esail_ocp.models.mass_budget:wire_budget": "a physical formula in its own quantities",
+}
 
 
 def modules() -> list[Path]:
@@ -83,12 +86,13 @@ def module_lines() -> dict[str, int]:
 def test_no_function_takes_more_than_six_parameters_but_the_exempted():
     found = dict(long_parameter_lists())
     assert len(PARAMETER_EXEMPTIONS) <= 3
-    assert len(found) <= LONG_PARAMETER_LISTS_AT_MOST, sorted(found.items())
+    unexempted = {name: n for name, n in found.items() if name not in PARAMETER_EXEMPTIONS}
+    assert not unexempted, unexempted
 
 
-def test_the_solvers_probe_no_more_attributes_than_the_bound():
+def test_the_solvers_ask_contracts_instead_of_probing_attributes():
     found = probes()
-    assert len(found) <= PROBES_AT_MOST, found
+    assert not found, found
 
 
 def test_no_module_is_longer_than_the_bound():
@@ -144,11 +148,11 @@ if __name__ == "__main__":
     print("|---|---|---|")
     print(
         f"| functions with more than {MAX_PARAMETERS} parameters | {len(long_parameter_lists())} | "
-        f"<= {LONG_PARAMETER_LISTS_AT_MOST} (test_no_function_takes_more_than_six_parameters_but_the_exempted) |"
+        f"only the {len(PARAMETER_EXEMPTIONS)} exempted (test_no_function_takes_more_than_six_parameters_but_the_exempted) |"
     )
     print(
         f"| attribute probes in {', '.join(SOLVERS)}, solution.py | {len(probes())} | "
-        f"<= {PROBES_AT_MOST} (test_the_solvers_probe_no_more_attributes_than_the_bound) |"
+        "0 (test_the_solvers_ask_contracts_instead_of_probing_attributes) |"
     )
     print(
         f"| largest module | {largest} ({lines[largest]} lines) | <= {MAX_MODULE_LINES} (test_no_module_is_longer_than_the_bound) |"

@@ -197,10 +197,11 @@ class RadialDirectSolution:
         )
 
 
-def _simulate(x0, beta, t_max, event, direction=0.0, powered=True, kappa=1.0):
-    """Integrate the radial motion until ``event(x)`` crosses zero in ``direction``, or t_max."""
-    accel = (lambda r: power_law_acceleration(r, beta, kappa)) if powered else (lambda r: 0.0)
-    u = [1.0 if powered else 0.0, 0.0]
+def _simulate(x0, beta, t_max, event, direction=0.0, kappa=1.0):
+    """Integrate the radial motion under beta (0: a coast) until ``event(x)`` crosses zero in
+    ``direction``, or t_max."""
+    accel = (lambda r: power_law_acceleration(r, beta, kappa)) if beta > 0.0 else (lambda r: 0.0)
+    u = [1.0 if beta > 0.0 else 0.0, 0.0]
 
     def rhs(_t, x):
         return polar_dynamics(x, u, accel)
@@ -235,7 +236,7 @@ def _guess(x0, kappa, e_jettison, max_tu, apsis_direction):
     x1 = sol1(t1)
     if abs(x1[2]) < 1e-12:  # already at the apsis
         return beta, t1, sol1, 0.0, None
-    t2, sol2 = _simulate(x1, 0.0, 1e3, lambda x: x[2], direction=apsis_direction, powered=False)
+    t2, sol2 = _simulate(x1, 0.0, 1e3, lambda x: x[2], direction=apsis_direction)
     if t2 is None:
         raise ValueError("the first guess's coast never reaches the target apsis")
     return beta, t1, sol1, t2, sol2
@@ -280,19 +281,29 @@ def _define(b: core.Builder, nodes: int, two_phase: bool) -> None:
     b.minimize(beta_ratio)
 
 
-def _solve(
-    mission: str,
-    target: dict,
-    orbit: ParkingOrbit,
-    kappa: float,
-    apsis_au,
-    e_escape,
-    max_powered_days: float,
-    nodes: int,
-    ipopt_options,
-) -> RadialDirectSolution:
+@dataclass(frozen=True)
+class _Posed:
+    """A radial mission as posed: its name and target (for the result), the parking orbit, the
+    law's exponent, the coast's final apsis [AU] or (escape) the final energy, the bound on the
+    powered time, the mesh and IPOPT's options."""
+
+    mission: str
+    target: dict
+    orbit: ParkingOrbit
+    kappa: float
+    apsis_au: float | None
+    e_escape: float | None
+    max_powered_days: float
+    nodes: int
+    ipopt_options: object = None
+
+
+def _solve(posed: _Posed) -> RadialDirectSolution:
     """Two-phase problem ending at the apsis ``apsis_au`` of the coast, or (escape) one phase
     ending on the energy ``e_escape``."""
+    mission, target, orbit, kappa = posed.mission, posed.target, posed.orbit, posed.kappa
+    apsis_au, e_escape, max_powered_days = posed.apsis_au, posed.e_escape, posed.max_powered_days
+    nodes, ipopt_options = posed.nodes, posed.ipopt_options
     x0 = orbit.state()
     max_tu = days_to_tu(max_powered_days)
     h = x0[0] * x0[3]  # conserved angular momentum under radial thrust (Eq. (2))
@@ -364,7 +375,7 @@ def _solve(
     pos_dev = vel_dev = None
     hint = "" if ok else f"IPOPT stopped with {message}; try more nodes (nodes={nodes} now) or another max_powered_days"
     if ok:
-        pos_dev, vel_dev, local = _resimulation_deviation(x0, beta_v, kappa, T1v, T2v, t, x, phase, is_node)
+        pos_dev, vel_dev, local = _resimulation_deviation(x0, (beta_v, kappa), (T1v, T2v), (t, x, phase, is_node))
         limit_km = RESIM_RTOL * float(np.max(x[0])) * AU_M * 1e-3
         if local > limit_km:
             ok, message = False, "Mesh_Too_Coarse"
@@ -398,8 +409,9 @@ def _solve(
     )
 
 
-def _resimulation_deviation(x0, beta, kappa, T1, T2, t, x, phase, is_node) -> tuple[float, float, float]:
-    """Re-integrate the solved beta and phase durations with DOP853 (rtol 1e-12).
+def _resimulation_deviation(x0, law: tuple, durations: tuple, samples: tuple) -> tuple[float, float, float]:
+    """Re-integrate the solved law ``(beta, kappa)`` and phase durations ``(T1, T2)`` from ``x0``
+    with DOP853 (rtol 1e-12), against the collocated ``samples`` ``(t, x, phase, is_node)``.
 
     Returns the largest position [km] and velocity [m/s] distance of the whole re-integrated
     flight from the collocated samples, and the largest position error [km] over one mesh
@@ -410,6 +422,7 @@ def _resimulation_deviation(x0, beta, kappa, T1, T2, t, x, phase, is_node) -> tu
     """
     from esail_ocp.verification.resimulation import position_difference_km, velocity_difference_m_s
 
+    (beta, kappa), (T1, T2), (t, x, phase, is_node) = law, durations, samples
     x_int = np.empty_like(x)
     start = x0
     local = 0.0
@@ -461,7 +474,7 @@ def solve_distance(
     R = _validate.positive("distance_au", distance_au)
     if R <= 0.5 * orbit.r0_au:
         raise ValueError(f"distance_au = {distance_au!r} is out of range: must exceed r0/2 = {0.5 * orbit.r0_au:g} AU (Eq. (30))")
-    return _solve("distance", {"distance_au": R}, orbit, kappa, R, None, max_days, nodes, ipopt_options)
+    return _solve(_Posed("distance", {"distance_au": R}, orbit, kappa, R, None, max_days, nodes, ipopt_options))
 
 
 def solve_resonance(
@@ -487,7 +500,7 @@ def solve_resonance(
     a_k = q ** (2.0 / 3.0) * orbit.a_au
     # the target orbit keeps the parking orbit's semilatus rectum p0 = a: its aphelion, Eq. (36)
     r_a = a_k * (1.0 + math.sqrt(1.0 - orbit.a_au / a_k))
-    return _solve("resonance", {"ratio": q}, orbit, kappa, r_a, None, max_days, nodes, ipopt_options)
+    return _solve(_Posed("resonance", {"ratio": q}, orbit, kappa, r_a, None, max_days, nodes, ipopt_options))
 
 
 def solve_escape(
@@ -507,4 +520,4 @@ def solve_escape(
     orbit, kappa, nodes, max_days = _common(orbit, kappa, nodes, max_powered_days)
     v_inf = _validate.in_range("v_inf_km_s", v_inf_km_s, 0.0, V_INF_MAX_KM_S)
     v = v_inf * 1e3 / VU_M_S
-    return _solve("escape", {"v_inf_km_s": v_inf}, orbit, kappa, None, 0.5 * v * v, max_days, nodes, ipopt_options)
+    return _solve(_Posed("escape", {"v_inf_km_s": v_inf}, orbit, kappa, None, 0.5 * v * v, max_days, nodes, ipopt_options))

@@ -69,13 +69,13 @@ def check_cone_form(form: str) -> str:
 
 
 def cone_constraints(
-    u_r, u_t, u_n, tan_alpha_max, form: str = DEFAULT_CONE_FORM, radial_only: bool = False, variable=None, ball: bool = True
+    u, tan_alpha_max, form: str = DEFAULT_CONE_FORM, radial_only: bool = False, variable=None, ball: bool = True
 ) -> list:
     """The 3D control set as Opti constraint expressions on CasADi rows ``u_r``, ``u_t``, ``u_n``.
 
     Parameters
     ----------
-    u_r, u_t, u_n : CasADi rows
+    u : CasADi matrix (3, m)
         The control in the state model's control frame (the Sun line first), one sample per column.
     tan_alpha_max : float or CasADi scalar
         tan of the cone's half-angle (a parameter of a built problem).
@@ -96,6 +96,7 @@ def cone_constraints(
     list of CasADi constraint expressions
     """
     check_cone_form(form)
+    u_r, u_t, u_n = u[0, :], u[1, :], u[2, :]
     if radial_only:
         return [u_t == 0, u_n == 0, (0.0 <= u_r) <= 1.0] if ball else [u_t == 0, u_n == 0, u_r >= 0]
     unit = [u_r**2 + u_t**2 + u_n**2 - 1.0 <= 0] if ball else []

@@ -298,7 +298,7 @@ class Sail(PropulsionBase):
         :func:`esail_ocp.models.cone3d.cone_constraints` in :attr:`cone_form`, tan(alpha_max) = p[2]
         (``variable`` creates the variables the form adds)."""
         radial = self.alpha_max == 0.0
-        return cone_constraints(u[0, :], u[1, :], u[2, :], p[2], self.cone_form, radial_only=radial, variable=variable)
+        return cone_constraints(u, p[2], self.cone_form, radial_only=radial, variable=variable)
 
     def direct_control_initial_3d(self, u) -> dict:
         """Starting values of the variables :meth:`direct_control_set_3d` adds, for controls ``u`` (3, m)."""

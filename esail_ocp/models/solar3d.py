@@ -47,7 +47,7 @@ def solar_control_set_3d(u, alpha_max_deg: float, relaxed: bool = False, variabl
         return unit + [-n_r <= 0]
     radial = alpha_max_deg == 0.0
     tan_max = 0.0 if radial else math.tan(math.radians(alpha_max_deg))
-    return unit + cone_constraints(n_r, n_t, n_n, tan_max, SOLAR_CONE_FORM, radial_only=radial, variable=variable, ball=False)
+    return unit + cone_constraints(u, tan_max, SOLAR_CONE_FORM, radial_only=radial, variable=variable, ball=False)
 
 
 def solar_control_initial_3d(u, alpha_max_deg: float) -> dict:
