@@ -26,6 +26,7 @@ import pandas as pd
 from esail_ocp import DistanceMission, EscapeMission, ParkingOrbit, ResonanceMission, Sail, solve, solve_indirect
 from esail_ocp.analytic import radial
 from esail_ocp.direct import radial as radial_direct
+from esail_ocp.options import SolveOptions
 
 MINIMA = [
     ("distance", 1.524),
@@ -76,7 +77,7 @@ def minimum_row(kind: str, target, kappa: float) -> dict:
 def steered_row(mission, a0: float, alpha_max: float) -> dict:
     sail = Sail(a0, alpha_max)
     t0 = time.perf_counter()
-    direct = solve(mission, sail)
+    direct = solve(mission, sail, SolveOptions(multi_start=False))  # the spiral start: one extremal, both ways
     t1 = time.perf_counter()
     indirect = solve_indirect(mission, sail, direct) if direct.success else None
     t2 = time.perf_counter()

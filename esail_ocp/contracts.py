@@ -199,6 +199,9 @@ class Mission(Protocol):
     def terminal_constraints(self, xf, target=None) -> list:
         """psi(x(tf)) = 0 (planar and orbit missions; a dated mission's need its dates: :meth:`ends`)."""
 
+    def terminal_miss(self, xf) -> tuple:
+        """How far the final state ``xf`` is from the target, in mission units (re-simulation's report)."""
+
     def initial_guess(self, sail: Propulsion):
         """The mission's own first guess; raises :class:`esail_ocp.Unreachable` when it never arrives."""
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 
 import casadi as ca
 import numpy as np
@@ -255,7 +256,7 @@ def test_fixed_arrival_gives_the_smallest_a0(mean_orbit_optimum):
     mission = body_transfer("earth", "mars", "2031-05-15")
     fastest = solve_dated(mission, sail, reference=mean_orbit_optimum)
     arrive = mission.depart_days + fastest.tf_days + 30.0
-    found = solve_arriving(mission, sail, arrive, reference=mean_orbit_optimum)
+    found = solve_arriving(replace(mission, reference_solution=mean_orbit_optimum), sail, arrive)
     assert found.success, found.hint
     assert found.sail.a0_mm_s2 < sail.a0_mm_s2
     assert abs(mission.depart_days + found.tf_days - arrive) <= 1e-3
@@ -268,7 +269,10 @@ def test_a_flyby_that_cannot_make_its_date_is_an_explicit_failure(mean_orbit_opt
     so (status failed, No_A0_Found), without a flight time."""
     mission = body_transfer("earth", "mars", "2031-05-01", flyby=True)
     found = solve_arriving(
-        mission, mean_orbit_optimum.sail, parse_date("2031-06-01"), reference=mean_orbit_optimum, a0_max_mm_s2=1.5
+        replace(mission, reference_solution=mean_orbit_optimum),
+        mean_orbit_optimum.sail,
+        parse_date("2031-06-01"),
+        a0_max_mm_s2=1.5,
     )
     assert found.status == "failed" and found.message == "No_A0_Found"
     assert found.tf_days is None and "not a proof" in found.hint

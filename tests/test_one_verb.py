@@ -25,16 +25,17 @@ def test_circle_to_circle_is_one_start_and_the_papers_answer(mars_solution):
 
 def test_steered_escape_starts_from_the_spiral_and_the_dive():
     """Escape from the 1 AU circle at 1 mm/s^2, 20 deg: the spiral start (docs/method.md, section
-    20: 1223.83 days) and the dive to 0.7 AU (the same section's plain solve on the default mesh,
-    668.37 days, reached before by ``solve(mission, sail, guess=mission.dive_guess(sail, 0.7))``);
-    the verb keeps the dive. Both to 0.01 days: the table's rounding."""
+    20: 1223.83 days, to the table's 0.01 days) and the dive to 0.7 AU; the verb keeps the dive,
+    and is at least as fast as the dive's specialised call before it,
+    ``solve(mission, sail, guess=mission.dive_guess(sail, 0.7))`` (to the NLP's 1e-9)."""
     mission, sail = EscapeMission(), Sail(1.0, 20.0)
     solution = solve(mission, sail)
     assert solution.success, solution.hint
     spiral, dive = solution.starts
     assert isinstance(spiral, StartResult) and spiral.start == "first guess" and dive.start == "dive to 0.7 AU"
     assert spiral.tf_days == pytest.approx(1223.83, abs=0.01)
-    assert dive.tf_days == pytest.approx(668.37, abs=0.01)
+    specialised = solve(mission, sail, guess=mission.dive_guess(sail, 0.7))
+    assert solution.tf_days <= specialised.tf_days * (1.0 + 1e-9) and solution.tf_days < 0.6 * spiral.tf_days
     assert solution.tf_days == dive.tf_days  # the fastest start kept ...
     assert solution.verification is not None  # ... and re-simulated
     assert solution.to_dict()["starts"][1]["start"] == "dive to 0.7 AU"
@@ -79,6 +80,9 @@ def test_a_user_written_mission_supplies_its_own_starts(mars_solution):
 
         def initial_guess(self, sail):
             return base.initial_guess(sail)
+
+        def terminal_miss(self, xf):
+            return base.terminal_miss(xf)
 
         def to_dict(self):
             return base.to_dict()

@@ -17,6 +17,7 @@ from esail_ocp import Sail, compare, solve, solve_indirect
 from esail_ocp.analytic import flight_times, radial, well
 from esail_ocp.analytic.parking import ParkingOrbit
 from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
+from esail_ocp.options import SolveOptions
 
 MISSIONS = {
     "escape": EscapeMission(),
@@ -38,7 +39,10 @@ SLOW_MISSIONS = {"distance_1.524"}
 def test_direct_and_indirect_agree(name):
     mission = MISSIONS[name]
     sail = Sail(a0_mm_s2=1.5, alpha_max_deg=20.0)
-    direct = solve(mission, sail)
+    # the mission's own first start: one extremal, direct against indirect on the default mesh (a
+    # steered escape's dive start passes close to the Sun, where the uniform mesh needs the
+    # refinement: tests/test_esail_huo.py checks it refined)
+    direct = solve(mission, sail, SolveOptions(multi_start=False))
     assert direct.success, direct.hint
     indirect = solve_indirect(mission, sail, direct)
     assert indirect.success, indirect.message

@@ -121,7 +121,7 @@ def test_the_departure_scan_keeps_the_fastest_and_lists_every_start():
     assert all(s.fixed_tf_days is not None and s.fixed_tf_days >= s.tf_days for s in best.starts)
     assert best.to_dict()["starts"][0]["start"] == 0.0
     assert "solution" not in best.to_dict()["starts"][0]
-    single = solve(mission, sail)  # the anomaly free from the first guess: the slower optimum
+    single = solve(mission, sail, guess=mission.initial_guess(sail))  # the anomaly free from the first guess: the slower optimum
     for solution in (best, single):
         indirect = solve_indirect(solution)
         assert indirect.success and solution.tf_days == pytest.approx(indirect.tf_days, rel=1e-4)

@@ -14,13 +14,14 @@ from dataclasses import replace
 
 from esail_ocp import _validate
 from esail_ocp.direct.multistart import solve
+from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.missions.dated import BodyTransfer
 from esail_ocp.missions.ephemeris import format_date
 from esail_ocp.options import SolveOptions
 from esail_ocp.solution import Solution
 
 
-def orbit_to_orbit(mission: BodyTransfer, sail, options: SolveOptions | None = None) -> Solution:
+def orbit_to_orbit(mission: BodyTransfer, sail, options: SolveOptions | None = None, *, longitudes_deg=None) -> Solution:
     """The orbit-to-orbit optimum between the bodies' orbits at the window's middle
     (:meth:`BodyTransfer.reference`): the phasing's reference, and the lower bound the dated
     transfers approach (docs/method.md, section 22).
@@ -33,12 +34,14 @@ def orbit_to_orbit(mission: BodyTransfer, sail, options: SolveOptions | None = N
         The propulsion model.
     options : SolveOptions, optional
         As for :func:`esail_ocp.solve`.
+    longitudes_deg : sequence of float, optional
+        The departure longitudes of its starts (:func:`~esail_ocp.direct.transfer.solve_transfer`).
 
     Returns
     -------
     Solution
     """
-    return solve(replace(mission, reference_solution=None).reference(), sail, options)
+    return solve_transfer(replace(mission, reference_solution=None).reference(), sail, options, longitudes_deg=longitudes_deg)
 
 
 def solve_dated(mission: BodyTransfer, sail, options: SolveOptions | None = None, *, reference=None, dates_days=None) -> Solution:

@@ -166,9 +166,10 @@ def _best_of_starts(mission, sail, options: SolveOptions) -> Solution:
     if not options.multi_start:
         starts = starts[:1]
     t_start = time.perf_counter()
-    records, best, first = [], None, None
+    records, best, first, released = [], None, None, False
     for start in starts:
         solution, held = _solve_start(start, sail, _start_options(options, start))
+        released = released or held is not None
         if first is None:
             first = solution
             if solution.status == "unreachable":
@@ -187,8 +188,8 @@ def _best_of_starts(mission, sail, options: SolveOptions) -> Solution:
         if solution.success and (best is None or mission.figure_of_merit_days(solution) < mission.figure_of_merit_days(best)):
             best = solution
     answer = first if best is None else best
-    if len(starts) < 2:
-        return answer
+    if len(starts) < 2 and not released:
+        return answer  # the mission's own first guess, solved once: nothing to list
     spent = time.perf_counter() - t_start
     return replace(answer, starts=tuple(records), timings={**answer.timings, "starts": len(starts), "all_starts_s": spent})
 

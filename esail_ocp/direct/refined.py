@@ -171,7 +171,8 @@ class RefinedSolution(Solution):
     Fig. 9):
 
     >>> from esail_ocp import RefinedSolution, Rendezvous, Sail, solve
-    >>> refined = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), refine=True)
+    >>> from esail_ocp.options import RefineOptions, SolveOptions
+    >>> refined = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), SolveOptions(refine=RefineOptions()))
     >>> isinstance(refined, RefinedSolution), refined.status
     (True, 'optimal')
     >>> len(refined.switch_times_days)

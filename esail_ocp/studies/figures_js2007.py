@@ -32,20 +32,22 @@ def _js_fig1_table(p, execution):
 
 
 def _draw_js_fig1(table, p):
-    from esail_ocp.plotting import plot_curves
+    from esail_ocp.plotting import CurveStyle, plot_curves
 
     return plot_curves(
         table,
         "v0_kv",
         "force_nN_m",
         "te_ev",
-        xlabel="V0 [kV]",
-        ylabel="dF/dz [nN/m]",
-        group_label="T_e = {:g} eV",
-        styles=("-k", ":k", "--k"),
-        title=(
-            f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
-            f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"
+        style=CurveStyle(
+            xlabel="V0 [kV]",
+            ylabel="dF/dz [nN/m]",
+            group_label="T_e = {:g} eV",
+            styles=("-k", ":k", "--k"),
+            title=(
+                f"Janhunen & Sandroos 2007, Fig. 1: force per unit length, Eq. (8)\n"
+                f"n0 = 7.3 cm⁻³, v = 400 km/s, r_w = {float(p['rw_um']):g} µm"
+            ),
         ),
     )
 

@@ -42,10 +42,10 @@ TABLE_1_TOLERANCE = 5.1e-5
 
 
 def _mqa_fig4_table(p, execution):
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic import parking, radial, well
 
-    orbit, kappa = radial.ParkingOrbit(), float(p["kappa"])
-    b_star = radial.tangency(orbit, kappa).beta_star
+    orbit, kappa = parking.ParkingOrbit(), float(p["kappa"])
+    b_star = well.tangency(orbit, kappa).beta_star
     rows = []
     for f in p["beta_fraction"]:
         m = radial.motion(float(f) * b_star, orbit, kappa)
@@ -59,7 +59,7 @@ def _mqa_fig4_table(p, execution):
             }
         )
     table = pd.DataFrame(rows)
-    r_a = radial.aphelion(0.9 * b_star, orbit, kappa)
+    r_a = well.aphelion(0.9 * b_star, orbit, kappa)
     ok = bool(table["aphelion_r0"].notna().all() and (table["aphelion_accel"] < 0).all())
     return (
         table,
@@ -80,13 +80,13 @@ def _draw_mqa_fig4(table, p):
 
 
 def _mqa_fig7_table(p, execution):
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic import parking, well
 
     kappa, p0 = float(p["kappa"]), float(p["p0_au"])
     rows = []
     for e0 in p["e0"]:
         for th in p["theta0_deg"]:
-            tan = radial.tangency(radial.ParkingOrbit(p0 / (1.0 - float(e0) ** 2), float(e0), float(th)), kappa)
+            tan = well.tangency(parking.ParkingOrbit(p0 / (1.0 - float(e0) ** 2), float(e0), float(th)), kappa)
             rows.append({"p0_au": p0, "e0": float(e0), "theta0_deg": float(th), "beta_star": tan.beta_star, "r_t_tilde": tan.x_t})
     table = pd.DataFrame(rows)
     rising = all(
@@ -100,7 +100,7 @@ def _mqa_fig7_table(p, execution):
 
 
 def _draw_mqa_fig7(table, p):
-    from esail_ocp.plotting import plot_curves, subplots
+    from esail_ocp.plotting import CurveStyle, plot_curves, subplots
 
     fig, (ax_b, ax_x) = subplots(
         1,
@@ -116,34 +116,38 @@ def _draw_mqa_fig7(table, p):
         "theta0_deg",
         "beta_star",
         "e0",
-        xlabel="initial polar angle theta0 [deg]",
-        ylabel="beta*",
-        title="(a) dimensionless characteristic acceleration",
+        style=CurveStyle(
+            xlabel="initial polar angle theta0 [deg]",
+            ylabel="beta*",
+            title="(a) dimensionless characteristic acceleration",
+            **common,
+        ),
         ax=ax_b,
-        **common,
     )
     plot_curves(
         table,
         "theta0_deg",
         "r_t_tilde",
         "e0",
-        xlabel="initial polar angle theta0 [deg]",
-        ylabel="r~_t = ln(r_t / r0)",
-        title="(b) non-Keplerian orbit dimensionless radius",
+        style=CurveStyle(
+            xlabel="initial polar angle theta0 [deg]",
+            ylabel="r~_t = ln(r_t / r0)",
+            title="(b) non-Keplerian orbit dimensionless radius",
+            **common,
+        ),
         ax=ax_x,
-        **common,
     )
     return fig
 
 
 def _mqa_fig8_table(p, execution):
-    from esail_ocp.analytic import radial
+    from esail_ocp.analytic import well
 
     kappa = float(p["kappa"])
     rows = []
     for p0 in p["p0_au"]:
         for e0 in p["e0"]:
-            beta, theta0 = radial.beta_star_min(float(p0) / (1.0 - float(e0) ** 2), float(e0), kappa)
+            beta, theta0 = well.beta_star_min(float(p0) / (1.0 - float(e0) ** 2), float(e0), kappa)
             rows.append(
                 {
                     "p0_au": float(p0),
@@ -171,18 +175,20 @@ def _mqa_fig8_table(p, execution):
 
 
 def _draw_mqa_fig8(table, p):
-    from esail_ocp.plotting import plot_curves
+    from esail_ocp.plotting import CurveStyle, plot_curves
 
     fig = plot_curves(
         table,
         "e0",
         "beta_star_min",
         "p0_au",
-        xlabel="parking orbit eccentricity e0",
-        ylabel="beta*_min",
-        group_label="p0 = {:g} AU",
-        styles=("-k", "--k", "-.k", ":k"),
-        title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}",
+        style=CurveStyle(
+            xlabel="parking orbit eccentricity e0",
+            ylabel="beta*_min",
+            group_label="p0 = {:g} AU",
+            styles=("-k", "--k", "-.k", ":k"),
+            title=f"Mengali et al. 2012, Fig. 8: minimum beta* to escape, kappa = {float(p['kappa']):g}",
+        ),
     )
     ax = fig.axes[0]
     for p0, g in table.groupby("p0_au"):

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import _validate
-from esail_ocp.direct.solver import solve
+from esail_ocp.direct import solve
 from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.indirect import solve_indirect
 from esail_ocp.missions.orbits import KeplerOrbit

@@ -39,9 +39,12 @@ import numpy as np
 import pandas as pd
 
 from esail_ocp import _validate
-from esail_ocp.analytic.radial import RATIO_MAX, ParkingOrbit, parse_ratio, ratio_label, resonance, tangency, work
+from esail_ocp.analytic.parking import ParkingOrbit
+from esail_ocp.analytic.radial import RATIO_MAX, parse_ratio, ratio_label, resonance
+from esail_ocp.analytic.well import tangency, work
 from esail_ocp.constants import TU_DAYS, canonical_to_mm_s2
-from esail_ocp.data.catalogues import Catalogue, read_catalogue
+from esail_ocp.data.catalogues import read_catalogue
+from esail_ocp.data.table import Catalogue
 from esail_ocp.models.esail import KAPPA_DEFAULT
 
 #: Period ratios q T_n / T_0 at or below this are infeasible (as in :func:`esail_ocp.analytic.radial.resonance`).
@@ -348,7 +351,7 @@ def _case_b_fraction(rows: pd.DataFrame) -> float | None:
 def _prepare(catalogue, q, kappa):
     """The checked inputs of a study: kappa, the q values, the elements, the Catalogue (or None)
     and the tangency of the 1 AU circle for this kappa (computed once per study)."""
-    from esail_ocp.analytic.radial import _kappa
+    from esail_ocp.analytic.well import _kappa
 
     kappa = _kappa(kappa)
     qs = _check_q(q)
@@ -406,7 +409,7 @@ def nodal_study(catalogue="gtoc5", q=(1.0, 1.5, 2.0), kappa: float = KAPPA_DEFAU
     Parameters
     ----------
     catalogue : Catalogue, DataFrame, or str
-        A :class:`esail_ocp.data.catalogues.Catalogue`, a DataFrame with ``a_au``, ``e``, ``argp_deg``
+        A :class:`esail_ocp.data.table.Catalogue`, a DataFrame with ``a_au``, ``e``, ``argp_deg``
         (and ``designation``), or what :func:`esail_ocp.data.catalogues.read_catalogue` reads:
         ``"gtoc5"``, ``"mpc"`` (the shipped files) or a path.
     q : float, str or sequence

@@ -292,7 +292,7 @@ class PayloadComparison:
 
 def payload_comparison(a0_mm_s2: float = 0.5, rw_um: float = 10.0, sail_loading_g_m2: float = 10.0) -> PayloadComparison:
     """The paper's payload comparison at ``a0_mm_s2`` (defaults: its 0.5 mm/s^2, 10 um, 10 g/m^2)."""
-    from esail_ocp.models.physics import payload_fraction_fit
+    from esail_ocp.models.mass_budget import payload_fraction_fit
     from esail_ocp.models.solar_sail import solar_payload_fraction
 
     return PayloadComparison(
