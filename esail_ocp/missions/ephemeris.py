@@ -95,8 +95,33 @@ STANDISH_VALID = ("1800-01-01", "2050-12-31")
 
 
 def parse_date(text: str, name: str = "date") -> float:
-    """TDB days from J2000 of an ISO date ``"YYYY-MM-DD"`` or date-time ``"YYYY-MM-DDTHH:MM[:SS]"``
-    (read as TDB; no time zone). ``ValueError`` naming ``name`` for anything else."""
+    """TDB days from J2000 of an ISO date ``"YYYY-MM-DD"`` or date-time ``"YYYY-MM-DDTHH:MM[:SS]"``.
+
+    Parameters
+    ----------
+    text : str
+        The date, read as TDB (no time zone).
+    name : str
+        What the date is, named in the error message.
+
+    Returns
+    -------
+    float
+        TDB days from J2000 (2000-01-01T12:00:00 TDB).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``, for anything but such a date.
+
+    Examples
+    --------
+    >>> from esail_ocp import parse_date
+    >>> parse_date("2000-01-01T12:00")  # J2000 itself
+    0.0
+    >>> parse_date("2001-01-01T12:00")  # 2000 is a leap year
+    366.0
+    """
     if not isinstance(text, str):
         raise ValueError(f"{name} = {text!r} is out of range: must be an ISO date string such as '2030-01-01'")
     try:
@@ -111,7 +136,26 @@ def parse_date(text: str, name: str = "date") -> float:
 
 
 def format_date(days: float) -> str:
-    """The ISO date-time (TDB, to the second) of ``days`` TDB days from J2000."""
+    """The ISO date-time (TDB, to the second) of ``days`` TDB days from J2000.
+
+    Parameters
+    ----------
+    days : float
+        TDB days from J2000, as :func:`parse_date` returns them.
+
+    Returns
+    -------
+    str
+        ``"YYYY-MM-DDTHH:MM:SS"`` (TDB).
+
+    Examples
+    --------
+    >>> from esail_ocp import format_date
+    >>> format_date(0.0)
+    '2000-01-01T12:00:00'
+    >>> format_date(0.5)
+    '2000-01-02T00:00:00'
+    """
     days = _validate.finite("days", days)
     try:
         return (J2000 + timedelta(seconds=round(days * 86400.0))).isoformat(timespec="seconds")
@@ -170,6 +214,7 @@ class Ephemeris:
     Parameters
     ----------
     name : str
+        The body's name, shown in messages and plots.
     epoch_days : float
         TDB days from J2000 of ``elements``.
     elements : tuple
@@ -183,6 +228,15 @@ class Ephemeris:
         The dates (ISO) outside which the elements are not valid: a time outside is refused.
     warn_after_days : float, optional
         Warn when used farther than this from the epoch (the two-body orbit of an asteroid).
+
+    Examples
+    --------
+    >>> from esail_ocp import Ephemeris
+    >>> body = Ephemeris("circle", 0.0, (1.0, 0.0, 0.0, 0.0, 0.0, 0.0))  # a two-body circle at 1 AU
+    >>> body.position_au(0.0).tolist()
+    [1.0, 0.0, 0.0]
+    >>> body.state(0.0).shape  # (x, y, z, v_x, v_y, v_z), canonical
+    (6,)
     """
 
     name: str
@@ -339,7 +393,27 @@ class EphemerisWarning(UserWarning):
 
 
 def planet_ephemeris(name: str) -> Ephemeris:
-    """A planet from Standish's Table 1 (``"earth"``: the Earth-Moon barycentre), valid 1800-2050."""
+    """A planet from Standish's Table 1 (``"earth"``: the Earth-Moon barycentre), valid 1800-2050.
+
+    Parameters
+    ----------
+    name : str
+        ``"mercury"`` to ``"neptune"``, in any case.
+
+    Returns
+    -------
+    Ephemeris
+        The table's mean elements and their rates, J2000 the epoch.
+
+    Examples
+    --------
+    >>> from esail_ocp import planet_ephemeris
+    >>> mars = planet_ephemeris("mars")
+    >>> mars.elements[:2]  # a [AU] and e at J2000 (Standish, Table 1)
+    (1.52371034, 0.0933941)
+    >>> mars.valid
+    ('1800-01-01', '2050-12-31')
+    """
     key = str(name).strip().lower()
     if key not in STANDISH_TABLE_1:
         raise ValueError(f"name = {name!r} is not a planet: must be one of {sorted(STANDISH_TABLE_1)}")
@@ -356,8 +430,32 @@ def planet_ephemeris(name: str) -> Ephemeris:
 
 
 def asteroid_ephemeris(row, name: str | None = None) -> Ephemeris:
-    """An asteroid from a catalogue row (:mod:`esail_ocp.data.catalogues`: ``epoch_mjd``, ``a_au``,
-    ``e``, ``i_deg``, ``node_deg``, ``argp_deg``, ``mean_anomaly_deg``): a two-body orbit from its epoch."""
+    """An asteroid from a catalogue row: a two-body orbit from its epoch.
+
+    Parameters
+    ----------
+    row : Mapping or pandas.Series
+        A row of a catalogue (:mod:`esail_ocp.data.catalogues`) with ``epoch_mjd``, ``a_au``,
+        ``e``, ``i_deg``, ``node_deg``, ``argp_deg`` and ``mean_anomaly_deg``.
+    name : str, optional
+        The body's name; by default the row's ``designation``.
+
+    Returns
+    -------
+    Ephemeris
+        Without element rates; it warns (:class:`EphemerisWarning`) when used more than
+        :data:`ASTEROID_WARN_DAYS` from its epoch.
+
+    Examples
+    --------
+    >>> from esail_ocp import asteroid_ephemeris
+    >>> row = dict(epoch_mjd=51544.5, a_au=1.0, e=0.0, i_deg=0.0, node_deg=0.0, argp_deg=0.0, mean_anomaly_deg=0.0)
+    >>> body = asteroid_ephemeris(row, "circle")
+    >>> body.epoch_days  # MJD 51544.5 is J2000
+    0.0
+    >>> body.position_au(0.0).tolist()
+    [1.0, 0.0, 0.0]
+    """
     label = name or str(row.get("designation", "asteroid"))
     columns = ("epoch_mjd", "a_au", "e", "i_deg", "node_deg", "argp_deg", "mean_anomaly_deg")
     missing = [k for k in columns if k not in row]
@@ -385,11 +483,20 @@ def body_ephemeris(name: str, catalogue=None) -> Ephemeris:
     Returns
     -------
     Ephemeris
+        A planet's (:func:`planet_ephemeris`) or the asteroid's (:func:`asteroid_ephemeris`).
 
     Raises
     ------
     ValueError
         If neither a planet nor exactly one catalogued body matches.
+
+    Examples
+    --------
+    >>> from esail_ocp import body_ephemeris
+    >>> body_ephemeris("earth").name
+    'Earth-Moon barycentre'
+    >>> body_ephemeris("Mars").elements[0]  # a [AU] (Standish, Table 1)
+    1.52371034
     """
     if isinstance(name, str) and name.strip().lower() in STANDISH_TABLE_1:
         return planet_ephemeris(name)
