@@ -65,6 +65,25 @@ def solve_dated(mission: BodyTransfer, sail, options: SolveOptions | None = None
         The fastest converged start's solution (its mission carries its dates:
         :meth:`BodyTransfer.solved`), with ``starts`` listing every start where there were several
         (:class:`~esail_ocp.direct.multistart.StartResult`); if none converged, the first start's failure.
+
+    Examples
+    --------
+    A dated transfer from two given start dates (the solves, a minute or so, are skipped here):
+
+    >>> from esail_ocp import Sail, body_transfer, parse_date, solve_dated
+    >>> mission = body_transfer("earth", "mars", "2030-01-01", window_days=365)
+    >>> dates = [parse_date("2030-03-01"), parse_date("2030-09-01")]
+    >>> sol = solve_dated(mission, Sail(1.0, 20.0), dates_days=dates)  # doctest: +SKIP
+    >>> sol.status, len(sol.starts)  # doctest: +SKIP
+    ('optimal', 2)
+
+    Only a dated mission is accepted:
+
+    >>> from esail_ocp import Rendezvous
+    >>> solve_dated(Rendezvous.to_target("mars"), Sail(1.0, 20.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: mission = ... is out of range: must be a BodyTransfer
     """
     if not isinstance(mission, BodyTransfer):
         raise ValueError(f"mission = {mission!r} is out of range: must be a BodyTransfer")
@@ -128,6 +147,23 @@ def solve_arriving(
         arrival. Where no a0 up to ``a0_max_mm_s2`` arrives by the date, status ``"failed"`` with
         message ``"No_A0_Found"``: that none was found, which is no proof that none exists (the
         direct solver finds local optima).
+
+    Examples
+    --------
+    The least sail that reaches Mars by a date (a search of several solves, minutes, skipped here):
+
+    >>> from esail_ocp import Sail, body_transfer, parse_date, solve_arriving
+    >>> mission = body_transfer("earth", "mars", "2030-01-01", window_days=365)
+    >>> sol = solve_arriving(mission, Sail(1.0, 20.0), parse_date("2031-06-01"))  # doctest: +SKIP
+    >>> sol.status, sol.sail.a0_mm_s2 <= 10.0  # the search's largest a0  # doctest: +SKIP
+    ('optimal', True)
+
+    An arrival before the departure is refused at once:
+
+    >>> solve_arriving(mission, Sail(1.0, 20.0), parse_date("2029-01-01"))
+    Traceback (most recent call last):
+    ...
+    ValueError: arrive = 2029-01-01T00:00:00 is out of range: must be after the departure window opens (2030-01-01T00:00:00)
     """
     if not isinstance(mission, BodyTransfer):
         raise ValueError(f"mission = {mission!r} is out of range: must be a BodyTransfer")

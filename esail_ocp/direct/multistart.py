@@ -52,6 +52,16 @@ class StartResult:
         start holds nothing).
     solution : Solution or None
         The start's answer (its local optimum, to continue from: :mod:`esail_ocp.studies.inclination`).
+
+    Examples
+    --------
+    Built by the multi-start solvers (:func:`esail_ocp.solve_transfer`, :func:`esail_ocp.solve`
+    of a dated mission), one per start, in :attr:`Solution.starts`:
+
+    >>> from esail_ocp import StartResult
+    >>> start = StartResult(start=90.0, status="failed", message="Infeasible_Problem_Detected", tf_days=None, found=None)
+    >>> sorted(start.to_dict())
+    ['fixed_tf_days', 'found', 'message', 'start', 'status', 'tf_days']
     """
 
     start: float | str

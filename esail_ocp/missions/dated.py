@@ -84,6 +84,15 @@ class BodyTransfer(MissionBase):
         The dates and the excess velocity of a solution (set by :meth:`solved`), read by the end
         conditions when no others are given; ``solved_tf`` canonical, ``solved_v_inf`` the
         Cartesian excess velocity, canonical.
+
+    Examples
+    --------
+    >>> from esail_ocp import BodyTransfer, parse_date, planet_ephemeris
+    >>> mission = BodyTransfer(planet_ephemeris("earth"), planet_ephemeris("mars"), parse_date("2030-01-01"), window_days=365.0)
+    >>> mission.free_date, mission.flyby, mission.objective
+    (True, False, 'flight_time')
+    >>> mission.reference().target.name  # the orbit-to-orbit problem its first guesses come from
+    'Mars'
     """
 
     origin: Ephemeris
@@ -496,6 +505,20 @@ def body_transfer(
         The window's length [days]; 0 fixes the date.
     **options
         The other fields of :class:`BodyTransfer`.
+
+    Returns
+    -------
+    BodyTransfer
+        The mission, its bodies' ephemerides found by :func:`esail_ocp.missions.ephemeris.body_ephemeris`.
+
+    Examples
+    --------
+    >>> from esail_ocp import body_transfer, format_date
+    >>> mission = body_transfer("earth", "mars", "2030-01-01", window_days=1095, flyby=True)
+    >>> mission.origin.name, mission.target.name, mission.flyby
+    ('Earth-Moon barycentre', 'Mars', True)
+    >>> format_date(mission.depart_days + mission.window_days)  # the window's end
+    '2032-12-31T00:00:00'
     """
     bodies = [b if isinstance(b, Ephemeris) else body_ephemeris(b) for b in (origin, target)]
     days = parse_date(depart, "depart") if isinstance(depart, str) else _validate.finite("depart", depart)

@@ -336,11 +336,19 @@ def planet(name: str) -> KeplerOrbit:
     Returns
     -------
     KeplerOrbit
+        Named by the lower-case key (``"mars"``).
 
     Raises
     ------
     ValueError
         For an unknown name, with the nearest known names.
+
+    Examples
+    --------
+    >>> from esail_ocp import planet
+    >>> mars = planet("Mars")
+    >>> mars.name, mars.a_au, mars.e  # Standish, Table 1
+    ('mars', 1.52371034, 0.0933941)
     """
     key = _known_key(name)
     a, e, inc, _, varpi, node = STANDISH_J2000[key]
@@ -382,6 +390,15 @@ def body_orbit(name: str, catalogue=None) -> KeplerOrbit:
     ValueError
         If neither a planet nor exactly one catalogued body matches; an unknown planet-like
         name lists the nearest planets.
+
+    Examples
+    --------
+    >>> from esail_ocp import body_orbit
+    >>> body_orbit("venus").a_au  # Standish, Table 1
+    0.72333566
+    >>> eros = body_orbit("433 Eros")  # from the shipped MPC catalogue
+    >>> eros.name, round(eros.a_au, 3)
+    ('433 Eros', 1.458)
     """
     if isinstance(name, str) and name.strip().lower() in STANDISH_J2000:
         return planet(name)
