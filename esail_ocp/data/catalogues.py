@@ -218,6 +218,7 @@ def read_gtoc5(path, *, skip_malformed: bool = False) -> Catalogue:
     Returns
     -------
     Catalogue
+        ``format`` ``"gtoc5"``, ``notice`` the source's MIT licence notice.
 
     Raises
     ------
@@ -226,6 +227,16 @@ def read_gtoc5(path, *, skip_malformed: bool = False) -> Catalogue:
     ValueError
         On a malformed row (naming the file, the 1-based line number counting the header, and
         the reason), if the file is not in this format, or if no row is left.
+
+    Examples
+    --------
+    The shipped copy, read from its path:
+
+    >>> from importlib import resources
+    >>> from esail_ocp import read_gtoc5
+    >>> cat = read_gtoc5(resources.files("esail_ocp.data") / "gtoc5_ast_ephem.txt")
+    >>> cat.format, cat.n_bodies  # the asteroids of the GTOC5 problem
+    ('gtoc5', 7075)
     """
     data, p = _read_bytes(path)
     return _gtoc5(_text(data, str(p)), str(p), str(p), skip_malformed)
@@ -322,6 +333,22 @@ def read_mpc(path, *, skip_malformed: bool = False) -> Catalogue:
     ValueError
         On a malformed record (naming the file, the 0-based record index, the designation and the
         reason), if the file is not a JSON list, or if no NEA is left.
+
+    Examples
+    --------
+    An export of one record (433 Eros, the MPC's fields):
+
+    >>> import json, tempfile
+    >>> from pathlib import Path
+    >>> from esail_ocp import read_mpc
+    >>> eros = {"Number": "(433)", "Name": "Eros", "Principal_desig": "A898 PA", "Orbit_type": "Amor",
+    ...         "Epoch": 2461000.5, "a": 1.458121, "e": 0.222836, "i": 10.82847, "Node": 304.2701,
+    ...         "Peri": 178.92976, "M": 310.55432}
+    >>> path = Path(tempfile.mkdtemp()) / "nea_extended.json"
+    >>> _ = path.write_text(json.dumps([eros]))
+    >>> cat = read_mpc(path)
+    >>> cat.n_bodies, cat.elements["designation"][0], float(cat.elements["epoch_mjd"][0])  # MJD = JD - 2400000.5
+    (1, '433 Eros', 61000.0)
     """
     data, p = _read_bytes(path)
     return _mpc(_json(data, str(p)), str(p), str(p), skip_malformed)
@@ -439,6 +466,26 @@ def read_sbdb(path, *, skip_malformed: bool = False) -> Catalogue:
         On a malformed row (naming the file and the CSV line number, 1-based counting the header,
         or the JSON record index, 0-based, with the designation, and the reason), on a missing
         field, or if no NEA is left.
+
+    Examples
+    --------
+    A Query API answer of two bodies, one of them no NEA (q = a (1 - e) >= 1.3 AU):
+
+    >>> import json, tempfile
+    >>> from pathlib import Path
+    >>> from esail_ocp import read_sbdb
+    >>> answer = {
+    ...     "fields": ["full_name", "a", "e", "i", "om", "w", "ma", "epoch"],
+    ...     "data": [
+    ...         ["   433 Eros (A898 PA)", "1.458", "0.2229", "10.83", "304.3", "178.9", "310.6", "2461000.5"],
+    ...         ["     1 Ceres (A801 AA)", "2.766", "0.0786", "10.59", "80.25", "73.30", "291.4", "2461000.5"],
+    ...     ],
+    ... }
+    >>> path = Path(tempfile.mkdtemp()) / "sbdb.json"
+    >>> _ = path.write_text(json.dumps(answer))
+    >>> cat = read_sbdb(path)
+    >>> cat.format, cat.n_bodies, cat.excluded_not_nea
+    ('sbdb', 1, 1)
     """
     data, p = _read_bytes(path)
     text = _text(data, str(p))
@@ -480,6 +527,7 @@ def read_catalogue(source, *, skip_malformed: bool = False) -> Catalogue:
 
     Examples
     --------
+    >>> from esail_ocp import read_catalogue
     >>> cat = read_catalogue("gtoc5")
     >>> cat.n_bodies, float(cat.get("433 Eros")["argp_deg"])
     (7075, 178.757943)

@@ -68,6 +68,19 @@ class Catalogue:
     other_designations : tuple of tuple of str
         Per row of ``elements``, the body's other provisional designations (MPC ``Other_desigs``);
         empty when the source has none. :meth:`find` matches them too.
+
+    Examples
+    --------
+    Read by :func:`esail_ocp.data.catalogues.read_catalogue` and the readers beside it:
+
+    >>> from esail_ocp import read_catalogue
+    >>> from esail_ocp.data.table import COLUMNS
+    >>> cat = read_catalogue("gtoc5")
+    >>> tuple(cat.elements.columns) == COLUMNS
+    True
+    >>> eros = cat.get("433")  # by number, name or designation
+    >>> eros["designation"], float(eros["a_au"])  # as the file has it
+    ('433 Eros', 1.45815287)
     """
 
     elements: pd.DataFrame = field(repr=False)
