@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -38,6 +39,9 @@ from esail_ocp.missions.transfer import OrbitTransfer
 from esail_ocp.options import Execution, SolveOptions
 from esail_ocp.solution import Solution
 from esail_ocp.studies.tasks import run_tasks
+
+if TYPE_CHECKING:
+    from esail_ocp.data.table import Catalogue
 
 #: Families followed at once (the slowest dropped).
 MAX_FAMILIES = 3
@@ -78,6 +82,17 @@ class DepartureScan:
         The orbit-to-orbit minimum between the bodies' orbits (no phasing).
     best_solution : Solution or None
         The fastest point's direct solution (None when resumed without solving it, or none converged).
+
+    Examples
+    --------
+    Built by :func:`scan_departures` (the scan, many solves, is skipped here):
+
+    >>> from esail_ocp import Sail, body_transfer, scan_departures
+    >>> scan = scan_departures(body_transfer("earth", "mars", "2030-01-01", window_days=60), Sail(1.0, 20.0))  # doctest: +SKIP
+    >>> scan.table["departure_date"].nunique()  # one date every 10 days, both ends included  # doctest: +SKIP
+    7
+    >>> sorted(scan.scan_list()[0])  # doctest: +SKIP
+    ['departure_date', 'status', 'tf_days']
     """
 
     mission: BodyTransfer
@@ -197,6 +212,7 @@ class ScanOptions:
 
     Examples
     --------
+    >>> from esail_ocp import ScanOptions
     >>> ScanOptions(stretches=4).indirect
     True
     """
@@ -242,6 +258,24 @@ def scan_departures(
     Returns
     -------
     DepartureScan
+        One row per date and family of optima, with the orbit-to-orbit reference.
+
+    Examples
+    --------
+    A scan of two months of departures to Mars (minutes of solves, skipped here):
+
+    >>> from esail_ocp import ScanOptions, Sail, body_transfer, scan_departures
+    >>> mission = body_transfer("earth", "mars", "2030-01-01", window_days=60)
+    >>> scan = scan_departures(mission, Sail(1.0, 20.0), step_days=20.0, options=ScanOptions(indirect=False))  # doctest: +SKIP
+    >>> sorted(scan.table["departure_date"].unique())  # doctest: +SKIP
+    ['2030-01-01T00:00:00', '2030-01-21T00:00:00', '2030-02-10T00:00:00', '2030-03-02T00:00:00']
+
+    Only a window can be scanned:
+
+    >>> scan_departures(body_transfer("earth", "mars", "2030-01-01"), Sail(1.0, 20.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: mission = ... is out of range: must be a BodyTransfer with a window (window_days > 0)
     """
     options = ScanOptions() if options is None else options
     execution = Execution() if execution is None else execution
@@ -368,8 +402,12 @@ def best_departures(
         Bodies (planets, or designations of the shipped MPC catalogue).
     sail : Sail
         The propulsion model.
-    origin, depart, window_days
-        The departure body and window (ISO date, days).
+    origin : str
+        The departure body (a planet or a designation).
+    depart : str
+        The window's start (ISO date, TDB).
+    window_days : float
+        The window's length [days], > 0.
     execution : Execution, optional
         Where the targets run, one task each (:func:`esail_ocp.studies.tasks.run_tasks`; default
         serially). Its ``out``: a CSV or Parquet table written whole after every target; if it
@@ -380,6 +418,22 @@ def best_departures(
     pandas.DataFrame
         One row per target (:data:`TARGET_COLUMNS`), in the order given; a target that failed or
         whose input was invalid has its status and message, and the search goes on.
+
+    Examples
+    --------
+    The best dates to the ten asteroids nearest the Earth's orbit (minutes of solves, skipped here):
+
+    >>> from esail_ocp import Sail, best_departures, nearest_asteroids
+    >>> table = best_departures(nearest_asteroids(10), Sail(1.0, 20.0))  # doctest: +SKIP
+    >>> len(table)  # doctest: +SKIP
+    10
+
+    Every target needs a name:
+
+    >>> best_departures([], Sail(1.0, 20.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: targets = [] is out of range: must name at least one body
     """
     execution = Execution() if execution is None else execution
     names = [str(t) for t in targets]
@@ -412,9 +466,10 @@ def best_departures(
 EARTH_PERIOD_DAYS = 365.256
 
 
-def nearest_asteroids(count: int = 100, catalogue=None, max_synodic_days: float | None = None) -> list[str]:
-    """The ``count`` asteroids of the shipped MPC catalogue (or ``catalogue``) nearest to the
-    Earth's orbit by the rule: smallest Edelbaum speed change between circular orbits of radius
+def nearest_asteroids(count: int = 100, catalogue: Catalogue | None = None, max_synodic_days: float | None = None) -> list[str]:
+    """The ``count`` asteroids of a catalogue nearest to the Earth's orbit, by an Edelbaum speed change.
+
+    The rule: smallest Edelbaum speed change between circular orbits of radius
     1 AU and a, with the plane turned by i, dv = sqrt(v0^2 + v^2 - 2 v0 v cos(pi i / 2)) with
     v = 1 / sqrt(a) (canonical), plus e v for the eccentricity. A ranking of the orbits, not of
     flight times: :func:`best_departures` then solves each.
@@ -423,6 +478,27 @@ def nearest_asteroids(count: int = 100, catalogue=None, max_synodic_days: float 
     1 / |1 / T - 1 / T_Earth|, is at most that: a departure window that long then holds a phasing
     (the Earth's co-orbitals, first by the speed change alone, return to the same phasing only
     after decades, and their best date in a short window lies on its bound).
+
+    Parameters
+    ----------
+    count : int
+        How many (>= 1).
+    catalogue : Catalogue, optional
+        Where to look (default: the shipped MPC catalogue).
+    max_synodic_days : float, optional
+        The longest synodic period with the Earth [days] of a body kept.
+
+    Returns
+    -------
+    list of str
+        The designations, the nearest first; fewer than ``count`` where fewer bodies qualify.
+
+    Examples
+    --------
+    >>> from esail_ocp import nearest_asteroids
+    >>> names = nearest_asteroids(5, max_synodic_days=3650.0)
+    >>> len(names), all(isinstance(n, str) for n in names)
+    (5, True)
     """
     count = _validate.integer_at_least("count", count, 1)
     from esail_ocp.missions.orbits import _shipped_mpc

@@ -39,13 +39,27 @@ class Reproduction:
     Attributes
     ----------
     name : str
+        The figure's name, a key of :data:`FIGURES`.
     figure_path, table_path : Path
+        The PNG and the CSV written.
     table : pandas.DataFrame
         What the CSV holds.
     ok : bool
         Every point solved and every independent check passed.
     summary : str
         The checks in one or two lines, with the paper's values where it prints any.
+
+    Examples
+    --------
+    Returned by :func:`reproduce`; Fig. 4 of Mengali, Quarta & Aliasi 2012 is closed form:
+
+    >>> import tempfile
+    >>> from esail_ocp import reproduce
+    >>> figure = reproduce("mqa2012-fig4", tempfile.mkdtemp(), parameters={"beta_fraction": (0.5, 0.9)})
+    >>> figure.ok, figure.figure_path.name, figure.table_path.suffix
+    (True, 'mqa2012-fig4.png', '.csv')
+    >>> len(figure.to_dataframe())  # one row per beta
+    2
     """
 
     name: str
@@ -177,6 +191,7 @@ def reproduce(
     Returns
     -------
     Reproduction
+        The files written, the table and whether every check passed.
 
     Raises
     ------
@@ -184,6 +199,16 @@ def reproduce(
         For an unknown name, a folder that does not exist, or a parameter out of range.
     RuntimeError
         When a figure's solve failed and there is nothing to draw (IPOPT's status in the message).
+
+    Examples
+    --------
+    Fig. 4 of Mengali, Quarta & Aliasi 2012 (closed form) on two of its points:
+
+    >>> import tempfile
+    >>> from esail_ocp import reproduce
+    >>> figure = reproduce("mqa2012-fig4", tempfile.mkdtemp(), parameters={"beta_fraction": (0.5, 0.9)})
+    >>> figure.ok, figure.summary.split(";")[0]  # the paper's beta* for kappa = 1
+    (True, 'beta* = 0.203632 (paper, kappa = 1: 0.203632)')
     """
     from esail_ocp.io import check_output_path, write_csv
     from esail_ocp.plotting import save_figure

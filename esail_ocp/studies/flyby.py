@@ -67,7 +67,9 @@ class SteeredFlyby:
     Attributes
     ----------
     designation : str
+        The asteroid's designation.
     q : float
+        The resonance ratio T_k / T_n.
     period_ratio : float
         q T_n / T_0.
     sail
@@ -82,6 +84,18 @@ class SteeredFlyby:
         The best node's :class:`~esail_ocp.solution.Solution` and
         :class:`~esail_ocp.indirect.IndirectSolution` (None when nothing converged).
     elapsed_s : float
+        Wall time of the whole study [s].
+
+    Examples
+    --------
+    Built by :func:`steered_flyby` (a direct and an indirect solve per node, skipped here):
+
+    >>> from esail_ocp import Sail, steered_flyby
+    >>> flyby = steered_flyby("433 Eros", 1, Sail(1.0, 20.0))  # doctest: +SKIP
+    >>> flyby.success, sorted(a.node for a in flyby.attempts)  # doctest: +SKIP
+    (True, ['ascending', 'descending'])
+    >>> sorted(flyby.to_dict())[:3]  # doctest: +SKIP
+    ['a0_mm_s2', 'alpha_max_deg', 'attempts']
     """
 
     designation: str
@@ -144,6 +158,7 @@ class FlybyOptions:
 
     Examples
     --------
+    >>> from esail_ocp import FlybyOptions
     >>> FlybyOptions(nodes=101).indirect
     True
     """
@@ -189,8 +204,9 @@ def steered_flyby(
         paper's radial analysis applies) or the attitude model (Huo et al. 2018,
         :class:`esail_ocp.models.esail_huo.HuoSail`, its a_c the acceleration), e.g. from
         :func:`esail_ocp.studies.propulsion.make_sail` (whose cone is 20 deg when not given).
-    catalogue
-        Where ``body`` is looked up when it is a designation.
+    catalogue : str or Catalogue
+        Where ``body`` is looked up when it is a designation: ``"gtoc5"`` (default), ``"mpc"``, a
+        path (:func:`esail_ocp.data.catalogues.read_catalogue`) or a catalogue read.
     options : FlybyOptions, optional
         The indirect check (on by default) and the direct mesh.
     execution : Execution, optional
@@ -200,6 +216,23 @@ def steered_flyby(
     Returns
     -------
     SteeredFlyby
+        Every node tried and the fastest, with the paper's radial answer beside it.
+
+    Examples
+    --------
+    A 1:1 resonance flyby of Eros (a direct and an indirect solve per node, skipped here):
+
+    >>> from esail_ocp import Sail, steered_flyby
+    >>> flyby = steered_flyby("433 Eros", 1, Sail(1.0, 20.0))  # doctest: +SKIP
+    >>> flyby.best.status  # doctest: +SKIP
+    'optimal'
+
+    The flyby is a steered E-sail's (alpha_max > 0; with 0, the paper's radial analysis):
+
+    >>> steered_flyby("433 Eros", 1, Sail(1.0, 0.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: alpha_max_deg = 0.0 is out of range: ...
     """
     options = FlybyOptions() if options is None else options
     execution = Execution() if execution is None else execution

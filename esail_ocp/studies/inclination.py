@@ -79,7 +79,28 @@ class InclinationPoint:
 
 @dataclass(frozen=True)
 class InclinationSweep:
-    """The result of :func:`inclination_sweep`: one :class:`InclinationPoint` per inclination, in order."""
+    """The result of :func:`inclination_sweep`: one :class:`InclinationPoint` per inclination, in order.
+
+    Attributes
+    ----------
+    points : tuple of InclinationPoint
+        One per inclination, in the order swept.
+    a0_mm_s2, alpha_max_deg : float
+        The sail's acceleration at 1 AU [mm/s^2] and thrust cone [deg].
+    radius_au : float
+        The target circles' radius [AU].
+
+    Examples
+    --------
+    Built by :func:`inclination_sweep` (minutes of solves, skipped here):
+
+    >>> from esail_ocp import inclination_sweep
+    >>> result = inclination_sweep([5.0, 10.0])  # doctest: +SKIP
+    >>> len(result.points), result.success  # doctest: +SKIP
+    (2, True)
+    >>> "confirmed" in result.to_dataframe().columns  # doctest: +SKIP
+    True
+    """
 
     points: tuple
     a0_mm_s2: float
@@ -150,6 +171,7 @@ class InclinationOptions:
 
     Examples
     --------
+    >>> from esail_ocp import InclinationOptions
     >>> InclinationOptions(longitudes_deg=(0.0, 90.0)).families
     3
     """
@@ -196,6 +218,23 @@ def inclination_sweep(
     Returns
     -------
     InclinationSweep
+        Every point, each checked by the indirect solution.
+
+    Examples
+    --------
+    From the 1 AU circle to circles inclined by 5 and 10 deg (minutes of solves, skipped here):
+
+    >>> from esail_ocp import InclinationOptions, Sail, inclination_sweep
+    >>> result = inclination_sweep([5.0, 10.0], Sail(1.0, 30.0), options=InclinationOptions(families=1))  # doctest: +SKIP
+    >>> result.increasing  # a larger plane change takes longer  # doctest: +SKIP
+    True
+
+    An inclination out of (0, 180] deg is refused at once:
+
+    >>> inclination_sweep([0.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: inclinations_deg = 0.0 is out of range: ...
     """
     options = InclinationOptions() if options is None else options
     execution = Execution() if execution is None else execution

@@ -30,12 +30,41 @@ def make_sail(
 ):
     """The sail of ``propulsion``: ``"esail"``, ``"esail-huo"``, ``"solar-ideal"`` or ``"solar-optical"``.
 
-    ``a0_mm_s2`` is the E-sail's acceleration at 1 AU (the attitude model's at zero pitch, a_c)
-    or the solar sail's characteristic acceleration. ``alpha_max_deg`` bounds the E-sail's thrust
-    cone ([0, 90), 20 when not given); the attitude model's cone is its own, so it refuses one
-    (``ValueError``) and takes a ``pitch_max_deg`` instead (none by default). A solar sail's limit
-    on its normal's cone angle ([0, 90], 20 when not given) may be given by either name.
-    ``kappa`` applies to the E-sail models only (a solar sail's thrust falls as 1/r^2).
+    Parameters
+    ----------
+    propulsion : str
+        ``"esail"`` (the cone model, :class:`esail_ocp.Sail`), ``"esail-huo"`` (the attitude
+        model, :class:`esail_ocp.HuoSail`), ``"solar-ideal"`` or ``"solar-optical"`` (a solar
+        sail, perfectly reflecting or with the JPL square sail's optics).
+    a0_mm_s2 : float
+        The E-sail's acceleration at 1 AU (the attitude model's at zero pitch, a_c) or the solar
+        sail's characteristic acceleration [mm/s^2].
+    alpha_max_deg : float, optional
+        The E-sail's thrust cone ([0, 90), 20 when not given); the attitude model's cone is its
+        own, so it refuses one (``ValueError``). For a solar sail, the limit on its normal's cone
+        angle ([0, 90], 20 when not given).
+    kappa : float
+        The E-sail models' thrust exponent (a solar sail's thrust falls as 1/r^2).
+    pitch_max_deg : float, optional
+        The attitude model's pitch limit (none by default); for a solar sail, the same limit as
+        ``alpha_max_deg`` by its other name.
+
+    Returns
+    -------
+    Sail, HuoSail or SolarSail
+        The propulsion model.
+
+    Examples
+    --------
+    >>> from esail_ocp import make_sail
+    >>> make_sail("esail", 0.5).alpha_max_deg  # the papers' 20-deg cone by default
+    20.0
+    >>> type(make_sail("solar-optical", 1.0)).__name__
+    'SolarSail'
+    >>> make_sail("esail-huo", 1.0, 20.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: alpha_max_deg = 20.0 is out of range for propulsion 'esail-huo': ...
     """
     if propulsion not in PROPULSIONS:
         raise ValueError(f"propulsion = {propulsion!r} is not known: must be one of {list(PROPULSIONS)}")
@@ -73,11 +102,26 @@ class Crossover:
     tf_days : float or None
         The common flight time there.
     esail_alpha_max_deg, solar_alpha_max_deg : float
+        The two sails' cone bounds [deg].
     solar : str
         ``"solar-ideal"`` or ``"solar-optical"``.
     evaluations : tuple of (a0_mm_s2, tf_esail_days, tf_solar_days)
         Every point the root finder tried.
     message : str
+        Where the crossover is, or why none was found.
+
+    Examples
+    --------
+    Returned by :func:`crossover_acceleration`; here the flight times at the bracket's ends are
+    given (made up), and the E-sail is the faster at both, so no solve is needed:
+
+    >>> from esail_ocp import CrossoverSearch, Rendezvous, crossover_acceleration
+    >>> search = CrossoverSearch(bracket_mm_s2=(0.5, 0.6), known={0.5: (600.0, 650.0), 0.6: (550.0, 590.0)})
+    >>> crossing = crossover_acceleration(Rendezvous.to_target("mars"), 20.0, search=search)
+    >>> crossing.a0_mm_s2 is None, crossing.message
+    (True, 'no crossover in a0 = [0.5, 0.6] mm/s^2: the E-sail is faster at both ends')
+    >>> crossing.to_dataframe()["difference_days"].tolist()
+    [-50.0, -40.0]
     """
 
     a0_mm_s2: float | None
@@ -117,6 +161,7 @@ class CrossoverSearch:
 
     Examples
     --------
+    >>> from esail_ocp import CrossoverSearch
     >>> CrossoverSearch(bracket_mm_s2=(0.5, 0.6)).xtol_mm_s2
     0.001
     >>> CrossoverSearch(bracket_mm_s2=(0.6, 0.5))
@@ -164,6 +209,7 @@ def crossover_acceleration(
     Parameters
     ----------
     mission : Rendezvous
+        The circle-to-circle mission both sails fly.
     esail_alpha_max_deg : float
         The E-sail's cone half-angle [deg], in (0, 90).
     solar : str
@@ -181,6 +227,16 @@ def crossover_acceleration(
     Crossover
         ``a0_mm_s2`` is None, with the reason in ``message``, when a solve fails or the
         difference has one sign over the bracket.
+
+    Examples
+    --------
+    Earth-Mars against an optical solar sail (Mengali et al. 2008, Fig. 12: about 0.55 mm/s^2 for
+    a 20-deg cone; a dozen solves, skipped here):
+
+    >>> from esail_ocp import Rendezvous, crossover_acceleration
+    >>> crossing = crossover_acceleration(Rendezvous.to_target("mars"), 20.0)  # doctest: +SKIP
+    >>> round(crossing.a0_mm_s2, 2)  # doctest: +SKIP
+    0.55
     """
     from scipy.optimize import brentq
 
@@ -259,6 +315,12 @@ class PayloadComparison:
         Solar sail assembly loading [g/m^2].
     esail_payload_fraction, solar_payload_fraction : float
         Payload mass over spacecraft mass, in [0, 1).
+
+    Examples
+    --------
+    >>> from esail_ocp import payload_comparison
+    >>> round(payload_comparison().relative_decrease, 3)  # Mengali et al. 2008: 37.5 %
+    0.375
     """
 
     a0_mm_s2: float
@@ -291,7 +353,29 @@ class PayloadComparison:
 
 
 def payload_comparison(a0_mm_s2: float = 0.5, rw_um: float = 10.0, sail_loading_g_m2: float = 10.0) -> PayloadComparison:
-    """The paper's payload comparison at ``a0_mm_s2`` (defaults: its 0.5 mm/s^2, 10 um, 10 g/m^2)."""
+    """The paper's payload comparison at ``a0_mm_s2`` (defaults: its 0.5 mm/s^2, 10 um, 10 g/m^2).
+
+    Parameters
+    ----------
+    a0_mm_s2 : float
+        The characteristic acceleration of both sails [mm/s^2].
+    rw_um : float
+        The E-sail's wire radius [um].
+    sail_loading_g_m2 : float
+        The solar sail's assembly loading [g/m^2].
+
+    Returns
+    -------
+    PayloadComparison
+        Both payload fractions (Mengali et al. 2008, text after Eq. (13)).
+
+    Examples
+    --------
+    >>> from esail_ocp import payload_comparison
+    >>> comparison = payload_comparison()
+    >>> round(comparison.esail_payload_fraction, 3), round(comparison.solar_payload_fraction, 3)  # the paper's 72.3 % and 45.2 %
+    (0.723, 0.452)
+    """
     from esail_ocp.models.physics import payload_fraction_fit
     from esail_ocp.models.solar_sail import solar_payload_fraction
 

@@ -118,6 +118,7 @@ class SweepOptions:
 
     Examples
     --------
+    >>> from esail_ocp import SweepOptions
     >>> SweepOptions(indirect=True).continuation
     True
     """
@@ -184,6 +185,17 @@ def sweep(
         ``relative_difference_tf`` are then those of that indirect solution), else from the plain one.
         A point whose input is invalid has status ``"invalid"`` and the reason in ``message``;
         one whose solve raised a RuntimeError, ``"error"``. Neither stops the sweep.
+
+    Examples
+    --------
+    Two Earth-Mars rendezvous (Mengali et al. 2008, Fig. 8a), one chain, in this process:
+
+    >>> from esail_ocp import Execution, sweep
+    >>> table = sweep({"a0_mm_s2": [0.5, 1.0]}, execution=Execution(backend="serial"))
+    >>> table.shape[0], list(table["status"])
+    (2, ['optimal', 'optimal'])
+    >>> bool(table["tf_days"].is_monotonic_decreasing)  # a larger sail arrives sooner
+    True
     """
     options = SweepOptions() if options is None else options
     execution = DEFAULT_EXECUTION if execution is None else execution
