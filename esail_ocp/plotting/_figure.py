@@ -24,7 +24,33 @@ def figure_axes(ax, figsize: tuple):
 
 
 def check_figure_path(name: str, path: str | os.PathLike) -> Path:
-    """Raise ``ValueError`` unless ``path`` is writable and its suffix a format matplotlib writes."""
+    """Raise ``ValueError`` unless ``path`` is writable and its suffix a format matplotlib writes.
+
+    Parameters
+    ----------
+    name : str
+        What the path is, named in the error message.
+    path : str or PathLike
+        Where a figure is to be written.
+
+    Returns
+    -------
+    Path
+        ``path``, checked.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from esail_ocp import check_figure_path
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> check_figure_path("out", folder / "figure.svg").name
+    'figure.svg'
+    >>> check_figure_path("out", folder / "figure.docx")
+    Traceback (most recent call last):
+    ...
+    ValueError: out = '...figure.docx': unknown figure format '.docx': must be one of [...]
+    """
     path = check_output_path(name, path)
     formats = Figure().canvas.get_supported_filetypes()  # a figure outside pyplot: nothing to close
     if path.suffix.lstrip(".").lower() not in formats:
@@ -38,10 +64,22 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> None:
     Parameters
     ----------
     fig : matplotlib.figure.Figure
+        The figure (closed once saved, or if saving fails).
     path : str or PathLike
         Destination; the format follows the suffix (png, pdf, svg, ...).
     dpi : int
         Resolution of raster formats.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from esail_ocp import save_figure, subplots
+    >>> fig, _ = subplots(1, 1, (4, 3))
+    >>> path = Path(tempfile.mkdtemp()) / "empty.png"
+    >>> save_figure(fig, path)
+    >>> path.is_file()
+    True
     """
     try:
         write_atomic(path, lambda p: fig.savefig(p, dpi=dpi))
@@ -50,7 +88,31 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 120) -> None:
 
 
 def subplots(rows: int, cols: int, figsize: tuple, title: str = ""):
-    """A figure of ``rows`` x ``cols`` axes with a figure title: for the papers' multi-panel figures."""
+    """A figure of ``rows`` x ``cols`` axes with a figure title: for the papers' multi-panel figures.
+
+    Parameters
+    ----------
+    rows, cols : int
+        The grid of axes.
+    figsize : tuple of float
+        The figure's (width, height) [inches].
+    title : str
+        The figure's title (none when empty).
+
+    Returns
+    -------
+    tuple
+        (figure, axes), as :func:`matplotlib.pyplot.subplots` returns them.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import subplots
+    >>> fig, axes = subplots(1, 2, (8, 3), title="two panels")
+    >>> axes.shape, fig.get_suptitle()
+    ((2,), 'two panels')
+    >>> plt.close(fig)
+    """
     fig, axes = plt.subplots(rows, cols, figsize=figsize, layout="constrained")
     if title:
         fig.suptitle(title, fontsize=10)

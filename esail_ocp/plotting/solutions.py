@@ -31,6 +31,17 @@ def plot_rendezvous(solution: Solution):
         Left, the transfer with the departure and target orbits, thrust arcs solid and coast
         arcs dashed, thrust direction arrows; right, thrust angle, throttle and the sail's
         inertial angular rate against time, coast arcs shaded.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> from esail_ocp import plot_rendezvous
+    >>> fig = plot_rendezvous(sol)
+    >>> len(fig.axes)  # the trajectory; thrust angle, throttle and sail rate
+    4
+    >>> plt.close(fig)
     """
     df = solution.to_dataframe()
     m = solution.mission
@@ -89,6 +100,15 @@ def plot_transfer_3d(solution: Solution):
         coast arcs dashed); right, against time: the osculating inclination, the thrust's
         out-of-plane angle asin(u_hat . h_hat), the cone angle (from the Sun line) with its bound,
         and the throttle, coast arcs shaded.
+
+    Examples
+    --------
+    Earth to Mars's orbit in three dimensions (a solve of about half a minute, skipped here):
+
+    >>> from esail_ocp import OrbitTransfer, Sail, planet, plot_transfer_3d, solve
+    >>> sol = solve(OrbitTransfer(planet("mars")), Sail(1.0, 30.0))  # doctest: +SKIP
+    >>> len(plot_transfer_3d(sol).axes)  # the 3D trajectory and four histories  # doctest: +SKIP
+    5
     """
     df = solution.to_dataframe()
     m = solution.mission
@@ -174,6 +194,7 @@ def plot_comparison(comparison):
     Parameters
     ----------
     comparison : esail_ocp.verification.comparison.Comparison
+        A planar direct solution compared with its indirect one (:func:`esail_ocp.compare`).
 
     Returns
     -------
@@ -181,6 +202,17 @@ def plot_comparison(comparison):
         Top, the extremal's costates (lines) and the direct solution's defect-multiplier
         estimates (dots); middle, the switching function of Eq. (28) with coast arcs shaded
         (indirect) and marked (direct); bottom, the distance between the two trajectories.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> from esail_ocp import compare, plot_comparison, solve_indirect
+    >>> fig = plot_comparison(compare(sol, solve_indirect(sol)))
+    >>> len(fig.axes)  # costates, switching function, trajectory difference
+    3
+    >>> plt.close(fig)
     """
     ind, est = comparison.indirect, comparison.costates
     fig, (ax_lam, ax_s, ax_d) = plt.subplots(3, 1, figsize=(9, 8), sharex=True, layout="constrained")
@@ -225,6 +257,7 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
     beta : float, optional
         Slope of the energy line to draw; by default the result's ``beta_min``.
     ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
@@ -233,6 +266,16 @@ def plot_energy_plane(result, beta: float | None = None, ax=None):
         line (Eq. (14), curved for kappa != 1) from P0, the tangency point Pt, and, where they
         exist, the target orbit's segment Pp-Pa, the jettison point Pj and the points Pa, Pb where
         a line below beta* meets the well.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import plot_energy_plane
+    >>> from esail_ocp.analytic import radial
+    >>> fig = plot_energy_plane(radial.distance(1.524, kappa=1.0))  # closed form: reach Mars's distance
+    >>> fig.axes[0].get_title()
+    'distance, kappa = 1, case ...'
+    >>> plt.close(fig)
     """
     from esail_ocp.analytic.well import aphelion, energy_line, well_energy
 
@@ -310,11 +353,24 @@ def plot_radial_trajectory(solution, ax=None, label: str | None = None):
         Any result with time-ordered canonical states; a radial direct solution draws its powered
         phase solid and its coast dashed, the others draw thrust arcs solid.
     ax : matplotlib Axes, optional
+        Where to draw (several trajectories on one axes); by default a new figure.
     label : str, optional
+        The legend's label of the thrust arcs (default ``"thrust on"``).
 
     Returns
     -------
     matplotlib.figure.Figure
+        The trajectory, the parking orbit and the Sun, axes of equal scale.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import plot_radial_trajectory
+    >>> from esail_ocp.direct import radial as radial_direct
+    >>> fig = plot_radial_trajectory(radial_direct.solve_distance(1.524, kappa=1.0), label="to 1.524 AU")
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    ['to 1.524 AU', 'coast', 'parking orbit']
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (6, 6))
     x = np.asarray(solution.x)
@@ -353,10 +409,27 @@ def plot_attitude_history(histories, title: str = ""):
     histories : sequence of (label, DataFrame)
         Each DataFrame with ``t_days``, ``alpha_deg``, ``pitch_deg`` and ``switching_function``
         (NaN where there is none), e.g. a solution's ``to_dataframe()``.
+    title : str
+        The figure's title.
 
     Returns
     -------
     matplotlib Figure
+        Thrust angle, pitch and the normalised switching function, one above the other.
+
+    Examples
+    --------
+    Here from a made-up history (a solution's table in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_attitude_history
+    >>> history = pd.DataFrame({"t_days": [0.0, 100.0, 200.0], "alpha_deg": [19.0, 10.0, -19.0],
+    ...                         "pitch_deg": [54.0, 20.0, -54.0], "switching_function": [1.0, 0.2, -1.0]})
+    >>> fig = plot_attitude_history([("attitude model", history)], title="Earth-Mars")
+    >>> len(fig.axes)
+    3
+    >>> plt.close(fig)
     """
     fig, (ax_a, ax_p, ax_s) = plt.subplots(3, 1, figsize=(8, 8), sharex=True, layout="constrained")
     for label, df in histories:
@@ -403,10 +476,24 @@ def plot_control_history(df, alpha_max_deg: float, title: str = ""):
         ``throttle``, ``r_au``.
     alpha_max_deg : float
         The cone bound, drawn as dotted lines.
+    title : str
+        The top axes' title.
 
     Returns
     -------
     matplotlib Figure
+        The three histories, one above the other, coast arcs shaded.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> from esail_ocp import plot_control_history
+    >>> fig = plot_control_history(sol.to_dataframe(), alpha_max_deg=20.0)
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['alpha [deg]', 'tau', 'r [AU]']
+    >>> plt.close(fig)
     """
     fig, (ax_a, ax_t, ax_r) = plt.subplots(3, 1, figsize=(7, 7), sharex=True, layout="constrained")
     t = df["t_days"]
@@ -441,10 +528,24 @@ def plot_transfer_orbit(df, r0_au: float, rf_au: float, title: str = ""):
         A trajectory table with ``r_au``, ``theta_deg`` and ``throttle``.
     r0_au, rf_au : float
         Departure and target orbit radii, drawn as dotted circles.
+    title : str
+        The axes' title.
 
     Returns
     -------
     matplotlib Figure
+        The transfer, both orbits, the Sun, the departure and the arrival.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> from esail_ocp import plot_transfer_orbit
+    >>> fig = plot_transfer_orbit(sol.to_dataframe(), sol.mission.r0_au, sol.mission.rf_au, title="Earth-Mars")
+    >>> fig.axes[0].get_title()
+    'Earth-Mars'
+    >>> plt.close(fig)
     """
     fig, ax = plt.subplots(figsize=(6.5, 6.5), layout="constrained")
     _, x, y = _draw_transfer(ax, df, r0_au, rf_au)
@@ -464,10 +565,24 @@ def plot_sail_rate(df, title: str = ""):
     ----------
     df : pandas.DataFrame
         A trajectory table with ``t_days``, ``sail_rate_deg_day`` and ``throttle``.
+    title : str
+        The axes' title.
 
     Returns
     -------
     matplotlib Figure
+        The rate against time, coast arcs shaded.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from esail_ocp import Rendezvous, Sail, solve
+    >>> sol = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0))
+    >>> from esail_ocp import plot_sail_rate
+    >>> fig = plot_sail_rate(sol.to_dataframe())
+    >>> fig.axes[0].get_ylabel()
+    'sail angular rate [deg/day]'
+    >>> plt.close(fig)
     """
     fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     ax.plot(df["t_days"], df["sail_rate_deg_day"], color="C2", label="d(theta + alpha)/dt (thrust direction, inertial)")
@@ -490,11 +605,23 @@ def plot_dated_transfer(solution: Solution, title: str = "", ax=None):
         A converged solution of a :class:`esail_ocp.missions.dated.BodyTransfer` (its mission
         carries its dates).
     title : str
+        The axes' title; by default the mission's name and flight time.
     ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        The trajectory and the bodies' orbits in the ecliptic plane.
+
+    Examples
+    --------
+    A dated Earth-Mars transfer (a solve of minutes, skipped here):
+
+    >>> from esail_ocp import Sail, body_transfer, plot_dated_transfer, solve
+    >>> sol = solve(body_transfer("earth", "mars", "2030-01-01", window_days=365), Sail(1.0, 20.0))  # doctest: +SKIP
+    >>> plot_dated_transfer(sol).axes[0].get_xlabel()  # doctest: +SKIP
+    'x [AU] (ecliptic J2000)'
     """
     from esail_ocp.missions.ephemeris import ephemeris_state
 

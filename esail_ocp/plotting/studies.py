@@ -28,10 +28,26 @@ def plot_flight_time_curve(table, x: str = "rf_au", ax=None):
     x : str
         The column swept.
     ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        The confirmed optima by their number of coast arcs, the fastest joined.
+
+    Examples
+    --------
+    Here from a made-up table (a family curve's in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_flight_time_curve
+    >>> table = pd.DataFrame({"rf_au": [1.5, 1.5, 2.0], "tf_days": [560.0, 600.0, 720.0], "coast_arcs": [1, 0, 1],
+    ...                       "confirmed": [True, True, True], "best": [True, False, True]})
+    >>> fig = plot_flight_time_curve(table)
+    >>> len(fig.axes)
+    1
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (7, 4.5))
     confirmed = table[table["confirmed"]]
@@ -54,11 +70,28 @@ def plot_inclination_sweep(table, title: str = "", ax=None):
         ``esail_ocp.studies.inclination.InclinationSweep.to_dataframe()``: columns
         ``inclination_deg``, ``tf_days``, ``indirect_tf_days`` and ``confirmed``.
     title : str
+        The axes' title.
     ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        Direct flight times joined, the confirmed indirect ones marked, the others flagged.
+
+    Examples
+    --------
+    Here from a made-up table (an inclination sweep's in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_inclination_sweep
+    >>> table = pd.DataFrame({"inclination_deg": [5.0, 10.0], "tf_days": [210.0, 220.0],
+    ...                       "indirect_tf_days": [210.0, 220.0], "confirmed": [True, True]})
+    >>> fig = plot_inclination_sweep(table, title="1 AU circles")
+    >>> fig.axes[0].get_title()
+    '1 AU circles'
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (7, 4.5))
     ax.plot(table["inclination_deg"], table["tf_days"], "-", color="k", lw=1.2, label="direct (collocation)")
@@ -82,9 +115,38 @@ def plot_sweep_curves(table, x: str = "a0_mm_s2", group: str = "alpha_max_deg", 
     drawn hollow. A table without the ``group`` column (a sweep of the attitude model, which has
     no cone to sweep) is one curve per ``propulsion``.
 
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep's table (:func:`esail_ocp.studies.sweep.sweep`): ``x``, ``group`` (or
+        ``propulsion``), ``status``, ``tf_days`` and, optionally, ``indirect_status``.
+    x : str
+        The column on the horizontal axis.
+    group : str
+        The column whose values make the curves.
+    title : str
+        The axes' title.
+    ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
+
     Returns
     -------
     matplotlib Figure
+        One curve per value of ``group``.
+
+    Examples
+    --------
+    Here from a made-up table (a sweep's in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_sweep_curves
+    >>> table = pd.DataFrame({"a0_mm_s2": [0.5, 1.0, 0.5, 1.0], "alpha_max_deg": [20.0, 20.0, 30.0, 30.0],
+    ...                       "status": ["optimal"] * 4, "tf_days": [590.0, 420.0, 560.0, 400.0]})
+    >>> fig = plot_sweep_curves(table)
+    >>> len(fig.axes[0].get_lines())  # one curve per cone angle
+    2
+    >>> plt.close(fig)
     """
     labels = {"a0_mm_s2": "a0 (acceleration at 1 AU) [mm/s²]", "alpha_max_deg": "alpha_max", "rf_au": "r_f [AU]"}
     units = {"alpha_max_deg": "deg", "rf_au": "AU", "a0_mm_s2": "mm/s²"}
@@ -120,10 +182,28 @@ def plot_model_comparison(table, title: str = ""):
         optionally, ``indirect_status`` and ``tf_best_days`` (the refined flight time, drawn
         instead of ``tf_days`` when present; :func:`esail_ocp.studies.figures.reproduce` of
         ``"esail-models"``).
+    title : str
+        The figure's title.
 
     Returns
     -------
     matplotlib Figure
+        Two rows of axes, one column per target.
+
+    Examples
+    --------
+    Here from a made-up table:
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_model_comparison
+    >>> table = pd.DataFrame({"target": ["mars"] * 4, "model": ["cone", "cone", "attitude", "attitude"],
+    ...                       "a0_mm_s2": [0.5, 1.0, 0.5, 1.0], "status": ["optimal"] * 4,
+    ...                       "tf_days": [590.0, 420.0, 610.0, 435.0], "days_added": [None, None, 20.0, 15.0]})
+    >>> fig = plot_model_comparison(table)
+    >>> len(fig.axes)  # flight times above, days added below
+    2
+    >>> plt.close(fig)
     """
     targets = list(dict.fromkeys(table["target"]))
     fig, axes = plt.subplots(2, len(targets), figsize=(5.5 * len(targets), 7), sharex=True, squeeze=False, layout="constrained")
@@ -169,6 +249,13 @@ class CurveStyle:
     styles : sequence of str
         Line styles, one per group in order (the papers draw in black and white); empty: solid
         lines in matplotlib's colours.
+
+    Examples
+    --------
+    >>> from esail_ocp import CurveStyle
+    >>> style = CurveStyle("V0 [kV]", "dF/ds [nN/m]", "T_e = {:g} eV", styles=("-k", "--k"))
+    >>> style.group_label.format(12.0)
+    'T_e = 12 eV'
     """
 
     xlabel: str
@@ -184,15 +271,29 @@ def plot_curves(table, x: str, y: str, group: str, *, style: CurveStyle, ax=None
     Parameters
     ----------
     table : pandas.DataFrame
+        The curves' points.
     x, y, group : str
         Columns.
     style : CurveStyle
         The axis labels, the legend's label format, the title and the line styles.
     ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        One line per value of ``group``, in the table's order.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import CurveStyle, plot_curves
+    >>> table = pd.DataFrame({"v0_kv": [5.0, 20.0, 5.0, 20.0], "force": [100.0, 500.0, 120.0, 560.0], "te_ev": [12.0, 12.0, 24.0, 24.0]})
+    >>> fig = plot_curves(table, "v0_kv", "force", "te_ev", style=CurveStyle("V0 [kV]", "dF/ds [nN/m]", "T_e = {:g} eV"))
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    ['T_e = 12 eV', 'T_e = 24 eV']
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (6.5, 4.5))
     styles = style.styles
@@ -208,7 +309,33 @@ def plot_curves(table, x: str, y: str, group: str, *, style: CurveStyle, ax=None
 
 
 def plot_table(table, title: str = "", float_format: str = "{:.4f}"):
-    """A table as a figure (Mengali et al. 2012, Table 1), numbers formatted to the paper's digits."""
+    """A table as a figure (Mengali et al. 2012, Table 1), numbers formatted to the paper's digits.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The rows and columns to show.
+    title : str
+        The axes' title.
+    float_format : str
+        The format of every float cell (``str.format``).
+
+    Returns
+    -------
+    matplotlib Figure
+        One axes holding the table.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_table
+    >>> fig = plot_table(pd.DataFrame({"T_k/T_0": ["2", "3"], "beta_min": [0.1, 0.2]}), float_format="{:.2f}")
+    >>> cells = fig.axes[0].tables[0].get_celld()
+    >>> cells[1, 1].get_text().get_text()  # row 0 is the header
+    '0.10'
+    >>> plt.close(fig)
+    """
     cells = [
         [float_format.format(v) if isinstance(v, (float, np.floating)) else str(v) for v in row]
         for row in table.itertuples(index=False)
@@ -229,10 +356,26 @@ def plot_aphelion_curves(table, title: str = ""):
     ----------
     table : pandas.DataFrame
         ``beta``, ``aphelion_r0`` (r_a / r0) and ``aphelion_accel`` (r'' at r_a, mu_sun / r0^2).
+    title : str
+        The figure's title.
 
     Returns
     -------
     matplotlib Figure
+        The two panels side by side.
+
+    Examples
+    --------
+    Here from a made-up table (:func:`esail_ocp.studies.figures.reproduce`'s ``"mqa2012-fig4"`` in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_aphelion_curves
+    >>> table = pd.DataFrame({"beta": [0.1, 0.2], "aphelion_r0": [1.3, 4.0], "aphelion_accel": [-0.3, -0.01]})
+    >>> fig = plot_aphelion_curves(table, title="kappa = 1")
+    >>> [ax.get_title() for ax in fig.axes]
+    ['(a) aphelion distance', '(b) radial component of acceleration']
+    >>> plt.close(fig)
     """
     fig, (ax_a, ax_b) = subplots(1, 2, figsize=(11, 4.2), title=title)
     ax_a.plot(table["beta"], table["aphelion_r0"], "-k", label="aphelion distance r_a / r0")
@@ -257,10 +400,32 @@ def plot_propulsion_comparison(table, x: str = "a0_mm_s2", title: str = "", ax=N
     table : pandas.DataFrame
         Sweep rows with ``propulsion``, ``alpha_max_deg``, ``x``, ``status``, ``tf_days`` and,
         optionally, ``crossover_a0_mm_s2`` (drawn as a dotted vertical line per E-sail curve).
+    x : str
+        The column on the horizontal axis.
+    title : str
+        The axes' title.
+    ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        One curve per propulsion system and cone angle.
+
+    Examples
+    --------
+    Here from a made-up table (a sweep's in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_propulsion_comparison
+    >>> table = pd.DataFrame({"propulsion": ["esail", "esail", "solar-optical", "solar-optical"],
+    ...                       "alpha_max_deg": [20.0, 20.0, 90.0, 90.0], "a0_mm_s2": [0.5, 1.0, 0.5, 1.0],
+    ...                       "status": ["optimal"] * 4, "tf_days": [590.0, 420.0, 600.0, 400.0]})
+    >>> fig = plot_propulsion_comparison(table)
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    ['E-sail, alpha_max = 20 deg', 'optical solar sail, alpha_max = 90 deg']
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (7, 4.5))
     names = {"esail": "E-sail", "solar-ideal": "ideal solar sail", "solar-optical": "optical solar sail"}
@@ -289,10 +454,29 @@ def plot_unreachable_curve(table, title: str = "", ax=None):
     ----------
     table : pandas.DataFrame
         ``q``, ``unreachable``, ``infeasible`` and ``both_nodes_inside_half_au`` (the asymptote).
+    title : str
+        The axes' title.
+    ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        Both counts on a logarithmic axis, the asymptote dashed.
+
+    Examples
+    --------
+    Here from a made-up table (:func:`esail_ocp.studies.figures.reproduce`'s ``"mqa2012-fig17"`` in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_unreachable_curve
+    >>> table = pd.DataFrame({"q": [1.0, 2.0], "unreachable": [900, 300], "infeasible": [800, 100],
+    ...                       "both_nodes_inside_half_au": [20, 20]})
+    >>> fig = plot_unreachable_curve(table)
+    >>> fig.axes[0].get_yscale()
+    'log'
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (6.5, 4.5))
     ax.plot(table["q"], table["unreachable"], "-k", label="unreachable (infeasible + no node in range)")
@@ -319,10 +503,33 @@ def plot_cumulative_curves(table, y: str, *, ylabel: str, title: str = "", ax=No
     ----------
     table : pandas.DataFrame
         ``q``, ``cumulative_percent`` and ``y``.
+    y : str
+        The column on the vertical axis.
+    ylabel : str
+        Its label, with units.
+    title : str
+        The axes' title.
+    ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        One curve per q.
+
+    Examples
+    --------
+    Here from a made-up table (:func:`esail_ocp.studies.figures.reproduce`'s ``"mqa2012-fig18"`` in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import plot_cumulative_curves
+    >>> table = pd.DataFrame({"q": [1.0, 1.0, 2.0, 2.0], "cumulative_percent": [50.0, 100.0, 50.0, 100.0],
+    ...                       "beta_min": [0.05, 0.1, 0.04, 0.08]})
+    >>> fig = plot_cumulative_curves(table, "beta_min", ylabel="beta_min")
+    >>> len(fig.axes[0].get_lines())
+    2
+    >>> plt.close(fig)
     """
     from esail_ocp.analytic.radial import ratio_label
 
@@ -357,11 +564,29 @@ def plot_departure_scan(table, reference_tf_days: float | None = None, title: st
     reference_tf_days : float, optional
         The orbit-to-orbit minimum, drawn as a line (no phasing: no date does better).
     title : str
+        The axes' title.
     ax : matplotlib Axes, optional
+        Where to draw; by default a new figure.
 
     Returns
     -------
     matplotlib Figure
+        Flight time against the date, one series per family.
+
+    Examples
+    --------
+    Here from a made-up table (:func:`esail_ocp.studies.departures.scan_departures`'s in practice):
+
+    >>> import matplotlib.pyplot as plt
+    >>> import pandas as pd
+    >>> from esail_ocp import parse_date, plot_departure_scan
+    >>> days = [parse_date("2030-01-01"), parse_date("2030-01-11")]
+    >>> table = pd.DataFrame({"depart_days": days, "family": [1, 1], "status": ["optimal"] * 2,
+    ...                       "tf_days": [400.0, 390.0], "best": [True, True], "indirect_status": ["optimal"] * 2})
+    >>> fig = plot_departure_scan(table, reference_tf_days=380.0, title="Earth-Mars")
+    >>> fig.axes[0].get_title()
+    'Earth-Mars'
+    >>> plt.close(fig)
     """
     fig, ax = figure_axes(ax, (8, 4.5))
     ok = table[table["status"] == "optimal"]
