@@ -64,6 +64,7 @@ class RefineOptions:
 
     Examples
     --------
+    >>> from esail_ocp import RefineOptions
     >>> RefineOptions().tolerance
     1e-09
     >>> RefineOptions(tolerance=1.0)
@@ -97,6 +98,7 @@ class IndirectOptions:
 
     Examples
     --------
+    >>> from esail_ocp import IndirectOptions
     >>> IndirectOptions(tolerance=1e-9).max_iterations
     40
     """
@@ -139,6 +141,7 @@ class SolveOptions:
 
     Examples
     --------
+    >>> from esail_ocp import SolveOptions
     >>> SolveOptions().method
     'hermite-simpson'
     >>> SolveOptions(nodes=5)
@@ -193,6 +196,7 @@ class Execution:
 
     Examples
     --------
+    >>> from esail_ocp import Execution
     >>> Execution(backend="processes", workers=2).workers
     2
     >>> Execution(backend="gpu")

@@ -170,8 +170,9 @@ class RefinedSolution(Solution):
     Refined to its switching structure: one coast arc, so two switches (Mengali et al. 2008,
     Fig. 9):
 
-    >>> from esail_ocp import RefinedSolution, Rendezvous, Sail, solve
-    >>> refined = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), refine=True)
+    >>> from esail_ocp import RefinedSolution, RefineOptions, Rendezvous, Sail, SolveOptions, solve
+    >>> options = SolveOptions(refine=RefineOptions())
+    >>> refined = solve(Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0), options)
     >>> isinstance(refined, RefinedSolution), refined.status
     (True, 'optimal')
     >>> len(refined.switch_times_days)
