@@ -332,7 +332,7 @@ class BodyTransfer(MissionBase):
 
     @property
     def radius_floor_au(self) -> float:
-        """Lower bound on |r| imposed by the direct solver: a guard against r = 0, never active."""
+        """Lower bound on ``|r|`` imposed by the direct solver: a guard against r = 0, never active."""
         perihelia = [float(b.elements[0]) * (1.0 - float(b.elements[1])) for b in (self.origin, self.target)]
         return 0.1 * min(perihelia)
 
@@ -403,7 +403,7 @@ class BodyTransfer(MissionBase):
         return [xf[k] - goal[k] for k in range(3 if self.flyby else 6)]
 
     def relative_speed_km_s(self, xf) -> float:
-        """|v - v_target| [km/s] at the (solved) arrival of the final state ``xf``: a flyby's encounter speed."""
+        """``|v - v_target|`` [km/s] at the (solved) arrival of the final state ``xf``: a flyby's encounter speed."""
         xf = np.asarray(self.state_model.to_cartesian(np.asarray(xf, dtype=float)), dtype=float)
         tau0, tf = self._solved_times(None, None)
         goal = self.target_state(tau0 + tf)

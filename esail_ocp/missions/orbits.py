@@ -325,7 +325,7 @@ def planet(name: str) -> KeplerOrbit:
     """A planet's J2000 mean orbit by name (:data:`STANDISH_J2000`), e.g. ``planet("mars")``.
 
     The Earth's tabulated inclination is -1.531e-5 deg; a negative inclination is the same plane
-    as (|i|, node + 180 deg), and the argument of perihelion is then the longitude of perihelion
+    as (``|i|``, node + 180 deg), and the argument of perihelion is then the longitude of perihelion
     minus that node, so the perihelion stays where the table puts it.
 
     Parameters

@@ -475,7 +475,7 @@ def nearest_asteroids(count: int = 100, catalogue: Catalogue | None = None, max_
     flight times: :func:`best_departures` then solves each.
 
     With ``max_synodic_days``, only the bodies whose synodic period with the Earth,
-    1 / |1 / T - 1 / T_Earth|, is at most that: a departure window that long then holds a phasing
+    ``1 / |1 / T - 1 / T_Earth|``, is at most that: a departure window that long then holds a phasing
     (the Earth's co-orbitals, first by the speed change alone, return to the same phasing only
     after decades, and their best date in a short window lies on its bound).
 
