@@ -21,8 +21,7 @@ Radial-thrust missions (Mengali, Quarta & Aliasi 2012), closed form and direct, 
 
 Orbit-to-orbit transfers in three dimensions, the departure longitude scanned:
 
->>> from esail_ocp import KeplerOrbit, OrbitTransfer, solve_transfer
->>> from esail_ocp.missions import planet
+>>> from esail_ocp import OrbitTransfer, planet, solve_transfer
 >>> best = solve_transfer(OrbitTransfer(planet("mars")), Sail(0.5, 20.0))  # doctest: +SKIP
 >>> len(best.starts)  # every start tried, with what it found  # doctest: +SKIP
 12
