@@ -84,6 +84,15 @@ class BodyTransfer(MissionBase):
         The dates and the excess velocity of a solution (set by :meth:`solved`), read by the end
         conditions when no others are given; ``solved_tf`` canonical, ``solved_v_inf`` the
         Cartesian excess velocity, canonical.
+
+    Examples
+    --------
+    >>> from esail_ocp import BodyTransfer, parse_date, planet_ephemeris
+    >>> mission = BodyTransfer(planet_ephemeris("earth"), planet_ephemeris("mars"), parse_date("2030-01-01"), window_days=365.0)
+    >>> mission.free_date, mission.flyby, mission.objective
+    (True, False, 'flight_time')
+    >>> mission.reference().target.name  # the orbit-to-orbit problem its first guesses come from
+    'Mars'
     """
 
     origin: Ephemeris
@@ -323,7 +332,7 @@ class BodyTransfer(MissionBase):
 
     @property
     def radius_floor_au(self) -> float:
-        """Lower bound on |r| imposed by the direct solver: a guard against r = 0, never active."""
+        """Lower bound on ``|r|`` imposed by the direct solver: a guard against r = 0, never active."""
         perihelia = [float(b.elements[0]) * (1.0 - float(b.elements[1])) for b in (self.origin, self.target)]
         return 0.1 * min(perihelia)
 
@@ -394,7 +403,7 @@ class BodyTransfer(MissionBase):
         return [xf[k] - goal[k] for k in range(3 if self.flyby else 6)]
 
     def relative_speed_km_s(self, xf) -> float:
-        """|v - v_target| [km/s] at the (solved) arrival of the final state ``xf``: a flyby's encounter speed."""
+        """``|v - v_target|`` [km/s] at the (solved) arrival of the final state ``xf``: a flyby's encounter speed."""
         xf = np.asarray(self.state_model.to_cartesian(np.asarray(xf, dtype=float)), dtype=float)
         tau0, tf = self._solved_times(None, None)
         goal = self.target_state(tau0 + tf)
@@ -496,6 +505,20 @@ def body_transfer(
         The window's length [days]; 0 fixes the date.
     **options
         The other fields of :class:`BodyTransfer`.
+
+    Returns
+    -------
+    BodyTransfer
+        The mission, its bodies' ephemerides found by :func:`esail_ocp.missions.ephemeris.body_ephemeris`.
+
+    Examples
+    --------
+    >>> from esail_ocp import body_transfer, format_date
+    >>> mission = body_transfer("earth", "mars", "2030-01-01", window_days=1095, flyby=True)
+    >>> mission.origin.name, mission.target.name, mission.flyby
+    ('Earth-Moon barycentre', 'Mars', True)
+    >>> format_date(mission.depart_days + mission.window_days)  # the window's end
+    '2032-12-31T00:00:00'
     """
     bodies = [b if isinstance(b, Ephemeris) else body_ephemeris(b) for b in (origin, target)]
     days = parse_date(depart, "depart") if isinstance(depart, str) else _validate.finite("depart", depart)
