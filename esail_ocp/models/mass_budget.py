@@ -65,6 +65,8 @@ class WireBudget:
         )
 
 
+# Seven parameters (over the package's six): Janhunen & Sandroos 2007, section 6's budget at a voltage,
+# in its physical quantities (the wind already grouped) and Eq. (8)'s own two options.
 def wire_budget(
     v0_v,
     rw_m,

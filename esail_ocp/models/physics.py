@@ -142,6 +142,8 @@ def _check_exponent(exponent, v0_v) -> None:
         )
 
 
+# Seven parameters (over the package's six): Janhunen & Sandroos 2007, Eq. (8), in its own physical
+# quantities, the plasma's given as arrays along the distance, so no 1-AU SolarWind can stand for them.
 def force_per_length_n_m(v0_v, n_m3, te_ev, v_m_s, rw_m, k_force: float = K_FORCE, r0_m=None):
     """Thrust per unit tether length dF/dz = K m_p n v^2 r_s [N/m], J&S Eq. (8) = MQJ Eq. (1).
 
