@@ -30,7 +30,7 @@ from esail_ocp.missions.orbits import planet
 from esail_ocp.missions.phasing import phased_guess
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, OrbitTransfer
 from esail_ocp.models.esail import Sail
-from esail_ocp.options import Execution
+from esail_ocp.options import Execution, SolveOptions
 from esail_ocp.studies.departures import best_departures, nearest_asteroids, scan_departures
 
 #: The issue's Mars window, [2030-01-01, 2032-12-31]: longer than the Earth-Mars synodic period (780 days).
@@ -55,16 +55,17 @@ def mean_orbit_optimum():
 
 def test_the_verb_starts_an_orbit_transfer_at_every_longitude(mean_orbit_optimum):
     """``solve(OrbitTransfer)`` starts at the twelve default longitudes (held, then released) and
-    keeps the fastest: the orbit-to-orbit minimum of docs/method.md, section 22 (427.628 days,
-    to its 1e-3 days), never slower than the single start that ``solve`` made before."""
+    keeps the fastest: the orbit-to-orbit minimum that ``solve_transfer`` found before
+    (docs/method.md, section 22: 427.628 days, to its 1e-3 days), never slower than its first
+    start alone (``SolveOptions(multi_start=False)``, a local search)."""
     starts = mean_orbit_optimum.starts
     assert [s.start for s in starts] == list(DEFAULT_DEPARTURE_LONGITUDES_DEG)
     converged = [s.tf_days for s in starts if s.status == "optimal"]
     assert mean_orbit_optimum.tf_days == min(converged)
     assert mean_orbit_optimum.tf_days == pytest.approx(427.628, abs=1e-3)
     mission, sail = OrbitTransfer(target=planet("mars"), departure=planet("earth")), mean_orbit_optimum.sail
-    single = solve(mission, sail, guess=mission.initial_guess(sail))  # what solve(OrbitTransfer) did: free from the first guess
-    assert single.success and single.starts == ()
+    single = solve(mission, sail, SolveOptions(multi_start=False))
+    assert [s.start for s in single.starts] == [0.0]  # the local search says so: one start
     assert mean_orbit_optimum.tf_days <= single.tf_days * (1.0 + 1e-9)
 
 
