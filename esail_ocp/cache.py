@@ -3,9 +3,10 @@
 A built direct problem is a few CasADi Functions (the IPOPT solver with its derivative functions,
 the constraint bounds, the named outputs) plus a small description of where each variable and
 constraint sits. :func:`store` writes them as one file named by a hash of the problem's
-structural key, the esail_ocp version, a hash of the package's own source files and the CasADi
-version, so another version -- or the same version number with edited code -- never reads an
-entry written by this one; :func:`load` returns them or ``None``. The solvers queue their entries
+structural key, the esail_ocp version, a hash of the package's own source files (their names,
+sizes and modification times: an edit changes the time, and reading every file's bytes would
+cost a new process a fifth of its solver load) and the CasADi version, so another version -- or
+the same version number with edited code -- never reads an entry written by this one; :func:`load` returns them or ``None``. The solvers queue their entries
 (:func:`store_later`) and the process writes them when it ends (:func:`flush`), so a solve does
 not wait for the write. The cache keeps at most
 :data:`MAX_BYTES`; beyond that the entries used least recently are deleted.
@@ -50,13 +51,15 @@ _SOURCE_HASH: str | None = None
 
 
 def source_hash() -> str:
-    """A hash of every Python source file of the installed package (computed once per process)."""
+    """A hash of every Python source file of the installed package: its path, size and modification
+    time in nanoseconds (computed once per process; an edited file has another time)."""
     global _SOURCE_HASH
     if _SOURCE_HASH is None:
         root = Path(__file__).resolve().parent
         digest = hashlib.sha256()
         for path in sorted(root.rglob("*.py")):
-            digest.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+            stat = path.stat()
+            digest.update(f"{path.relative_to(root)}\0{stat.st_size}\0{stat.st_mtime_ns}\0".encode())
         _SOURCE_HASH = digest.hexdigest()[:16]
     return _SOURCE_HASH
 

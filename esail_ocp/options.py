@@ -136,6 +136,9 @@ class SolveOptions:
     multi_start : bool
         Solve from every start the mission supplies and keep the fastest (default); False solves
         from the mission's first start only, a local search (the answer says so).
+    verify : bool
+        Re-simulate the answer (``Solution.verification``; default). False skips it, for a caller
+        that checks the answer otherwise (the miss is then not reported).
     refine : RefineOptions, optional
         Refine the answer kept to its switching structure (:func:`esail_ocp.direct.refine.refine`).
 
@@ -157,6 +160,7 @@ class SolveOptions:
     retries: bool = True
     dual_warm_start: bool = True
     multi_start: bool = True
+    verify: bool = True
     refine: RefineOptions | None = None
 
     def __post_init__(self) -> None:
@@ -165,7 +169,7 @@ class SolveOptions:
         if not isinstance(self.method, str):
             raise ValueError(f"method = {self.method!r} is out of range: must be a transcription's name")
         object.__setattr__(self, "ipopt_options", _frozen_mapping("ipopt_options", self.ipopt_options))
-        for name in ("verbose", "retries", "dual_warm_start", "multi_start"):
+        for name in ("verbose", "retries", "dual_warm_start", "multi_start", "verify"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} = {getattr(self, name)!r} is out of range: must be True or False")
         if self.refine is not None and not isinstance(self.refine, RefineOptions):

@@ -51,6 +51,8 @@ def test_options_are_checked_where_they_are_made():
         solve(Rendezvous.to_target("mars"), Sail(0.5, 20.0), {"nodes": 81})
     with pytest.raises(ValueError, match="multi_start = 'no'"):
         SolveOptions(multi_start="no")
+    with pytest.raises(ValueError, match="verify = 1"):
+        SolveOptions(verify=1)
     with pytest.raises(ValueError, match="ipopt_options = "):
         SolveOptions(ipopt_options=[("max_iter", 3)])
 
@@ -97,5 +99,6 @@ def test_a_user_written_mission_supplies_its_own_starts(mars_solution):
     assert all(s.status == "optimal" for s in solution.starts)
     assert solution.tf_days == min(s.tf_days for s in solution.starts)
     assert solution.tf_days == pytest.approx(mars_solution.tf_days, rel=1e-6)  # the same optimum, the NLP's tolerance
-    single = solve(TwoStarts(), sail, SolveOptions(multi_start=False))
+    single = solve(TwoStarts(), sail, SolveOptions(multi_start=False, verify=False))
     assert single.starts == () and single.tf_days == pytest.approx(solution.starts[0].tf_days, rel=1e-12)
+    assert single.verification is None and solution.verification is not None  # re-simulated unless asked not to

@@ -144,7 +144,8 @@ def solve(mission, sail, options: SolveOptions | None = None, *, guess=None) -> 
         best = solve_one(mission, sail, options, guess)
     else:
         best = _best_of_starts(mission, sail, options)
-    best = verified(best)  # only the answer kept is flown again: the other starts are discarded
+    if options.verify:
+        best = verified(best)  # only the answer kept is flown again: the other starts are discarded
     if options.refine is None or not best.success:
         return best
     from esail_ocp.direct.refine import refine
