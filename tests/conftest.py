@@ -43,7 +43,7 @@ LONGEST_FIRST = (
     "test_end_to_end.py::test_targets_benchmark_quick",  # ~85 s (three back-ends)
     "test_end_to_end.py::test_notebook_executes[02_rendezvous]",  # ~60 s
     "test_docs.py::test_page_python_blocks_run[docs/guide/dated.md]",  # ~40 s
-    "test_dated.py::test_the_command_line_reports_a_dated_transfer_as_json",  # ~35 s
+    "test_dated.py::test_the_command_line_reports_a_dated_transfer_as_json_quick",  # ~45 s (the full one, with --scan, is slow)
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig12]",  # ~38 s
     "test_end_to_end.py::test_notebook_executes[03_radial_missions]",  # ~35 s
     "test_figures.py::test_sweep_figures_on_a_coarse_grid[fig13]",  # ~24 s

@@ -334,6 +334,45 @@ def test_the_command_line_refuses_bad_dates(argv, match, capsys):
     assert match in capsys.readouterr().err
 
 
+DATED_COMMAND = [
+    "transfer",
+    "--from",
+    "earth",
+    "--to",
+    "mars",
+    "--depart",
+    "2031-05-25",
+    "--window-days",
+    "20",
+    "--a0-mm-s2",
+    "1",
+    "--alpha-max-deg",
+    "20",
+    "--indirect",
+    "--json",
+]
+
+
+def _check_dated_report(report) -> None:
+    """The issue's JSON fields of a dated transfer, and the free date's optimum on the window's start."""
+    for key in ("status", "tf_days", "departure_date", "arrival_date", "indirect", "relative_difference_tf"):
+        assert key in report
+    assert report["status"] == "optimal" and report["departure_date"].startswith("2031-05-25")
+    assert abs(report["relative_difference_tf"]) <= AGREE_REL
+    assert report["indirect"]["departure_date"].startswith("2031-05-25")
+    arrival = parse_date(report["arrival_date"][:10])
+    assert math.isclose(arrival - parse_date("2031-05-25"), report["tf_days"], abs_tol=1.0)
+
+
+def test_the_command_line_reports_a_dated_transfer_as_json_quick(capsys):
+    """``transfer --depart --window-days --indirect --json`` (the default run's variant: no scan).
+    The window [2031-05-25, 2031-06-14] lies after the best date (2031-05-15): its optimum is on the
+    window's start, where the shooting holds the date (a bound, docs/method.md, section 22)."""
+    assert main(DATED_COMMAND) == 0
+    _check_dated_report(json.loads(capsys.readouterr().out))
+
+
+@pytest.mark.slow
 def test_the_command_line_reports_a_dated_transfer_as_json(capsys):
     """``transfer --depart --window-days --scan`` with the issue's JSON fields and the indirect
     check. The window [2031-05-25, 2031-06-14] lies after the best date (2031-05-15): its optimum
