@@ -377,37 +377,11 @@ def test_the_command_line_reports_a_dated_transfer_as_json(capsys):
     """``transfer --depart --window-days --scan`` with the issue's JSON fields and the indirect
     check. The window [2031-05-25, 2031-06-14] lies after the best date (2031-05-15): its optimum
     is on the window's start, where the shooting holds the date (a bound, docs/method.md, section 22)."""
-    code = main(
-        [
-            "transfer",
-            "--from",
-            "earth",
-            "--to",
-            "mars",
-            "--depart",
-            "2031-05-25",
-            "--window-days",
-            "20",
-            "--scan",
-            "--scan-step-days",
-            "10",
-            "--a0-mm-s2",
-            "1",
-            "--alpha-max-deg",
-            "20",
-            "--indirect",
-            "--json",
-        ]
-    )
+    code = main([*DATED_COMMAND, "--scan", "--scan-step-days", "10"])
     report = json.loads(capsys.readouterr().out)
     assert code == 0
-    for key in ("status", "tf_days", "departure_date", "arrival_date", "indirect", "relative_difference_tf", "scan"):
-        assert key in report
-    assert report["status"] == "optimal" and report["departure_date"].startswith("2031-05-25")
-    assert abs(report["relative_difference_tf"]) <= AGREE_REL
-    assert report["indirect"]["departure_date"].startswith("2031-05-25")
-    arrival = parse_date(report["arrival_date"][:10])
-    assert math.isclose(arrival - parse_date("2031-05-25"), report["tf_days"], abs_tol=1.0)
+    _check_dated_report(report)
+    assert "scan" in report
     assert [p["departure_date"][:10] for p in report["scan"]] == ["2031-05-25", "2031-06-04", "2031-06-14"]
     assert all(p["status"] == "optimal" for p in report["scan"])
     # the free date's optimum is the scan's first date, and the scan's flight time grows after it
