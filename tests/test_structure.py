@@ -130,6 +130,16 @@ def test_the_import_contracts_name_every_module():
     assert not unnamed, f"no import-linter contract names: {unnamed}"
 
 
+def test_the_top_level_names_every_plotting_function():
+    """esail_ocp's lazy table repeats esail_ocp.plotting.__all__ (reading it would import
+    matplotlib with the package): the two lists must stay one."""
+    import esail_ocp
+    import esail_ocp.plotting as plotting
+
+    lazy = {name for name, module in esail_ocp._LAZY.items() if module == "esail_ocp.plotting"}
+    assert lazy == set(plotting.__all__), lazy ^ set(plotting.__all__)
+
+
 def test_the_counts_can_fail(tmp_path, monkeypatch):
     """The walks find what they look for: a made-up module with a probe and a long parameter list."""
     made = tmp_path / "esail_ocp" / "direct"
