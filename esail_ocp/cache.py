@@ -32,6 +32,7 @@ import json
 import os
 import sys
 import tempfile
+import zlib
 from pathlib import Path
 
 import casadi as ca
@@ -42,8 +43,8 @@ from esail_ocp._version import __version__
 ENV_VAR = "ESAIL_OCP_CACHE_DIR"
 #: Values of :data:`ENV_VAR` that switch the cache off.
 OFF_VALUES = ("", "0", "off", "none", "false", "no")
-#: Bumped whenever the entry layout changes.
-FORMAT = 2
+#: Bumped whenever the entry layout changes (3: CRC-32 checksums in place of SHA-256).
+FORMAT = 3
 #: Largest total size of the cache directory's entries, bytes.
 MAX_BYTES = 1 << 30
 _MAGIC = b"esail_ocp-solver-cache\n"
@@ -57,11 +58,25 @@ def source_hash() -> str:
     if _SOURCE_HASH is None:
         root = Path(__file__).resolve().parent
         digest = hashlib.sha256()
-        for path in sorted(root.rglob("*.py")):
-            stat = path.stat()
-            digest.update(f"{path.relative_to(root)}\0{stat.st_size}\0{stat.st_mtime_ns}\0".encode())
+        # os.scandir, not Path.rglob: its entries carry their stat, and a new process pays for
+        # this walk before its first solve (a quarter of the time, with pathlib).
+        for relative, size, mtime_ns in sorted(_source_files(str(root), "")):
+            digest.update(f"{relative}\0{size}\0{mtime_ns}\0".encode())
         _SOURCE_HASH = digest.hexdigest()[:16]
     return _SOURCE_HASH
+
+
+def _source_files(folder: str, prefix: str) -> list[tuple[str, int, int]]:
+    """(path relative to the package, size, mtime_ns) of every ``*.py`` file under ``folder``."""
+    found = []
+    with os.scandir(folder) as it:
+        for entry in it:
+            if entry.is_dir(follow_symlinks=False):
+                found += _source_files(entry.path, f"{prefix}{entry.name}/")
+            elif entry.name.endswith(".py"):
+                stat = entry.stat()
+                found.append((f"{prefix}{entry.name}", stat.st_size, stat.st_mtime_ns))
+    return found
 
 
 def directory() -> Path | None:
@@ -166,7 +181,10 @@ def _write(target: Path, key: str, functions: dict[str, ca.Function], meta: dict
             "key": full_key(key),
             "meta": meta,
             "sizes": {name: len(b) for name, b in blobs.items()},
-            "sha256": {name: hashlib.sha256(b).hexdigest() for name, b in blobs.items()},
+            # A checksum against a truncated or damaged file, not a defence against an attacker
+            # (who could rewrite the header too): CRC-32 reads a 3 MB solver several times faster
+            # than SHA-256, before every first solve of a new process.
+            "crc32": {name: zlib.crc32(b) for name, b in blobs.items()},
         }
     ).encode()
     try:
@@ -228,11 +246,12 @@ def load(key: str) -> tuple[dict[str, ca.Function], dict] | None:
             return None  # a hash collision or a hand-copied file: never trust it
         offset = start + 8 + size
         functions = {}
+        view = memoryview(data)  # slices without copying the 3 MB
         for name, length in header["sizes"].items():
-            blob = data[offset : offset + length]
-            if len(blob) != length or hashlib.sha256(blob).hexdigest() != header["sha256"][name]:
+            blob = view[offset : offset + length]
+            if len(blob) != length or zlib.crc32(blob) != header["crc32"][name]:
                 return None
-            functions[name] = ca.Function.deserialize(blob.decode("latin-1"))
+            functions[name] = ca.Function.deserialize(str(blob, "latin-1"))
             offset += length
         if offset != len(data):
             return None

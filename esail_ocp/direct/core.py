@@ -185,8 +185,11 @@ class Builder:
 def _solver_options(options: Mapping) -> dict:
     # show_eval_warnings off: a NaN at an IPOPT trial point (r < 0 on a wild step) is handled by
     # IPOPT's own backtracking; CasADi's console warning for each one only buries the outcome.
+    # calc_lam_p off: nothing reads the parameters' multipliers (Problem.solve takes x and lam_g),
+    # and computing them costs a gradient evaluation after every solve.
     return {
         "print_time": False,
+        "calc_lam_p": False,
         "record_time": True,
         "show_eval_warnings": False,
         **{f"ipopt.{k}": v for k, v in options.items()},
