@@ -14,7 +14,9 @@ the same run:
 * the previous main (``PREVIOUS_MAIN``, checked out in a git worktree, its hash printed) and this
   tree, each solving cold in new processes, alternately.
 
-Each figure is a median of ``--repeats`` runs. The last line is one JSON object.
+Each figure is a median of ``--repeats`` runs; esail_ocp's cold solve and the two rockit methods
+run in turn, round after round, so that the machine's changing load falls on all three alike. The
+last line is one JSON object.
 
     python benchmarks/bench_rendezvous.py              # full run (needs the bench extra)
     python benchmarks/bench_rendezvous.py --quick      # one repeat each, no worktree, for the tests
@@ -141,15 +143,19 @@ def rockit_run(mission: Rendezvous, sail: Sail, method: str, intervals: int) -> 
     return elapsed, float(np.atleast_1d(tf)[-1]) * TU_DAYS
 
 
-def median_run(run, repeats: int) -> tuple[float, float]:
-    results = [run() for _ in range(repeats)]
-    return statistics.median(r[0] for r in results), results[-1][1]
+def interleaved(runs: dict, repeats: int) -> dict:
+    """``repeats`` rounds of every run in ``runs`` (name -> callable returning a tuple whose first
+    item is seconds), one after the other within each round, so that a change in the machine's
+    load during the benchmark falls on every contender alike; name -> list of its results."""
+    results = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            results[name].append(run())
+    return results
 
 
-def median_cold_run(run, repeats: int) -> tuple[float, float, float]:
-    """(median seconds, tf_days, median seconds of the queued cache write) of ``repeats`` cold solves."""
-    results = [run() for _ in range(repeats)]
-    return statistics.median(r[0] for r in results), results[-1][1], statistics.median(r[2] for r in results)
+def median_of(results: list, item: int = 0) -> float:
+    return statistics.median(r[item] for r in results)
 
 
 def main() -> dict:
@@ -165,10 +171,22 @@ def main() -> dict:
     mission, sail = Rendezvous.to_target("mars"), Sail(a0_mm_s2=0.5, alpha_max_deg=20.0)
     intervals = DEFAULT_NODES - 1
     print(f"Earth-Mars, a0 = 0.5 mm/s^2, alpha_max = 20 deg, {intervals} intervals, medians of {repeats} runs")
-    esail_run = lambda: esail_ocp_run(mission, sail)  # noqa: E731
+    rockit_available = not args.no_rockit
+    if rockit_available:
+        try:
+            import rockit  # noqa: F401
+        except ImportError:
+            print("  rockit not installed (pip install '.[bench]'); peer comparison skipped")
+            rockit_available = False
+    runs = {"esail_ocp": lambda: esail_ocp_run(mission, sail)}
+    if rockit_available:
+        runs["rockit_dc"] = lambda: rockit_run(mission, sail, "dc", intervals)
+        runs["rockit_ms"] = lambda: rockit_run(mission, sail, "ms", intervals)
     # The first solve in a process also loads CasADi's IPOPT plugin; it is reported, not counted.
-    first_s, _, _ = esail_run()
-    esail_s, esail_tf, write_s = median_cold_run(esail_run, repeats)
+    first_s, _, _ = runs["esail_ocp"]()
+    # esail_ocp and the two rockit methods in turn, round after round: their medians see the same machine.
+    results = interleaved(runs, repeats)
+    esail_s, esail_tf, write_s = median_of(results["esail_ocp"]), results["esail_ocp"][-1][1], median_of(results["esail_ocp"], 2)
     print(f"  (first solve in this process, including loading the IPOPT plugin: {first_s:.3f} s)")
     print(f"  esail_ocp Hermite-Simpson, cold (empty cache): {esail_s:7.3f} s   tf = {esail_tf:.4f} days")
     print(f"    and writing the solver cache entries it queued (done when a process ends; not in the above): {write_s:.3f} s")
@@ -219,17 +237,10 @@ def main() -> dict:
         )
         result.update(previous or {})
 
-    rockit_available = not args.no_rockit
     if rockit_available:
-        try:
-            import rockit  # noqa: F401
-        except ImportError:
-            print("  rockit not installed (pip install '.[bench]'); peer comparison skipped")
-            rockit_available = False
-    if rockit_available:
-        dc_s, dc_tf = median_run(lambda: rockit_run(mission, sail, "dc", intervals), repeats)
+        dc_s, dc_tf = median_of(results["rockit_dc"]), results["rockit_dc"][-1][1]
         print(f"  rockit DirectCollocation  : {dc_s:7.3f} s   tf = {dc_tf:.4f} days")
-        ms_s, ms_tf = median_run(lambda: rockit_run(mission, sail, "ms", intervals), repeats)
+        ms_s, ms_tf = median_of(results["rockit_ms"]), results["rockit_ms"][-1][1]
         print(f"  rockit MultipleShooting   : {ms_s:7.3f} s   tf = {ms_tf:.4f} days")
         speedup = min(dc_s, ms_s) / esail_s
         with_write = min(dc_s, ms_s) / (esail_s + write_s)
