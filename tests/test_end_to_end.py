@@ -115,6 +115,16 @@ def test_benchmark_quick():
     assert parts <= breakdown["total_s"] * (1 + 1e-9)  # the parts are inside the whole
 
 
+def test_cli_benchmark_quick():
+    """Small, always-run version of benchmarks/bench_cli.py: every case ends with its expected exit
+    status (a refused input with 2), and the times are measured and reported (the 0.3 s target is
+    judged on the full run: two quick runs on a shared machine are too noisy)."""
+    result = _run_benchmark("bench_cli.py", "--quick")
+    assert result["repeats"] == 2
+    assert 0 < result["interpreter_s"] < result["refusal_s"]
+    assert result["refusal_over_interpreter"] == pytest.approx(result["refusal_s"] / result["interpreter_s"])
+
+
 def test_ci_runs_the_readme_test_command():
     """.ci/run calls exactly the README's "install everything and run the tests" command."""
     readme = (ROOT / "README.md").read_text()
