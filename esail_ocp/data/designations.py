@@ -32,6 +32,7 @@ part it gives must agree with the body where the body's value is known. So ``433
 from __future__ import annotations
 
 import re
+import reprlib
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -56,6 +57,11 @@ _COMMON_SHAPE = re.compile(
     r"(?: ?\((?P<prov>" + _PROVISIONAL_PATTERN + r")\))?",
     re.IGNORECASE,
 )
+# A minor-planet number has at most 9 digits here: the largest in the shipped MPC file is 875056
+# (six digits), so nine leave room for a thousandfold growth, and every such number fits the
+# catalogue's Int64 number column (a longer one would overflow it, or, past 4300 digits, Python's
+# own limit on converting digits to an integer).
+MAX_NUMBER_DIGITS = 9
 _LEADING_NUMBER = re.compile(r"\((\d+)\)(?= |$)|(\d+)(?= |$)")
 _TRAILING_PARENTHESES = re.compile(r"(.*?) ?\(([^()]*)\)")
 
@@ -92,8 +98,38 @@ class Designation:
         return str(self.provisional)
 
 
+# Values quoted in messages are shortened: a file's field may be megabytes long or nested
+# hundreds of levels deep, and a message is one line that names the value, not a copy of it.
+_SHORT = reprlib.Repr()
+_SHORT.maxstring = _SHORT.maxother = 80
+_SHORT.maxlong = 40
+_SHORT.maxlevel = 3
+
+
+def _shown(value) -> str:
+    """``repr(value)``, shortened with ``...`` past about 80 characters or 3 levels of nesting."""
+    try:
+        return _SHORT.repr(value)
+    except (ValueError, RecursionError):  # an integer past Python's 4300-digit limit for repr
+        return f"<a {type(value).__name__}>"
+
+
+def _clipped(text: str) -> str:
+    """``text`` itself if short, else its start and end around ``...`` (for names shown in messages)."""
+    return text if len(text) <= _SHORT.maxstring else f"{text[:38]}...{text[-38:]}"
+
+
 def _normalise(text: str) -> str:
     return " ".join(text.split())
+
+
+def _number(digits: str, text: str) -> int:
+    if len(digits) > MAX_NUMBER_DIGITS:
+        raise ValueError(
+            f"cannot parse designation {_shown(text)}: the number has {len(digits)} digits, "
+            f"more than the {MAX_NUMBER_DIGITS} a minor-planet number has here"
+        )
+    return int(digits)
 
 
 def _is_provisional(text: str) -> bool:
@@ -133,10 +169,10 @@ def parse_designation(text: str) -> Designation:
     Designation(number=None, name=None, provisional='2002 AT15')
     """
     if not isinstance(text, str):
-        raise ValueError(f"text = {text!r} is out of range: must be a designation string such as '433 Eros'")
+        raise ValueError(f"text = {_shown(text)} is out of range: must be a designation string such as '433 Eros'")
     s = _normalise(text)
     if not s:
-        raise ValueError(f"text = {text!r} is out of range: must be a non-empty designation such as '433 Eros'")
+        raise ValueError(f"text = {_shown(text)} is out of range: must be a non-empty designation such as '433 Eros'")
     m = _COMMON_SHAPE.fullmatch(s)
     if m:
         whole, n1, n2, name, provisional = m.groups()
@@ -145,7 +181,7 @@ def parse_designation(text: str) -> Designation:
         if name is None or not _is_provisional(name):
             number = n1 or n2
             return Designation(
-                None if number is None else int(number), name, None if provisional is None else provisional.upper()
+                None if number is None else _number(number, text), name, None if provisional is None else provisional.upper()
             )
     return _parse_step_by_step(s, text)
 
@@ -156,9 +192,9 @@ def _parse_step_by_step(s: str, text: str) -> Designation:
     rest = s
     m = _LEADING_NUMBER.match(s)
     if m:
-        number = int(m.group(1) or m.group(2))
+        number = _number(m.group(1) or m.group(2), text)
         if number == 0:
-            raise ValueError(f"cannot parse designation {text!r}: minor-planet numbers start at 1")
+            raise ValueError(f"cannot parse designation {_shown(text)}: minor-planet numbers start at 1")
         rest = s[m.end() :].lstrip()
     provisional = None
     m = _TRAILING_PARENTHESES.fullmatch(rest)
@@ -166,7 +202,7 @@ def _parse_step_by_step(s: str, text: str) -> Designation:
         inner = _normalise(m.group(2))
         if not _is_provisional(inner):
             raise ValueError(
-                f"cannot parse designation {text!r}: '({inner})' is not a provisional or survey "
+                f"cannot parse designation {_shown(text)}: '({_clipped(inner)})' is not a provisional or survey "
                 "designation such as (2002 AT15), (A898 PA) or (5025 P-L)"
             )
         provisional = inner.upper()
@@ -177,7 +213,7 @@ def _parse_step_by_step(s: str, text: str) -> Designation:
     name = rest or None
     if name is not None and ("(" in name or ")" in name or not any(c.isalpha() for c in name)):
         raise ValueError(
-            f"cannot parse designation {text!r}: expected [number] [name] [(provisional designation)], "
+            f"cannot parse designation {_shown(text)}: expected [number] [name] [(provisional designation)], "
             "e.g. '433 Eros', '5646 (1990 TR)' or '(2002 AT15)'"
         )
     return Designation(number, name, provisional)
@@ -185,7 +221,9 @@ def _parse_step_by_step(s: str, text: str) -> Designation:
 
 def _check_query(query) -> str:
     if not isinstance(query, str) or not query.strip():
-        raise ValueError(f"query = {query!r} is out of range: must be a designation such as '433 Eros', '433' or '2002 AT15'")
+        raise ValueError(
+            f"query = {_shown(query)} is out of range: must be a designation such as '433 Eros', '433' or '2002 AT15'"
+        )
     return _normalise(query)
 
 

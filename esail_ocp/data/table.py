@@ -14,7 +14,7 @@ from functools import cached_property
 
 import pandas as pd
 
-from esail_ocp.data.designations import _DesignationIndex
+from esail_ocp.data.designations import _DesignationIndex, _shown
 
 __all__ = ["COLUMNS", "Catalogue"]
 
@@ -158,12 +158,12 @@ class Catalogue:
             return rows.iloc[0]
         if rows.empty:
             raise ValueError(
-                f"query = {query!r}: no body of the {self.format} catalogue {self.source!r} matches it "
+                f"query = {_shown(query)}: no body of the {self.format} catalogue {self.source!r} matches it "
                 "(numbers match '433' or '(433)', provisional designations '2002 AT15', names 'Eros')"
             )
         shown = [f"{d} (epoch MJD {t:g})" for d, t in zip(rows["designation"][:10], rows["epoch_mjd"][:10])]
         more = f", ... ({len(rows) - 10} more)" if len(rows) > 10 else ""
         raise ValueError(
-            f"query = {query!r} is ambiguous in the {self.format} catalogue {self.source!r}: "
+            f"query = {_shown(query)} is ambiguous in the {self.format} catalogue {self.source!r}: "
             f"{len(rows)} bodies match: {', '.join(shown)}{more}"
         )

@@ -20,10 +20,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from esail_ocp.data.designations import Designation, parse_designation
+from esail_ocp.data.designations import Designation, _clipped, _shown, parse_designation
 from esail_ocp.data.table import COLUMNS, Catalogue
 
 __all__ = ["NEO_PERIHELION_AU"]
+
+# How a caller skips malformed records: the readers' keyword, and the flag of the one command that
+# passes it on (``esail-ocp reproduce`` reads its catalogue whole, with no such flag).
+_SKIP_ADVICE = "pass skip_malformed=True, or --skip-malformed to esail-ocp nea, to skip them"
 
 NEO_PERIHELION_AU = 1.3
 """A near-Earth object has perihelion distance q < 1.3 AU (the JPL/CNEOS NEO definition)."""
@@ -90,17 +94,17 @@ def _value_problem(name: str, raw, value: float, element: str) -> str | None:
     if raw is None or (isinstance(raw, str) and not raw.strip()):
         return f"{name} is missing"
     if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
-        return f"{name} = {raw!r} is not a number"
+        return f"{name} = {_shown(raw)} is not a number"
     if math.isnan(value) and not (isinstance(raw, float) or raw.strip().lower() in ("nan", "+nan", "-nan")):
-        return f"{name} = {raw!r} is not a number"
+        return f"{name} = {_shown(raw)} is not a number"
     if not math.isfinite(value):
-        return f"{name} = {raw!r} is not finite"
+        return f"{name} = {_shown(raw)} is not finite"
     if element == "a" and not value > 0.0:
-        return f"{name} = {raw!r} is out of range: must be > 0 AU"
+        return f"{name} = {_shown(raw)} is out of range: must be > 0 AU"
     if element == "e" and not 0.0 <= value < 1.0:
-        return f"{name} = {raw!r} is out of range: must be in [0, 1) (a closed orbit)"
+        return f"{name} = {_shown(raw)} is out of range: must be in [0, 1) (a closed orbit)"
     if element == "i" and not 0.0 <= value <= 180.0:
-        return f"{name} = {raw!r} is out of range: must be in [0, 180] deg"
+        return f"{name} = {_shown(raw)} is out of range: must be in [0, 180] deg"
     return None
 
 
@@ -155,18 +159,21 @@ def _build(rec: _Records, fmt: _Format, source: str, label: str, skip_malformed:
                 break
 
     def shown(k: int):
-        return parsed[k].label if parsed[k] is not None else rec.designation[k]
+        if parsed[k] is not None:
+            return parsed[k].label
+        text = rec.designation[k]
+        return text if text is None or isinstance(text, str) else _shown(text)
 
     malformed = list(rec.malformed) + [(rec.location[k], shown(k), why) for k, why in problems.items()]
     malformed.sort(key=lambda r: r[0])
     if malformed and not skip_malformed:
         loc, desig, why = malformed[0]
+        text = None if not desig else desig if isinstance(desig, str) else _shown(desig)
+        # the designation, unless the reason quotes it already ("cannot parse designation '...'")
         where = (f"line {loc}" if rec.kind == "line" else f"record {loc} (0-based)") + (
-            f" ({desig})" if desig and str(desig) not in why else ""
+            f" ({_clipped(text)})" if text and text not in why and _shown(text) not in why else ""
         )
-        raise ValueError(
-            f"{label}: {where}: {why}; {len(malformed)} malformed record(s) in all (pass skip_malformed=True to skip them)"
-        )
+        raise ValueError(f"{label}: {where}: {why}; {len(malformed)} malformed record(s) in all ({_SKIP_ADVICE})")
 
     good = np.ones(n, dtype=bool)
     good[list(problems)] = False
