@@ -56,7 +56,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Iterable, Sequence
 
-from esail_ocp.data.designations import _normalise
+from esail_ocp.data.designations import _clipped, _normalise, _shown, parse_designation
 from esail_ocp.data.table import Catalogue
 from esail_ocp.data.validation import _build, _Format, _Records
 
@@ -97,13 +97,41 @@ NEA_ORBIT_TYPES = ("Atira", "Aten", "Apollo", "Amor")
 
 JD_MINUS_MJD = 2400000.5
 
+MAX_CATALOGUE_BYTES = 256 * 1024 * 1024
+"""The largest catalogue read, in bytes of content (after gunzipping): 256 MiB, ten times the
+shipped MPC export of every known NEA (``mpc_nea_extended.json.gz``: 4.8 MB that decompress to
+25.8 MB, read at a peak of about 140 MB more memory). A larger file is refused before it is read
+or decompressed in full: deflate compresses up to about 1000:1, so a megabyte of gzip can
+decompress to a gigabyte."""
+
+_GUNZIP_CHUNK_BYTES = 1 << 20
+
 _GTOC5_FIELDS = ("Epoch(MJD)", "a(AU)", "e", "i(deg)", "Node(deg)", "w(deg)", "M(deg)")  # canonical order
 _GTOC5_COLUMNS = 8
 _MPC_KEYS = ("Epoch", "a", "e", "i", "Node", "Peri", "M")
 _SBDB_KEYS = ("epoch", "a", "e", "i", "om", "w", "ma")
 _SBDB_REQUIRED = ("full_name", "a", "e", "i", "om", "w", "ma")
 _GTOC5 = _Format("gtoc5", _GTOC5_FIELDS, GTOC5_NOTICE)
+# Designation and class fields of an MPC record: each a string when present (Number may also be
+# an integer); any other type makes the record malformed rather than a designation such as
+# "433 {'x': 1}".
+_MPC_TEXT_KEYS = ("Name", "Principal_desig", "Orbit_type")
+_STR_OR_NONE = (str, type(None))
+_NUMBER_TYPES = (str, int, type(None))  # not bool, not float: "433.0 Eros" would read as a name
 _MPC = _Format("mpc", _MPC_KEYS, MPC_ACKNOWLEDGEMENT)
+
+
+def _unreadable(p: Path, exc: OSError) -> OSError:
+    """The error of a file that exists but could not be read, naming it (same errno, so same class)."""
+    message = f"catalogue file {str(p)!r} could not be read: {exc.strerror or exc}"
+    return OSError(exc.errno, message) if exc.errno is not None else OSError(message)
+
+
+def _too_large(label: str, what: str) -> ValueError:
+    return ValueError(
+        f"{label}: not a catalogue: {what} more than MAX_CATALOGUE_BYTES = {MAX_CATALOGUE_BYTES} bytes "
+        "(ten times the shipped MPC export of every known NEA)"
+    )
 
 
 def _read_bytes(path) -> tuple[bytes, Path]:
@@ -113,20 +141,40 @@ def _read_bytes(path) -> tuple[bytes, Path]:
     if not isinstance(path, (str, os.PathLike)):
         raise ValueError(f"path = {path!r} is out of range: must be a path to a catalogue file")
     p = Path(path)
-    if not p.is_file():
-        if p.exists():
+    try:
+        is_file, exists = p.is_file(), p.exists()
+    except OSError as exc:  # e.g. a folder on the way that may not be searched, a name too long
+        raise _unreadable(p, exc) from exc
+    if not is_file:
+        if exists:
             raise ValueError(f"path = {str(p)!r} is not a file: must be a catalogue file")
         raise FileNotFoundError(f"catalogue file {str(p)!r} does not exist")
-    return _gunzip(p.read_bytes(), str(p)), p
+    try:
+        too_large = p.stat().st_size > MAX_CATALOGUE_BYTES
+        data = b"" if too_large else p.read_bytes()
+    except OSError as exc:  # EACCES, EIO, ...: the message alone would not say which file
+        raise _unreadable(p, exc) from exc
+    if too_large:
+        raise _too_large(str(p), "the file has")
+    return _gunzip(data, str(p)), p
 
 
 def _gunzip(data: bytes, label: str) -> bytes:
     if data[:2] != b"\x1f\x8b":
         return data
+    # Decompressed piece by piece and refused past the limit: a small file can decompress to
+    # gigabytes (a "gzip bomb"), which would exhaust the memory before any check.
+    chunks, size = [], 0
     try:
-        return gzip.decompress(data)
+        with gzip.GzipFile(fileobj=io.BytesIO(data)) as f:
+            while chunk := f.read(_GUNZIP_CHUNK_BYTES):
+                size += len(chunk)
+                if size > MAX_CATALOGUE_BYTES:
+                    raise _too_large(label, "it decompresses to")
+                chunks.append(chunk)
     except (OSError, EOFError, zlib.error) as exc:
         raise ValueError(f"{label}: not a readable gzip file ({exc})") from None
+    return b"".join(chunks)
 
 
 def _text(data: bytes, label: str) -> str:
@@ -137,10 +185,26 @@ def _text(data: bytes, label: str) -> str:
 
 
 def _json(data: bytes, label: str):
+    text = _text(data, label)
     try:
-        return json.loads(_text(data, label))
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValueError(f"{label}: not valid JSON ({exc})") from None
+    except RecursionError:  # the parser recurses once per level of nesting
+        raise ValueError(
+            f"{label}: not a catalogue: its JSON nests lists or objects too deeply to be read "
+            "(a catalogue nests them at most 3 deep)"
+        ) from None
+    except ValueError as exc:  # an integer of more than 4300 digits (Python's limit on converting one)
+        raise ValueError(f"{label}: not a catalogue: a number in its JSON is too long ({str(exc).split(';')[0]})") from None
+
+
+def _csv_rows(reader, label: str):
+    """The rows of a csv.reader, its errors (a field over csv's 131072-character limit) naming the file and line."""
+    try:
+        yield from reader
+    except csv.Error as exc:
+        raise ValueError(f"{label}: line {reader.line_num}: not readable as CSV ({exc})") from None
 
 
 def _shipped(name: str) -> tuple[bytes, str]:
@@ -224,9 +288,12 @@ def read_gtoc5(path, *, skip_malformed: bool = False) -> Catalogue:
     ------
     FileNotFoundError
         If the file does not exist.
+    OSError
+        If it exists but cannot be read (EACCES, EIO): the message names the file.
     ValueError
         On a malformed row (naming the file, the 1-based line number counting the header, and
-        the reason), if the file is not in this format, or if no row is left.
+        the reason), if the file is not in this format, if it is larger than
+        :data:`MAX_CATALOGUE_BYTES` (gunzipped), or if no row is left.
 
     Examples
     --------
@@ -249,15 +316,13 @@ def _mpc(records, source: str, label: str, skip_malformed: bool) -> Catalogue:
     if not isinstance(records, list):
         raise ValueError(f"{label}: not an MPC export: must be a JSON list of records, got a {type(records).__name__}")
     rec = _Records(kind="record")
-    if all(type(r) is dict for r in records):
-        indexed = list(enumerate(records))
-    else:
-        indexed = []
-        for k, r in enumerate(records):
-            if isinstance(r, dict):
-                indexed.append((k, r))
-            else:
-                rec.malformed.append((k, None, f"not a JSON object: {type(r).__name__}"))
+    indexed = []
+    for k, r in enumerate(records):
+        why = _mpc_record_problem(r)
+        if why is None:
+            indexed.append((k, r))
+        else:
+            rec.malformed.append((k, _mpc_label(r), why))
     dicts = [r for _, r in indexed]
     rec.location = [k for k, _ in indexed]
     # One text for the one designation rule: "(433) Eros (A898 PA)", "(401925) (2002 AT15)".
@@ -268,11 +333,48 @@ def _mpc(records, source: str, label: str, skip_malformed: bool) -> Catalogue:
     types = rec.orbit_class
     rec.not_nea = [None if t is None else t not in NEA_ORBIT_TYPES for t in types]
     rec.not_nea_reason = [
-        None if t is None or t in NEA_ORBIT_TYPES else f"Orbit_type {t!r} is not an NEA class ({', '.join(NEA_ORBIT_TYPES)})"
+        None
+        if t is None or t in NEA_ORBIT_TYPES
+        else f"Orbit_type {_shown(t)} is not an NEA class ({', '.join(NEA_ORBIT_TYPES)})"
         for t in types
     ]
     rec.other = [_other_desigs(r.get("Other_desigs")) for r in dicts]
     return _build(rec, _MPC, source, label, skip_malformed)
+
+
+def _mpc_record_problem(r) -> str | None:
+    """Why a record is not a JSON object whose designation and class fields have their types, or None."""
+    if type(r) is not dict:
+        return f"not a JSON object: {type(r).__name__}"
+    get = r.get
+    other = get("Other_desigs")
+    if (
+        type(get("Name")) in _STR_OR_NONE
+        and type(get("Principal_desig")) in _STR_OR_NONE
+        and type(get("Orbit_type")) in _STR_OR_NONE
+        and type(get("Number")) in _NUMBER_TYPES
+        and (other is None or type(other) is str or (type(other) is list and all(type(v) is str for v in other)))
+    ):
+        return None  # the common case, checked at once: 40874 records on every read of the shipped file
+    for key in _MPC_TEXT_KEYS:
+        if type(get(key)) not in _STR_OR_NONE:
+            return f"{key} = {_shown(get(key))} is not a string"
+    if type(get("Number")) not in _NUMBER_TYPES:
+        return f"Number = {_shown(get('Number'))} is not a string or an integer"
+    return f"Other_desigs = {_shown(other)} is not a list of strings"
+
+
+def _mpc_label(r) -> str | None:
+    """The designation of a malformed record for its message, where its designation fields can be read."""
+    if type(r) is not dict or any(type(r.get(key)) not in _STR_OR_NONE for key in ("Name", "Principal_desig")):
+        return None
+    if type(r.get("Number")) not in _NUMBER_TYPES:
+        return None
+    text = _mpc_designation(r)
+    try:
+        return None if text is None else parse_designation(text).label
+    except ValueError:
+        return text
 
 
 def _mpc_designation(r: dict) -> str | None:
@@ -298,7 +400,7 @@ def _other_desigs(value) -> tuple[str, ...]:
         return ()
     if isinstance(value, str):
         value = [value]
-    return tuple(_normalise(v).upper() for v in value if isinstance(v, str) and v.strip())
+    return tuple(_normalise(v).upper() for v in value if v.strip())  # a list of strings (_mpc_record_problem)
 
 
 def read_mpc(path, *, skip_malformed: bool = False) -> Catalogue:
@@ -330,9 +432,14 @@ def read_mpc(path, *, skip_malformed: bool = False) -> Catalogue:
     ------
     FileNotFoundError
         If the file does not exist.
+    OSError
+        If it exists but cannot be read (EACCES, EIO): the message names the file.
     ValueError
         On a malformed record (naming the file, the 0-based record index, the designation and the
-        reason), if the file is not a JSON list, or if no NEA is left.
+        reason; also a ``Name``, ``Principal_desig`` or ``Orbit_type`` that is not a string, a
+        ``Number`` that is neither a string nor an integer, ``Other_desigs`` that is not a string
+        or a list of strings), if the file is not a JSON list (or nests too deeply to be parsed),
+        if it is larger than :data:`MAX_CATALOGUE_BYTES` (gunzipped), or if no NEA is left.
 
     Examples
     --------
@@ -360,7 +467,8 @@ def read_mpc(path, *, skip_malformed: bool = False) -> Catalogue:
 def _sbdb(
     fields: Sequence[str], rows: Iterable[tuple[int, Any]], kind: str, source: str, label: str, skip_malformed: bool
 ) -> Catalogue:
-    cols = {str(f).strip(): j for j, f in enumerate(fields)}
+    names = [f.strip() if isinstance(f, str) else _shown(f) for f in fields]
+    cols = {name: j for j, name in enumerate(names)}
     missing = [c for c in _SBDB_REQUIRED if c not in cols]
     if "epoch" not in cols and "epoch_mjd" not in cols:
         missing.append("epoch (or epoch_mjd)")
@@ -370,6 +478,7 @@ def _sbdb(
             f"must have {', '.join(_SBDB_REQUIRED)} and epoch or epoch_mjd"
         )
     width = len(fields)
+    expected = _clipped(", ".join(names))
     j_epoch, j_mjd = cols.get("epoch"), cols.get("epoch_mjd")
     j_class, j_neo = cols.get("class"), cols.get("neo")
     j_values = [cols.get(k) for k in _SBDB_KEYS]
@@ -378,7 +487,7 @@ def _sbdb(
         if not isinstance(row, list) or len(row) != width:
             size = len(row) if isinstance(row, list) else type(row).__name__
             name = row[cols["full_name"]] if isinstance(row, list) and len(row) > cols["full_name"] else None
-            rec.malformed.append((loc, name, f"{size} fields, expected {width} ({', '.join(map(str, fields))})"))
+            rec.malformed.append((loc, name, f"{size} fields, expected {width} ({expected})"))
             continue
         rec.location.append(loc)
         rec.designation.append(row[cols["full_name"]] or None)
@@ -396,7 +505,8 @@ def _sbdb(
         rec.orbit_class.append(cls.strip() or None if isinstance(cls, str) else None)
         neo = row[j_neo].strip().upper() if j_neo is not None and isinstance(row[j_neo], str) else ""
         # SBDB's own NEO flag where it is filled; otherwise the q < 1.3 AU rule (None).
-        comet = "/" in str(row[cols["full_name"]] or "")  # "2P/Encke", "P/2010 A2 (LINEAR)", "C/..."
+        full_name = row[cols["full_name"]]
+        comet = isinstance(full_name, str) and "/" in full_name  # "2P/Encke", "P/2010 A2 (LINEAR)", "C/..."
         # a comet is not an asteroid; then SBDB's own NEO flag where it is filled; otherwise the
         # q < 1.3 AU rule (None)
         rec.not_nea.append(True if comet or neo == "N" else False if neo == "Y" else None)
@@ -420,12 +530,13 @@ def _sbdb_json(obj, source: str, label: str, skip_malformed: bool) -> Catalogue:
 
 def _sbdb_csv(text: str, source: str, label: str, skip_malformed: bool) -> Catalogue:
     reader = csv.reader(io.StringIO(text))
-    header = next(reader, None)
+    read = _csv_rows(reader, label)
+    header = next(read, None)
     if header is None:
         raise ValueError(f"{label}: empty file: an SBDB CSV export needs a header row (full_name,a,e,i,om,w,ma,epoch)")
 
     def rows():
-        for row in reader:
+        for row in read:
             if not any(cell.strip() for cell in row):
                 continue
             # Empty cells are missing values, as the API's null.
@@ -462,10 +573,13 @@ def read_sbdb(path, *, skip_malformed: bool = False) -> Catalogue:
     ------
     FileNotFoundError
         If the file does not exist.
+    OSError
+        If it exists but cannot be read (EACCES, EIO): the message names the file.
     ValueError
         On a malformed row (naming the file and the CSV line number, 1-based counting the header,
         or the JSON record index, 0-based, with the designation, and the reason), on a missing
-        field, or if no NEA is left.
+        field, on a CSV field longer than csv's limit of 131072 characters, if the file is larger
+        than :data:`MAX_CATALOGUE_BYTES` (gunzipped), or if no NEA is left.
 
     Examples
     --------
@@ -522,6 +636,8 @@ def read_catalogue(source, *, skip_malformed: bool = False) -> Catalogue:
     ------
     FileNotFoundError
         If the file does not exist.
+    OSError
+        If it exists but cannot be read (EACCES, EIO): the message names the file.
     ValueError
         If the format is not recognised (naming the path), or as the format's reader does.
 
@@ -557,7 +673,10 @@ def read_catalogue(source, *, skip_malformed: bool = False) -> Catalogue:
         first = text.lstrip("\r\n").split("\n", 1)[0]
         if first.lstrip().startswith("Epoch"):
             return _gtoc5(text, label, label, skip_malformed)
-        header = next(csv.reader([first]), [])
+        try:
+            header = next(csv.reader([first]), [])
+        except csv.Error:  # a field over csv's size limit: no SBDB header
+            header = []
         if "full_name" in (h.strip() for h in header):
             return _sbdb_csv(text, label, label, skip_malformed)
     raise ValueError(
