@@ -520,6 +520,17 @@ def main(argv: list[str] | None = None) -> int:
         # OSError: an output file that passed the checks but still could not be written.
         print(f"esail-ocp: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:  # Ctrl-C: a stop, not a failure; a table of --out is whole and resumes
+        import signal
+
+        if argv is None:  # the command itself: a second Ctrl-C while the interpreter ends changes nothing
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        print(
+            "esail-ocp: interrupted (Ctrl-C): stopped; a table written with --out keeps every point finished, "
+            "and the same command resumes it",
+            file=sys.stderr,
+        )
+        return 128 + signal.SIGINT  # 130: the shells' status of a command ended by SIGINT
 
 
 if __name__ == "__main__":

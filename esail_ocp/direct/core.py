@@ -18,13 +18,23 @@ Why IPOPT is called through ``nlpsol`` built from the Opti problem's pieces rath
 ``Opti.solve``: the built solver is then a plain CasADi Function that can be kept, serialised and
 called again with new parameters and starting points, with its statistics (IPOPT's own time
 included) read after every call.
+
+Ctrl-C (SIGINT) during a solve stops it: CasADi turns the signal into a C++ exception inside
+IPOPT, which IPOPT reports as ``NonIpopt_Exception_Thrown`` and CasADi returns as an ordinary
+result, the Python signal consumed. :meth:`Problem.solve` watches for it
+(:func:`_watching_interrupts`) and raises :class:`SolveInterrupted` instead, so that an
+interrupted solve is never a failed one: never retried, never a failed start or point.
 """
 
 from __future__ import annotations
 
+import signal
+import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Callable, Iterator, Mapping
 
 import casadi as ca
 import numpy as np
@@ -35,6 +45,99 @@ from esail_ocp.transcriptions import Samples, Transcription, check_mesh, get_tra
 #: IPOPT settings used unless overridden. acceptable_iter = 0 switches off IPOPT's "acceptable"
 #: exit, so a solve is either converged to ``tol`` or reported as failed.
 IPOPT_DEFAULTS = {"tol": 1e-10, "max_iter": 3000, "acceptable_iter": 0, "print_level": 0, "sb": "yes"}
+
+
+class SolveInterrupted(KeyboardInterrupt):
+    """A solve stopped by Ctrl-C (SIGINT): a KeyboardInterrupt, never a failed solve."""
+
+
+#: What CasADi prints on stderr when an interrupt stops IPOPT (CasADi 3.8, ipopt_nlp.cpp), in
+#: several writes, one line: the interrupt is reported once, by whoever catches SolveInterrupted.
+_CASADI_INTERRUPT_WARNING = 'WARNING("KeyboardInterruptException")'
+
+
+@dataclass
+class _InterruptWatch:
+    """What the SIGINT handler raised during a watched call (None: no interrupt)."""
+
+    caught: BaseException | None = None
+
+
+class _DroppingInterruptWarning:
+    """sys.stderr during a watched call: CasADi's interrupt warning dropped, all else passed on.
+
+    Only lines CasADi starts (``CasADi - ...``) are held until their end, so that any other
+    writer's output (a progress bar's carriage returns) goes through at once.
+    """
+
+    def __init__(self, stream, watch: _InterruptWatch) -> None:
+        self._stream, self._watch, self._held = stream, watch, ""
+
+    def write(self, text: str) -> int:
+        if not self._held and not text.startswith("CasADi"):
+            return self._stream.write(text)
+        self._held += text
+        if "\n" in self._held:
+            line, self._held = self._held, ""
+            if not (self._watch.caught is not None and _CASADI_INTERRUPT_WARNING in line):
+                self._stream.write(line)
+        return len(text)
+
+    def flush(self) -> None:
+        self._stream.flush()
+
+    def release(self) -> None:
+        """Pass on a line CasADi left unfinished."""
+        if self._held:
+            self._stream.write(self._held)
+            self._held = ""
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)
+
+
+@contextmanager
+def _watching_interrupts() -> Iterator[_InterruptWatch]:
+    """Note a SIGINT that arrives during the block, however CasADi deals with it.
+
+    The process's own SIGINT handler (Python's, raising KeyboardInterrupt) still runs and still
+    stops IPOPT; what it raised is kept in the watch, because CasADi swallows it. Nothing is
+    changed outside the main thread (no signal reaches another thread's solve) or where SIGINT
+    is ignored or left to the system (a pool's worker: its parent stops it).
+    """
+    watch = _InterruptWatch()
+    previous = signal.getsignal(signal.SIGINT)
+    if threading.current_thread() is not threading.main_thread() or not callable(previous):
+        yield watch
+        return
+
+    def handler(signum, frame) -> None:
+        try:
+            previous(signum, frame)
+        except BaseException as exc:
+            watch.caught = exc
+            raise
+
+    stderr = sys.stderr
+    filtered = _DroppingInterruptWarning(stderr, watch) if stderr is not None else None
+    signal.signal(signal.SIGINT, handler)
+    sys.stderr = filtered
+    try:
+        yield watch
+    finally:
+        sys.stderr = stderr
+        signal.signal(signal.SIGINT, previous)
+        if filtered is not None:
+            filtered.release()
+
+
+def _raise_if_interrupted(watch: _InterruptWatch, what: str) -> None:
+    """Raise the interrupt a watched CasADi call swallowed: a SolveInterrupted for a KeyboardInterrupt."""
+    if watch.caught is None:
+        return
+    if isinstance(watch.caught, KeyboardInterrupt):
+        raise SolveInterrupted(f"{what} was interrupted (SIGINT)") from None
+    raise watch.caught
 
 
 @dataclass
@@ -254,9 +357,12 @@ class Problem:
             return functions["solver"], elapsed, "disk"
         self._build()
         try:
-            solver = ca.nlpsol("solver", "ipopt", self._nlp, _solver_options(options))
+            with _watching_interrupts() as watch:
+                solver = ca.nlpsol("solver", "ipopt", self._nlp, _solver_options(options))
         except RuntimeError as exc:
+            _raise_if_interrupted(watch, "building the IPOPT solver")
             raise ValueError(f"ipopt_options = {dict(options)!r} were rejected by CasADi/IPOPT: {exc}") from None
+        _raise_if_interrupted(watch, "building the IPOPT solver")
         self._solvers[okey] = solver
         if UNCACHED not in self.key:
             cache.store_later(entry_key, {"solver": solver, **self._functions}, self.layout)
@@ -327,6 +433,8 @@ class Problem:
     def solve(self, parameters: Mapping[str, object], initial, options: Mapping, lam_g0: np.ndarray | None = None) -> "Run":
         """Run IPOPT from ``initial`` with the given parameter values; never raises on a failed solve.
 
+        A solve stopped by Ctrl-C is not a failed one: it raises (module docstring).
+
         ``initial`` maps variable names to starting values, or is a callable taking this problem
         and returning that mapping (for :meth:`phase_initial`, which needs the layout that comes
         with the solver).
@@ -335,6 +443,8 @@ class Problem:
         ------
         ValueError
             If CasADi/IPOPT rejects the options before IPOPT starts.
+        SolveInterrupted
+            If SIGINT (Ctrl-C) stopped IPOPT: a KeyboardInterrupt.
         """
         solver, get_s, origin = self.solver(options)
         if not self.origin:
@@ -346,9 +456,11 @@ class Problem:
         if lam_g0 is not None and np.size(lam_g0) == lbg.size:
             args["lam_g0"] = lam_g0
         t0 = time.perf_counter()
-        out = solver(**args)
+        with _watching_interrupts() as watch:
+            out = solver(**args)
         solve_s = time.perf_counter() - t0
         stats = dict(solver.stats())
+        _raise_if_interrupted(watch, f"IPOPT ({stats.get('iter_count', 0)} iterations done)")
         message = str(stats.get("return_status", "unknown"))
         w = np.asarray(out["x"], dtype=float).ravel()
         outputs = np.asarray(self._functions["outputs"](w, p), dtype=float).ravel()

@@ -15,6 +15,13 @@ back through a queue as each task finishes, or as Dask tasks, each depending on 
 predecessor. ``record`` is called in this process for every task as soon as it is done, so that
 the caller can write its table whole after every task and resume a stopped run; the results, and
 so the tables, are the same whatever the back-end.
+
+Ctrl-C (SIGINT) stops a run: the KeyboardInterrupt reaches the caller as soon as the task running
+in this process is stopped (:class:`esail_ocp.direct.core.SolveInterrupted`), or at once where the
+tasks run elsewhere, whose workers are then ended without waiting for their solves (a pool's
+workers ignore SIGINT themselves, so that a terminal's Ctrl-C, sent to every process of the
+group, prints nothing from them). What was recorded stays recorded: a table written by
+``record`` after every task is whole, and a rerun resumes it.
 """
 
 from __future__ import annotations
@@ -22,6 +29,8 @@ from __future__ import annotations
 import functools
 import os
 import pickle
+import signal
+import threading
 import time
 from contextlib import contextmanager
 from typing import Callable, Sequence
@@ -155,6 +164,39 @@ def exit_with_parent(parent_pid: int) -> None:
     threading.Thread(target=watch, daemon=True).start()
 
 
+def _pool_helper_init(parent_pid: int) -> None:
+    """Initializer of a pool's worker and of its queue's manager: SIGINT ignored (the parent stops
+    them), and an end when the parent is gone (:func:`exit_with_parent`)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    exit_with_parent(parent_pid)
+
+
+@contextmanager
+def _sigint_ignored():
+    """SIGINT ignored in the block (the main thread only): a second Ctrl-C while a run that the
+    first one stopped is winding down changes nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _stop_pool(pool) -> None:
+    """End a process pool now: its workers terminated (their solves not waited for), queued tasks cancelled."""
+    terminate = getattr(pool, "terminate_workers", None)  # Python 3.14
+    if terminate is not None:
+        terminate()
+        return
+    # before shutdown, which forgets them
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
 def _chain_worker(step: Callable, chain: list, queue) -> None:
     """Run one chain in a pool worker, each (index, result) put on the queue as it is done."""
     carry = None
@@ -171,15 +213,11 @@ def _processes(step, tasks, chains, record, workers: int) -> None:
     from multiprocessing.managers import SyncManager
 
     context = mp.get_context("spawn")  # no fork of a process holding CasADi/IPOPT state
-    guard = (exit_with_parent, (os.getpid(),))
+    guard = (_pool_helper_init, (os.getpid(),))
     manager = SyncManager(ctx=context)
     manager.start(*guard)
-    with (
-        manager,
-        ProcessPoolExecutor(
-            max_workers=min(workers, len(chains)), mp_context=context, initializer=guard[0], initargs=guard[1]
-        ) as pool,
-    ):
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(chains)), mp_context=context, initializer=guard[0], initargs=guard[1])
+    try:
         queue = manager.Queue()
         futures = [pool.submit(_chain_worker, step, [(k, tasks[k]) for k in chain], queue) for chain in chains]
         remaining = sum(len(chain) for chain in chains)
@@ -193,6 +231,13 @@ def _processes(step, tasks, chains, record, workers: int) -> None:
                 continue
             record(index, pickle.loads(result))
             remaining -= 1
+    except BaseException:  # Ctrl-C, or a failed worker: the others' solves are not waited for
+        with _sigint_ignored():
+            _stop_pool(pool)
+            manager.shutdown()
+        raise
+    pool.shutdown(wait=True)
+    manager.shutdown()
 
 
 @contextmanager
@@ -237,6 +282,11 @@ def _dask(step, tasks, chains, record, execution: Execution) -> None:
             for k in chain:  # the predecessor's future is an argument: Dask runs the chain in order
                 previous = client.submit(_dask_step, step, k, tasks[k], previous, pure=False)
                 futures.append(previous)
-        for future in as_completed(futures):  # results are recorded as tasks finish
-            index, result, _ = future.result()
-            record(index, result)
+        try:
+            for future in as_completed(futures):  # results are recorded as tasks finish
+                index, result, _ = future.result()
+                record(index, result)
+        except BaseException:  # Ctrl-C: the tasks still queued or running are not waited for
+            with _sigint_ignored():
+                client.cancel(futures, force=True)
+            raise
