@@ -122,8 +122,14 @@ def write_table(df, path: str | os.PathLike) -> Path:
     return write_csv(df, path)
 
 
-def read_table(path: str | os.PathLike):
+def read_table(path: str | os.PathLike, name: str = "path"):
     """Read a table written by :func:`write_table` (CSV or Parquet, by suffix).
+
+    Parameters
+    ----------
+    path : str or PathLike
+    name : str
+        The parameter or option the path came from, for the message.
 
     Returns
     -------
@@ -132,13 +138,54 @@ def read_table(path: str | os.PathLike):
     Raises
     ------
     ValueError
-        If the suffix is neither ``.csv`` nor ``.parquet``.
+        If the suffix is neither ``.csv`` nor ``.parquet``, or the file is no table of that
+        format (e.g. random bytes): the message names the file.
+    """
+    return read_resumable_table(path, name)[0]
+
+
+def read_resumable_table(path: str | os.PathLike, name: str = "path"):
+    """:func:`read_table`, with the CSV lines that have more fields than the header skipped and counted.
+
+    A table that a stopped run wrote is whole (:func:`write_atomic`), but a file can still be
+    edited or damaged by hand; a study resuming from it keeps what it can read and solves the
+    rest again.
+
+    Parameters
+    ----------
+    path : str or PathLike
+    name : str
+        The parameter or option the path came from, for the message.
+
+    Returns
+    -------
+    (pandas.DataFrame, int)
+        The table and the number of lines skipped (always 0 for Parquet).
+
+    Raises
+    ------
+    ValueError
+        As :func:`read_table`.
     """
     import pandas as pd
 
     path = Path(path)
-    if path.suffix.lower() not in TABLE_SUFFIXES:
-        raise ValueError(f"path = {str(path)!r}: unknown table format {path.suffix!r}: must be one of {list(TABLE_SUFFIXES)}")
-    if path.suffix.lower() == ".parquet":
-        return pd.read_parquet(path)
-    return pd.read_csv(path)
+    suffix = path.suffix.lower()
+    if suffix not in TABLE_SUFFIXES:
+        raise ValueError(f"{name} = {str(path)!r}: unknown table format {path.suffix!r}: must be one of {list(TABLE_SUFFIXES)}")
+    skipped = []
+    try:
+        if suffix == ".parquet":
+            return pd.read_parquet(path), 0
+        # the python engine: the only one that hands the bad lines over to be counted
+        table = pd.read_csv(path, engine="python", index_col=False, on_bad_lines=lambda line: skipped.append(line))
+    except OSError:
+        raise
+    except Exception as exc:  # noqa: BLE001 -- UnicodeDecodeError, pandas' ParserError, pyarrow's ArrowInvalid, ...
+        what = "Parquet" if suffix == ".parquet" else "CSV"
+        reason = " ".join(str(exc).split())[:200]
+        raise ValueError(
+            f"{name} = {str(path)!r} is not a {what} table that esail_ocp wrote ({type(exc).__name__}: {reason}): "
+            "move it away or name another file"
+        ) from None
+    return table, len(skipped)

@@ -292,10 +292,11 @@ def scan_departures(
     if out is not None:
         out = check_table_path("out", out)
         if out.exists() and out.stat().st_size > 0:
-            done = read_table(out)
+            done = read_table(out, "out")
             missing = [c for c in ("depart_days", "tf_days", "status") if c not in done.columns]
             if missing:
                 raise ValueError(f"out = {str(out)!r} holds another table: it has no column(s) {missing}")
+            done = _readable_rows(done, "depart_days", out)
     todo = [float(d) for d in days if not np.any(np.isclose(done["depart_days"].astype(float), d, atol=1e-6))]
     count = options.stretches or (1 if execution.backend == "serial" else (execution.workers or _cores()))
     pieces = [list(p) for p in np.array_split(np.array(todo), min(count, max(len(todo), 1))) if len(p)]
@@ -322,6 +323,32 @@ def _sorted(tables: list) -> pd.DataFrame:
         return pd.DataFrame(columns=list(SCAN_COLUMNS))
     table = pd.concat(frames, ignore_index=True)
     return table.sort_values(["depart_days", "tf_days"], kind="stable").reset_index(drop=True)
+
+
+def _readable_rows(table: pd.DataFrame, key: str, out) -> pd.DataFrame:
+    """The rows of a resumed table with a status and a ``key`` (a number for ``depart_days``); a
+    :class:`~esail_ocp.studies.sweep.ResumeWarning` says how many others are solved again."""
+    from esail_ocp.studies.sweep import ResumeWarning
+
+    status = table["status"] if "status" in table.columns else pd.Series(None, index=table.index)
+    good = status.map(lambda v: isinstance(v, str) and bool(v.strip()))
+    if key == "depart_days":
+        good &= np.isfinite(pd.to_numeric(table[key], errors="coerce"))
+    else:
+        good &= table[key].notna()  # a designation may read as a number: any value names a target
+    if good.all():
+        return table
+    import warnings
+
+    warnings.warn(
+        f"out = {str(out)!r}: {int((~good).sum())} row(s) could not be read: solved again, the {int(good.sum())} other rows kept",
+        ResumeWarning,
+        stacklevel=3,
+    )
+    kept = table[good].copy()
+    if key == "depart_days":
+        kept[key] = kept[key].astype(float)
+    return kept
 
 
 def _cores() -> int:
@@ -448,7 +475,10 @@ def best_departures(
     if out is not None:
         out = check_table_path("out", out)
         if out.exists() and out.stat().st_size > 0:
-            for row in read_table(out).to_dict("records"):
+            recorded = read_table(out, "out")
+            if "target" not in recorded.columns:
+                raise ValueError(f"out = {str(out)!r} holds another table: it has no column 'target'")
+            for row in _readable_rows(recorded, "target", out).to_dict("records"):
                 rows[str(row["target"])] = row
     todo = [n for n in names if n not in rows]
 

@@ -8,7 +8,9 @@ The run of the last parameter at fixed leading ones is a continuation chain; eac
 cold, so that chains are independent and every back-end gives the same table.
 A failed point is recorded with its status and the sweep goes on. With an ``out`` file (of the
 :class:`esail_ocp.options.Execution`) the table is rewritten after every point, whole or not at
-all, and a rerun skips the points already there.
+all, and a rerun skips the points already there (a row it cannot read is solved again, and a
+:class:`ResumeWarning` says how many). A value given twice for one parameter is one point, solved
+once: the grid is a set of values per parameter.
 
 Where the points run is the task runner's (:func:`esail_ocp.studies.tasks.run_chains`): serially;
 the continuation chains (one per value of the leading parameters) spread over local processes
@@ -20,15 +22,17 @@ the command line.
 from __future__ import annotations
 
 import functools
+import io
 import math
 import time
+import warnings
 from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import pandas as pd
 
 from esail_ocp.direct import solve
-from esail_ocp.io import check_table_path, read_table, write_table
+from esail_ocp.io import check_table_path, read_resumable_table, write_table
 from esail_ocp.missions import Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
 from esail_ocp.options import Execution
@@ -81,6 +85,60 @@ def snake_order(grid: Mapping[str, Sequence]) -> list[dict]:
 
 def _key(point: Mapping, names: Sequence[str]) -> tuple:
     return tuple(point[n] if isinstance(point[n], str) else float(point[n]) for n in names)
+
+
+class ResumeWarning(UserWarning):
+    """A sweep resumed from a table with rows it could not read: those points are solved again."""
+
+
+def _distinct(values: Sequence) -> list:
+    """``values`` without repeats (the first of each kept; 1 and 1.0 are one value)."""
+    seen, out = set(), []
+    for v in values:
+        try:
+            k = v if isinstance(v, str) else float(v)
+        except (TypeError, ValueError):
+            k = repr(v)  # refused later, where the point's input is checked
+        if k not in seen:
+            seen.add(k)
+            out.append(v)
+    return out
+
+
+def _readable(row: Mapping, names: Sequence[str], text: set) -> bool:
+    """Whether a recorded row names a point (every parameter a finite number, or a text where the
+    grid's values are text) and has a status: a row damaged by hand does not."""
+    status = row.get("status")
+    if not isinstance(status, str) or not status.strip():
+        return False
+    for n in names:
+        v = row.get(n)
+        if n in text:
+            if not isinstance(v, str) or not v.strip():
+                return False
+            continue
+        try:
+            if not math.isfinite(float(v)):
+                return False
+        except (TypeError, ValueError):
+            return False
+    return True
+
+
+def _recorded(out, names: Sequence[str], text: set) -> tuple[pd.DataFrame, int]:
+    """The readable rows of a sweep's table ``out``, and how many it has that are not."""
+    previous, skipped = read_resumable_table(out, "out")
+    missing = [n for n in names if n not in previous.columns]
+    if missing:
+        raise ValueError(f"out = {str(out)!r} holds another sweep: it has no column(s) {missing}")
+    readable = [_readable(row, names, text) for row in previous.to_dict("records")]
+    bad = skipped + readable.count(False)
+    previous = previous[readable]
+    if bad and out.suffix.lower() == ".csv":
+        # read again without the bad rows: each column takes the type its good rows give it
+        # (one word in a column of numbers made it a column of text)
+        previous = pd.read_csv(io.StringIO(previous.to_csv(index=False)))
+    return previous, bad
 
 
 def chains(points: list[dict]) -> list[list[int]]:
@@ -204,6 +262,7 @@ def sweep(
         unknown = sorted(set(names) - set(RENDEZVOUS_PARAMETERS))
         if unknown:  # a misspelt name is the caller's error, not a failed point
             raise ValueError(f"grid parameters {unknown} are not known: must be among {list(RENDEZVOUS_PARAMETERS)}")
+    grid = {name: _distinct(values) for name, values in grid.items()}
     points = snake_order(grid)
     out = execution.out
     if retry_failed and out is None:
@@ -212,14 +271,19 @@ def sweep(
     if out is not None:
         out = check_table_path("out", out)
         if out.exists() and out.stat().st_size > 0:
-            previous = read_table(out)
-            missing = [n for n in names if n not in previous.columns]
-            if missing:
-                raise ValueError(f"out = {str(out)!r} holds another sweep: it has no column(s) {missing}")
+            text = {n for n in names if any(isinstance(v, str) for v in grid[n])}
+            previous, bad = _recorded(out, names, text)
             for row in previous.to_dict("records"):
                 if retry_failed and row.get("status") != "optimal":
                     continue
-                done[_key(row, names)] = row
+                done[_key(row, names)] = {**row, **dict(zip(names, _key(row, names)))}
+            if bad:
+                warnings.warn(
+                    f"out = {str(out)!r}: {bad} row(s) could not be read: their points are solved again, "
+                    f"the {len(previous)} other rows kept",
+                    ResumeWarning,
+                    stacklevel=2,
+                )
     rows: list = [done.get(_key(p, names)) for p in points]
     todo = [[k for k in chain if rows[k] is None] for chain in chains(points)]
 
@@ -297,4 +361,13 @@ def _solve_point(point, problem, neighbour, indirect: bool, refine: bool):
     return row, solution
 
 
-__all__ = ["DEFAULT_EXECUTION", "RENDEZVOUS_PARAMETERS", "SweepOptions", "chains", "rendezvous_problem", "snake_order", "sweep"]
+__all__ = [
+    "DEFAULT_EXECUTION",
+    "RENDEZVOUS_PARAMETERS",
+    "ResumeWarning",
+    "SweepOptions",
+    "chains",
+    "rendezvous_problem",
+    "snake_order",
+    "sweep",
+]
