@@ -101,7 +101,7 @@ def _assert_same_sweep(resumed: pd.DataFrame, whole: pd.DataFrame, keys: list[st
     resumed, whole = resumed.set_index(keys).sort_index(), whole.set_index(keys).sort_index()
     assert list(resumed.index) == list(whole.index)
     assert list(resumed["status"]) == list(whole["status"])
-    assert resumed["tf_days"].to_numpy() == pytest.approx(whole["tf_days"].to_numpy(), rel=RESUMED_REL_TF)
+    assert resumed["tf_days"].to_numpy() == pytest.approx(whole["tf_days"].to_numpy(), rel=RESUMED_REL_TF, nan_ok=True)
 
 
 # -- the solve -------------------------------------------------------------------------------
@@ -240,7 +240,7 @@ def test_ctrl_c_stops_a_many_target_search_and_the_rerun_completes_its_table(tmp
     )
     whole = best_departures(["mars", "venus", "ceres"], Sail(1.0, 20.0), window_days=200.0)
     assert list(resumed["status"]) == list(whole["status"])
-    assert resumed["tf_days"].to_numpy() == pytest.approx(whole["tf_days"].to_numpy(), rel=RESUMED_REL_TF)
+    assert resumed["tf_days"].to_numpy() == pytest.approx(whole["tf_days"].to_numpy(), rel=RESUMED_REL_TF, nan_ok=True)
 
 
 # -- the grid and the resumed table ----------------------------------------------------------
