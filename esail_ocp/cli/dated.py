@@ -13,15 +13,18 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 
+from esail_ocp.cli.flags import with_flags
 from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
 from esail_ocp.direct import solve
 from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving
 from esail_ocp.missions.dated import body_transfer
-from esail_ocp.missions.ephemeris import parse_date
+from esail_ocp.missions.ephemeris import body_ephemeris, format_date, parse_date
 from esail_ocp.options import SolveOptions
-from esail_ocp.studies.departures import scan_departures
+from esail_ocp.studies.departures import check_step, scan_departures
 
 EXIT_OK = 0
+#: The step of ``--scan`` when ``--scan-step-days`` is not given [days].
+SCAN_STEP_DAYS = 10.0
 #: The orbit-to-orbit options that have no meaning between bodies on dates.
 ORBIT_ONLY = ("from_elements", "to_elements", "plane_only", "inclination_deg", "departure_anomaly_deg", "arrival_anomaly_deg")
 #: The options that need --depart.
@@ -82,17 +85,79 @@ def check_dated_arguments(args) -> None:
         raise ValueError(f"--scan-step-days = {args.scan_step_days!r} is out of range without --scan")
 
 
+def _body(flag: str, name: str):
+    """The ephemeris of ``--from`` or ``--to``; a ``ValueError`` names the flag."""
+    try:
+        return body_ephemeris(name)
+    except ValueError as exc:
+        raise ValueError(with_flags(str(exc), {"name": flag, "query": flag})) from None
+
+
+def _check_date(flag: str, text: str, days: float, bodies) -> None:
+    """``ValueError`` naming ``flag`` and the date as given when it is outside a body's ephemeris."""
+    for body in bodies:
+        span = body.valid_days
+        if span is not None and not span[0] <= days <= span[1]:
+            raise ValueError(
+                f"{flag} = {text!r} is out of range for {body.name}: its ephemeris is valid from "
+                f"{body.valid[0]} to {body.valid[1]}"
+            )
+
+
 def mission_of(args):
-    """The dated mission the arguments ask for."""
+    """The dated mission the arguments ask for, its dates checked against the ephemerides: the
+    departure window (``--depart``, ``--window-days``) the origin's and the target's."""
+    origin, target = _body("--from", args.origin or "earth"), _body("--to", args.target)
+    depart = parse_date(args.depart, "--depart")
+    _check_date("--depart", args.depart, depart, (origin, target))
+    window = args.window_days or 0.0
+    for body in (origin, target):
+        span = body.valid_days
+        if span is not None and depart + window > span[1]:
+            raise ValueError(
+                f"--window-days = {window:g} is out of range with --depart {args.depart}: the window closes on "
+                f"{format_date(depart + window)[:10]}, after the ephemeris of {body.name} ends ({body.valid[1]}); "
+                f"at most {span[1] - depart:.0f} days"
+            )
     return body_transfer(
-        args.origin or "earth",
-        args.target,
-        parse_date(args.depart, "--depart"),
-        window_days=args.window_days or 0.0,
+        origin,
+        target,
+        depart,
+        window_days=window,
         flyby=args.flyby,
         launch_v_inf_km_s=args.launch_v_inf_km_s or 0.0,
         objective="arrival" if args.earliest_arrival else "flight_time",
     )
+
+
+def check_dates(args, mission, sail) -> float | None:
+    """The ``--arrive`` date (TDB days from J2000, None if not given) after checking, before any
+    solve, that the mission can arrive within the target's ephemeris: a fixed arrival in it and
+    after the departure, or else every departure of the window early enough that a flight
+    (:meth:`~esail_ocp.missions.dated.BodyTransfer.earliest_flight_days`) arrives before it ends."""
+    if args.arrive is not None:
+        arrive = parse_date(args.arrive, "--arrive")
+        if arrive <= mission.depart_days:
+            raise ValueError(f"--arrive = {args.arrive!r} is out of range: must be after the departure (--depart {args.depart})")
+        _check_date("--arrive", args.arrive, arrive, (mission.target,))
+        return arrive
+    latest = mission.latest_departure_days(sail)
+    if latest is None:
+        return None
+    flight = mission.earliest_flight_days(sail)
+    bound = f"a flight of at least {flight:.0f} days (half the estimated flight time)" if flight > 0.0 else "any flight"
+    ends = f"the ephemeris of {mission.target.name} ends ({mission.target.valid[1]})"
+    if mission.depart_days >= latest:
+        raise ValueError(
+            f"--depart = {args.depart!r} is out of range: {bound} arrives after {ends}; depart "
+            f"{'by' if flight > 0.0 else 'before'} {format_date(latest)[:10]}"
+        )
+    if mission.depart_days + mission.window_days >= latest:
+        raise ValueError(
+            f"--window-days = {mission.window_days:g} is out of range with --depart {args.depart}: from the window's close, "
+            f"{bound} arrives after {ends}; at most {latest - mission.depart_days:.0f} days"
+        )
+    return None
 
 
 def run_dated(args, sail) -> int:
@@ -100,9 +165,11 @@ def run_dated(args, sail) -> int:
     check_dated_arguments(args)
     mission = mission_of(args)
     mission.check_sail(sail)
-    arrive = parse_date(args.arrive, "--arrive") if args.arrive is not None else None
-    if arrive is not None and arrive <= mission.depart_days:
-        raise ValueError(f"--arrive = {args.arrive!r} is out of range: must be after the departure (--depart {args.depart})")
+    arrive = check_dates(args, mission, sail)
+    if args.scan:
+        check_step(
+            "--scan-step-days", SCAN_STEP_DAYS if args.scan_step_days is None else args.scan_step_days, mission.window_days
+        )
     options = SolveOptions(nodes=args.nodes, ipopt_options={"max_iter": args.max_iter} if args.max_iter else None)
     reference = orbit_to_orbit(mission, sail)
     mission = replace(mission, reference_solution=reference)
@@ -122,7 +189,7 @@ def run_dated(args, sail) -> int:
         )
     scan = None
     if args.scan:
-        step = 10.0 if args.scan_step_days is None else args.scan_step_days
+        step = SCAN_STEP_DAYS if args.scan_step_days is None else args.scan_step_days
         scan = scan_departures(mission, sail, step_days=step, reference=reference)
         report["scan"] = scan.scan_list()
     refined, indirect = refine_and_check(args, solution, report)

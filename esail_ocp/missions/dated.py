@@ -45,6 +45,14 @@ OBJECTIVES = ("flight_time", "arrival")
 MAX_V_INF_KM_S = 10.0
 #: The state models a dated mission can be posed in.
 STATE_MODELS = (CARTESIAN_3D, CYLINDRICAL_3D)
+#: The shortest flight the date checks assume (:meth:`BodyTransfer.earliest_flight_days`), as a
+#: fraction of the orbit-to-orbit flight-time estimate (no solve). A dated rendezvous without a
+#: launcher flies no faster than the orbit-to-orbit optimum between the bodies' orbits (its ends
+#: are restricted to the bodies' dates); measured from 2030-01-01, the estimate was 0.56 to 1.12
+#: times that optimum (Earth to Mars at 0.3 and 1 mm/s^2, to Venus, 433 Eros and Jupiter at
+#: 1 mm/s^2, cone 20 deg: 970/866, 352/428, 209/266, 464/429 and 1894/3365 days), so half the
+#: estimate stays below every flight measured.
+EARLIEST_FLIGHT_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -244,6 +252,34 @@ class BodyTransfer(MissionBase):
                     f"(valid from {body.valid[0]} to {body.valid[1]}): choose earlier dates"
                 )
         return ""
+
+    def earliest_flight_days(self, sail) -> float:
+        """A lower bound on the flight time [days], for checking dates before any solve.
+
+        For a rendezvous without a launcher, :data:`EARLIEST_FLIGHT_FRACTION` of the orbit-to-orbit
+        flight-time estimate; a flyby or a launcher's excess speed may fly faster than the
+        orbit-to-orbit optimum, so for them no more than that any flight takes time (0).
+
+        Parameters
+        ----------
+        sail
+            The propulsion model.
+
+        Returns
+        -------
+        float
+            Days.
+        """
+        if self.flyby or self.launch_v_inf_km_s > 0.0:
+            return 0.0
+        return EARLIEST_FLIGHT_FRACTION * TU_DAYS * self.flight_time_estimate(sail)
+
+    def latest_departure_days(self, sail) -> float | None:
+        """The latest departure (TDB days from J2000) from which a flight can arrive before the
+        target's ephemeris ends: its end less :meth:`earliest_flight_days`; None for a target
+        whose ephemeris has no end (an asteroid)."""
+        span = self.target.valid_days
+        return None if span is None else span[1] - self.earliest_flight_days(sail)
 
     def at_date(self, depart_days: float, window_days: float = 0.0) -> "BodyTransfer":
         """This mission departing on ``depart_days`` (fixed, or the start of a new window), unsolved."""

@@ -50,6 +50,9 @@ SAME_OPTIMUM_REL_TF = 1e-6
 #: IPOPT iterations allowed to a continuation and to a fresh start: a family that has ceased to
 #: exist should fail quickly (as :data:`esail_ocp.studies.families.CONTINUATION_MAX_ITER`).
 CANDIDATE_MAX_ITER = 400
+#: The smallest step of a scan [days]: a tenth of a day, finer than the dates' meaning (the
+#: ephemerides are mean elements) and a thousand dates in a 100-day window.
+MIN_STEP_DAYS = 0.1
 #: The columns of a scan's table.
 SCAN_COLUMNS = (
     "departure_date",
@@ -227,6 +230,23 @@ class ScanOptions:
             object.__setattr__(self, "stretches", _validate.integer_at_least("stretches", self.stretches, 1))
 
 
+def check_step(name: str, step_days, window_days: float) -> float:
+    """The step of a scan of a window of ``window_days``, checked before any solve: finite, in
+    [:data:`MIN_STEP_DAYS`, window]; ``ValueError`` naming ``name`` otherwise.
+
+    Examples
+    --------
+    >>> from esail_ocp.studies.departures import check_step
+    >>> check_step("step_days", 10, 100.0)
+    10.0
+    >>> check_step("step_days", 0, 100.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: step_days = 0 is out of range: must be in [0.1, 100]
+    """
+    return _validate.in_range(name, step_days, MIN_STEP_DAYS, window_days)
+
+
 def scan_departures(
     mission: BodyTransfer,
     sail,
@@ -245,7 +265,7 @@ def scan_departures(
     sail : Sail
         The propulsion model.
     step_days : float
-        The grid's step [days], in [0.1, window].
+        The grid's step [days], in [:data:`MIN_STEP_DAYS`, window] (:func:`check_step`).
     reference : Solution, optional
         The orbit-to-orbit optimum (:func:`esail_ocp.direct.dated.orbit_to_orbit`), computed if not given.
     options : ScanOptions, optional
@@ -281,7 +301,7 @@ def scan_departures(
     execution = Execution() if execution is None else execution
     if not isinstance(mission, BodyTransfer) or not mission.free_date:
         raise ValueError(f"mission = {mission!r} is out of range: must be a BodyTransfer with a window (window_days > 0)")
-    step = _validate.in_range("step_days", step_days, 0.1, mission.window_days)
+    step = check_step("step_days", step_days, mission.window_days)
     if reference is None:
         reference = orbit_to_orbit(mission, sail)
     if not reference.success:
