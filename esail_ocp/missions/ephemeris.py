@@ -256,8 +256,9 @@ class Ephemeris:
         _validate.finite(f"epoch_days of {self.name}", self.epoch_days)
         if not all(math.isfinite(float(v)) for v in (*self.elements, *self.rates_per_day)):
             raise ValueError(f"elements = {self.elements!r} of {self.name!r} are out of range: must be finite")
-        _validate.positive(f"a_au of {self.name}", self.elements[0])
-        _validate.in_range(f"e of {self.name}", self.elements[1], 0.0, MAX_ECCENTRICITY)
+        # as plain floats, so that a message shows 2.0, not np.float64(2.0)
+        _validate.positive(f"a_au of {self.name}", float(self.elements[0]))
+        _validate.in_range(f"e of {self.name}", float(self.elements[1]), 0.0, MAX_ECCENTRICITY)
 
     @property
     def mean_motion(self) -> float:
