@@ -128,19 +128,19 @@ def test_solver_failure_exits_1(capsys):
 @pytest.mark.parametrize(
     "args, needle",
     [
-        (["--target", "mars", "--a0-mm-s2", "0"], "a0_mm_s2"),
-        (["--target", "mars", "--a0-mm-s2", "-1"], "a0_mm_s2"),
-        (["--target", "mars", "--a0-mm-s2", "nan"], "a0_mm_s2 = nan"),
+        (["--target", "mars", "--a0-mm-s2", "0"], "--a0-mm-s2"),
+        (["--target", "mars", "--a0-mm-s2", "-1"], "--a0-mm-s2"),
+        (["--target", "mars", "--a0-mm-s2", "nan"], "--a0-mm-s2 = nan"),
         (["--target", "mars", "--a0-mm-s2", "abc"], "--a0-mm-s2"),
-        (["--target", "mars", "--alpha-max-deg", "0"], "alpha_max_deg = 0.0"),
+        (["--target", "mars", "--alpha-max-deg", "0"], "--alpha-max-deg = 0.0"),
         (["--target", "mars", "--kappa", "1e308"], "kappa"),
         (["--target", "mars", "--max-iter", "0"], "--max-iter"),
         (["--target", "mars", "--csv", "/"], "is a folder"),
         (["--target", "mars", "--plot", "figure.xyz"], "unknown figure format"),
-        (["--target", "mars", "--alpha-max-deg", "90"], "alpha_max_deg"),
-        (["--target", "mars", "--alpha-max-deg", "-5"], "alpha_max_deg"),
-        (["--rf-au", "1.0"], "rf_au"),
-        (["--rf-au", "-2"], "rf_au"),
+        (["--target", "mars", "--alpha-max-deg", "90"], "--alpha-max-deg"),
+        (["--target", "mars", "--alpha-max-deg", "-5"], "--alpha-max-deg"),
+        (["--rf-au", "1.0"], "--rf-au"),
+        (["--rf-au", "-2"], "--rf-au"),
         (["--target", "mars", "--kappa", "0"], "kappa"),
         (["--target", "mars", "--nodes", "5"], "nodes"),
         (["--target", "jupiter"], "--target"),
@@ -160,6 +160,6 @@ def test_bad_input_one_line_exit_2(args, needle, capsys):
 def test_bad_input_exit_status_from_shell():
     proc = run_cli("rendezvous", "--target", "mars", "--alpha-max-deg", "95")
     assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and "alpha_max_deg = 95.0" in proc.stderr and "[0, 90)" in proc.stderr
+    assert proc.stderr.count("\n") == 1 and "--alpha-max-deg = 95.0" in proc.stderr and "[0, 90)" in proc.stderr
     proc = run_cli("rendezvous", "--rf-au", "abc")
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1

@@ -80,19 +80,19 @@ def test_unreachable_is_an_answer_not_a_number(capsys, argv):
     [
         (["escape", "--e0", "1.0"], "e0"),
         (["escape", "--e0", "-0.5"], "e0"),
-        (["distance", "--distance-au", "-2"], "distance_au"),
-        (["distance", "--distance-au", "nan"], "distance_au"),
+        (["distance", "--distance-au", "-2"], "--distance-au"),
+        (["distance", "--distance-au", "nan"], "--distance-au"),
         (["distance", "--distance-au", "2", "--e0", "0.1"], "e0"),
         (["resonance", "--ratio", "x:2"], "ratio"),
         (["escape", "--kappa", "inf"], "kappa"),
-        (["escape", "--a-au", "0"], "a_au"),
-        (["escape", "--theta0-deg", "nan"], "theta0_deg"),
-        (["distance", "--distance-au", "2", "--a0-mm-s2", "-1"], "a0_mm_s2"),
-        (["distance", "--distance-au", "1e17"], "distance_au"),
-        (["distance", "--distance-au", "1.000000000001"], "distance_au"),
+        (["escape", "--a-au", "0"], "--a-au"),
+        (["escape", "--theta0-deg", "nan"], "--theta0-deg"),
+        (["distance", "--distance-au", "2", "--a0-mm-s2", "-1"], "--a0-mm-s2"),
+        (["distance", "--distance-au", "1e17"], "--distance-au"),
+        (["distance", "--distance-au", "1.000000000001"], "--distance-au"),
         (["resonance", "--ratio", "1e25"], "ratio"),
-        (["escape", "--v-inf-km-s", "1e200", "--json"], "v_inf_km_s"),
-        (["escape", "--a-au", "1e-300"], "a_au"),
+        (["escape", "--v-inf-km-s", "1e200", "--json"], "--v-inf-km-s"),
+        (["escape", "--a-au", "1e-300"], "--a-au"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(capsys, argv, name):
@@ -125,9 +125,9 @@ def test_the_steered_missions_fly_the_attitude_model(capsys):
 @pytest.mark.parametrize(
     "argv, name",
     [
-        (["escape", "--a0-mm-s2", "1", "--propulsion", "esail-huo", "--alpha-max-deg", "20"], "alpha_max_deg = 20.0"),
+        (["escape", "--a0-mm-s2", "1", "--propulsion", "esail-huo", "--alpha-max-deg", "20"], "--alpha-max-deg = 20.0"),
         (["escape", "--propulsion", "esail-huo"], "--propulsion = 'esail-huo'"),
-        (["escape", "--a0-mm-s2", "1", "--pitch-max-deg", "30"], "pitch_max_deg = 30.0"),
+        (["escape", "--a0-mm-s2", "1", "--pitch-max-deg", "30"], "--pitch-max-deg = 30.0"),
         (["escape", "--a0-mm-s2", "1", "--propulsion", "solar-ideal", "--kappa", "1"], "--kappa = 1.0"),
     ],
 )

@@ -339,7 +339,7 @@ def test_cli_rendezvous_with_the_attitude_model(capsys):
     assert out["alpha_max_deg"] is None and out["pitch_max_deg"] is None
     argv = ["rendezvous", "--target", "venus", "--propulsion", "esail-huo", "--a0-mm-s2", "1"]
     assert main([*argv, "--alpha-max-deg", "20"]) == 2
-    assert "alpha_max_deg = 20.0 is out of range for propulsion 'esail-huo'" in capsys.readouterr().err
+    assert "--alpha-max-deg = 20.0 is out of range for propulsion 'esail-huo'" in capsys.readouterr().err
     assert main([*argv, "--refine", "--json"]) == 0  # the refinement knows the model's arcs
     assert json.loads(capsys.readouterr().out)["refinement"]["status"] == "optimal"
     assert main(["rendezvous", "--target", "venus", "--a0-mm-s2", "1", "--pitch-max-deg", "30"]) == 2

@@ -440,8 +440,8 @@ def test_cli_nea_one_body_and_parquet(capsys, tmp_path):
         (["--a0-max-mm-s2", "0"], "a0-max-mm-s2"),
         (["--out", "/nowhere/t.csv"], "nowhere"),
         (["--out", "t.txt"], "t.txt"),
-        (["--name", "433", "--a0-mm-s2", "1", "--propulsion", "esail-huo", "--alpha-max-deg", "20"], "alpha_max_deg = 20.0"),
-        (["--name", "433", "--a0-mm-s2", "1", "--pitch-max-deg", "30"], "pitch_max_deg = 30.0"),
+        (["--name", "433", "--a0-mm-s2", "1", "--propulsion", "esail-huo", "--alpha-max-deg", "20"], "--alpha-max-deg = 20.0"),
+        (["--name", "433", "--a0-mm-s2", "1", "--pitch-max-deg", "30"], "--pitch-max-deg = 30.0"),
     ],
 )
 def test_cli_nea_bad_input_exit_2(args, needle, capsys):

@@ -215,7 +215,7 @@ def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
         "venus",
         "--a0-mm-s2",
         "0.5",
-        "-1",
+        "0.01",
         "--alpha-max-deg",
         "20",
         "--backend",
@@ -224,11 +224,11 @@ def test_cli_sweep_table_progress_and_resume(tmp_path, capsys):
         str(out),
         "--progress",
     ]
-    assert main(argv) == 1  # one invalid point: recorded, reported, and the exit status says so
+    assert main(argv) == 1  # one failed point (too many revolutions to attempt): recorded, reported, and the exit status says so
     captured = capsys.readouterr()
     assert "1 of 2 points failed" in captured.err and "sweep" in captured.err  # the tqdm bar is on stderr
     first = pd.read_csv(out)
-    assert list(first["status"]) == ["optimal", "invalid"]
+    assert list(first["status"]) == ["optimal", "failed"]
     assert first["tf_days"].iloc[0] == pytest.approx(327.0, abs=1.0)  # Mengali et al. 2008, Venus
     assert main(argv[:-1]) == 1  # resumed from the file: nothing solved again
     pd.testing.assert_frame_equal(pd.read_csv(out), first)

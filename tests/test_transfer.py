@@ -243,12 +243,12 @@ def test_cli_transfer_text_output(capsys):
     [
         (["--to", "marz"], "nearest planets: mars"),
         (["--to", "mars", "--refine", "--tolerance", "1"], "tolerance = 1.0"),
-        (["--to-elements", "1.5", "1.2", "5", "0", "0"], "e = 1.2"),
-        (["--to-elements", "-1", "0.1", "5", "0", "0"], "a_au = -1.0"),
-        (["--to-elements", "1.5", "0.1", "nan", "0", "0"], "i_deg = nan"),
-        (["--to", "mars", "--inclination-deg", "200"], "inclination_deg = 200.0"),
-        (["--to", "mars", "--plane-only", "--arrival-anomaly-deg", "10"], "arrival_anomaly_deg = 10.0"),
-        (["--to", "mars", "--alpha-max-deg", "0"], "alpha_max_deg = 0.0"),
+        (["--to-elements", "1.5", "1.2", "5", "0", "0"], "--to-elements 1.5 1.2 5 0 0: E = 1.2"),
+        (["--to-elements", "-1", "0.1", "5", "0", "0"], "--to-elements -1 0.1 5 0 0: A_AU = -1.0"),
+        (["--to-elements", "1.5", "0.1", "nan", "0", "0"], "--to-elements 1.5 0.1 nan 0 0: I_DEG = nan"),
+        (["--to", "mars", "--inclination-deg", "200"], "--inclination-deg = 200.0"),
+        (["--to", "mars", "--plane-only", "--arrival-anomaly-deg", "10"], "--arrival-anomaly-deg = 10.0"),
+        (["--to", "mars", "--alpha-max-deg", "0"], "--alpha-max-deg = 0.0"),
         (["--to", "mars", "--propulsion", "solar-ideal", "--refine"], "--refine is out of range for --propulsion solar-ideal"),
     ],
 )

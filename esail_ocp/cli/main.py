@@ -16,8 +16,10 @@ import pandas as pd
 from esail_ocp.cli import nea as cli_nea
 from esail_ocp.cli import radial as cli_radial
 from esail_ocp.cli import transfer as cli_transfer
+from esail_ocp.cli.flags import flags_of, with_flags
 from esail_ocp.cli.refine import (
     add_refine_arguments,
+    check_indirect_arguments,
     check_refine_arguments,
     failure_status,
     indirect_report,
@@ -28,7 +30,7 @@ from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
 from esail_ocp.direct import solve
 from esail_ocp.direct.refine import refine
 from esail_ocp.indirect import solve_indirect
-from esail_ocp.io import check_output_path, check_table_path, write_csv
+from esail_ocp.io import check_output_path, check_table_path, read_table, write_csv
 from esail_ocp.missions import TARGETS_AU, Rendezvous
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
 from esail_ocp.models.solar_sail import PROPULSIONS
@@ -96,8 +98,8 @@ def _build_parser() -> argparse.ArgumentParser:
         "--indirect-max-iterations",
         dest="indirect_max_iterations",
         type=_positive_int,
-        default=INDIRECT_MAX_ITERATIONS,
-        help=f"Newton iterations of the shooting ({INDIRECT_MAX_ITERATIONS})",
+        default=None,
+        help=f"with --indirect: Newton iterations of the shooting ({INDIRECT_MAX_ITERATIONS})",
     )
     add_refine_arguments(ren)
     ren.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -280,6 +282,7 @@ def _rendezvous(args) -> int:
         check_figure_path("--plot", args.plot)
     options = {"max_iter": args.max_iter} if args.max_iter else None
     check_refine_arguments(args)
+    check_indirect_arguments(args)
     # a solar sail's problem has local optima with feathered arcs: several first guesses
     solution = solve(mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options))
     report = solution.to_dict()
@@ -297,7 +300,7 @@ def _rendezvous(args) -> int:
             save_figure(plot_rendezvous(best), args.plot)
     indirect = None
     if args.indirect:
-        indirect = _indirect(best, args.indirect_max_iterations)
+        indirect = _indirect(best, args.indirect_max_iterations or INDIRECT_MAX_ITERATIONS)
         indirect_report(report, solution, refined, indirect)
     if args.json:
         print(json.dumps(report))
@@ -392,7 +395,7 @@ def _demo(args) -> int:
 
 def _sweep(args) -> int:
     from esail_ocp.options import Execution
-    from esail_ocp.studies.sweep import SweepOptions, sweep
+    from esail_ocp.studies.sweep import SweepOptions, rendezvous_problem, snake_order, sweep
 
     rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
     if args.alpha_max_deg is None and "esail-huo" not in args.propulsion:
@@ -416,8 +419,17 @@ def _sweep(args) -> int:
             f"--kappa = {args.kappa!r} is out of range with --propulsion {' '.join(args.propulsion)}: "
             "a solar sail's thrust falls as (1 AU / r)^2; --kappa applies to the E-sail only"
         )
+    if args.retry_failed and not args.out:
+        raise ValueError("--retry-failed is out of range without --out: it solves again the failed points of a table resumed")
+    # Every point's mission and sail built before the sweep starts: a bad value is refused (exit 2,
+    # naming its flag) rather than recorded as a failed point.
+    for point in snake_order(grid):
+        mission, sail = rendezvous_problem(point)
+        mission.check_sail(sail)
+        mission.spiral_guess(sail)  # the first guess's own check: a thrust too weak to fly the spiral
     if args.out:
         check_table_path("--out", args.out)
+        _check_resumable("--out", args.out)
     execution = Execution(
         backend=args.backend, workers=args.workers, scheduler=args.scheduler, progress=args.progress, out=args.out
     )
@@ -448,8 +460,27 @@ def _sweep(args) -> int:
         print(table[columns].to_string(index=False, float_format=lambda v: f"{v:.6g}"))
     failed = int((table["status"] != "optimal").sum())
     if failed:
-        print(f"esail-ocp: {failed} of {len(table)} points failed (status and message in the table)", file=sys.stderr)
+        first = table[table["status"] != "optimal"].iloc[0]
+        print(
+            f"esail-ocp: {failed} of {len(table)} points failed (status and message in the table; the first: "
+            f"{first['status']}, {first.get('message')})",
+            file=sys.stderr,
+        )
     return EXIT_OK if failed == 0 else EXIT_SOLVE_FAILED
+
+
+def _check_resumable(flag: str, path: Path) -> None:
+    """``ValueError`` naming ``flag`` and the file when an existing table to resume cannot be read
+    as one (random bytes, a cut-off binary file), before any solve."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return
+    try:
+        read_table(path)
+    except (ValueError, OSError) as exc:  # UnicodeDecodeError and pandas' parser errors are ValueErrors
+        raise ValueError(
+            f"{flag} = {str(path)!r} cannot be resumed: it is not a readable table ({' '.join(str(exc).split())}); "
+            "remove it or choose another file"
+        ) from None
 
 
 def _reproduce(args) -> int:
@@ -518,7 +549,7 @@ def main(argv: list[str] | None = None) -> int:
         return _demo(args)
     except (ValueError, OSError) as exc:
         # OSError: an output file that passed the checks but still could not be written.
-        print(f"esail-ocp: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        print(f"esail-ocp: error: {with_flags(str(exc), *flags_of(parser, args))}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from esail_ocp._validate import positive
 from esail_ocp.analytic import parking, radial, well
 from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, require_a0, run_refinement
 from esail_ocp.direct import radial as radial_direct
@@ -47,7 +48,9 @@ def add_parsers(sub) -> None:
         )
         p.add_argument("--a-au", type=float, default=1.0, help="parking-orbit semimajor axis [AU] (1)")
         p.add_argument("--e0", type=float, default=0.0, help="parking-orbit eccentricity (0; escape only)")
-        p.add_argument("--theta0-deg", type=float, default=0.0, help="switch-on polar angle from perihelion [deg] (0)")
+        p.add_argument(
+            "--theta0-deg", type=float, default=None, help="switch-on polar angle from perihelion [deg], with --e0 > 0 (0)"
+        )
         if name == "escape":
             p.add_argument("--v-inf-km-s", type=float, default=0.0, help="hyperbolic excess speed [km/s] (0)")
         elif name == "distance":
@@ -58,8 +61,8 @@ def add_parsers(sub) -> None:
         p.add_argument(
             "--max-powered-days",
             type=float,
-            default=radial_direct.DEFAULT_MAX_POWERED_DAYS,
-            help="bound on the thrust-on time of --direct [days] (3652.5)",
+            default=None,
+            help=f"with --direct: bound on its thrust-on time [days] ({radial_direct.DEFAULT_MAX_POWERED_DAYS:g})",
         )
         p.add_argument(
             "--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version"
@@ -97,7 +100,8 @@ def _analysis(args, orbit):
 
 
 def _direct(args, orbit):
-    common = {"kappa": args.kappa, "max_powered_days": args.max_powered_days}
+    bound = radial_direct.DEFAULT_MAX_POWERED_DAYS if args.max_powered_days is None else args.max_powered_days
+    common = {"kappa": args.kappa, "max_powered_days": bound}
     if args.command == "escape":
         return radial_direct.solve_escape(orbit, v_inf_km_s=args.v_inf_km_s, **common)
     if args.command == "distance":
@@ -198,6 +202,18 @@ def run(args) -> int:
     """Run ``escape``, ``distance`` or ``resonance``; returns the exit status."""
 
     check_refine_arguments(args)
+    if args.max_powered_days is not None and not args.direct:
+        raise ValueError(
+            f"--max-powered-days = {args.max_powered_days!r} is out of range without --direct: it bounds the "
+            "collocation answer's thrust-on time (the closed form has none)"
+        )
+    if args.max_powered_days is not None:
+        positive("--max-powered-days", args.max_powered_days)
+    if args.theta0_deg is not None and args.e0 == 0.0:
+        raise ValueError(
+            f"--theta0-deg = {args.theta0_deg!r} is out of range with --e0 0: a circular parking orbit has no "
+            "perihelion to measure the switch-on angle from"
+        )
     if args.refine and args.a0_mm_s2 is None:
         raise ValueError("--refine refines the minimum-time solve: it needs --a0-mm-s2 (the closed form needs no refinement)")
     require_a0(
@@ -206,7 +222,7 @@ def run(args) -> int:
         "the minimum-time version's sail (the closed form is radial thrust)",
     )
     sail = _sail(args) if args.a0_mm_s2 is not None else None
-    orbit = parking.ParkingOrbit(args.a_au, args.e0, args.theta0_deg)
+    orbit = parking.ParkingOrbit(args.a_au, args.e0, 0.0 if args.theta0_deg is None else args.theta0_deg)
     result = _analysis(args, orbit)
     out = {"case": result.case, **result.to_dict()}
     status = EXIT_OK if result.reachable else EXIT_FAILED

@@ -7,7 +7,13 @@ import sys
 
 from esail_ocp._validate import in_range
 from esail_ocp.direct.refine import refine
-from esail_ocp.options import REFINE_TOLERANCE, REFINE_TOLERANCE_RANGE, IndirectOptions, RefineOptions
+from esail_ocp.options import (
+    INDIRECT_MAX_ITERATIONS,
+    REFINE_TOLERANCE,
+    REFINE_TOLERANCE_RANGE,
+    IndirectOptions,
+    RefineOptions,
+)
 
 
 def add_refine_arguments(parser) -> None:
@@ -42,6 +48,15 @@ def check_refine_arguments(args) -> None:
     in_range("--tolerance", args.tolerance, *REFINE_TOLERANCE_RANGE)
 
 
+def check_indirect_arguments(args) -> None:
+    """Reject ``--indirect-max-iterations`` without ``--indirect`` (it would do nothing)."""
+    if args.indirect_max_iterations is not None and not args.indirect:
+        raise ValueError(
+            f"--indirect-max-iterations = {args.indirect_max_iterations!r} is out of range without --indirect: "
+            "it limits the shooting's Newton iterations"
+        )
+
+
 def require_a0(args, names: tuple, purpose: str) -> None:
     """Refuse sail options (``names``, argparse dests) given without ``--a0-mm-s2``: they set
     ``purpose``, which is not solved without it."""
@@ -74,7 +89,7 @@ def refine_and_check(args, solution, report: dict) -> tuple:
     indirect = None
     if args.indirect:
         indirect = (
-            solve_indirect(best, options=IndirectOptions(max_iterations=args.indirect_max_iterations))
+            solve_indirect(best, options=IndirectOptions(max_iterations=args.indirect_max_iterations or INDIRECT_MAX_ITERATIONS))
             if solution.success
             else None
         )

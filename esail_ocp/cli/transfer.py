@@ -15,8 +15,10 @@ import json
 from pathlib import Path
 
 from esail_ocp.cli.dated import add_dated_arguments, check_dated_arguments, run_dated
+from esail_ocp.cli.flags import with_flags
 from esail_ocp.cli.refine import (
     add_refine_arguments,
+    check_indirect_arguments,
     check_refine_arguments,
     failure_status,
     refine_and_check,
@@ -75,8 +77,8 @@ def add_parser(sub, positive_int) -> None:
     p.add_argument(
         "--indirect-max-iterations",
         type=positive_int,
-        default=INDIRECT_MAX_ITERATIONS,
-        help=f"Newton iterations of the shooting ({INDIRECT_MAX_ITERATIONS})",
+        default=None,
+        help=f"with --indirect: Newton iterations of the shooting ({INDIRECT_MAX_ITERATIONS})",
     )
     add_refine_arguments(p)
     add_dated_arguments(p)
@@ -84,19 +86,29 @@ def add_parser(sub, positive_int) -> None:
     p.add_argument("--csv", type=Path, help="write the time histories to this CSV file")
 
 
-def _orbit(name, elements, default) -> KeplerOrbit:
+def _orbit(flags: tuple, name, elements, default) -> KeplerOrbit:
+    """The orbit of a body (``flags[0]``) or of elements (``flags[1]``); a ``ValueError`` names
+    the flag, and for elements the element, that is wrong."""
+    body_flag, elements_flag = flags
     if elements is not None:
-        a, e, i, node, argp = elements
-        return KeplerOrbit(a, e, i, node, argp)
+        try:
+            return KeplerOrbit(*elements)
+        except ValueError as exc:
+            given = " ".join(f"{float(v):g}" for v in elements)
+            element = dict(zip(("a_au", "e", "i_deg", "node_deg", "argp_deg"), ELEMENTS))
+            raise ValueError(f"{elements_flag} {given}: {with_flags(str(exc), element)}") from None
     if name is not None:
-        return body_orbit(name)
+        try:
+            return body_orbit(name)
+        except ValueError as exc:
+            raise ValueError(with_flags(str(exc), {"name": body_flag, "query": body_flag})) from None
     return default
 
 
 def mission_of(args) -> OrbitTransfer:
     """The transfer the arguments ask for (``ValueError`` naming a bad one)."""
-    departure = _orbit(args.origin, args.from_elements, ONE_AU_CIRCLE)
-    target = _orbit(args.target, args.to_elements, None)
+    departure = _orbit(("--from", "--from-elements"), args.origin, args.from_elements, ONE_AU_CIRCLE)
+    target = _orbit(("--to", "--to-elements"), args.target, args.to_elements, None)
     arrival = "plane" if args.plane_only else "inclination" if args.inclination_deg is not None else "orbit"
     return OrbitTransfer(
         target,
@@ -114,6 +126,7 @@ def run(args) -> int:
     if args.csv:
         check_output_path("--csv", args.csv)
     check_refine_arguments(args)
+    check_indirect_arguments(args)
     sail = make_sail(args.propulsion, args.a0_mm_s2, args.alpha_max_deg, pitch_max_deg=args.pitch_max_deg)
     if args.depart is not None:
         return run_dated(args, sail)
