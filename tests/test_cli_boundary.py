@@ -134,7 +134,7 @@ def test_sweep_refuses_an_out_table_it_cannot_read(capsys, no_solve, tmp_path):
     out = tmp_path / "table.csv"
     out.write_bytes(bytes(range(256)) * 8)  # not UTF-8, not a table
     line = refused(capsys, ["sweep", "--backend", "serial", "--out", str(out)])
-    assert f"--out = {str(out)!r} cannot be resumed" in line
+    assert f"--out = {str(out)!r} is not a CSV table" in line  # esail_ocp.io.read_table's words, naming the flag
 
 
 # -- transfer between bodies on dates: the whole date span checked first -----------------------

@@ -471,16 +471,10 @@ def _sweep(args) -> int:
 
 def _check_resumable(flag: str, path: Path) -> None:
     """``ValueError`` naming ``flag`` and the file when an existing table to resume cannot be read
-    as one (random bytes, a cut-off binary file), before any solve."""
-    if not path.is_file() or path.stat().st_size == 0:
-        return
-    try:
-        read_table(path)
-    except (ValueError, OSError) as exc:  # UnicodeDecodeError and pandas' parser errors are ValueErrors
-        raise ValueError(
-            f"{flag} = {str(path)!r} cannot be resumed: it is not a readable table ({' '.join(str(exc).split())}); "
-            "remove it or choose another file"
-        ) from None
+    as one (random bytes, a cut-off binary file), before any solve (:func:`esail_ocp.io.read_table`
+    words it)."""
+    if path.is_file() and path.stat().st_size > 0:
+        read_table(path, flag)
 
 
 def _reproduce(args) -> int:
