@@ -273,3 +273,55 @@ def test_an_ephemeris_message_prints_plain_numbers():
     with pytest.raises(ValueError, match=r"e of x = 2\.0 is out of range") as refusal:
         Ephemeris("x", 0.0, (np.float64(1.5), np.float64(2.0), 0.0, 0.0, 0.0, 0.0))
     assert "np." not in str(refusal.value)
+
+
+# -- found by the generated harness (tests/test_hostile_cli.py) ---------------------------------
+
+
+@pytest.mark.parametrize(
+    "argv, flag",
+    [
+        (["transfer", "--to", "mars", "--a0-mm-s2", "1", "--depart", "2030-01-01", "--window-days=--"], "--window-days"),
+        (["sweep", "--target", "mars", "--a0-mm-s2=--"], "--a0-mm-s2"),
+        (["rendezvous", "--target", "mars", "--max-iter=--"], "--max-iter"),
+    ],
+)
+def test_an_option_given_only_a_double_dash_is_refused(capsys, no_solve, argv, flag):
+    """argparse drops a value "--" and handed the option an empty list unconverted (a TypeError
+    traceback for --window-days, a list where a number belongs elsewhere): a missing value."""
+    line = refused(capsys, argv)
+    assert f"argument {flag}: expected a value" in line
+
+
+@pytest.mark.parametrize("value", ["inf", "nan", "-1"])
+def test_a_window_of_no_finite_length_is_refused(capsys, no_solve, value):
+    line = refused(capsys, ["transfer", "--to", "mars", "--a0-mm-s2", "1", "--depart", "2030-01-01", f"--window-days={value}"])
+    assert line.startswith("esail-ocp: error: --window-days = ")
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["nea", "--q", "-1"], "--q = '-1' is out of range"),
+        (["nea", "--kappa", "inf"], "--kappa = inf is out of range"),
+    ],
+)
+def test_the_nea_study_refuses_its_inputs_before_reading_the_catalogue(capsys, monkeypatch, argv, needle):
+    from esail_ocp.data import catalogues
+
+    def read(*args, **kwargs):
+        raise AssertionError("the catalogue was read before the input was refused")
+
+    monkeypatch.setattr(catalogues, "read_catalogue", read)
+    assert needle in refused(capsys, argv)
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["transfer", "--to", "mars", "--a0-mm-s2", "1", "--longitudes-deg", "nan"], "--longitudes-deg = nan"),
+        (["design", "--wire-radius-um", "10", "--v-sw-km-s", "-1"], "--v-sw-km-s = -1.0"),
+    ],
+)
+def test_library_names_of_other_spelling_name_their_flag(capsys, no_solve, argv, needle):
+    assert needle in refused(capsys, argv)

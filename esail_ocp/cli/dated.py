@@ -11,6 +11,7 @@ smallest a0 that makes it, ``--a0-mm-s2`` being where the search starts
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import replace
 
 from esail_ocp.cli.flags import with_flags
@@ -71,9 +72,9 @@ def check_dated_arguments(args) -> None:
             f"{option} is out of range with --depart: a mission between bodies on dates takes bodies "
             "(--from, --to), not orbits or anomalies"
         )
-    if args.window_days is not None and not args.window_days > 0.0:
+    if args.window_days is not None and not (math.isfinite(args.window_days) and args.window_days > 0.0):
         raise ValueError(
-            f"--window-days = {args.window_days!r} is out of range: must be > 0 (omit it for a fixed departure date)"
+            f"--window-days = {args.window_days!r} is out of range: must be finite and > 0 (omit it for a fixed departure date)"
         )
     if args.earliest_arrival and args.window_days is None:
         raise ValueError("--earliest-arrival is out of range without --window-days: from a fixed date it is the shortest flight")

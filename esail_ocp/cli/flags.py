@@ -24,6 +24,8 @@ LIBRARY_FLAGS = {
     "target": ("--to", "--to-elements"),
     "departure": ("--from", "--from-elements"),
     "sail.alpha_max_deg": ("--alpha-max-deg",),
+    "start_longitudes_deg": ("--longitudes-deg",),
+    "v_km_s": ("--v-sw-km-s",),
 }
 #: A numpy scalar's repr, ``np.float64(1.5)``: a message shows the plain number.
 _NUMPY_REPR = re.compile(r"\bnp\.(?:float|int|uint)\d*\(([^()]*)\)")

@@ -41,10 +41,18 @@ EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line on stderr and exit status 2."""
+    """argparse, but a usage error is one line on stderr and exit status 2, and an option that
+    takes values is never left without one."""
 
     def error(self, message: str):  # noqa: D401 - argparse API
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+    def _get_values(self, action, arg_strings):
+        # argparse drops a value "--" (``--window-days=--``) and then hands the option an empty
+        # list without converting it: refuse it as a missing value, naming the option.
+        if action.option_strings and action.nargs != 0 and arg_strings and all(a == "--" for a in arg_strings):
+            raise argparse.ArgumentError(action, f"expected a value, got {' '.join(arg_strings)!r}")
+        return super()._get_values(action, arg_strings)
 
 
 def _positive_int(text: str) -> int:

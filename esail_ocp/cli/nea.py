@@ -100,8 +100,9 @@ def run(args) -> int:
     from esail_ocp.data.catalogues import read_catalogue
     from esail_ocp.io import check_table_path, write_table
     from esail_ocp.studies.flyby import steered_flyby
-    from esail_ocp.studies.nea import nodal_study
+    from esail_ocp.studies.nea import check_inputs, nodal_study
 
+    check_inputs(args.q, args.kappa)  # before the catalogue is read (a second or two)
     values = [positive("--a0-max-mm-s2", v) for v in args.a0_max_mm_s2]
     if args.a0_mm_s2 is not None and args.name is None:
         raise ValueError("--a0-mm-s2 = {!r} needs --name: the steered flyby is solved for one asteroid".format(args.a0_mm_s2))

@@ -12,6 +12,7 @@ dates instead (:mod:`esail_ocp.cli.dated`).
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from esail_ocp.cli.dated import add_dated_arguments, check_dated_arguments, run_dated
@@ -131,11 +132,11 @@ def run(args) -> int:
     if args.depart is not None:
         return run_dated(args, sail)
     mission = mission_of(args)
+    if args.longitudes_deg is not None:  # checked by the mission, before any solve
+        mission = replace(mission, start_longitudes_deg=tuple(args.longitudes_deg))
     mission.check_sail(sail)
     options = {"max_iter": args.max_iter} if args.max_iter else None
-    solution = solve_transfer(
-        mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options), longitudes_deg=args.longitudes_deg
-    )
+    solution = solve_transfer(mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options))
     report = solution.to_dict()
     report["departure_longitude_deg"] = departure_longitude_deg(solution) if solution.success else None
     report["departure_longitudes_tried"] = [start.to_dict() for start in solution.starts]

@@ -348,13 +348,40 @@ def _case_b_fraction(rows: pd.DataFrame) -> float | None:
     return None if reachable.empty else float((reachable["case"] == "b").mean())
 
 
+def check_inputs(q, kappa) -> tuple[float, tuple[float, ...]]:
+    """The study's kappa and resonance ratios, checked before any catalogue is read.
+
+    Parameters
+    ----------
+    q : float, str or sequence
+        As :func:`nodal_study`.
+    kappa : float
+        As :func:`nodal_study`.
+
+    Returns
+    -------
+    (float, tuple of float)
+        kappa and the q values.
+
+    Raises
+    ------
+    ValueError
+        Naming ``q`` or ``kappa``, its value and the valid range.
+
+    Examples
+    --------
+    >>> check_inputs(["1", "3:2"], 1.0)
+    (1.0, (1.0, 1.5))
+    """
+    from esail_ocp.analytic.well import _kappa
+
+    return _kappa(kappa), _check_q(q)
+
+
 def _prepare(catalogue, q, kappa):
     """The checked inputs of a study: kappa, the q values, the elements, the Catalogue (or None)
     and the tangency of the 1 AU circle for this kappa (computed once per study)."""
-    from esail_ocp.analytic.well import _kappa
-
-    kappa = _kappa(kappa)
-    qs = _check_q(q)
+    kappa, qs = check_inputs(q, kappa)
     elements, cat = checked_elements(catalogue)
     _check_period_ratios(elements, qs)
     return kappa, qs, elements, cat, tangency(ParkingOrbit(), kappa)
