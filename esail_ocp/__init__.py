@@ -35,58 +35,67 @@ Between bodies on dates, their places from Standish's mean elements or an astero
 >>> read_catalogue("gtoc5").n_bodies  # the asteroids of the GTOC5 problem
 7075
 
-The studies (sweeps, departure scans, the papers' figures) and the figures
-(:mod:`esail_ocp.plotting`, the only module that imports matplotlib) are imported on first use,
-so ``import esail_ocp`` stays as light as a solve needs:
+Every name here is imported from its module on first use (:mod:`esail_ocp._lazy`), so that
+``import esail_ocp`` loads neither CasADi, SciPy nor pandas until something needs them, and only
+:mod:`esail_ocp.plotting` imports matplotlib:
 
 >>> from esail_ocp import SweepOptions, plot_rendezvous, sweep
 """
 
-import importlib
-
+from esail_ocp import _lazy
 from esail_ocp._version import __version__ as __version__
-from esail_ocp.analytic.parking import ParkingOrbit
-from esail_ocp.analytic.radial import RadialResult
-from esail_ocp.constants import AU_M, GM_SUN_M3_S2, TU_DAYS
-from esail_ocp.direct import DEFAULT_NODES, solve
-from esail_ocp.direct.dated import solve_arriving, solve_dated
-from esail_ocp.direct.multistart import StartResult
-from esail_ocp.direct.radial import RadialDirectSolution
-from esail_ocp.direct.refined import RefinedSolution
-from esail_ocp.direct.transfer import solve_transfer
-from esail_ocp.indirect import IndirectSolution, ShootingGuess, solve_indirect
-from esail_ocp.missions import (
-    TARGETS_AU,
-    BodyTransfer,
-    DistanceMission,
-    Ephemeris,
-    EscapeMission,
-    Guess,
-    KeplerOrbit,
-    NodalFlybyMission,
-    OrbitTransfer,
-    Rendezvous,
-    ResonanceMission,
-    Unreachable,
-    asteroid_ephemeris,
-    body_ephemeris,
-    body_orbit,
-    body_transfer,
-    format_date,
-    parse_date,
-    planet,
-    planet_ephemeris,
-)
-from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
-from esail_ocp.models.esail_huo import HuoSail
-from esail_ocp.options import Execution, IndirectOptions, RefineOptions, SolveOptions
-from esail_ocp.solution import Solution
-from esail_ocp.verification.comparison import Comparison, compare
 
-#: The names imported from their modules on first use (PEP 562), by the module that defines each:
-#: the catalogues, the studies and the figures, which a solve does not need (the figures import
-#: matplotlib, the studies' runner Dask), so that ``import esail_ocp`` stays light.
+#: Every public name, imported from the module that defines it on first use (PEP 562), so that
+#: ``import esail_ocp`` costs next to nothing: the command line refuses bad input before CasADi,
+#: SciPy or pandas are loaded, a solve loads what a solve needs, and only the figures import
+#: matplotlib (the studies' runner, Dask).
 _LAZY = {
+    "ParkingOrbit": "esail_ocp.analytic.parking",
+    "RadialResult": "esail_ocp.analytic.radial",
+    "AU_M": "esail_ocp.constants",
+    "GM_SUN_M3_S2": "esail_ocp.constants",
+    "TU_DAYS": "esail_ocp.constants",
+    "DEFAULT_NODES": "esail_ocp.direct",
+    "solve": "esail_ocp.direct",
+    "solve_arriving": "esail_ocp.direct.dated",
+    "solve_dated": "esail_ocp.direct.dated",
+    "StartResult": "esail_ocp.direct.multistart",
+    "RadialDirectSolution": "esail_ocp.direct.radial",
+    "RefinedSolution": "esail_ocp.direct.refined",
+    "solve_transfer": "esail_ocp.direct.transfer",
+    "IndirectSolution": "esail_ocp.indirect",
+    "ShootingGuess": "esail_ocp.indirect",
+    "solve_indirect": "esail_ocp.indirect",
+    "TARGETS_AU": "esail_ocp.missions",
+    "BodyTransfer": "esail_ocp.missions",
+    "DistanceMission": "esail_ocp.missions",
+    "Ephemeris": "esail_ocp.missions",
+    "EscapeMission": "esail_ocp.missions",
+    "Guess": "esail_ocp.missions",
+    "KeplerOrbit": "esail_ocp.missions",
+    "NodalFlybyMission": "esail_ocp.missions",
+    "OrbitTransfer": "esail_ocp.missions",
+    "Rendezvous": "esail_ocp.missions",
+    "ResonanceMission": "esail_ocp.missions",
+    "Unreachable": "esail_ocp.missions",
+    "asteroid_ephemeris": "esail_ocp.missions",
+    "body_ephemeris": "esail_ocp.missions",
+    "body_orbit": "esail_ocp.missions",
+    "body_transfer": "esail_ocp.missions",
+    "format_date": "esail_ocp.missions",
+    "parse_date": "esail_ocp.missions",
+    "planet": "esail_ocp.missions",
+    "planet_ephemeris": "esail_ocp.missions",
+    "KAPPA_DEFAULT": "esail_ocp.models.esail",
+    "Sail": "esail_ocp.models.esail",
+    "HuoSail": "esail_ocp.models.esail_huo",
+    "Execution": "esail_ocp.options",
+    "IndirectOptions": "esail_ocp.options",
+    "RefineOptions": "esail_ocp.options",
+    "SolveOptions": "esail_ocp.options",
+    "Solution": "esail_ocp.solution",
+    "Comparison": "esail_ocp.verification.comparison",
+    "compare": "esail_ocp.verification.comparison",
     "Catalogue": "esail_ocp.data.table",
     "read_catalogue": "esail_ocp.data.catalogues",
     "read_gtoc5": "esail_ocp.data.catalogues",
@@ -146,65 +155,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str):
-    """A name of :data:`_LAZY`, imported from its module on first use (then kept here)."""
-    if name not in _LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(_LAZY[name]), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = _lazy.attach(__name__, _LAZY)
 
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
-
-
-__all__ = [
-    "AU_M",
-    "GM_SUN_M3_S2",
-    "TU_DAYS",
-    "DEFAULT_NODES",
-    "KAPPA_DEFAULT",
-    "TARGETS_AU",
-    "BodyTransfer",
-    "Comparison",
-    "DistanceMission",
-    "Ephemeris",
-    "Execution",
-    "IndirectOptions",
-    "RefineOptions",
-    "SolveOptions",
-    "StartResult",
-    "EscapeMission",
-    "NodalFlybyMission",
-    "ParkingOrbit",
-    "RadialDirectSolution",
-    "RefinedSolution",
-    "RadialResult",
-    "ResonanceMission",
-    "Unreachable",
-    "Guess",
-    "HuoSail",
-    "IndirectSolution",
-    "KeplerOrbit",
-    "OrbitTransfer",
-    "Rendezvous",
-    "Sail",
-    "ShootingGuess",
-    "Solution",
-    "asteroid_ephemeris",
-    "body_ephemeris",
-    "body_orbit",
-    "body_transfer",
-    "compare",
-    "format_date",
-    "parse_date",
-    "planet",
-    "planet_ephemeris",
-    "solve",
-    "solve_arriving",
-    "solve_dated",
-    "solve_indirect",
-    "solve_transfer",
-    *_LAZY,
-]
+#: Every public name is one of :data:`_LAZY`.
+__all__ = list(_LAZY)
