@@ -120,7 +120,7 @@ _LAZY = {
     "CrossoverSearch": "esail_ocp.studies.propulsion",
     "PayloadComparison": "esail_ocp.studies.propulsion",
     "crossover_acceleration": "esail_ocp.studies.propulsion",
-    "make_sail": "esail_ocp.studies.propulsion",
+    "make_sail": "esail_ocp.models.by_name",
     "payload_comparison": "esail_ocp.studies.propulsion",
     **{
         name: "esail_ocp.plotting"

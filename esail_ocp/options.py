@@ -35,6 +35,8 @@ INDIRECT_MAX_ITERATIONS = 40
 INDIRECT_SAMPLES_PER_DAY = 2.0
 #: Fewest mesh points accepted (intervals + 1).
 MIN_NODES = 11
+#: The radial-thrust collocation's default bound on its powered phase, days (10 years).
+DEFAULT_MAX_POWERED_DAYS = 3652.5
 #: Where many solves run (:class:`Execution`).
 BACKENDS = ("serial", "processes", "dask")
 

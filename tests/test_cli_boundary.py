@@ -3,7 +3,6 @@ stderr naming the flag (not the library's parameter), its value and what is allo
 
 from __future__ import annotations
 
-import importlib
 import time
 
 import pytest
@@ -25,20 +24,24 @@ def no_solve(monkeypatch):
     def solve(*args, **kwargs):
         raise AssertionError("a solve started: the input should have been refused before it")
 
-    import esail_ocp.cli.dated as dated
-    import esail_ocp.cli.radial as radial
-    import esail_ocp.cli.transfer as transfer
+    # The commands import their solvers when they run, once the input is checked: replace them
+    # where they are defined.
+    import esail_ocp.direct as direct
+    import esail_ocp.direct.dated as dated
+    import esail_ocp.direct.radial as radial
+    import esail_ocp.direct.transfer as transfer
+    import esail_ocp.studies.departures as departures
     import esail_ocp.studies.sweep as sweep
 
-    cli_main = importlib.import_module("esail_ocp.cli.main")  # esail_ocp.cli.main is also the function
     for module, name in (
-        (cli_main, "solve"),
-        (dated, "solve"),
+        (direct, "solve"),
         (dated, "orbit_to_orbit"),
         (dated, "solve_arriving"),
-        (dated, "scan_departures"),
+        (departures, "scan_departures"),
         (transfer, "solve_transfer"),
-        (radial, "solve"),
+        (radial, "solve_escape"),
+        (radial, "solve_distance"),
+        (radial, "solve_resonance"),
         (sweep, "sweep"),
     ):
         monkeypatch.setattr(module, name, solve)

@@ -30,9 +30,10 @@ from esail_ocp import Rendezvous, Sail, solve, solve_indirect
 from esail_ocp.cli import main
 from esail_ocp.direct.refine import refine
 from esail_ocp.indirect.pmp import pmp_system
+from esail_ocp.models.by_name import make_sail
 from esail_ocp.models.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, SailOptics, SolarSail, solar_payload_fraction
 from esail_ocp.options import RefineOptions, SolveOptions
-from esail_ocp.studies.propulsion import CrossoverSearch, crossover_acceleration, make_sail, payload_comparison
+from esail_ocp.studies.propulsion import CrossoverSearch, crossover_acceleration, payload_comparison
 
 ALPHA = np.radians(np.linspace(-89.0, 89.0, 37))
 

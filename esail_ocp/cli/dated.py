@@ -15,19 +15,19 @@ import math
 from dataclasses import replace
 
 from esail_ocp.cli.flags import with_flags
-from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
-from esail_ocp.direct import solve
-from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving
 from esail_ocp.missions.dated import body_transfer
 from esail_ocp.missions.ephemeris import body_ephemeris, format_date, parse_date
 from esail_ocp.options import SolveOptions
-from esail_ocp.studies.departures import check_step, scan_departures
 
 EXIT_OK = 0
 #: The step of ``--scan`` when ``--scan-step-days`` is not given [days].
 SCAN_STEP_DAYS = 10.0
 #: The orbit-to-orbit options that have no meaning between bodies on dates.
 ORBIT_ONLY = ("from_elements", "to_elements", "plane_only", "inclination_deg", "departure_anomaly_deg", "arrival_anomaly_deg")
+#: The longest departure window, days: the 250 years of Standish's elements (1800-2050), the
+#: longest span of any ephemeris the package reads; the window's close is then checked against the
+#: bodies' own ephemerides.
+MAX_WINDOW_DAYS = 250 * 365.25
 #: The options that need --depart.
 DATED_ONLY = ("window_days", "arrive", "launch_v_inf_km_s", "flyby", "earliest_arrival", "scan", "scan_step_days")
 
@@ -72,9 +72,10 @@ def check_dated_arguments(args) -> None:
             f"{option} is out of range with --depart: a mission between bodies on dates takes bodies "
             "(--from, --to), not orbits or anomalies"
         )
-    if args.window_days is not None and not (math.isfinite(args.window_days) and args.window_days > 0.0):
+    if args.window_days is not None and not (math.isfinite(args.window_days) and 0.0 < args.window_days <= MAX_WINDOW_DAYS):
         raise ValueError(
-            f"--window-days = {args.window_days!r} is out of range: must be finite and > 0 (omit it for a fixed departure date)"
+            f"--window-days = {args.window_days!r} is out of range: must be in (0, {MAX_WINDOW_DAYS:g}] "
+            "(omit it for a fixed departure date)"
         )
     if args.earliest_arrival and args.window_days is None:
         raise ValueError("--earliest-arrival is out of range without --window-days: from a fixed date it is the shortest flight")
@@ -167,6 +168,12 @@ def run_dated(args, sail) -> int:
     mission = mission_of(args)
     mission.check_sail(sail)
     arrive = check_dates(args, mission, sail)
+    # The solvers are imported once the dates are checked: a refusal does not wait for them.
+    from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
+    from esail_ocp.direct import solve
+    from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving
+    from esail_ocp.studies.departures import check_step, scan_departures
+
     if args.scan:
         check_step(
             "--scan-step-days", SCAN_STEP_DAYS if args.scan_step_days is None else args.scan_step_days, mission.window_days

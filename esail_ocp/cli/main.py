@@ -11,8 +11,6 @@ import json
 import sys
 from pathlib import Path
 
-import pandas as pd
-
 from esail_ocp.cli import nea as cli_nea
 from esail_ocp.cli import radial as cli_radial
 from esail_ocp.cli import transfer as cli_transfer
@@ -27,15 +25,11 @@ from esail_ocp.cli.refine import (
     run_refinement,
 )
 from esail_ocp.constants import R_MARS_AU, R_VENUS_AU
-from esail_ocp.direct import solve
-from esail_ocp.direct.refine import refine
-from esail_ocp.indirect import solve_indirect
 from esail_ocp.io import check_output_path, check_table_path, read_table, write_csv
 from esail_ocp.missions import TARGETS_AU, Rendezvous
+from esail_ocp.models.by_name import PROPULSIONS, make_sail
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
-from esail_ocp.models.solar_sail import PROPULSIONS
 from esail_ocp.options import INDIRECT_MAX_ITERATIONS, IndirectOptions, SolveOptions
-from esail_ocp.studies.propulsion import make_sail
 
 EXIT_OK, EXIT_SOLVE_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -255,6 +249,8 @@ def _design(args) -> int:
             sail = design.attitude_sail(args.pitch_max_deg, full_physics=args.full_physics)
         else:
             sail = design.sail(20.0 if args.alpha_max_deg is None else args.alpha_max_deg, full_physics=args.full_physics)
+        from esail_ocp.direct import solve  # once the design is checked
+
         solution = solve(Rendezvous.to_target(args.target), sail)
         law = "full physics (Eq. 1)" if args.full_physics else "(1/r)^(7/6)"
         report["rendezvous"] = solution.to_dict() | {"thrust_law": law, "propulsion": sail.propulsion}
@@ -291,6 +287,9 @@ def _rendezvous(args) -> int:
     options = {"max_iter": args.max_iter} if args.max_iter else None
     check_refine_arguments(args)
     check_indirect_arguments(args)
+    # The solver is imported once the input is checked: a refusal does not wait for it.
+    from esail_ocp.direct import solve
+
     # a solar sail's problem has local optima with feathered arcs: several first guesses
     solution = solve(mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options))
     report = solution.to_dict()
@@ -341,6 +340,8 @@ def _rendezvous(args) -> int:
 
 def _indirect(solution, max_iter: int):
     """The shooting solution seeded by ``solution``'s costates; None when the direct solve failed."""
+    from esail_ocp.indirect import solve_indirect
+
     if not solution.success:
         return None
     return solve_indirect(solution, options=IndirectOptions(max_iterations=max_iter))
@@ -352,6 +353,8 @@ def _arcs(solution) -> str:
 
 def _demo(args) -> int:
     """The main job: the paper's two cases at a0 = 0.5 mm/s^2, alpha_max = 20 deg."""
+    from esail_ocp.direct import solve
+    from esail_ocp.direct.refine import refine
     from esail_ocp.plotting import plot_rendezvous, save_figure
 
     if not args.out.is_dir():
@@ -402,6 +405,8 @@ def _demo(args) -> int:
 
 
 def _sweep(args) -> int:
+    import pandas as pd
+
     from esail_ocp.options import Execution
     from esail_ocp.studies.sweep import SweepOptions, rendezvous_problem, snake_order, sweep
 

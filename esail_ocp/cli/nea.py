@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from esail_ocp.cli.refine import require_a0
+from esail_ocp.models.by_name import make_sail
 from esail_ocp.models.esail import KAPPA_DEFAULT
-from esail_ocp.studies.propulsion import make_sail
 
 EXIT_OK, EXIT_FAILED = 0, 1
 
@@ -39,8 +39,6 @@ _BODY_COLUMNS = (
 
 def add_parser(sub) -> None:
     """Add ``nea`` to an argparse sub-parser collection."""
-    from esail_ocp.studies.nea import TABLE_2_A0_MM_S2
-
     p = sub.add_parser("nea", help="nodal flyby of near-Earth asteroids with radial thrust (Mengali et al. 2012, section 6)")
     p.add_argument(
         "--catalogue",
@@ -54,8 +52,8 @@ def add_parser(sub) -> None:
         "--a0-max-mm-s2",
         type=float,
         nargs="+",
-        default=list(TABLE_2_A0_MM_S2),
-        help="count the asteroids reachable with a0_min <= each value [mm/s^2] (Table 2's)",
+        default=None,  # the study's TABLE_2_A0_MM_S2, read when the command runs
+        help="count the asteroids reachable with a0_min <= each value [mm/s^2] (Table 2's of Mengali et al. 2012)",
     )
     p.add_argument("--name", default=None, help='one asteroid, e.g. "433 Eros", "433", "Eros", "2002 AT15"')
     p.add_argument(
@@ -100,10 +98,10 @@ def run(args) -> int:
     from esail_ocp.data.catalogues import read_catalogue
     from esail_ocp.io import check_table_path, write_table
     from esail_ocp.studies.flyby import steered_flyby
-    from esail_ocp.studies.nea import check_inputs, nodal_study
+    from esail_ocp.studies.nea import TABLE_2_A0_MM_S2, check_inputs, nodal_study
 
     check_inputs(args.q, args.kappa)  # before the catalogue is read (a second or two)
-    values = [positive("--a0-max-mm-s2", v) for v in args.a0_max_mm_s2]
+    values = [positive("--a0-max-mm-s2", v) for v in (args.a0_max_mm_s2 or TABLE_2_A0_MM_S2)]
     if args.a0_mm_s2 is not None and args.name is None:
         raise ValueError("--a0-mm-s2 = {!r} needs --name: the steered flyby is solved for one asteroid".format(args.a0_mm_s2))
     require_a0(args, ("alpha_max_deg", "pitch_max_deg"), "the steered flyby's sail")

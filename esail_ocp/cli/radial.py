@@ -19,23 +19,16 @@ from pathlib import Path
 import numpy as np
 
 from esail_ocp._validate import positive
-from esail_ocp.analytic import parking, radial, well
 from esail_ocp.cli.refine import add_refine_arguments, check_refine_arguments, require_a0, run_refinement
-from esail_ocp.direct import radial as radial_direct
-from esail_ocp.direct import solve
-from esail_ocp.indirect import solve_indirect
-from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission, Unreachable
+from esail_ocp.models.by_name import PROPULSIONS, make_sail
 from esail_ocp.models.esail import KAPPA_DEFAULT
-from esail_ocp.models.solar_sail import PROPULSIONS
-from esail_ocp.studies.propulsion import make_sail
-from esail_ocp.verification.comparison import compare
+from esail_ocp.options import DEFAULT_MAX_POWERED_DAYS
 
 EXIT_OK, EXIT_FAILED = 0, 1
 
 
 def add_parsers(sub) -> None:
     """Add the three sub-commands to an argparse sub-parser collection."""
-
     helps = {
         "escape": "minimum acceleration (radial thrust) and minimum time (steered) to escape from the Sun",
         "distance": "minimum acceleration (radial thrust) and minimum time (steered) to reach a Sun distance",
@@ -62,7 +55,7 @@ def add_parsers(sub) -> None:
             "--max-powered-days",
             type=float,
             default=None,
-            help=f"with --direct: bound on its thrust-on time [days] ({radial_direct.DEFAULT_MAX_POWERED_DAYS:g})",
+            help=f"with --direct: bound on its thrust-on time [days] ({DEFAULT_MAX_POWERED_DAYS:g})",
         )
         p.add_argument(
             "--a0-mm-s2", type=float, default=None, help="sail acceleration at 1 AU [mm/s^2]: solve the minimum-time version"
@@ -92,6 +85,8 @@ def add_parsers(sub) -> None:
 
 
 def _analysis(args, orbit):
+    from esail_ocp.analytic import radial
+
     if args.command == "escape":
         return radial.escape(orbit, args.kappa, args.v_inf_km_s)
     if args.command == "distance":
@@ -100,7 +95,9 @@ def _analysis(args, orbit):
 
 
 def _direct(args, orbit):
-    bound = radial_direct.DEFAULT_MAX_POWERED_DAYS if args.max_powered_days is None else args.max_powered_days
+    from esail_ocp.direct import radial as radial_direct
+
+    bound = DEFAULT_MAX_POWERED_DAYS if args.max_powered_days is None else args.max_powered_days
     common = {"kappa": args.kappa, "max_powered_days": bound}
     if args.command == "escape":
         return radial_direct.solve_escape(orbit, v_inf_km_s=args.v_inf_km_s, **common)
@@ -110,6 +107,8 @@ def _direct(args, orbit):
 
 
 def _mission(args, orbit):
+    from esail_ocp.missions import DistanceMission, EscapeMission, ResonanceMission
+
     if args.command == "escape":
         return EscapeMission(orbit, args.v_inf_km_s)
     if args.command == "distance":
@@ -144,6 +143,11 @@ def _sail(args):
 
 
 def _min_time(args, orbit, sail) -> tuple[dict, int]:
+    from esail_ocp.direct import solve
+    from esail_ocp.indirect import solve_indirect
+    from esail_ocp.missions import Unreachable
+    from esail_ocp.verification.comparison import compare
+
     try:
         mission = _mission(args, orbit)
     except Unreachable as exc:
@@ -200,6 +204,7 @@ def _min_time(args, orbit, sail) -> tuple[dict, int]:
 
 def run(args) -> int:
     """Run ``escape``, ``distance`` or ``resonance``; returns the exit status."""
+    from esail_ocp.analytic import parking
 
     check_refine_arguments(args)
     if args.max_powered_days is not None and not args.direct:
@@ -320,6 +325,9 @@ def _print_text(out: dict, result, direct) -> None:
 
 def demo() -> int:
     """The radial part of ``esail-ocp demo``: closed form against collocation, kappa = 1 and 7/6."""
+    from esail_ocp.analytic import parking, radial, well
+    from esail_ocp.direct import radial as radial_direct
+
     print("Radial thrust, minimum a0 with one jettison (Mengali, Quarta & Aliasi 2012, kappa = 1; 7/6 is new)")
     status = EXIT_OK
     cases = (

@@ -6,7 +6,6 @@ from __future__ import annotations
 import sys
 
 from esail_ocp._validate import in_range
-from esail_ocp.direct.refine import refine
 from esail_ocp.options import (
     INDIRECT_MAX_ITERATIONS,
     REFINE_TOLERANCE,
@@ -68,6 +67,8 @@ def require_a0(args, names: tuple, purpose: str) -> None:
 
 def run_refinement(args, solution):
     """The refined solution when ``--refine`` was given and the plain solve succeeded, else None."""
+    from esail_ocp.direct.refine import refine
+
     if not args.refine or not solution.success:
         return None
     return refine(solution, RefineOptions() if args.tolerance is None else RefineOptions(tolerance=args.tolerance))

@@ -15,7 +15,6 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-from esail_ocp.cli.dated import add_dated_arguments, check_dated_arguments, run_dated
 from esail_ocp.cli.flags import with_flags
 from esail_ocp.cli.refine import (
     add_refine_arguments,
@@ -25,13 +24,11 @@ from esail_ocp.cli.refine import (
     refine_and_check,
     refined_line,
 )
-from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
 from esail_ocp.io import check_output_path
 from esail_ocp.missions.orbits import KeplerOrbit, body_orbit
 from esail_ocp.missions.transfer import ONE_AU_CIRCLE, OrbitTransfer
-from esail_ocp.models.solar_sail import PROPULSIONS
+from esail_ocp.models.by_name import PROPULSIONS, make_sail
 from esail_ocp.options import INDIRECT_MAX_ITERATIONS, SolveOptions
-from esail_ocp.studies.propulsion import make_sail
 
 EXIT_OK = 0
 ELEMENTS = ("A_AU", "E", "I_DEG", "NODE_DEG", "ARGP_DEG")
@@ -39,6 +36,8 @@ ELEMENTS = ("A_AU", "E", "I_DEG", "NODE_DEG", "ARGP_DEG")
 
 def add_parser(sub, positive_int) -> None:
     """The ``transfer`` subcommand's arguments."""
+    from esail_ocp.cli.dated import add_dated_arguments
+
     p = sub.add_parser("transfer", help="minimum-time transfer between two Keplerian orbits in 3D (AU, degrees)")
     start = p.add_mutually_exclusive_group()
     start.add_argument("--from", dest="origin", help="departure body: a planet's J2000 mean orbit (earth, ...) or an asteroid")
@@ -123,6 +122,8 @@ def mission_of(args) -> OrbitTransfer:
 
 def run(args) -> int:
     """Solve, check and report one transfer; the exit status."""
+    from esail_ocp.cli.dated import check_dated_arguments, run_dated
+
     check_dated_arguments(args)
     if args.csv:
         check_output_path("--csv", args.csv)
@@ -136,6 +137,9 @@ def run(args) -> int:
         mission = replace(mission, start_longitudes_deg=tuple(args.longitudes_deg))
     mission.check_sail(sail)
     options = {"max_iter": args.max_iter} if args.max_iter else None
+    # The solver is imported once the input is checked: a refusal does not wait for it.
+    from esail_ocp.direct.transfer import departure_longitude_deg, solve_transfer
+
     solution = solve_transfer(mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options))
     report = solution.to_dict()
     report["departure_longitude_deg"] = departure_longitude_deg(solution) if solution.success else None

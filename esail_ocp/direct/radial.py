@@ -42,6 +42,7 @@ from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
 from esail_ocp.models.esail import KAPPA_DEFAULT, power_law_acceleration
 from esail_ocp.models.polar import polar_dynamics
+from esail_ocp.options import DEFAULT_MAX_POWERED_DAYS
 from esail_ocp.transcriptions import uniform_mesh
 
 #: Mesh points per phase.
@@ -55,8 +56,6 @@ IPOPT_DEFAULTS = {**DIRECT_IPOPT_DEFAULTS, "max_iter": 150}
 RESIM_RTOL = 1e-6
 #: Characteristic acceleration (canonical) of the first guess; doubled until the guess arrives.
 GUESS_BETA = 0.3
-#: Default bound on the powered phase, days (10 years).
-DEFAULT_MAX_POWERED_DAYS = 3652.5
 
 
 def _phase_function(powered: bool) -> ca.Function:

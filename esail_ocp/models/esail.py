@@ -182,7 +182,7 @@ class Sail(PropulsionBase):
     #: Whether the switching-structure refinement (:mod:`esail_ocp.direct.refine`) knows this
     #: model's arcs: coast, cone edge and free steering, Eqs. (26)-(28).
     refinable = True
-    #: The propulsion system's name (:data:`esail_ocp.models.solar_sail.PROPULSIONS`).
+    #: The propulsion system's name (:data:`esail_ocp.models.by_name.PROPULSIONS`).
     propulsion = "esail"
 
     def thrust_shape(self, u):

@@ -183,7 +183,7 @@ class HuoSail(PropulsionBase):
     can_coast = True
     #: The switching-structure refinement knows this model's arcs (esail_ocp.direct.arcs.AttitudeArcs).
     refinable = True
-    #: The propulsion system's name (:data:`esail_ocp.models.solar_sail.PROPULSIONS`).
+    #: The propulsion system's name (:data:`esail_ocp.models.by_name.PROPULSIONS`).
     propulsion = "esail-huo"
     #: The thrust follows from the sail's attitude: the refinement's arcs are the attitude model's.
     steers_by_attitude = True

@@ -16,7 +16,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from esail_ocp import _validate
 from esail_ocp.constants import ACC_UNIT_M_S2
@@ -207,6 +206,8 @@ def optimal_voltage_v(rw_m, mass: MassModel = MassModel(), wind: SolarWind = Sol
     ValueError
         If Eq. (10) has no maximum inside ``V_STAR_SEARCH_KV``.
     """
+    from scipy.optimize import minimize_scalar  # SciPy's optimiser loads in 0.3 s: only when a design is optimised
+
     lo, hi = V_STAR_SEARCH_KV
     result = minimize_scalar(
         lambda kv: -acceleration_1au_m_s2(kv * 1e3, rw_m, 0.0, mass, wind),

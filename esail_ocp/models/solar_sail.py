@@ -108,9 +108,6 @@ IDEAL_OPTICS = SailOptics(1.0, 1.0, 0.0, 0.0, 2.0 / 3.0, 2.0 / 3.0)
 #: chromium-coated back.
 JPL_SQUARE_SAIL = SailOptics(0.88, 0.94, 0.05, 0.55, 0.79, 0.55)
 
-#: Names of the propulsion systems (``esail-ocp rendezvous --propulsion``).
-PROPULSIONS = ("esail", "esail-huo", "solar-ideal", "solar-optical")
-
 
 @dataclass(frozen=True)
 class SolarSail(PropulsionBase):

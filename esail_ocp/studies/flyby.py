@@ -203,7 +203,7 @@ def steered_flyby(
         The E-sail: the cone model (:class:`esail_ocp.Sail`, its cone in (0, 90); with 0 the
         paper's radial analysis applies) or the attitude model (Huo et al. 2018,
         :class:`esail_ocp.models.esail_huo.HuoSail`, its a_c the acceleration), e.g. from
-        :func:`esail_ocp.studies.propulsion.make_sail` (whose cone is 20 deg when not given).
+        :func:`esail_ocp.models.by_name.make_sail` (whose cone is 20 deg when not given).
     catalogue : str or Catalogue
         Where ``body`` is looked up when it is a designation: ``"gtoc5"`` (default), ``"mpc"``, a
         path (:func:`esail_ocp.data.catalogues.read_catalogue`) or a catalogue read.

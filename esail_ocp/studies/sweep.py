@@ -34,9 +34,9 @@ import pandas as pd
 from esail_ocp.direct import solve
 from esail_ocp.io import check_table_path, read_resumable_table, write_table
 from esail_ocp.missions import Rendezvous
+from esail_ocp.models.by_name import make_sail
 from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
 from esail_ocp.options import Execution
-from esail_ocp.studies.propulsion import make_sail
 from esail_ocp.studies.tasks import run_chains
 
 #: Parameters understood by :func:`rendezvous_problem`.
@@ -47,7 +47,7 @@ def rendezvous_problem(point: Mapping) -> tuple[Rendezvous, Sail]:
     """(mission, sail) of a rendezvous sweep point; missing parameters take the paper's values.
 
     ``propulsion`` is ``"esail"`` (default), ``"esail-huo"``, ``"solar-ideal"`` or
-    ``"solar-optical"`` (:func:`esail_ocp.studies.propulsion.make_sail`, whose defaults apply to
+    ``"solar-optical"`` (:func:`esail_ocp.models.by_name.make_sail`, whose defaults apply to
     a missing ``alpha_max_deg`` or ``pitch_max_deg``); ``kappa`` is the E-sails' only.
     """
     unknown = sorted(set(point) - set(RENDEZVOUS_PARAMETERS))
