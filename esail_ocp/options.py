@@ -16,6 +16,7 @@ declared options are the models). The objects are frozen: derive a variant with
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from numbers import Integral
 from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping
@@ -25,8 +26,15 @@ from esail_ocp import _validate
 #: The refinement's default local-error tolerance (canonical units) and its accepted range.
 REFINE_TOLERANCE = 1e-9
 REFINE_TOLERANCE_RANGE = (1e-11, 1e-3)
-#: Multi-phase solves the refinement makes before giving up.
+#: Multi-phase solves the refinement makes before giving up (its budget of passes).
 REFINE_MAX_ITERATIONS = 25
+#: Wall time, seconds, a refinement may take (its time budget), and the largest budget accepted.
+#: The papers' cases refine in 0.3-1.6 s with 2-5 multi-phase solves (docs/refinement.md); a
+#: refinement still going after 300 s has lost its way (Earth to 2.34 AU at 2.62 mm/s^2, 34.9 deg,
+#: tolerance 1e-11 ran 464 s). It is checked before each multi-phase solve, and IPOPT stops a
+#: solve itself at it (max_wall_time), so a refinement ends within about twice the budget.
+REFINE_MAX_TIME_S = 300.0
+REFINE_MAX_TIME_RANGE_S = (1e-3, 86_400.0)
 #: The shooting converges when the largest residual component is below this (canonical).
 INDIRECT_TOLERANCE = 1e-10
 #: Newton iterations per shooting attempt.
@@ -35,8 +43,35 @@ INDIRECT_MAX_ITERATIONS = 40
 INDIRECT_SAMPLES_PER_DAY = 2.0
 #: Fewest mesh points accepted (intervals + 1).
 MIN_NODES = 11
+#: Most mesh points accepted (intervals + 1): twice the automatic mesh's largest
+#: (:data:`esail_ocp.direct.solver.MAX_AUTO_NODES`, 2001), so a spiral of up to 100 revolutions
+#: can still be asked for explicitly. Measured (2-core machine, 10 IPOPT iterations): the Earth-Mars
+#: rendezvous builds in 1.9 s on 2001 nodes and 20 s on 8001 (0.35 and 1.3 s per iteration, 257
+#: and 533 MB); a 3D transfer builds in 3.5 s on 2001 nodes and 25 s on 4001 (0.5 and 2.8 s per
+#: iteration, 453 and 746 MB), so one solve of ~100 iterations on 4001 nodes takes minutes and the
+#: cost grows faster than the mesh. Ten million nodes reached 6.3 GB in 22 s without an end.
+MAX_NODES = 4001
 #: Where many solves run (:class:`Execution`).
 BACKENDS = ("serial", "processes", "dask")
+
+
+def check_nodes(value, name: str = "nodes") -> int:
+    """``value`` if it is a mesh size, an integer in [:data:`MIN_NODES`, :data:`MAX_NODES`]
+    (``ValueError`` naming ``name`` otherwise): every option that takes a node count checks it so.
+
+    >>> check_nodes(101)
+    101
+    >>> check_nodes(10_000_000)
+    Traceback (most recent call last):
+    ...
+    ValueError: nodes = 10000000 is out of range: must be an integer in [11, 4001] (MAX_NODES: the cost of a solve grows faster than the mesh)
+    """
+    if isinstance(value, bool) or not isinstance(value, Integral) or not MIN_NODES <= value <= MAX_NODES:
+        raise ValueError(
+            f"{name} = {value!r} is out of range: must be an integer in [{MIN_NODES}, {MAX_NODES}] "
+            "(MAX_NODES: the cost of a solve grows faster than the mesh)"
+        )
+    return int(value)
 
 
 def _frozen_mapping(name: str, value) -> Mapping | None:
@@ -58,9 +93,14 @@ class RefineOptions:
         Largest per-interval local error accepted, canonical units (AU, AU/TU, rad), in
         [1e-11, 1e-3].
     max_iterations : int
-        Multi-phase solves before giving up (>= 1).
+        Multi-phase solves before giving up (>= 1): the budget of passes.
     ipopt_options : mapping, optional
         IPOPT options of the multi-phase solves, over the refinement's own.
+    max_time_s : float
+        Wall-time budget [s], in [0.001, 86400] (:data:`REFINE_MAX_TIME_S` by default): no
+        multi-phase solve starts after it, and IPOPT stops one that reaches it
+        (``max_wall_time``). Reaching it ends the refinement with ``status == "failed"`` and
+        ``message == "Refinement_Time_Budget_Exceeded"``.
 
     Examples
     --------
@@ -76,11 +116,13 @@ class RefineOptions:
     tolerance: float = REFINE_TOLERANCE
     max_iterations: int = REFINE_MAX_ITERATIONS
     ipopt_options: Mapping | None = None
+    max_time_s: float = REFINE_MAX_TIME_S
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "tolerance", _validate.in_range("tolerance", self.tolerance, *REFINE_TOLERANCE_RANGE))
         object.__setattr__(self, "max_iterations", _validate.integer_at_least("max_iterations", self.max_iterations, 1))
         object.__setattr__(self, "ipopt_options", _frozen_mapping("ipopt_options", self.ipopt_options))
+        object.__setattr__(self, "max_time_s", _validate.in_range("max_time_s", self.max_time_s, *REFINE_MAX_TIME_RANGE_S))
 
 
 @dataclass(frozen=True)
@@ -120,8 +162,9 @@ class SolveOptions:
     Parameters
     ----------
     nodes : int, optional
-        Mesh points (>= 11); the mesh has ``nodes - 1`` uniform intervals. By default the solver
-        chooses (:data:`esail_ocp.DEFAULT_NODES`, or 40 intervals per revolution about the Sun).
+        Mesh points, in [11, 4001] (:data:`MIN_NODES`, :data:`MAX_NODES`); the mesh has
+        ``nodes - 1`` uniform intervals. By default the solver chooses
+        (:data:`esail_ocp.DEFAULT_NODES`, or 40 intervals per revolution about the Sun).
     method : str
         Transcription, a key of :data:`esail_ocp.transcriptions.TRANSCRIPTIONS`.
     ipopt_options : mapping, optional
@@ -150,7 +193,7 @@ class SolveOptions:
     >>> SolveOptions(nodes=5)
     Traceback (most recent call last):
     ...
-    ValueError: nodes = 5 is out of range: must be an integer >= 11
+    ValueError: nodes = 5 is out of range: must be an integer in [11, 4001] (MAX_NODES: the cost of a solve grows faster than the mesh)
     """
 
     nodes: int | None = None
@@ -165,7 +208,7 @@ class SolveOptions:
 
     def __post_init__(self) -> None:
         if self.nodes is not None:
-            object.__setattr__(self, "nodes", _validate.integer_at_least("nodes", self.nodes, MIN_NODES))
+            object.__setattr__(self, "nodes", check_nodes(self.nodes))
         if not isinstance(self.method, str):
             raise ValueError(f"method = {self.method!r} is out of range: must be a transcription's name")
         object.__setattr__(self, "ipopt_options", _frozen_mapping("ipopt_options", self.ipopt_options))

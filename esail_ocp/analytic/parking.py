@@ -30,7 +30,8 @@ class ParkingOrbit:
     a_au : float
         Semimajor axis in AU, finite and > 0; 1 AU by default.
     e0 : float
-        Eccentricity in [0, 1).
+        Eccentricity in [0, 1); the perihelion a_au (1 - e0) must be at least
+        :data:`esail_ocp._validate.PERIHELION_FLOOR_AU`, the Sun's radius.
     theta0_deg : float
         Polar angle at switch-on, from the perihelion (paper Eq. (6)), in degrees, finite; taken
         modulo 360. Ignored (0) on a circular orbit.
@@ -56,6 +57,9 @@ class ParkingOrbit:
     def __post_init__(self) -> None:
         object.__setattr__(self, "a_au", _validate.in_range("a_au", self.a_au, *A_AU_RANGE, low_open=True))
         object.__setattr__(self, "e0", _validate.in_range("e0", self.e0, 0.0, 1.0, high_open=True))
+        # a parking orbit through the Sun: a_au is the culprit when its circle is inside it, else e0
+        culprit = "a_au" if self.a_au < _validate.PERIHELION_FLOOR_AU else "e0"
+        _validate.outside_sun(culprit, getattr(self, culprit), self.a_au * (1.0 - self.e0), "the perihelion a_au (1 - e0)")
         theta = _validate.in_range("theta0_deg", self.theta0_deg, -math.inf, math.inf)
         object.__setattr__(self, "theta0_deg", 0.0 if self.e0 == 0.0 else theta % 360.0)
 

@@ -391,7 +391,7 @@ def distance(distance_au: float, orbit: ParkingOrbit | None = None, kappa: float
     orbit = orbit or ParkingOrbit()
     _require_circular(orbit, "distance")
     kappa = _kappa(kappa)
-    R = _validate.positive("distance_au", distance_au)
+    R = _validate.sun_distance("distance_au", distance_au)
     target = {"distance_au": R}
     tan = tangency(orbit, kappa)
     r0 = orbit.r0_au

@@ -17,6 +17,7 @@ from esail_ocp.direct.multistart import solve
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.missions.dated import BodyTransfer
 from esail_ocp.missions.ephemeris import format_date
+from esail_ocp.models.esail import MAX_A0_MM_S2
 from esail_ocp.options import SolveOptions
 from esail_ocp.solution import Solution
 
@@ -135,7 +136,7 @@ def solve_arriving(
     arrive_days : float
         The arrival date, TDB days from J2000, after the window's start.
     a0_max_mm_s2 : float
-        The largest a0 tried [mm/s^2].
+        The largest a0 tried [mm/s^2], at most :data:`esail_ocp.models.esail.MAX_A0_MM_S2`.
     tolerance_days : float
         How close to the date the earliest arrival must come [days], in [1e-6, 1].
     options : SolveOptions, optional
@@ -179,7 +180,7 @@ def solve_arriving(
     for body in (mission.origin, mission.target):
         body.check_time(arrive)
     tolerance_days = _validate.in_range("tolerance_days", tolerance_days, 1e-6, 1.0)
-    a0_max = _validate.in_range("a0_max_mm_s2", a0_max_mm_s2, sail.a0_mm_s2, 1e3)
+    a0_max = _validate.in_range("a0_max_mm_s2", a0_max_mm_s2, sail.a0_mm_s2, MAX_A0_MM_S2)  # a Sail's own range
     goal = replace(mission, objective="arrival") if mission.free_date else mission
     log, solved = [], {}
 

@@ -42,6 +42,7 @@ from esail_ocp.direct import core
 from esail_ocp.direct.core import IPOPT_DEFAULTS as DIRECT_IPOPT_DEFAULTS
 from esail_ocp.models.esail import KAPPA_DEFAULT, power_law_acceleration
 from esail_ocp.models.polar import polar_dynamics
+from esail_ocp.options import check_nodes
 from esail_ocp.transcriptions import uniform_mesh
 
 #: Mesh points per phase.
@@ -452,7 +453,7 @@ def _resimulation_deviation(x0, law: tuple, durations: tuple, samples: tuple) ->
 def _common(orbit, kappa, nodes, max_powered_days):
     orbit = orbit or ParkingOrbit()
     kappa = _validate.in_range("kappa", kappa, 0.0, KAPPA_MAX, low_open=True)
-    nodes = _validate.integer_at_least("nodes", nodes, 11)
+    nodes = check_nodes(nodes)
     max_days = _validate.positive("max_powered_days", max_powered_days)
     return orbit, kappa, nodes, max_days
 

@@ -48,7 +48,7 @@ from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess
 from esail_ocp.models.esail import Sail
 from esail_ocp.models.state_model import require_same_state, state_model_of
-from esail_ocp.options import RefineOptions
+from esail_ocp.options import MAX_NODES, RefineOptions
 from esail_ocp.solution import Solution
 
 #: IPOPT settings of the multi-phase solves (the caller's options win). Every solve starts next
@@ -58,8 +58,13 @@ from esail_ocp.solution import Solution
 #: update stays, and needs about half the iterations. A solve that needs more than max_iter has
 #: lost its way.
 REFINE_IPOPT_OPTIONS = {"mu_strategy": "adaptive", "max_iter": 1000}
-#: At most this many intervals in all (the NLP grows linearly with it).
-MAX_INTERVALS = 6000
+#: At most this many intervals in all phases: the single-phase mesh's ceiling (MAX_NODES - 1,
+#: :data:`esail_ocp.options.MAX_NODES`), as a multi-phase interval costs what a single-phase one
+#: does. A mesh that would grow beyond it is not solved; the refinement stops, saying so.
+MAX_INTERVALS = MAX_NODES - 1
+#: The answer's message when the wall-time budget (``RefineOptions.max_time_s``) ran out.
+TIME_BUDGET_MESSAGE = "Refinement_Time_Budget_Exceeded"
+_TIME_BUDGET_REASON = "the time budget"
 #: A structure is solved at most this many times in one refinement (a second time with the
 #: thrust direction of the costate estimates, after an arc collapsed); then the cycle is broken.
 MAX_STRUCTURE_VISITS = 2
@@ -210,9 +215,12 @@ def _refine(run: _Run, phases: list, guess: Trajectory) -> RefinedSolution:
 
     mission, sail = run.mission, run.sail
     tolerance, max_iterations = run.options.tolerance, run.options.max_iterations
+    budget_s = run.options.max_time_s
     ipopt = {
         **IPOPT_DEFAULTS,
         **REFINE_IPOPT_OPTIONS,
+        # a single solve stops at the time budget too (a constant, so the built solver is reused)
+        "max_wall_time": budget_s,
         **tuning_for(mission).ipopt_options,
         **dict(run.options.ipopt_options or {}),
     }
@@ -223,11 +231,20 @@ def _refine(run: _Run, phases: list, guess: Trajectory) -> RefinedSolution:
     for _ in range(max_iterations):
         structure = " | ".join(p.arc.label for p in phases)
         intervals = sum(p.mesh.size - 1 for p in phases)
+        if result is not None and intervals > MAX_INTERVALS:  # the first mesh is the plain solve's
+            reason = f"the mesh would need {intervals} intervals, more than MAX_INTERVALS = {MAX_INTERVALS}"
+            break
+        if result is not None and time.perf_counter() - t_start >= budget_s:
+            reason = _time_budget_reason(budget_s, steps)
+            break
         result = solve_phases(mission, sail, phases, guess, ipopt)
         tf_days = float(result.durations.sum()) * TU_DAYS if result.ok else None
         if not result.ok:
             steps.append(RefinementStep(structure, intervals, result.message, result.iterations, None, None, "IPOPT failed"))
-            reason = f"the multi-phase solve of structure {structure} on {intervals} intervals stopped with {result.message}"
+            if result.message == "Maximum_WallTime_Exceeded":
+                reason = _time_budget_reason(budget_s, steps)
+            else:
+                reason = f"the multi-phase solve of structure {structure} on {intervals} intervals stopped with {result.message}"
             break
         guess = Trajectory(result.t, result.x, result.u)
         leading_coast = not departs_on_its_body_orbit(mission)
@@ -261,13 +278,18 @@ def _refine(run: _Run, phases: list, guess: Trajectory) -> RefinedSolution:
                 f"mesh refined to {new_intervals} intervals",
             )
         )
-        if new_intervals > MAX_INTERVALS:
-            reason = f"the mesh would need {new_intervals} intervals, more than MAX_INTERVALS = {MAX_INTERVALS}"
-            break
     else:
-        reason = f"no stable structure and mesh within max_iterations = {max_iterations}"
+        reason = f"no stable structure and mesh within max_iterations = {max_iterations} (the budget of passes)"
     elapsed = time.perf_counter() - t_start
     return _package(run, result, errors, steps, reason, elapsed)
+
+
+def _time_budget_reason(budget_s: float, steps: list) -> str:
+    """Why a refinement stopped at its wall-time budget (the answer's hint starts with it)."""
+    return (
+        f"{_TIME_BUDGET_REASON} max_time_s = {budget_s:g} s ran out after "
+        f"{len(steps)} multi-phase solve(s); raise RefineOptions.max_time_s, or loosen the tolerance"
+    )
 
 
 def _package(run: _Run, result: PhaseResult, errors, steps: list, reason: str, elapsed: float) -> RefinedSolution:
@@ -280,7 +302,12 @@ def _package(run: _Run, result: PhaseResult, errors, steps: list, reason: str, e
     coasts = tuple((a.start_days, a.end_days) for a in arcs if not a.thrust)
     nodes = int(np.sum(result.is_node))
     worst = None if errors is None else float(max(np.max(e) if e.size else 0.0 for e in errors))
-    message = result.message if converged else ("Refinement_Not_Converged" if result.ok else result.message)
+    if converged:
+        message = result.message
+    elif reason.startswith(_TIME_BUDGET_REASON):
+        message = TIME_BUDGET_MESSAGE
+    else:
+        message = "Refinement_Not_Converged" if result.ok else result.message
     refined = RefinedSolution(
         status="optimal" if converged else "failed",
         message=message,

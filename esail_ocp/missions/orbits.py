@@ -156,7 +156,8 @@ class KeplerOrbit:
     a_au : float
         Semi-major axis [AU], > 0.
     e : float
-        Eccentricity, in [0, 1) (closed orbits only).
+        Eccentricity, in [0, 1) (closed orbits only). The perihelion a_au (1 - e) must be at least
+        :data:`esail_ocp._validate.PERIHELION_FLOOR_AU`, the Sun's radius.
     i_deg : float
         Inclination to the ecliptic [deg], in [0, 180].
     node_deg : float
@@ -198,6 +199,10 @@ class KeplerOrbit:
         object.__setattr__(self, "i_deg", _validate.in_range("i_deg", self.i_deg, 0.0, 180.0))
         for name in ("node_deg", "argp_deg"):
             object.__setattr__(self, name, _validate.finite(name, getattr(self, name), "a finite angle in degrees"))
+        # An orbit through the Sun is no problem to pose: the culprit is a_au when the orbit's
+        # circle would already be inside it, else e.
+        culprit = "a_au" if self.a_au < _validate.PERIHELION_FLOOR_AU else "e"
+        _validate.outside_sun(culprit, getattr(self, culprit), self.a_au * (1.0 - self.e), "the perihelion a_au (1 - e)")
 
     @property
     def p_au(self) -> float:

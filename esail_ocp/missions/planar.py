@@ -133,8 +133,8 @@ class _ParkingOrbitMission(MissionBase):
         sail : Sail
             A sail that can steer (alpha_max > 0).
         perihelion_au : float
-            The dive's perihelion [AU], > the mission's radius floor and below the parking
-            orbit's perihelion.
+            The dive's perihelion [AU], above the mission's radius floor and the Sun's radius
+            (:data:`esail_ocp._validate.PERIHELION_FLOOR_AU`), below the parking orbit's perihelion.
         n : int
             Samples of the guess.
 
@@ -156,7 +156,8 @@ class _ParkingOrbitMission(MissionBase):
             )
         x0 = self.initial_state()
         start = _perihelion(x0)
-        rp = _validate.in_range("perihelion_au", perihelion_au, self.radius_floor_au, start, low_open=True, high_open=True)
+        floor = max(self.radius_floor_au, _validate.PERIHELION_FLOOR_AU)  # never into the Sun
+        rp = _validate.in_range("perihelion_au", perihelion_au, floor, start, low_open=True, high_open=True)
         angle = sail.guess_angle()
         retro = sail.guess_steering(full_thrust(sail, -angle), -1.0)
         pro = sail.guess_steering(full_thrust(sail, angle), 1.0)
@@ -287,8 +288,9 @@ class EscapeMission(_ParkingOrbitMission):
             return own  # radial thrust cannot turn retrograde
         start = _perihelion(self.initial_state())
         dives = []
+        floor = max(self.radius_floor_au, _validate.PERIHELION_FLOOR_AU)
         for rp in DIVE_PERIHELIA_AU:
-            if not self.radius_floor_au < rp < start:
+            if not floor < rp < start:
                 continue
             try:
                 dives.append(GuessStart(f"dive to {rp:g} AU", self, self.dive_guess(sail, rp)))
@@ -318,7 +320,8 @@ class DistanceMission(_ParkingOrbitMission):
     Parameters
     ----------
     distance_au : float
-        Target distance R in AU, finite, > 0, different from the switch-on distance.
+        Target distance R in AU, finite, at least the Sun's radius
+        (:data:`esail_ocp._validate.PERIHELION_FLOOR_AU`), different from the switch-on distance.
     orbit : ParkingOrbit
         Where the sail is switched on (the 1 AU circle by default).
 
@@ -344,7 +347,7 @@ class DistanceMission(_ParkingOrbitMission):
     _psi_is_radius: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
-        R = _validate.positive("distance_au", self.distance_au)
+        R = _validate.sun_distance("distance_au", self.distance_au)
         if abs(R - self.orbit.r0_au) <= 1e-9 * R:
             raise ValueError(
                 f"distance_au = {self.distance_au!r} is out of range: must differ from the switch-on distance {self.orbit.r0_au:g} AU"
@@ -476,7 +479,7 @@ class NodalFlybyMission(_ParkingOrbitMission):
         and not 1. Below 1 the sail must lower its energy by retrograde thrust, which needs
         alpha_max > 0 (with radial thrust the paper calls it infeasible).
     node_au : float
-        Sun distance of the node to be passed, AU, finite and > 0.
+        Sun distance of the node to be passed, AU, finite and at least the Sun's radius.
     orbit : ParkingOrbit
         The parking orbit, circular (the paper's 1 AU circle by default).
 
@@ -502,7 +505,7 @@ class NodalFlybyMission(_ParkingOrbitMission):
                 f"ratio = {self.ratio!r} is out of range: must differ from 1 (ratio 1 is the parking orbit's period)"
             )
         object.__setattr__(self, "ratio", q)
-        object.__setattr__(self, "node_au", _validate.positive("node_au", self.node_au))
+        object.__setattr__(self, "node_au", _validate.sun_distance("node_au", self.node_au))
         _require_circular_orbit(self.orbit, "nodal flyby")
 
     @property

@@ -38,9 +38,10 @@ class Rendezvous(MissionBase):
     Parameters
     ----------
     rf_au : float
-        Target orbit radius in AU, finite, > 0 and different from ``r0_au``.
+        Target orbit radius in AU, finite, at least the Sun's radius
+        (:data:`esail_ocp._validate.PERIHELION_FLOOR_AU`) and different from ``r0_au``.
     r0_au : float
-        Departure orbit radius in AU, finite and > 0; 1 AU by default.
+        Departure orbit radius in AU, finite and at least the Sun's radius; 1 AU by default.
 
     Examples
     --------
@@ -62,8 +63,8 @@ class Rendezvous(MissionBase):
     state_model: ClassVar[PolarState] = PLANAR_POLAR
 
     def __post_init__(self) -> None:
-        r0 = _validate.positive("r0_au", self.r0_au)
-        rf = _validate.positive("rf_au", self.rf_au)
+        r0 = _validate.sun_distance("r0_au", self.r0_au)
+        rf = _validate.sun_distance("rf_au", self.rf_au)
         if abs(rf - r0) <= 1e-9 * r0:
             raise ValueError(
                 f"rf_au = {self.rf_au!r} is out of range: must differ from r0_au = {r0!r} "

@@ -50,7 +50,7 @@ from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
 from esail_ocp.models.base import PropulsionBase
 from esail_ocp.models.control_law import ArcMode, planar_next_mode
-from esail_ocp.models.esail import KAPPA_DEFAULT, _law_key, power_law_acceleration
+from esail_ocp.models.esail import KAPPA_DEFAULT, _law_key, a0_mm_s2_in_range, power_law_acceleration
 from esail_ocp.models.solar3d import SolarLaw3D
 
 #: The pitch [rad] of the widest thrust cone, arctan(sqrt 2) (module docstring).
@@ -129,7 +129,7 @@ class HuoSail(PropulsionBase):
     Parameters
     ----------
     a0_mm_s2 : float
-        a_c: the acceleration at zero pitch at 1 AU in mm/s^2, finite and > 0.
+        a_c: the acceleration at zero pitch at 1 AU in mm/s^2, in (0, 100] (:data:`esail_ocp.models.esail.MAX_A0_MM_S2`).
     pitch_max_deg : float or None
         Largest pitch angle between the sail normal and the Sun line, in (0, 90] degrees; None
         (the default) for none. A limit at or above arctan(sqrt 2) = 54.74 deg never binds.
@@ -164,7 +164,7 @@ class HuoSail(PropulsionBase):
     alpha_max_deg: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "a0_mm_s2", _validate.positive("a0_mm_s2", self.a0_mm_s2))
+        object.__setattr__(self, "a0_mm_s2", a0_mm_s2_in_range(self.a0_mm_s2))
         object.__setattr__(self, "kappa", _validate.positive("kappa", self.kappa))
         if self.pitch_max_deg is not None:
             pitch = _validate.in_range("pitch_max_deg", self.pitch_max_deg, 0.0, 90.0, low_open=True)

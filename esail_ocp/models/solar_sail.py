@@ -43,7 +43,7 @@ from esail_ocp import _validate
 from esail_ocp.constants import canonical_to_mm_s2, mm_s2_to_canonical
 from esail_ocp.models.base import PropulsionBase
 from esail_ocp.models.control_law import ArcMode
-from esail_ocp.models.esail import ConeLaw, power_law_acceleration
+from esail_ocp.models.esail import ConeLaw, a0_mm_s2_in_range, power_law_acceleration
 from esail_ocp.models.solar3d import SolarLaw3D, solar_control_initial_3d, solar_control_set_3d
 
 #: Solar radiation pressure on a perfect absorber at 1 AU [N/m^2]: W / c with the solar
@@ -120,8 +120,8 @@ class SolarSail(PropulsionBase):
     ----------
     a0_mm_s2 : float
         Characteristic acceleration a_c [mm/s^2]: the largest acceleration at 1 AU (alpha = 0),
-        finite and > 0. Named like the E-sail's a0 so that missions, sweeps and the command line
-        treat both alike.
+        in (0, 100] (:data:`esail_ocp.models.esail.MAX_A0_MM_S2`). Named like the E-sail's a0 so
+        that missions, sweeps and the command line treat both alike.
     alpha_max_deg : float
         Largest cone angle of the sail normal from the Sun-spacecraft line, in [0, 90] degrees;
         90 (no bound beyond feathering) by default.
@@ -161,7 +161,7 @@ class SolarSail(PropulsionBase):
     guess_is_flown = True
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "a0_mm_s2", _validate.positive("a0_mm_s2", self.a0_mm_s2))
+        object.__setattr__(self, "a0_mm_s2", a0_mm_s2_in_range(self.a0_mm_s2))
         object.__setattr__(self, "alpha_max_deg", _validate.in_range("alpha_max_deg", self.alpha_max_deg, 0.0, 90.0))
         if not isinstance(self.optics, SailOptics):
             raise ValueError(f"optics = {self.optics!r} is out of range: must be a SailOptics")

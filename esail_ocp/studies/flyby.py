@@ -18,7 +18,7 @@ import pandas as pd
 from esail_ocp import _validate
 from esail_ocp.analytic.radial import ratio_label, resonance
 from esail_ocp.data.catalogues import Catalogue, read_catalogue
-from esail_ocp.options import MIN_NODES, Execution, SolveOptions
+from esail_ocp.options import Execution, SolveOptions, check_nodes
 from esail_ocp.studies.nea import checked_elements, node_distances, parse_q
 from esail_ocp.studies.tasks import run_tasks
 
@@ -154,7 +154,7 @@ class FlybyOptions:
     indirect : bool
         Also solve each node by the indirect method (default).
     nodes : int, optional
-        Mesh points of the direct solve (automatic by default; >= 11).
+        Mesh points of the direct solve (automatic by default; in [11, 4001], :func:`esail_ocp.options.check_nodes`).
 
     Examples
     --------
@@ -170,7 +170,7 @@ class FlybyOptions:
         if not isinstance(self.indirect, bool):
             raise ValueError(f"indirect = {self.indirect!r} is out of range: must be True or False")
         if self.nodes is not None:
-            object.__setattr__(self, "nodes", _validate.integer_at_least("nodes", self.nodes, MIN_NODES))
+            object.__setattr__(self, "nodes", check_nodes(self.nodes))
 
 
 def steered_flyby(

@@ -33,7 +33,7 @@ from esail_ocp.indirect import solve_indirect
 from esail_ocp.missions.orbits import KeplerOrbit
 from esail_ocp.missions.transfer import DEFAULT_DEPARTURE_LONGITUDES_DEG, OrbitTransfer
 from esail_ocp.models.esail import Sail
-from esail_ocp.options import MIN_NODES, Execution, SolveOptions
+from esail_ocp.options import Execution, SolveOptions, check_nodes
 from esail_ocp.studies.tasks import run_chains
 
 #: Largest |direct - indirect| / indirect flight time of a confirmed point (docs/method.md, section 10).
@@ -163,7 +163,7 @@ class InclinationOptions:
         Departure longitudes the first point (and any point whose continuations all fail) is
         scanned from.
     nodes : int, optional
-        Mesh points of every solve (default: the solver's automatic mesh; >= 11).
+        Mesh points of every solve (default: the solver's automatic mesh; in [11, 4001], :func:`esail_ocp.options.check_nodes`).
     families : int
         Distinct local optima of a scan continued side by side (>= 1).
     verbose : bool
@@ -184,7 +184,7 @@ class InclinationOptions:
     def __post_init__(self) -> None:
         object.__setattr__(self, "longitudes_deg", tuple(self.longitudes_deg))
         if self.nodes is not None:
-            object.__setattr__(self, "nodes", _validate.integer_at_least("nodes", self.nodes, MIN_NODES))
+            object.__setattr__(self, "nodes", check_nodes(self.nodes))
         object.__setattr__(self, "families", _validate.integer_at_least("families", self.families, 1))
 
 

@@ -16,7 +16,7 @@ from typing import Mapping
 from esail_ocp import _validate
 from esail_ocp.direct import solve
 from esail_ocp.missions import Rendezvous
-from esail_ocp.models.esail import KAPPA_DEFAULT, Sail
+from esail_ocp.models.esail import KAPPA_DEFAULT, MAX_A0_MM_S2, Sail
 from esail_ocp.models.esail_huo import HuoSail
 from esail_ocp.models.solar_sail import IDEAL_OPTICS, JPL_SQUARE_SAIL, PROPULSIONS, SolarSail
 
@@ -151,7 +151,7 @@ class CrossoverSearch:
     Parameters
     ----------
     bracket_mm_s2 : (float, float)
-        a0 range [mm/s^2] in which to look; the difference must change sign across it.
+        a0 range [mm/s^2] in which to look, within (0, MAX_A0_MM_S2]; the difference must change sign across it.
     xtol_mm_s2 : float
         Absolute tolerance of the root [mm/s^2], > 0.
     known : mapping, optional
@@ -176,9 +176,10 @@ class CrossoverSearch:
 
     def __post_init__(self) -> None:
         lo, hi = (_validate.positive("bracket_mm_s2", b) for b in self.bracket_mm_s2)
-        if not lo < hi:
+        if not lo < hi <= MAX_A0_MM_S2:  # every a0 of the bracket must make a sail
             raise ValueError(
-                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: must be (low, high) with 0 < low < high"
+                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: must be (low, high) with "
+                f"0 < low < high <= MAX_A0_MM_S2 = {MAX_A0_MM_S2:g}"
             )
         object.__setattr__(self, "bracket_mm_s2", (lo, hi))
         object.__setattr__(self, "xtol_mm_s2", _validate.positive("xtol_mm_s2", self.xtol_mm_s2))
