@@ -52,10 +52,13 @@ MAX_A0_MM_S2: float = 100.0
 def a0_mm_s2_in_range(value) -> float:
     """``value`` as a float if it is an acceleration at 1 AU in (0, :data:`MAX_A0_MM_S2`] mm/s^2
     (``ValueError`` naming ``a0_mm_s2`` otherwise): the check of every propulsion model."""
-    try:
-        return _validate.in_range("a0_mm_s2", value, 0.0, MAX_A0_MM_S2, low_open=True)
-    except ValueError as exc:
-        raise ValueError(f"{exc} mm/s^2 (MAX_A0_MM_S2: ten times the papers' largest E-sail designs)") from None
+    a0 = _validate.positive("a0_mm_s2", value)
+    if a0 > MAX_A0_MM_S2:
+        raise ValueError(
+            f"a0_mm_s2 = {value!r} is out of range: must be in (0, {MAX_A0_MM_S2:g}] mm/s^2 "
+            "(MAX_A0_MM_S2: ten times the papers' largest E-sail designs)"
+        )
+    return a0
 
 
 def power_law_acceleration(r, a0, kappa=KAPPA_DEFAULT):

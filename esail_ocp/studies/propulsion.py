@@ -176,10 +176,13 @@ class CrossoverSearch:
 
     def __post_init__(self) -> None:
         lo, hi = (_validate.positive("bracket_mm_s2", b) for b in self.bracket_mm_s2)
-        if not lo < hi <= MAX_A0_MM_S2:  # every a0 of the bracket must make a sail
+        if not lo < hi:
             raise ValueError(
-                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: must be (low, high) with "
-                f"0 < low < high <= MAX_A0_MM_S2 = {MAX_A0_MM_S2:g}"
+                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: must be (low, high) with 0 < low < high"
+            )
+        if hi > MAX_A0_MM_S2:  # every a0 of the bracket must make a sail
+            raise ValueError(
+                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: high must be <= MAX_A0_MM_S2 = {MAX_A0_MM_S2:g}"
             )
         object.__setattr__(self, "bracket_mm_s2", (lo, hi))
         object.__setattr__(self, "xtol_mm_s2", _validate.positive("xtol_mm_s2", self.xtol_mm_s2))
