@@ -17,7 +17,7 @@ from esail_ocp import _validate
 from esail_ocp.direct import solve
 from esail_ocp.missions import Rendezvous
 from esail_ocp.models.by_name import make_sail
-from esail_ocp.models.esail import KAPPA_DEFAULT
+from esail_ocp.models.esail import KAPPA_DEFAULT, MAX_A0_MM_S2
 
 
 @dataclass(frozen=True)
@@ -80,7 +80,7 @@ class CrossoverSearch:
     Parameters
     ----------
     bracket_mm_s2 : (float, float)
-        a0 range [mm/s^2] in which to look; the difference must change sign across it.
+        a0 range [mm/s^2] in which to look, within (0, MAX_A0_MM_S2]; the difference must change sign across it.
     xtol_mm_s2 : float
         Absolute tolerance of the root [mm/s^2], > 0.
     known : mapping, optional
@@ -108,6 +108,10 @@ class CrossoverSearch:
         if not lo < hi:
             raise ValueError(
                 f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: must be (low, high) with 0 < low < high"
+            )
+        if hi > MAX_A0_MM_S2:  # every a0 of the bracket must make a sail
+            raise ValueError(
+                f"bracket_mm_s2 = {tuple(self.bracket_mm_s2)!r} is out of range: high must be <= MAX_A0_MM_S2 = {MAX_A0_MM_S2:g}"
             )
         object.__setattr__(self, "bracket_mm_s2", (lo, hi))
         object.__setattr__(self, "xtol_mm_s2", _validate.positive("xtol_mm_s2", self.xtol_mm_s2))
