@@ -274,11 +274,11 @@ def test_cli_refine_text_and_bad_tolerance(capsys):
 
 
 def test_cli_refine_failure_exit_status(capsys, monkeypatch):
-    import esail_ocp.cli.refine as cli_refine
+    import esail_ocp.direct.refine as direct_refine  # the command imports it when it runs
 
     # one multi-phase solve cannot both settle the structure and meet 1e-11
     monkeypatch.setattr(
-        cli_refine, "refine", lambda solution, options: refine(solution, RefineOptions(tolerance=1e-11, max_iterations=1))
+        direct_refine, "refine", lambda solution, options: refine(solution, RefineOptions(tolerance=1e-11, max_iterations=1))
     )
     code = main(["rendezvous", "--target", "mars", "--refine", "--json"])
     captured = capsys.readouterr()

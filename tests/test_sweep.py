@@ -20,7 +20,8 @@ import pytest
 
 from esail_ocp import Rendezvous, Sail, solve
 from esail_ocp.options import Execution
-from esail_ocp.studies.sweep import SweepOptions, chains, snake_order, sweep
+from esail_ocp.studies.grid import snake_order
+from esail_ocp.studies.sweep import SweepOptions, chains, sweep
 
 GRID = {"alpha_max_deg": [20.0, 30.0], "a0_mm_s2": [0.5, 0.75, 1.0]}
 

@@ -405,10 +405,8 @@ def _demo(args) -> int:
 
 
 def _sweep(args) -> int:
-    import pandas as pd
-
     from esail_ocp.options import Execution
-    from esail_ocp.studies.sweep import SweepOptions, rendezvous_problem, snake_order, sweep
+    from esail_ocp.studies.grid import rendezvous_problem, snake_order
 
     rf = [TARGETS_AU[args.target or "mars"]] if not args.rf_au else args.rf_au
     if args.alpha_max_deg is None and "esail-huo" not in args.propulsion:
@@ -446,6 +444,11 @@ def _sweep(args) -> int:
     execution = Execution(
         backend=args.backend, workers=args.workers, scheduler=args.scheduler, progress=args.progress, out=args.out
     )
+    # The sweep (pandas, the solver) is imported once every point is checked.
+    import pandas as pd
+
+    from esail_ocp.studies.sweep import SweepOptions, sweep
+
     table = sweep(
         grid,
         options=SweepOptions(indirect=args.indirect, refine=args.refine),

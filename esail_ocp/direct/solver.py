@@ -29,6 +29,7 @@ from esail_ocp.models.state_model import require_same_state, state_model_of
 from esail_ocp.options import SolveOptions
 from esail_ocp.solution import Solution, TrajectoryResult, find_coast_arcs, throttle_of
 from esail_ocp.transcriptions import get_transcription, uniform_mesh
+from esail_ocp.verification.resimulation import resimulate  # SciPy loads with the solver, not in a first solve
 
 #: Fewest mesh points chosen automatically (intervals + 1); Earth-Mars and Earth-Venus use it.
 DEFAULT_NODES = 101
@@ -112,8 +113,6 @@ def verified(solution: Solution) -> Solution:
     """
     if not solution.success or solution.verification is not None:
         return solution
-    from esail_ocp.verification.resimulation import resimulate
-
     t_resim = time.perf_counter()
     verification = resimulate(solution)
     resimulation_s = time.perf_counter() - t_resim
