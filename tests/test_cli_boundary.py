@@ -27,6 +27,7 @@ def no_solve(monkeypatch):
     # The commands import their solvers when they run, once the input is checked: replace them
     # where they are defined.
     import esail_ocp.direct as direct
+    import esail_ocp.direct.core as core
     import esail_ocp.direct.dated as dated
     import esail_ocp.direct.radial as radial
     import esail_ocp.direct.transfer as transfer
@@ -34,6 +35,7 @@ def no_solve(monkeypatch):
     import esail_ocp.studies.sweep as sweep
 
     for module, name in (
+        (core.Problem, "solve"),  # every IPOPT run, wherever a command imports its solver from
         (direct, "solve"),
         (dated, "orbit_to_orbit"),
         (dated, "solve_arriving"),

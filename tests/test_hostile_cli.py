@@ -100,7 +100,7 @@ COMMANDS = {
         },
     ),
     "sweep": (
-        ["sweep", "--target", "mars", "--a0-mm-s2", "1"],
+        ["sweep", "--backend", "serial", "--target", "mars", "--a0-mm-s2", "1"],  # the tripwires are in this process
         {
             "--a0-mm-s2": ACCELERATION,
             "--alpha-max-deg": ANGLE,
@@ -132,6 +132,14 @@ COMMANDS = {
 
 class WorkStarted(Exception):
     """Raised where a solve or a catalogue read would start: the input got past the boundary."""
+
+
+@pytest.fixture(scope="module", autouse=True)
+def imported():
+    """What any command may import, imported before the first timed case: a case's deadline is
+    for its refusal, not for loading the solver once per process."""
+    import esail_ocp.direct  # noqa: F401
+    import esail_ocp.studies.sweep  # noqa: F401
 
 
 @pytest.fixture(autouse=True)

@@ -284,14 +284,14 @@ def _rendezvous(args) -> int:
         from esail_ocp.plotting import check_figure_path
 
         check_figure_path("--plot", args.plot)
-    options = {"max_iter": args.max_iter} if args.max_iter else None
     check_refine_arguments(args)
     check_indirect_arguments(args)
+    options = SolveOptions(nodes=args.nodes, ipopt_options={"max_iter": args.max_iter} if args.max_iter else None)
     # The solver is imported once the input is checked: a refusal does not wait for it.
     from esail_ocp.direct import solve
 
     # a solar sail's problem has local optima with feathered arcs: several first guesses
-    solution = solve(mission, sail, SolveOptions(nodes=args.nodes, ipopt_options=options))
+    solution = solve(mission, sail, options)
     report = solution.to_dict()
     refined = run_refinement(args, solution)
     if refined is not None:

@@ -26,7 +26,7 @@ from esail_ocp.direct.tuning import tuning_for
 from esail_ocp.missions import Guess, Unreachable
 from esail_ocp.models.polar import sail_dynamics_function
 from esail_ocp.models.state_model import require_same_state, state_model_of
-from esail_ocp.options import SolveOptions
+from esail_ocp.options import MAX_NODES, SolveOptions
 from esail_ocp.solution import Solution, TrajectoryResult, find_coast_arcs, throttle_of
 from esail_ocp.transcriptions import get_transcription, uniform_mesh
 from esail_ocp.verification.resimulation import resimulate  # SciPy loads with the solver, not in a first solve
@@ -268,10 +268,13 @@ def _solve_retrying_once(posed: _Posed, options: SolveOptions, guess, neighbour=
 def _not_attempted(posed: _Posed, method: str, revolutions: float) -> Solution:
     """A failed Solution for a spiral too long for the automatic mesh (``posed.nodes`` the mesh it needs)."""
     needed_nodes = posed.nodes
+    # nodes=N is advice only where N is a mesh the solver accepts (MAX_NODES)
+    explicit = f"pass nodes={needed_nodes} explicitly (slow), or " if needed_nodes <= MAX_NODES else ""
     hint = (
         f"the transfer spirals about {revolutions:.0f} times around the Sun and needs about "
-        f"{needed_nodes} nodes, more than the automatic limit of {MAX_AUTO_NODES}; pass "
-        f"nodes={needed_nodes} explicitly (slow), or raise a0_mm_s2 or alpha_max_deg"
+        f"{needed_nodes} nodes, more than the automatic limit of {MAX_AUTO_NODES}"
+        + ("" if explicit else f" and than any mesh accepted (MAX_NODES = {MAX_NODES})")
+        + f"; {explicit}raise a0_mm_s2 or alpha_max_deg"
     )
     return _empty_failure(posed, method, status="failed", message="Not_Attempted", hint=hint)
 

@@ -56,7 +56,7 @@ def a0_mm_s2_in_range(value) -> float:
     if a0 > MAX_A0_MM_S2:
         raise ValueError(
             f"a0_mm_s2 = {value!r} is out of range: must be in (0, {MAX_A0_MM_S2:g}] mm/s^2 "
-            "(MAX_A0_MM_S2: ten times the papers' largest E-sail designs)"
+            "(MAX_A0_MM_S2: 12 times the papers' largest E-sail design)"
         )
     return a0
 
