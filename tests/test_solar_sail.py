@@ -224,11 +224,11 @@ def test_min_time_keeps_the_fastest_start_and_flies_only_it_again(monkeypatch):
     minimum time cannot exceed that at 1.5 mm/s^2 (the relaxed control set, whose optimum is the
     sail's, grows with a_c), checked to 1e-6. Each solve tries several starts and a relaxed problem
     first; the re-simulation runs once, on the solution returned, and travels with it."""
-    from esail_ocp.verification import resimulation
+    from esail_ocp.direct import solver  # where solve() looks the re-simulation up
 
     flown = []
-    original = resimulation.resimulate
-    monkeypatch.setattr(resimulation, "resimulate", lambda solution, **kw: flown.append(solution) or original(solution, **kw))
+    original = solver.resimulate
+    monkeypatch.setattr(solver, "resimulate", lambda solution, **kw: flown.append(solution) or original(solution, **kw))
     mission = Rendezvous.to_target("mars")
     solutions = [solve(mission, SolarSail(a0)) for a0 in (1.5, 1.6)]
     assert solutions[1].tf_days <= solutions[0].tf_days * (1 + 1e-6)
