@@ -40,7 +40,9 @@ def test_default_guess_over_design_space(alpha_max, rf):
             assert abs(sol.x[0, -1] - rf) < 1e-8 and abs(sol.x[2, -1]) < 1e-8
             times.append(sol.tf_days)
         else:
-            assert sol.message == "Not_Attempted" and "nodes=" in sol.hint, sol.hint
+            # what to change: a stronger sail, and an explicit mesh where one within MAX_NODES would do
+            assert sol.message == "Not_Attempted" and "a0_mm_s2" in sol.hint, sol.hint
+            assert ("nodes=" in sol.hint) != ("MAX_NODES" in sol.hint), sol.hint
             times.append(np.inf)
     assert times[-1] < np.inf  # the strongest sail always converges
     assert times == sorted(times, reverse=True)  # more thrust, shorter flight

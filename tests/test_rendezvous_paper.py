@@ -105,9 +105,14 @@ def test_too_coarse_mesh_is_not_trusted():
 
 
 def test_too_long_spiral_fails_with_what_to_change():
-    sol = solve(Rendezvous(rf_au=0.3), Sail(0.05, 5))
+    """A spiral too long for the automatic mesh (2001 nodes) is not attempted; the hint offers an
+    explicit mesh only where the solver accepts one (MAX_NODES = 4001), and a stronger sail always."""
+    sol = solve(Rendezvous(rf_au=0.3), Sail(0.15, 5))  # about 3100 nodes: within MAX_NODES
     assert sol.status == "failed" and sol.message == "Not_Attempted" and sol.tf_days is None
     assert "nodes=" in sol.hint and "a0_mm_s2" in sol.hint
+    sol = solve(Rendezvous(rf_au=0.3), Sail(0.05, 5))  # about 9400 nodes: beyond it
+    assert sol.message == "Not_Attempted" and "nodes=" not in sol.hint
+    assert "MAX_NODES" in sol.hint and "a0_mm_s2" in sol.hint
 
 
 def test_warm_start_from_neighbour(mars_solution):
