@@ -187,7 +187,7 @@ def test_the_latest_departure_leaves_room_for_the_shortest_flight():
 
 
 def test_scan_step_is_checked_by_one_function():
-    from esail_ocp.studies.departures import MIN_STEP_DAYS, check_step
+    from esail_ocp.missions.dated import MIN_STEP_DAYS, check_step
 
     assert check_step("--scan-step-days", MIN_STEP_DAYS, 10.0) == MIN_STEP_DAYS
     for bad in (-1.0, 0.0, float("nan"), 10.5):

@@ -15,7 +15,7 @@ import math
 from dataclasses import replace
 
 from esail_ocp.cli.flags import with_flags
-from esail_ocp.missions.dated import body_transfer
+from esail_ocp.missions.dated import body_transfer, check_step
 from esail_ocp.missions.ephemeris import body_ephemeris, format_date, parse_date
 from esail_ocp.options import SolveOptions
 
@@ -168,16 +168,16 @@ def run_dated(args, sail) -> int:
     mission = mission_of(args)
     mission.check_sail(sail)
     arrive = check_dates(args, mission, sail)
-    # The solvers are imported once the dates are checked: a refusal does not wait for them.
-    from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
-    from esail_ocp.direct import solve
-    from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving
-    from esail_ocp.studies.departures import check_step, scan_departures
-
     if args.scan:
         check_step(
             "--scan-step-days", SCAN_STEP_DAYS if args.scan_step_days is None else args.scan_step_days, mission.window_days
         )
+    # The solvers are imported once the input is checked: a refusal does not wait for them.
+    from esail_ocp.cli.refine import failure_status, refine_and_check, refined_line
+    from esail_ocp.direct import solve
+    from esail_ocp.direct.dated import orbit_to_orbit, solve_arriving
+    from esail_ocp.studies.departures import scan_departures
+
     options = SolveOptions(nodes=args.nodes, ipopt_options={"max_iter": args.max_iter} if args.max_iter else None)
     reference = orbit_to_orbit(mission, sail)
     mission = replace(mission, reference_solution=reference)

@@ -39,6 +39,9 @@ from esail_ocp.models.cartesian3d import CARTESIAN_3D
 from esail_ocp.models.components import stack
 from esail_ocp.models.cylindrical3d import CYLINDRICAL_3D
 
+#: The smallest step of a scan [days]: a tenth of a day, finer than the dates' meaning (the
+#: ephemerides are mean elements) and a thousand dates in a 100-day window.
+MIN_STEP_DAYS = 0.1
 #: What a mission minimises: the flight time, or the arrival date.
 OBJECTIVES = ("flight_time", "arrival")
 #: The largest launcher excess speed accepted [km/s] (a C3 of 100 km^2/s^2).
@@ -559,3 +562,20 @@ def body_transfer(
     bodies = [b if isinstance(b, Ephemeris) else body_ephemeris(b) for b in (origin, target)]
     days = parse_date(depart, "depart") if isinstance(depart, str) else _validate.finite("depart", depart)
     return BodyTransfer(bodies[0], bodies[1], days, window_days, **options)
+
+
+def check_step(name: str, step_days, window_days: float) -> float:
+    """The step of a scan of a window of ``window_days``, checked before any solve: finite, in
+    [:data:`MIN_STEP_DAYS`, window]; ``ValueError`` naming ``name`` otherwise.
+
+    Examples
+    --------
+    >>> from esail_ocp.missions.dated import check_step
+    >>> check_step("step_days", 10, 100.0)
+    10.0
+    >>> check_step("step_days", 0, 100.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: step_days = 0 is out of range: must be in [0.1, 100]
+    """
+    return _validate.in_range(name, step_days, MIN_STEP_DAYS, window_days)

@@ -32,7 +32,7 @@ from esail_ocp.direct import solve
 from esail_ocp.direct.dated import orbit_to_orbit, solve_dated
 from esail_ocp.direct.transfer import solve_transfer
 from esail_ocp.io import check_table_path, read_table, write_table
-from esail_ocp.missions.dated import BodyTransfer, body_transfer
+from esail_ocp.missions.dated import BodyTransfer, body_transfer, check_step
 from esail_ocp.missions.ephemeris import body_ephemeris, format_date, parse_date
 from esail_ocp.missions.phasing import phased_guess
 from esail_ocp.missions.transfer import OrbitTransfer
@@ -50,9 +50,6 @@ SAME_OPTIMUM_REL_TF = 1e-6
 #: IPOPT iterations allowed to a continuation and to a fresh start: a family that has ceased to
 #: exist should fail quickly (as :data:`esail_ocp.studies.families.CONTINUATION_MAX_ITER`).
 CANDIDATE_MAX_ITER = 400
-#: The smallest step of a scan [days]: a tenth of a day, finer than the dates' meaning (the
-#: ephemerides are mean elements) and a thousand dates in a 100-day window.
-MIN_STEP_DAYS = 0.1
 #: The columns of a scan's table.
 SCAN_COLUMNS = (
     "departure_date",
@@ -228,23 +225,6 @@ class ScanOptions:
             raise ValueError(f"indirect = {self.indirect!r} is out of range: must be True or False")
         if self.stretches is not None:
             object.__setattr__(self, "stretches", _validate.integer_at_least("stretches", self.stretches, 1))
-
-
-def check_step(name: str, step_days, window_days: float) -> float:
-    """The step of a scan of a window of ``window_days``, checked before any solve: finite, in
-    [:data:`MIN_STEP_DAYS`, window]; ``ValueError`` naming ``name`` otherwise.
-
-    Examples
-    --------
-    >>> from esail_ocp.studies.departures import check_step
-    >>> check_step("step_days", 10, 100.0)
-    10.0
-    >>> check_step("step_days", 0, 100.0)
-    Traceback (most recent call last):
-    ...
-    ValueError: step_days = 0 is out of range: must be in [0.1, 100]
-    """
-    return _validate.in_range(name, step_days, MIN_STEP_DAYS, window_days)
 
 
 def scan_departures(
