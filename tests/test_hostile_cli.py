@@ -204,24 +204,24 @@ def test_the_tripwires_fire():
     check(["rendezvous", "--target", "mars", "--a0-mm-s2", "-1"], ["--a0-mm-s2"])
 
 
-@settings(
-    max_examples=DEFAULT_EXAMPLES,
-    deadline=DEADLINE_MS,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+def profile(examples: int):
+    """The harness's hypothesis settings: seeded, ``examples`` cases, each within the deadline."""
+    return settings(
+        max_examples=examples,
+        deadline=DEADLINE_MS,
+        derandomize=True,
+        suppress_health_check=[HealthCheck.function_scoped_fixture],
+    )
+
+
+@profile(DEFAULT_EXAMPLES)
 @given(hostile())
 def test_hostile_arguments_are_refused_at_the_boundary(case):
     check(*case)
 
 
 @pytest.mark.slow
-@settings(
-    max_examples=SLOW_EXAMPLES,
-    deadline=DEADLINE_MS,
-    derandomize=True,
-    suppress_health_check=[HealthCheck.function_scoped_fixture],
-)
+@profile(SLOW_EXAMPLES)
 @given(hostile())
 def test_hostile_arguments_are_refused_at_the_boundary_long(case):
     check(*case)

@@ -153,7 +153,7 @@ def test_ctrl_c_stops_a_serial_sweep_and_the_rerun_completes_its_table(tmp_path)
     status, stdout, err, seconds = _interrupt(proc)
     _assert_stopped(status, err, seconds)
     assert stdout == ""  # no table printed as if the sweep were done
-    assert 1 <= _rows(out) < 4
+    assert 1 <= _rows(out) < 4  # stopped part-way: a whole table of the points finished, not all 4
     from esail_ocp.cli import main
 
     assert main(argv) == 0  # the same command resumes it
@@ -171,7 +171,7 @@ def test_ctrl_c_at_a_terminal_stops_a_process_pool_sweep_without_a_trace_of_its_
     _wait_for_rows(proc, out, 1)
     status, stdout, err, seconds = _interrupt(proc, group=True)
     _assert_stopped(status, err, seconds)
-    assert 1 <= _rows(out) < 4
+    assert 1 <= _rows(out) < 4  # stopped part-way: a whole table of the points finished, not all 4
     deadline = time.monotonic() + 5
     while time.monotonic() < deadline and _group_alive(proc.pid):
         time.sleep(0.1)
